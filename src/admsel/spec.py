@@ -1,0 +1,473 @@
+"""Problem specs: YAML in, frozen dataclasses out, validated once at the boundary.
+
+The format is documented in ``docs/spec.md``. Every error is a :class:`SpecError` whose message
+is one line ``FILE: PATH.TO.FIELD: what is wrong (what was expected)``.
+"""
+
+from __future__ import annotations
+
+import difflib
+import hashlib
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from admsel.geometry import Contact, EdgeVertex, VertexEdge, rot
+
+SCHEMA_VERSIONS = (1,)
+STATE_TYPES = ("e-v", "v-e", "e-v,v-e", "e-v,e-v", "v-e,v-e")
+_MAX_BYTES = 1_000_000
+
+
+class SpecError(ValueError):
+    """An invalid spec. ``str(err)`` is the one-line message for the user."""
+
+    def __init__(self, file: str, path: str, what: str, expected: str | None = None):
+        self.file, self.path, self.what, self.expected = file, path, what, expected
+        msg = f"{file}: {path}: {what}" if path else f"{file}: {what}"
+        if expected:
+            msg += f" (expected {expected})"
+        super().__init__(msg)
+
+
+@dataclass(frozen=True)
+class Options:
+    """Solver and reading options (``options:`` in the spec; ``--set KEY=VALUE`` on the CLI)."""
+
+    margin: float = 1e-6
+    """Every certificate row, scaled to unit max coefficient with trace(A) = 1, must be <= -margin."""
+    epsilon_diag: float = 1e-3
+    """Lower bound on the diagonal of the Cholesky factor L (A = L L^T, trace(A) = 1)."""
+    mu_max: float = 5.0
+    """Upper bound on mu_M in the NLP."""
+    theta_sub_boxes: int = 1
+    """Default number of sub-intervals of each state's theta range (a state may override)."""
+    delta_sub_boxes: int = 1
+    """Default number of sub-intervals of each state's delta range(s) (a state may override)."""
+    sliding_consistency: bool = True
+    """Also certify that each one-point contact slides in the spec's direction (Section II-A rule)."""
+    two_point_delta_box: str = "geometric"
+    """Which delta box a two-point state uses when it gives several (``geometric`` or ``paper``)."""
+
+    @staticmethod
+    def field_names() -> list[str]:
+        return list(Options.__dataclass_fields__)
+
+
+@dataclass(frozen=True)
+class ContactSpec:
+    """One contact of a state: a part vertex on a fixture edge or a part edge on a fixture vertex."""
+
+    kind: str
+    part: str  # vertex name, or "A-B" edge name
+    fixture: str  # edge name or vertex name
+    delta: tuple[float, float]
+    slide: tuple[float, float]
+
+
+@dataclass(frozen=True)
+class StateSpec:
+    """A contact state: its type, contacts, parameter box and error-reducing sense (two-point)."""
+
+    name: str
+    type: str
+    contacts: tuple[ContactSpec, ...]
+    theta: tuple[float, float]  # radians
+    rotation: int  # +1 ccw, -1 cw, 0 for one-point states
+    theta_sub_boxes: int
+    delta_sub_boxes: int
+
+
+@dataclass(frozen=True)
+class Spec:
+    """A validated problem."""
+
+    name: str
+    file: str
+    sha256: str
+    part_vertices: dict[str, tuple[float, float]]
+    part_order: tuple[str, ...]
+    feature_points: tuple[str, ...]
+    fixture_vertices: dict[str, tuple[float, float]]
+    fixture_edges: dict[str, tuple[str, str]]
+    v0: tuple[float, float, float]
+    theta_max: float
+    states: tuple[StateSpec, ...]
+    options: Options = field(default_factory=Options)
+
+    def features(self) -> np.ndarray:
+        """Feature points (body frame = their mated world locations), (n, 2)."""
+        return np.array([self.part_vertices[k] for k in self.feature_points], float)
+
+    def contact(self, state: StateSpec, c: ContactSpec) -> Contact:
+        """The geometric contact object of one contact of a state."""
+        mid = 0.5 * (state.theta[0] + state.theta[1])
+        slide = np.array(c.slide)
+        if c.kind == "v-e":
+            a, b = (np.array(self.fixture_vertices[v]) for v in self.fixture_edges[c.fixture])
+            e = (b - a) / np.linalg.norm(b - a)
+            n = np.array([-e[1], e[0]])
+            sgn = np.sign(slide @ e)
+            return VertexEdge(r=tuple(self.part_vertices[c.part]), p0=tuple(a), e=tuple(e),
+                              n=tuple(n), t=tuple(-sgn * e))
+        qa, qb = c.part.split("-")
+        a, b = np.array(self.part_vertices[qa]), np.array(self.part_vertices[qb])
+        re = (b - a) / np.linalg.norm(b - a)
+        n = np.array([-re[1], re[0]]) * self._orientation()
+        sgn = np.sign(slide @ rot(mid, re))
+        return EdgeVertex(q0=tuple(a), re=tuple(re), n=tuple(n), t=tuple(-sgn * re),
+                          v=tuple(self.fixture_vertices[c.fixture]))
+
+    def _orientation(self) -> float:
+        """+1 if the part polygon is counter-clockwise (inward normal = left normal), else -1."""
+        p = np.array([self.part_vertices[k] for k in self.part_order])
+        area = 0.5 * np.sum(p[:, 0] * np.roll(p[:, 1], -1) - np.roll(p[:, 0], -1) * p[:, 1])
+        return 1.0 if area > 0 else -1.0
+
+
+# --------------------------------------------------------------------------------------------
+# Loading and validation
+
+
+class _V:
+    """Validation helpers bound to one file."""
+
+    def __init__(self, file: str):
+        self.file = file
+
+    def fail(self, path: str, what: str, expected: str | None = None):
+        raise SpecError(self.file, path, what, expected)
+
+    def mapping(self, x: Any, path: str, required: set[str], optional: set[str]) -> dict:
+        if not isinstance(x, dict):
+            self.fail(path, f"is {_kind(x)}", "a mapping")
+        for k in x:
+            if not isinstance(k, str):
+                self.fail(path, f"key {k!r} is not a string", "string keys")
+            if k not in required | optional:
+                near = difflib.get_close_matches(k, sorted(required | optional), n=1)
+                hint = f"; did you mean '{near[0]}'?" if near else ""
+                self.fail(_join(path, k), f"unknown key{hint}",
+                          "one of " + ", ".join(sorted(required | optional)))
+        for k in sorted(required):
+            if k not in x:
+                self.fail(_join(path, k), "is missing", "a value")
+        return x
+
+    def number(self, x: Any, path: str, *, positive: bool = False) -> float:
+        if isinstance(x, bool) or not isinstance(x, (int, float)):
+            self.fail(path, f"is {_kind(x)}", "a number")
+        if not math.isfinite(x):
+            self.fail(path, f"is {x}", "a finite number")
+        if positive and x <= 0:
+            self.fail(path, f"is {x}", "a positive number")
+        return float(x)
+
+    def integer(self, x: Any, path: str, lo: int, hi: int) -> int:
+        if isinstance(x, bool) or not isinstance(x, int) or not lo <= x <= hi:
+            self.fail(path, f"is {x!r}", f"an integer in [{lo}, {hi}]")
+        return int(x)
+
+    def vector(self, x: Any, path: str, n: int) -> tuple[float, ...]:
+        if not isinstance(x, list) or len(x) != n:
+            self.fail(path, f"is {_kind(x)}", f"a list of {n} numbers")
+        return tuple(self.number(v, f"{path}[{i}]") for i, v in enumerate(x))
+
+    def name(self, x: Any, path: str, names: dict | list, what: str) -> str:
+        if not isinstance(x, str):
+            self.fail(path, f"is {_kind(x)}", f"the name of a {what}")
+        if x not in names:
+            near = difflib.get_close_matches(x, list(names), n=1)
+            hint = f"; did you mean '{near[0]}'?" if near else ""
+            self.fail(path, f"'{x}' is not a {what}{hint}", "one of " + ", ".join(names))
+        return x
+
+    def interval(self, x: Any, path: str) -> tuple[float, float]:
+        lo, hi = self.vector(x, path, 2)
+        if not lo < hi:
+            self.fail(path, f"[{lo}, {hi}] is empty or reversed", "[lo, hi] with lo < hi")
+        return lo, hi
+
+
+def _kind(x: Any) -> str:
+    if x is None:
+        return "empty"
+    return {dict: "a mapping", list: "a list", str: f"the string {x!r}", bool: f"{x}"}.get(
+        type(x), f"{x!r}")
+
+
+def _join(path: str, key: str) -> str:
+    return f"{path}.{key}" if path else key
+
+
+class _SafeLoader(yaml.SafeLoader):
+    """Safe loading only; aliases are refused (no alias bombs, no shared nodes)."""
+
+    def compose_node(self, parent, index):  # noqa: D401
+        if self.check_event(yaml.AliasEvent):
+            event = self.peek_event()
+            raise yaml.YAMLError(f"aliases are not allowed (line {event.start_mark.line + 1})")
+        return super().compose_node(parent, index)
+
+
+def load_spec(path: str | Path, overrides: dict[str, str] | None = None) -> Spec:
+    """Read, parse and validate a spec file.
+
+    Args:
+        path: the YAML file.
+        overrides: ``options`` entries given as strings (``--set KEY=VALUE``), applied last.
+
+    Raises:
+        SpecError: with a one-line message naming the file and the field.
+    """
+    file = str(path)
+    try:
+        raw = Path(path).read_bytes()
+    except OSError as err:
+        raise SpecError(file, "", f"cannot be read ({err.strerror})") from None
+    if len(raw) > _MAX_BYTES:
+        raise SpecError(file, "", f"is {len(raw)} bytes", f"at most {_MAX_BYTES}")
+    try:
+        doc = yaml.load(raw.decode("utf-8"), Loader=_SafeLoader)
+    except UnicodeDecodeError:
+        raise SpecError(file, "", "is not UTF-8 text", "a YAML document") from None
+    except yaml.YAMLError as err:
+        line = str(err).replace("\n", " ")
+        raise SpecError(file, "", f"is not valid YAML: {line}", "a YAML document") from None
+    return parse_spec(doc, file, hashlib.sha256(raw).hexdigest(), overrides)
+
+
+def parse_spec(doc: Any, file: str, sha256: str = "", overrides: dict[str, str] | None = None) -> Spec:
+    """Validate a parsed YAML document into a :class:`Spec`."""
+    v = _V(file)
+    top = v.mapping(doc, "", {"schema_version", "name", "part", "fixture", "v0", "theta_max_deg",
+                              "contact_states"}, {"description", "options"})
+    if top["schema_version"] not in SCHEMA_VERSIONS or isinstance(top["schema_version"], bool):
+        v.fail("schema_version", f"is {top['schema_version']!r}",
+               "one of " + ", ".join(map(str, SCHEMA_VERSIONS)))
+    name = top["name"]
+    if not isinstance(name, str) or not name or not all(ch.isalnum() or ch in "-_" for ch in name):
+        v.fail("name", f"is {_kind(name)}", "a non-empty name of letters, digits, '-' or '_'")
+
+    part = v.mapping(top["part"], "part", {"vertices", "feature_points"}, set())
+    pverts = _vertices(v, part["vertices"], "part.vertices")
+    order = tuple(pverts)
+    _check_polygon(v, pverts, "part.vertices")
+    fps = part["feature_points"]
+    if not isinstance(fps, list) or not fps:
+        v.fail("part.feature_points", f"is {_kind(fps)}", "a non-empty list of part vertex names")
+    fps = tuple(v.name(x, f"part.feature_points[{i}]", pverts, "part vertex") for i, x in enumerate(fps))
+    if len(set(fps)) != len(fps):
+        v.fail("part.feature_points", "names a vertex twice", "distinct vertex names")
+
+    fix = v.mapping(top["fixture"], "fixture", {"vertices", "edges"}, set())
+    fverts = _vertices(v, fix["vertices"], "fixture.vertices")
+    edges_raw = fix["edges"]
+    if not isinstance(edges_raw, dict) or not edges_raw:
+        v.fail("fixture.edges", f"is {_kind(edges_raw)}", "a mapping of edge name to [vertex, vertex]")
+    fedges: dict[str, tuple[str, str]] = {}
+    for en, ev in edges_raw.items():
+        p = f"fixture.edges.{en}"
+        if not isinstance(ev, list) or len(ev) != 2:
+            v.fail(p, f"is {_kind(ev)}", "[first vertex, second vertex]")
+        a = v.name(ev[0], f"{p}[0]", fverts, "fixture vertex")
+        b = v.name(ev[1], f"{p}[1]", fverts, "fixture vertex")
+        if np.allclose(fverts[a], fverts[b]):
+            v.fail(p, "has zero length", "two distinct points")
+        fedges[str(en)] = (a, b)
+
+    v0 = v.vector(top["v0"], "v0", 3)
+    if np.linalg.norm(v0) == 0:
+        v.fail("v0", "is zero", "a non-zero nominal twist")
+    theta_max = v.number(top["theta_max_deg"], "theta_max_deg")
+    if not 0 < theta_max < 90:
+        v.fail("theta_max_deg", f"is {theta_max}", "a number in (0, 90)")
+
+    opts = _options(v, top.get("options", {}) or {}, overrides or {})
+
+    states_raw = top["contact_states"]
+    if not isinstance(states_raw, list) or not states_raw:
+        v.fail("contact_states", f"is {_kind(states_raw)}", "a non-empty list of states")
+    states = []
+    seen: set[str] = set()
+    for i, s in enumerate(states_raw):
+        st = _state(v, s, f"contact_states[{i}]", pverts, order, fverts, fedges, theta_max, opts)
+        if st.name in seen:
+            v.fail(f"contact_states[{i}].name", f"'{st.name}' is used twice", "unique state names")
+        seen.add(st.name)
+        states.append(st)
+
+    spec = Spec(name=name, file=file, sha256=sha256, part_vertices=pverts, part_order=order,
+                feature_points=fps, fixture_vertices=fverts, fixture_edges=fedges,
+                v0=v0, theta_max=math.radians(theta_max), states=tuple(states), options=opts)
+    for i, st in enumerate(spec.states):
+        for j, c in enumerate(st.contacts):
+            _check_slide(v, spec, st, c, f"contact_states[{i}].contacts[{j}]")
+    return spec
+
+
+def _vertices(v: _V, x: Any, path: str) -> dict[str, tuple[float, float]]:
+    if not isinstance(x, dict) or not x:
+        v.fail(path, f"is {_kind(x)}", "a mapping of vertex name to [x, y]")
+    out = {}
+    for k, p in x.items():
+        if not isinstance(k, str) or "-" in k:
+            v.fail(path, f"vertex name {k!r} is not allowed", "names without '-'")
+        out[k] = v.vector(p, f"{path}.{k}", 2)
+    return out
+
+
+def _check_polygon(v: _V, verts: dict[str, tuple[float, float]], path: str) -> None:
+    p = np.array(list(verts.values()))
+    if len(p) < 3:
+        v.fail(path, f"has {len(p)} vertices", "a polygon of at least 3 vertices")
+    for i in range(len(p)):
+        for j in range(i + 1, len(p)):
+            if np.allclose(p[i], p[j]):
+                v.fail(path, f"repeats a vertex ({list(verts)[i]} and {list(verts)[j]})",
+                       "distinct vertices")
+    e = np.roll(p, -1, axis=0) - p
+    turn = e[:, 0] * np.roll(e[:, 1], -1) - e[:, 1] * np.roll(e[:, 0], -1)
+    if not (np.all(turn > 1e-12) or np.all(turn < -1e-12)):
+        v.fail(path, "is not a convex polygon in vertex order", "a convex polygon (either orientation)")
+    winding = np.sum(np.arctan2(turn, np.sum(e * np.roll(e, -1, axis=0), axis=1)))
+    if abs(abs(winding) - 2 * np.pi) > 1e-6:
+        v.fail(path, "is not a simple polygon", "a simple convex polygon")
+
+
+def _options(v: _V, x: Any, overrides: dict[str, str]) -> Options:
+    names = set(Options.field_names())
+    given = dict(v.mapping(x, "options", set(), names))
+    for k, s in overrides.items():
+        if k not in names:
+            near = difflib.get_close_matches(k, sorted(names), n=1)
+            hint = f"; did you mean '{near[0]}'?" if near else ""
+            v.fail(f"--set {k}", f"unknown option{hint}", "one of " + ", ".join(sorted(names)))
+        try:
+            given[k] = yaml.safe_load(s)
+        except yaml.YAMLError:
+            given[k] = s
+    out: dict[str, Any] = {}
+    for k, val in given.items():
+        p = f"options.{k}"
+        if k in ("margin", "epsilon_diag", "mu_max"):
+            out[k] = v.number(val, p, positive=True)
+        elif k in ("theta_sub_boxes", "delta_sub_boxes"):
+            out[k] = v.integer(val, p, 1, 64)
+        elif k == "sliding_consistency":
+            if not isinstance(val, bool):
+                v.fail(p, f"is {_kind(val)}", "true or false")
+            out[k] = val
+        elif k == "two_point_delta_box":
+            if val not in ("geometric", "paper"):
+                v.fail(p, f"is {_kind(val)}", "'geometric' or 'paper'")
+            out[k] = val
+    return Options(**out)
+
+
+def _theta_value(v: _V, x: Any, path: str, theta_max: float) -> float:
+    if isinstance(x, str):
+        table = {"theta_max": theta_max, "-theta_max": -theta_max}
+        if x not in table:
+            v.fail(path, f"is the string {x!r}", "a number of degrees, 'theta_max' or '-theta_max'")
+        return table[x]
+    val = v.number(x, path)
+    if abs(val) > theta_max + 1e-12:
+        v.fail(path, f"is {val}", f"an angle within [-theta_max_deg, theta_max_deg] = [{-theta_max}, {theta_max}]")
+    return val
+
+
+def _state(v: _V, s: Any, path: str, pverts, order, fverts, fedges, theta_max: float,
+           opts: Options) -> StateSpec:
+    s = v.mapping(s, path, {"name", "type", "contacts", "theta_deg", "slide"},
+                  {"rotation", "sub_boxes", "note"})
+    name = s["name"]
+    if not isinstance(name, str) or not name:
+        v.fail(f"{path}.name", f"is {_kind(name)}", "a non-empty string")
+    typ = s["type"]
+    if typ not in STATE_TYPES:
+        v.fail(f"{path}.type", f"is {_kind(typ)}", "one of " + ", ".join(STATE_TYPES))
+    kinds = typ.split(",")
+    raw_c = s["contacts"]
+    if not isinstance(raw_c, list) or len(raw_c) != len(kinds):
+        v.fail(f"{path}.contacts", f"is {_kind(raw_c)}",
+               f"a list of {len(kinds)} contact(s) for type {typ}")
+    th = s["theta_deg"]
+    if not isinstance(th, list) or len(th) != 2:
+        v.fail(f"{path}.theta_deg", f"is {_kind(th)}", "[lo, hi] in degrees")
+    lo = _theta_value(v, th[0], f"{path}.theta_deg[0]", theta_max)
+    hi = _theta_value(v, th[1], f"{path}.theta_deg[1]", theta_max)
+    if not lo < hi:
+        v.fail(f"{path}.theta_deg", f"[{lo}, {hi}] is empty or reversed", "[lo, hi] with lo < hi")
+    slide = v.vector(s["slide"], f"{path}.slide", 2)
+    if np.linalg.norm(slide) == 0:
+        v.fail(f"{path}.slide", "is zero", "the sliding direction of the part, world frame")
+    if len(kinds) == 2:
+        rot_ = s.get("rotation")
+        if rot_ not in ("cw", "ccw"):
+            v.fail(f"{path}.rotation", f"is {_kind(rot_)}", "'cw' or 'ccw' (the error-reducing sense)")
+        if lo < 0 < hi:
+            v.fail(f"{path}.theta_deg", "contains 0, where a two-point state has omega = 0",
+                   "a theta range on one side of 0")
+        rotation = 1 if rot_ == "ccw" else -1
+    else:
+        if "rotation" in s:
+            v.fail(f"{path}.rotation", "is given for a one-point state", "no rotation")
+        rotation = 0
+    sub = v.mapping(s.get("sub_boxes", {}) or {}, f"{path}.sub_boxes", set(), {"theta", "delta"})
+    tsub = v.integer(sub.get("theta", opts.theta_sub_boxes), f"{path}.sub_boxes.theta", 1, 64)
+    dsub = v.integer(sub.get("delta", opts.delta_sub_boxes), f"{path}.sub_boxes.delta", 1, 64)
+    contacts = []
+    pedges = {f"{order[i]}-{order[(i + 1) % len(order)]}" for i in range(len(order))}
+    pedges |= {"-".join(reversed(e.split("-"))) for e in pedges}
+    for j, (kind, c) in enumerate(zip(kinds, raw_c)):
+        cp = f"{path}.contacts[{j}]"
+        if kind == "v-e":
+            c = v.mapping(c, cp, {"part_vertex", "fixture_edge", "delta"}, {"slide"})
+            part = v.name(c["part_vertex"], f"{cp}.part_vertex", pverts, "part vertex")
+            fx = v.name(c["fixture_edge"], f"{cp}.fixture_edge", fedges, "fixture edge")
+            a, b = (np.array(fverts[q]) for q in fedges[fx])
+            length = float(np.linalg.norm(b - a))
+        else:
+            c = v.mapping(c, cp, {"part_edge", "fixture_vertex", "delta"}, {"slide"})
+            pe = c["part_edge"]
+            if not isinstance(pe, list) or len(pe) != 2:
+                v.fail(f"{cp}.part_edge", f"is {_kind(pe)}", "[vertex, vertex] of a part edge")
+            for q, x in enumerate(pe):
+                v.name(x, f"{cp}.part_edge[{q}]", pverts, "part vertex")
+            part = f"{pe[0]}-{pe[1]}"
+            if part not in pedges:
+                v.fail(f"{cp}.part_edge", f"{pe} are not adjacent vertices", "an edge of the part polygon")
+            fx = v.name(c["fixture_vertex"], f"{cp}.fixture_vertex", fverts, "fixture vertex")
+            length = float(np.linalg.norm(np.subtract(pverts[pe[1]], pverts[pe[0]])))
+        delta = _delta(v, c["delta"], f"{cp}.delta", opts)
+        if delta[0] < -1e-9 or delta[1] > length + 1e-9:
+            v.fail(f"{cp}.delta", f"[{delta[0]}, {delta[1]}] leaves the edge",
+                   f"an interval within [0, {length:.6g}] (distance from the edge's first vertex)")
+        cs = c.get("slide")
+        cslide = v.vector(cs, f"{cp}.slide", 2) if cs is not None else slide
+        contacts.append(ContactSpec(kind, part, fx, delta, cslide))
+    return StateSpec(name=name, type=typ, contacts=tuple(contacts),
+                     theta=(math.radians(lo), math.radians(hi)), rotation=rotation,
+                     theta_sub_boxes=tsub, delta_sub_boxes=dsub)
+
+
+def _delta(v: _V, x: Any, path: str, opts: Options) -> tuple[float, float]:
+    if isinstance(x, dict):
+        v.mapping(x, path, {"geometric"}, {"paper"})
+        key = opts.two_point_delta_box if opts.two_point_delta_box in x else "geometric"
+        return v.interval(x[key], f"{path}.{key}")
+    return v.interval(x, path)
+
+
+def _check_slide(v: _V, spec: Spec, st: StateSpec, c: ContactSpec, path: str) -> None:
+    con = spec.contact(st, c)
+    mid = 0.5 * (st.theta[0] + st.theta[1])
+    tan = np.array(con.e) if c.kind == "v-e" else rot(mid, np.array(con.re))
+    if abs(np.dot(np.array(c.slide), tan)) < 1e-9 * np.linalg.norm(c.slide):
+        v.fail(f"{path}.slide", "is perpendicular to the contact's tangent",
+               "a sliding direction with a component along the contact")
