@@ -111,6 +111,8 @@ class TrigAxis:
         Output order: index ``2*i + e`` for Bernstein index ``i`` in ``c`` and ``e`` in ``s``.
         """
         m = self.degree
+        if m == 0:
+            return np.ones((1, 1))
         c_lo, c_hi, s_lo, s_hi = self.cos_sin_box()
         shift = shift_scale(m, c_lo, c_hi - c_lo)
         bern_c = monomial_to_bernstein(m)
@@ -126,6 +128,8 @@ class TrigAxis:
         return out
 
     def labels(self) -> list[str]:
+        if self.degree == 0:
+            return ["c0"]
         return [f"c{i}s{e}" for i in range(self.degree + 1) for e in range(2)]
 
 

@@ -347,10 +347,7 @@ def _options(v: _V, x: Any, overrides: dict[str, str]) -> Options:
             near = difflib.get_close_matches(k, sorted(names), n=1)
             hint = f"; did you mean '{near[0]}'?" if near else ""
             v.fail(f"--set {k}", f"unknown option{hint}", "one of " + ", ".join(sorted(names)))
-        try:
-            given[k] = yaml.safe_load(s)
-        except yaml.YAMLError:
-            given[k] = s
+        given[k] = _scalar(s)
     out: dict[str, Any] = {}
     for k, val in given.items():
         p = f"options.{k}"
@@ -367,6 +364,16 @@ def _options(v: _V, x: Any, overrides: dict[str, str]) -> Options:
                 v.fail(p, f"is {_kind(val)}", "'geometric' or 'paper'")
             out[k] = val
     return Options(**out)
+
+
+def _scalar(s: str) -> Any:
+    """A command-line value: int, float, true/false, or the string itself."""
+    for conv in (int, float):
+        try:
+            return conv(s)
+        except ValueError:
+            pass
+    return {"true": True, "false": False}.get(s.lower(), s)
 
 
 def _theta_value(v: _V, x: Any, path: str, theta_max: float) -> float:

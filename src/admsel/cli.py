@@ -1,0 +1,99 @@
+"""Command line: ``admsel solve SPEC [-o OUT] [--starts N] [--seed S] [--ipopt-option K=V ...]``.
+
+Exit codes: 0 optimal; 1 solved but not optimal (the report is written with that status) or an
+internal failure; 2 bad input (one line on stderr, nothing written).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from admsel import __version__
+
+EXIT_OK, EXIT_NOT_OPTIMAL, EXIT_BAD_INPUT = 0, 1, 2
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str):  # one line, exit 2
+        self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message}\n")
+
+
+def _kv(text: str) -> str:
+    if "=" not in text or text.startswith("="):
+        raise argparse.ArgumentTypeError(f"{text!r} is not KEY=VALUE")
+    return text
+
+
+def _positive(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"{n} is not >= 1")
+    return n
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="admsel", description="Admittance selection for force-guided assembly of "
+                "polygonal parts despite friction (Huang & Schimmels 2004), with sound conditions.")
+    p.add_argument("--version", action="version", version=f"admsel {__version__}")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    s = sub.add_parser("solve", help="maximise mu_M over admittances for a spec and write a JSON report",
+                       description="Compile the spec's contact states into certificate rows "
+                       "(Propositions 1-5, condition (8)), maximise mu_M with IPOPT from several "
+                       "starts, re-check the best point with numpy and by sampling eq. (7), and "
+                       "write results/<name>.json.")
+    s.add_argument("spec", help="problem spec (YAML), e.g. problems/peg.yaml")
+    s.add_argument("-o", "--output", metavar="PATH", help="report path (default results/<name>.json)")
+    s.add_argument("--starts", type=_positive, default=8, metavar="N",
+                   help="number of starts: the deterministic one plus N-1 seeded random ones (default 8)")
+    s.add_argument("--seed", type=int, default=0, metavar="S", help="seed of the random starts (default 0)")
+    s.add_argument("--ipopt-option", type=_kv, action="append", default=[], metavar="KEY=VALUE",
+                   help="IPOPT option, repeatable (e.g. max_iter=100)")
+    s.add_argument("--set", type=_kv, action="append", default=[], metavar="KEY=VALUE", dest="set_",
+                   help="override a spec option, repeatable (e.g. two_point_delta_box=paper)")
+    s.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    return p
+
+
+def _solve(args) -> int:
+    from admsel.report import run_solve, summary, to_json, write_atomic
+    from admsel.solve import parse_ipopt_options
+    from admsel.spec import SpecError, load_spec
+
+    overrides = dict(kv.split("=", 1) for kv in args.set_)
+    try:
+        spec = load_spec(args.spec, overrides)
+        ipopt = parse_ipopt_options(args.ipopt_option)
+    except (SpecError, ValueError) as err:
+        print(f"admsel: {err}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    out = Path(args.output) if args.output else Path("results") / f"{spec.name}.json"
+    report = run_solve(spec, n_starts=args.starts, seed=args.seed, ipopt_options=ipopt)
+    write_atomic(out, to_json(report))
+    if not args.quiet:
+        print(summary(report, str(out)))
+    return EXIT_OK if report["status"] == "optimal" else EXIT_NOT_OPTIMAL
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the ``admsel`` console script."""
+    args = build_parser().parse_args(argv)
+    try:
+        if args.command == "solve":
+            return _solve(args)
+    except KeyboardInterrupt:
+        print("admsel: interrupted", file=sys.stderr)
+        return 130
+    except Exception as err:  # never a traceback for the user
+        msg = str(err).splitlines()[0] if str(err) else type(err).__name__
+        print(f"admsel: internal error: {type(err).__name__}: {msg}", file=sys.stderr)
+        return EXIT_NOT_OPTIMAL
+    return EXIT_BAD_INPUT
+
+
+if __name__ == "__main__":
+    sys.exit(main())

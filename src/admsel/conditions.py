@@ -1,0 +1,395 @@
+"""Sufficient conditions of Propositions 1-5 and condition (8), as labelled certificate rows.
+
+Every row is a polynomial in the admittance and ``mu_M`` that must be negative. It is stored as a
+coefficient vector over the monomial vector ``z(A, mu_M)`` of :func:`monomials`::
+
+    z = [a, mu*a, aa, mu*aa, mu^2*aa]      (6 + 6 + 21 + 21 + 21 = 75 entries)
+
+with ``a = (A11, A22, A33, A12, A13, A23)`` and ``aa`` the 21 products ``a_i a_j`` (``i <= j``).
+A row is ``C_r . z``; :func:`rows_sx` builds the CasADi SX rows, :func:`rows_numpy` evaluates the
+same rows for a numeric A, and :func:`direct_rows` recomputes them from scratch for a numeric A
+(evaluating eqs. (10), (13)-from-(11) and (8) with plain numpy), which is how a solution is
+re-checked independently of the CasADi graph.
+
+How each proposition is made sound (details in each docstring and in docs/conditions.md):
+
+* The paper bounds each error-reduction function over a box of configurations and friction
+  values and then applies a root bound ((29), (53), (60)) or a sign-by-sign replacement of
+  ``cos`` by 1 or ``cos theta_M`` ((36)-(41), (49)-(50), (61)-(62)). Here the same reduction is
+  kept (the same variables, the same boxes, ``cos`` and ``sin`` treated as independent as in
+  (24)-(26), the friction extremes), and the last step is a Bernstein certificate
+  (:mod:`admsel.bernstein`): all tensor Bernstein coefficients negative. It is linear in the
+  function's coefficients, hence smooth in A, exact at the box corners, valid for any box width
+  (the printed (29) cannot hold for ``delta_M >= 1``) and for either sign of every coefficient
+  (the printed (53) and the ``p_i2`` bounds hold for one sign only).
+* F1p is affine in ``mu`` and, derived from eq. (11), F2p is *bilinear* in ``(mu1, mu2)``, so both
+  are maximised over the friction box at its corners: the friction extremes of Propositions 1-5
+  suffice, and the Hessian case split (55)-(57), needed only for the erroneous printed (13), is
+  not used (the printed (56) is not even sufficient; see :mod:`admsel.printed`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from itertools import product
+
+import numpy as np
+
+from admsel import bernstein as bz
+from admsel.geometry import Contact, error_line_vectors, wrenches
+from admsel.spec import Spec, StateSpec
+
+SYM = ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))
+PAIRS = tuple((i, j) for i in range(6) for j in range(i, 6))
+N_LIN, N_QUAD = 6, len(PAIRS)
+K = 2 * N_LIN + 3 * N_QUAD
+_SL_A, _SL_MUA = slice(0, 6), slice(6, 12)
+_SL_AA, _SL_MUAA, _SL_MU2AA = slice(12, 33), slice(33, 54), slice(54, 75)
+E3 = np.array([0.0, 0.0, 1.0])
+
+FAMILIES = ("prop1", "prop2", "prop3", "prop4", "prop5", "cond8", "slide")
+
+
+@dataclass(frozen=True)
+class RowBlock:
+    """Certificate rows of one family for one state: ``coeffs @ z(A, mu_M) < 0`` for every row.
+
+    Rows are scaled to unit largest coefficient. ``labels[i]`` reads
+    ``family|state|feature|sub-box|Bernstein index|friction extreme``.
+    """
+
+    family: str
+    state: str
+    coeffs: np.ndarray
+    labels: tuple[str, ...]
+    scale: np.ndarray  # the positive divisor applied to each row
+
+
+@dataclass(frozen=True)
+class GeometricCheck:
+    """A condition that does not involve A (a degenerate contact that carries no force)."""
+
+    state: str
+    feature: str
+    max_value: float  # largest Bernstein coefficient of d . v0; must be < 0
+
+
+# --------------------------------------------------------------------------------------------
+# Linear and quadratic forms in the entries of A
+
+
+def lin(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """Coefficients over ``a`` of the linear form ``x^T A y`` (A symmetric), shape (..., 6)."""
+    return np.stack([x[..., i] * y[..., j] + (x[..., j] * y[..., i] if i != j else 0.0)
+                     for i, j in SYM], axis=-1)
+
+
+def quad(l1: np.ndarray, l2: np.ndarray) -> np.ndarray:
+    """Coefficients over ``aa`` of the product of two linear forms, shape (..., 21)."""
+    return np.stack([l1[..., i] * l2[..., j] + (l1[..., j] * l2[..., i] if i != j else 0.0)
+                     for i, j in PAIRS], axis=-1)
+
+
+def sym_vec(a) -> list:
+    """``a = (A11, A22, A33, A12, A13, A23)`` of a 3x3 matrix (numpy or CasADi)."""
+    return [a[i, j] for i, j in SYM]
+
+
+def monomials(a: list, mu) -> list:
+    """The monomial vector ``z`` of the module docstring, as a list (works for numpy and SX)."""
+    aa = [a[i] * a[j] for i, j in PAIRS]
+    return a + [mu * x for x in a] + aa + [mu * x for x in aa] + [mu * mu * x for x in aa]
+
+
+def rows_numpy(blocks: list[RowBlock], a_mat: np.ndarray, mu: float) -> np.ndarray:
+    """All rows evaluated for a numeric A (same coefficients as the NLP)."""
+    z = np.array(monomials(sym_vec(np.asarray(a_mat, float)), float(mu)))
+    return np.concatenate([b.coeffs @ z for b in blocks]) if blocks else np.zeros(0)
+
+
+# --------------------------------------------------------------------------------------------
+# The error-reduction functions as coefficient arrays over A
+
+
+def _one_point_forms(contact: Contact, theta, delta, mu_unit: float, v0, feats):
+    """Coefficients over ``a`` of F1p (10) per feature, D (9)/(8) and the sliding test G."""
+    wn, wt, _ = wrenches(contact, theta, delta)
+    w = wn + mu_unit * wt
+    d = error_line_vectors(contact, theta, delta, feats)  # (..., nf, 3)
+    nv = wn @ v0
+    u = (d @ v0)[..., None] * wn[..., None, :] - nv[..., None, None] * d  # (..., nf, 3)
+    f1 = lin(u, w[..., None, :])
+    den = lin(wn, w)
+    # v . wt * D = (v0 . wt) (wn^T A w) - (wn . v0) (wt^T A w)   (Section II-A, friction opposes)
+    slide = (wt @ v0)[..., None] * den - nv[..., None] * lin(wt, w)
+    return f1, den, slide, nv, d @ v0
+
+
+def _two_point_forms(c1: Contact, c2: Contact, theta, d1, d2, mu1: float, mu2: float, v0):
+    """Coefficients over ``aa`` of F2p (derived from (11)) and of det(Wn^T A W) (8)."""
+    wn1, wt1, _ = wrenches(c1, theta, d1)
+    wn2, wt2, _ = wrenches(c2, theta, d2)
+    w1, w2 = wn1 + mu1 * wt1, wn2 + mu2 * wt2
+    m11, m12, m21, m22 = lin(wn1, w1), lin(wn1, w2), lin(wn2, w1), lin(wn2, w2)
+    det = quad(m11, m22) - quad(m12, m21)
+    e3 = np.broadcast_to(E3, w1.shape)
+    aw1, aw2 = lin(e3, w1), lin(e3, w2)
+    nv1, nv2 = (wn1 @ v0)[..., None], (wn2 @ v0)[..., None]
+    f2 = (det * v0[2] - nv1 * quad(aw1, m22) + nv2 * quad(aw1, m12)
+          + nv1 * quad(aw2, m21) - nv2 * quad(aw2, m11))
+    return f2, det
+
+
+# --------------------------------------------------------------------------------------------
+# Assembling certificates
+
+
+def _mesh(axes):
+    nodes = [ax.nodes() for ax in axes]
+    return np.meshgrid(*nodes, indexing="ij")
+
+
+def _sub_axes(state: StateSpec, make):
+    """Yield ``(tag, axes)`` over the state's sub-boxes; ``make(theta_box, delta_boxes)``."""
+    tsubs = bz.split(*state.theta, state.theta_sub_boxes)
+    dsubs = [bz.split(*c.delta, state.delta_sub_boxes) for c in state.contacts]
+    for ti, tb in enumerate(tsubs):
+        for di in product(*[range(len(x)) for x in dsubs]):
+            tag = f"t{ti}" + "".join(f"d{k}" for k in di)
+            yield tag, make(tb, [dsubs[c][k] for c, k in enumerate(di)])
+
+
+def _block(family: str, state: str, rows: list[np.ndarray], labels: list[str]) -> RowBlock:
+    c = np.concatenate(rows)
+    s = np.max(np.abs(c), axis=1)
+    bad = np.flatnonzero(s == 0)
+    if bad.size:
+        raise RuntimeError(f"internal: identically zero certificate row {labels[bad[0]]}")
+    return RowBlock(family, state, c / s[:, None], tuple(labels), s)
+
+
+def _flatten(bern: np.ndarray, axes, prefix: str) -> tuple[np.ndarray, list[str]]:
+    """(n_b1, ..., n_bk, nA) -> rows and Bernstein index labels."""
+    labs = [",".join(x) for x in product(*[ax.labels() for ax in axes])]
+    return bern.reshape(len(labs), -1), [f"{prefix}|{x}" for x in labs]
+
+
+def _one_point(spec: Spec, state: StateSpec, family: str, deg_f1, deg_den, deg_slide):
+    """Rows of a one-point state ({e-v}: Prop. 1, {v-e}: Prop. 2), condition (8), sliding test."""
+    contact = spec.contact(state, state.contacts[0])
+    v0 = np.array(spec.v0)
+    feats = spec.features()
+    names = spec.feature_points
+    out: dict[str, list[list]] = {family: [[], []], "cond8": [[], []], "slide": [[], []]}
+    checks: list[GeometricCheck] = []
+
+    for tag, (tb, dbs) in _sub_axes(state, lambda tb, dbs: (tb, dbs)):
+        def axes_for(deg):
+            return [bz.PolyAxis(*dbs[0], deg[0]), bz.TrigAxis(*tb, deg[1])]
+
+        ax_f = axes_for(deg_f1)
+        d_grid, t_grid = _mesh(ax_f)
+        f0, _, _, nv, dv0 = _one_point_forms(contact, t_grid, d_grid, 0.0, v0, feats)
+        f1, _, _, _, _ = _one_point_forms(contact, t_grid, d_grid, 1.0, v0, feats)
+        degenerate = bool(np.max(np.abs(nv)) <= 1e-12)
+        if degenerate:
+            # wn . v0 = 0: phi = 0, v = v0 for every A and mu; F1p = (d . v0) D, and D > 0 is
+            # imposed by (8) below. What is left does not involve A.
+            ax_g = axes_for((1, 1))
+            dg, tg = _mesh(ax_g)
+            *_, dv = _one_point_forms(contact, tg, dg, 0.0, v0, feats)
+            bern = bz.certificate(dv, ax_g)
+            for k, nm in enumerate(names):
+                checks.append(GeometricCheck(state.name, nm, float(np.max(bern[..., k]))))
+        else:
+            for mu_tag, parts in (("mu=0", (f0, None)), ("mu=M", (f0, f1 - f0))):
+                for k, nm in enumerate(names):
+                    z = np.zeros(f0.shape[:-2] + (K,))
+                    z[..., _SL_A] = parts[0][..., k, :]
+                    if parts[1] is not None:
+                        z[..., _SL_MUA] = parts[1][..., k, :]
+                    rows, labs = _flatten(bz.certificate(z, ax_f), ax_f,
+                                          f"{family}|{state.name}|{nm}|{tag}")
+                    out[family][0].append(rows)
+                    out[family][1] += [f"{x}|{mu_tag}" for x in labs]
+        # condition (8): D = wn^T A (wn + mu wt) > 0 for mu in [0, mu_M]; at mu = 0 it is
+        # wn^T A wn > 0 for any positive definite A, so only mu = mu_M is imposed.
+        ax_d = axes_for(deg_den)
+        dd, td = _mesh(ax_d)
+        _, g0, s0, _, _ = _one_point_forms(contact, td, dd, 0.0, v0, feats)
+        _, g1, s1, _, _ = _one_point_forms(contact, td, dd, 1.0, v0, feats)
+        z = np.zeros(g0.shape[:-1] + (K,))
+        z[..., _SL_A] = -g0
+        z[..., _SL_MUA] = -(g1 - g0)
+        rows, labs = _flatten(bz.certificate(z, ax_d), ax_d, f"cond8|{state.name}|-|{tag}")
+        out["cond8"][0].append(rows)
+        out["cond8"][1] += [f"{x}|mu=M" for x in labs]
+        if spec.options.sliding_consistency and not degenerate:
+            ax_s = axes_for(deg_slide)
+            ds, ts = _mesh(ax_s)
+            _, _, s0, _, _ = _one_point_forms(contact, ts, ds, 0.0, v0, feats)
+            _, _, s1, _, _ = _one_point_forms(contact, ts, ds, 1.0, v0, feats)
+            for mu_tag, parts in (("mu=0", (s0, None)), ("mu=M", (s0, s1 - s0))):
+                z = np.zeros(s0.shape[:-1] + (K,))
+                z[..., _SL_A] = parts[0]
+                if parts[1] is not None:
+                    z[..., _SL_MUA] = parts[1]
+                rows, labs = _flatten(bz.certificate(z, ax_s), ax_s, f"slide|{state.name}|-|{tag}")
+                out["slide"][0].append(rows)
+                out["slide"][1] += [f"{x}|{mu_tag}" for x in labs]
+    blocks = [_block(fam, state.name, r, lab) for fam, (r, lab) in out.items() if r]
+    return blocks, checks
+
+
+def prop1_edge_vertex(spec: Spec, state: StateSpec):
+    """Proposition 1 ({e-v}), sound version, with condition (8) and the sliding test.
+
+    F1p (22)-(23) is cubic in ``delta`` and of the form ``a cos + b sin + c`` in theta, affine in
+    mu. As in the paper, ``cos`` and ``sin`` are bounded independently (F0/FM of (24)-(26): the
+    c-Bernstein coefficients of a degree-1 polynomial are exactly its values at ``cos theta_M``
+    and 1) and the coefficient bounds are taken at the friction extremes 0 and mu_M. Then,
+    instead of (29), each cubic in delta is certified negative by its Bernstein coefficients.
+
+    What changed and why: (29) needs ``s0/(sM + s0) > delta_M`` whose left side is < 1, so it
+    can never hold when ``delta_M >= 1`` (the side-edge states here have delta_M = 1.26);
+    (29) also needs only ``|f0| > 0`` where ``f0 < 0`` is what error reduction needs. The
+    Bernstein condition is implied by (29) with ``f0 < 0`` (see ``tests/test_printed.py``)
+    and holds on boxes of any width. When v0 is parallel to the edge (``wn . v0 = 0``), the
+    contact carries no force, ``v = v0`` and only ``d . v0 < 0`` (a geometric check) and (8)
+    remain.
+
+    Returns:
+        ``(blocks, geometric_checks)``.
+    """
+    return _one_point(spec, state, "prop1", deg_f1=(3, 1), deg_den=(2, 0), deg_slide=(3, 0))
+
+
+def prop2_vertex_edge(spec: Spec, state: StateSpec):
+    """Proposition 2 ({v-e}), sound version, with condition (8) and the sliding test.
+
+    F1p (33)-(35) is ``p1(c) + s p2(c)`` with ``deg p1 = 3``, ``deg p2 = 2`` for fixed delta,
+    affine in delta (Section IV-B3: convex combination of the two delta extremes) and in mu
+    ((42): the extremes 0 and mu_M). The paper bounds each ``cos^k`` term by 1 or
+    ``cos theta_M`` by the sign of its coefficient ((36)-(41)), which is sound but non-smooth
+    (a max per term). Here the same polynomial is certified by its Bernstein coefficients in
+    ``(c, s)`` on ``[cos theta_M, 1] x [sin theta_lo, sin theta_hi]``, which are linear in A, at
+    the two delta extremes (the delta-Bernstein coefficients of an affine function) and the
+    two friction extremes. Nothing is dropped: the delta extremes of Proposition 2 are the
+    corner coefficients here.
+    """
+    return _one_point(spec, state, "prop2", deg_f1=(1, 3), deg_den=(0, 2), deg_slide=(0, 3))
+
+
+def _two_point(spec: Spec, state: StateSpec, family: str):
+    c1, c2 = (spec.contact(state, c) for c in state.contacts)
+    kinds = tuple(c.kind for c in state.contacts)
+    v0 = np.array(spec.v0)
+    sigma = state.rotation  # required sign of omega
+    fam_rows: list = []
+    fam_labs: list = []
+    det_rows: list = []
+    det_labs: list = []
+    for tag, (tb, dbs) in _sub_axes(state, lambda tb, dbs: (tb, dbs)):
+        # the axes that F2p depends on (Section V): e-v contacts through delta, v-e through theta
+        axes = [bz.PolyAxis(*dbs[i], 2) for i, k in enumerate(kinds) if k == "e-v"]
+        n_ve = sum(k == "v-e" for k in kinds)
+        if n_ve:
+            axes.append(bz.TrigAxis(*tb, 2 * n_ve))
+        grids = _mesh(axes)
+        gi = iter(grids)
+        dvals = [next(gi) if k == "e-v" else 0.0 for k in kinds]
+        theta = grids[-1] if n_ve else np.zeros_like(grids[0])
+        dvals = [np.broadcast_to(np.asarray(x, float), theta.shape) for x in dvals]
+        f = {}
+        for m1, m2 in product((0.0, 1.0), repeat=2):
+            f[m1, m2] = _two_point_forms(c1, c2, theta, dvals[0], dvals[1], m1, m2, v0)
+        corners = {
+            "mu=(0,0)": (0, None, None),
+            "mu=(M,0)": (0, "10", None),
+            "mu=(0,M)": (0, "01", None),
+            "mu=(M,M)": (0, "11", "11"),
+        }
+        for which, store_r, store_l, fam, sign in ((0, fam_rows, fam_labs, family, -sigma),
+                                                  (1, det_rows, det_labs, "cond8", -1.0)):
+            g = {k: v[which] for k, v in f.items()}
+            lin1 = {"10": g[1, 0] - g[0, 0], "01": g[0, 1] - g[0, 0],
+                    "11": g[1, 0] + g[0, 1] - 2 * g[0, 0]}
+            bil = g[1, 1] - g[1, 0] - g[0, 1] + g[0, 0]
+            for mu_tag, (_, l1, l2) in corners.items():
+                if fam == "cond8" and mu_tag == "mu=(0,0)":
+                    continue  # det(Wn^T A Wn) > 0 for any positive definite A
+                z = np.zeros(g[0, 0].shape[:-1] + (K,))
+                z[..., _SL_AA] = sign * g[0, 0]
+                if l1 is not None:
+                    z[..., _SL_MUAA] = sign * lin1[l1]
+                if l2 is not None:
+                    z[..., _SL_MU2AA] = sign * bil
+                rows, labs = _flatten(bz.certificate(z, axes), axes, f"{fam}|{state.name}|-|{tag}")
+                store_r.append(rows)
+                store_l += [f"{x}|{mu_tag}" for x in labs]
+    return [_block(family, state.name, fam_rows, fam_labs),
+            _block("cond8", state.name, det_rows, det_labs)], []
+
+
+def prop3_ev_ve(spec: Spec, state: StateSpec):
+    """Proposition 3 ({e-v, v-e}), sound version, with condition (8).
+
+    F2p is derived from eq. (11) (``F2p = det(M) omega``), not copied from (13), which swaps
+    ``M12`` and ``M21``. It is quadratic in the e-v contact's delta (47) and a homogeneous
+    quadratic in ``(cos, sin)`` of the v-e contact's theta (48), and *bilinear* in
+    ``(mu1, mu2)``. Rows: the Bernstein coefficients in ``(delta, c, s)`` of ``-sigma F2p`` at
+    the four friction corners, ``sigma`` the error-reducing sense of omega.
+
+    What changed and why: (53) with the ``p_i2`` bounds holds for one sign of the coefficients
+    and ``theta >= 0`` only and needs ``delta_M < 1``; the corrected F2p has no ``mu_i^2`` terms,
+    so its maximum over the friction box is at a corner and the case split (55)-(57) (whose
+    (56) is not sufficient) is not needed. The configuration box must not contain
+    ``theta = 0``, where omega = 0 (the spec loader enforces it).
+    """
+    return _two_point(spec, state, "prop3")
+
+
+def prop4_ev_ev(spec: Spec, state: StateSpec):
+    """Proposition 4 ({e-v, e-v}), sound version, with condition (8).
+
+    F2p (58) is biquadratic in ``(delta1, delta2)`` and independent of theta (both wrenches are
+    fixed in the body frame up to their points of application). Rows: tensor Bernstein
+    coefficients of degree (2, 2) at the four friction corners; replaces the root bound (60),
+    which needs ``delta_M < 1`` and a sign of ``q_m0``, and the case split (55)-(57).
+    """
+    return _two_point(spec, state, "prop4")
+
+
+def prop5_ve_ve(spec: Spec, state: StateSpec):
+    """Proposition 5 ({v-e, v-e}), sound version, with condition (8).
+
+    Both wrenches depend on theta only; F2p is a homogeneous quartic in ``(cos, sin)`` (Section
+    V-C), written as ``p1(c) + s p2(c)`` with degrees 4 and 3 and certified by its Bernstein
+    coefficients on the ``(c, s)`` box at the four friction corners. Replaces (61)-(62), whose
+    bounds on ``p_1, p_2`` by the one-point rule depend on coefficient signs, and (55)-(57).
+    """
+    return _two_point(spec, state, "prop5")
+
+
+PROPOSITIONS = {"e-v": prop1_edge_vertex, "v-e": prop2_vertex_edge, "e-v,v-e": prop3_ev_ve,
+                "v-e,e-v": prop3_ev_ve, "e-v,e-v": prop4_ev_ev, "v-e,v-e": prop5_ve_ve}
+
+
+def build_rows(spec: Spec) -> tuple[list[RowBlock], list[GeometricCheck]]:
+    """All certificate rows of a spec, in state order, and its geometric checks."""
+    blocks: list[RowBlock] = []
+    checks: list[GeometricCheck] = []
+    for st in spec.states:
+        b, c = PROPOSITIONS[st.type](spec, st)
+        blocks += b
+        checks += c
+    return blocks, checks
+
+
+def census(blocks: list[RowBlock], checks: list[GeometricCheck]) -> dict:
+    """Number of rows by family (and of geometric checks), plus the total."""
+    by = {f: 0 for f in FAMILIES}
+    for b in blocks:
+        by[b.family] += len(b.labels)
+    by = {k: v for k, v in by.items() if v}
+    return {"by_family": by, "total": sum(by.values()), "geometric_checks": len(checks)}

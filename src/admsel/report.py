@@ -1,0 +1,253 @@
+"""The solve pipeline's JSON report: build it, write it atomically, summarise it for a human.
+
+Every field is a plain type. Fields that depend on the machine are grouped under ``timing`` and
+``versions``; with those two removed, the same spec and options give byte-identical JSON.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import platform
+import tempfile
+import time
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+
+from admsel import __version__
+from admsel.conditions import RowBlock, build_rows, census, rows_numpy
+from admsel.exact import check_all
+from admsel.nlp import build_nlp, l_to_a
+from admsel.solve import solve
+from admsel.spec import Spec, parse_spec
+
+PAPER_MU = 0.8314
+PAPER_A = [[24.2029, -1.6472, -2.6031], [-1.6472, 35.7328, 0.0004], [-2.6031, 0.0004, 0.5331]]
+PAPER_ROWS = 296
+BINDING_TOL = 1e-7
+EXACT_GRID = {"n_theta": 41, "n_delta": 41, "n_mu": 11}
+TIMING_KEYS = ("timing", "versions")
+
+
+def _labels(blocks: list[RowBlock]) -> list[str]:
+    return [lab for b in blocks for lab in b.labels]
+
+
+def max_mu_satisfied(blocks: list[RowBlock], a: np.ndarray, hi: float = 10.0) -> float:
+    """Largest mu at which every certificate row holds for a fixed A (bisection, 1e-9)."""
+    def ok(mu: float) -> bool:
+        return bool(rows_numpy(blocks, a, mu).max() < 0)
+
+    if not ok(0.0):
+        return float("nan")
+    lo = 0.0
+    if ok(hi):
+        return hi
+    while hi - lo > 1e-9:
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if ok(mid) else (lo, mid)
+    return lo
+
+
+def paper_comparison(blocks: list[RowBlock]) -> dict:
+    """The paper's A (normalised) in our rows at mu = 0.8314, and the largest mu it satisfies."""
+    a = np.array(PAPER_A)
+    an = a / np.trace(a)
+    rows = rows_numpy(blocks, an, PAPER_MU)
+    labels = _labels(blocks)
+    fail = np.flatnonzero(rows >= 0)
+    mu_star = max_mu_satisfied(blocks, an)
+    at = rows_numpy(blocks, an, mu_star + 1e-8) if np.isfinite(mu_star) else rows
+    return {
+        "mu_M": PAPER_MU,
+        "A": PAPER_A,
+        "A_normalized": an.tolist(),
+        "rows": PAPER_ROWS,
+        "at_paper_mu": {"rows_failing": int(fail.size),
+                        "failing": [labels[i] for i in fail[:20]],
+                        "worst_row": float(rows.max()),
+                        "worst_label": labels[int(np.argmax(rows))]},
+        "largest_mu_satisfied": mu_star,
+        "limited_by": labels[int(np.argmax(at))],
+    }
+
+
+def constraint_summary(blocks: list[RowBlock], checks, a: np.ndarray, mu: float, margin: float) -> dict:
+    """Census, smallest slack (overall and per family) and binding rows at the solution."""
+    rows = rows_numpy(blocks, a, mu)
+    labels = _labels(blocks)
+    fams = [b.family for b in blocks for _ in b.labels]
+    slack = -rows
+    by_fam: dict[str, float] = {}
+    for f, s in zip(fams, slack):
+        by_fam[f] = min(by_fam.get(f, np.inf), float(s))
+    binding = [labels[i] for i in np.flatnonzero(slack <= margin + BINDING_TOL)]
+    c = census(blocks, checks)
+    return {
+        "total": c["total"],
+        "by_family": c["by_family"],
+        "margin": margin,
+        "min_slack": float(slack.min()),
+        "min_slack_by_family": by_fam,
+        "binding": binding,
+        "geometric_checks": [{"state": g.state, "feature": g.feature, "max_value": g.max_value}
+                             for g in checks],
+    }
+
+
+def run_solve(spec: Spec, *, n_starts: int = 8, seed: int = 0,
+              ipopt_options: dict | None = None, exact_grid: dict | None = None) -> dict:
+    """Build, solve, re-check and report. Pure apart from timing; writes nothing."""
+    t0 = time.perf_counter()
+    blocks, checks = build_rows(spec)
+    nlp = build_nlp(spec, blocks)
+    t_build = time.perf_counter() - t0
+    geo_bad = [g for g in checks if g.max_value >= 0]
+    sol = solve(nlp, blocks, n_starts=n_starts, seed=seed, ipopt_options=ipopt_options,
+                eps=spec.options.epsilon_diag)
+    status = sol.status
+    if geo_bad:
+        status = "infeasible"
+    grid = {**EXACT_GRID, **(exact_grid or {})}
+    report: dict = {
+        "schema": "admsel.report/1",
+        "name": spec.name,
+        "spec_file": spec.file,
+        "spec_sha256": spec.sha256,
+        "model": "sliding",
+        "options": {k: getattr(spec.options, k) for k in spec.options.field_names()},
+        "paper": paper_comparison(blocks),
+        "starts": [{"index": s.index, "kind": s.kind, "status": s.status, "ipopt_status": s.ipopt_status,
+                    "mu_M": s.mu_M, "iterations": s.iterations, "verified": s.verified,
+                    "max_row": s.max_row} for s in sol.starts],
+        "solver": {"name": "ipopt", "options": sol.options, "n_starts": n_starts, "seed": seed},
+    }
+    no_sub = parse_spec_nosub(spec)
+    t_exact = 0.0
+    if sol.x is not None:
+        a = l_to_a(sol.x)
+        mu = float(sol.x[-1])
+        t1 = time.perf_counter()
+        exact = check_all(spec, a, mu, **grid)
+        t_exact = time.perf_counter() - t1
+        passed = all(e.violations == 0 for e in exact)
+        if not passed:
+            status = "error"  # a sound certificate cannot be violated: never report it as optimal
+        best = next(s for s in sol.starts if s.x is sol.x)
+        report.update({
+            "mu_M": mu,
+            "A": a.tolist(),
+            "A_normalized": (a / np.trace(a)).tolist(),
+            "eigenvalues": np.linalg.eigvalsh(a).tolist(),
+            "active_bounds": _active_bounds(sol.x, spec.options.epsilon_diag),
+            "constraints": constraint_summary(blocks, checks, a, mu, spec.options.margin),
+            "exact_check": {"model": "sliding", "grid": grid, "passed": passed,
+                            "samples": int(sum(e.samples for e in exact)),
+                            "states": [e.as_dict() for e in exact]},
+        })
+        report["solver"]["iterations"] = best.iterations
+        report["solver"]["best_start"] = best.index
+    else:
+        c = census(blocks, checks)
+        report.update({"mu_M": None, "A": None, "A_normalized": None, "eigenvalues": None,
+                       "constraints": {"total": c["total"], "by_family": c["by_family"]}})
+    report["constraints"]["census"] = {"as_solved": census(blocks, checks), "without_sub_boxes": no_sub}
+    report["status"] = status
+    report["timing"] = {"build_s": t_build, "solver_build_s": sol.build_time_s,
+                        "ipopt_s": sol.solver_time_s,
+                        "per_start_s": [s.time_s for s in sol.starts], "exact_check_s": t_exact}
+    report["versions"] = {"admsel": __version__, "casadi": ca.__version__, "numpy": np.__version__,
+                          "python": platform.python_version()}
+    return report
+
+
+def _active_bounds(x: np.ndarray, eps: float) -> list[str]:
+    names = ["L11", "L21", "L22", "L31", "L32", "L33"]
+    out = [f"{names[k]} = epsilon_diag" for k in (0, 2, 5) if x[k] <= eps * (1 + 1e-6)]
+    return out
+
+
+def parse_spec_nosub(spec: Spec) -> dict:
+    """Census of the same spec with every state on a single box (no sub-boxes)."""
+    from dataclasses import replace
+
+    states = tuple(replace(s, theta_sub_boxes=1, delta_sub_boxes=1) for s in spec.states)
+    blocks, checks = build_rows(replace(spec, states=states))
+    return census(blocks, checks)
+
+
+def to_json(report: dict) -> str:
+    """Canonical JSON: sorted keys, two-space indent, trailing newline."""
+    return json.dumps(report, indent=2, sort_keys=True, allow_nan=False, default=_plain) + "\n"
+
+
+def _plain(x):
+    if isinstance(x, (np.floating, np.integer)):
+        return x.item()
+    if isinstance(x, np.ndarray):
+        return x.tolist()
+    raise TypeError(f"not JSON serialisable: {type(x).__name__}")
+
+
+def write_atomic(path: str | Path, text: str) -> None:
+    """Write ``text`` to ``path`` via a temporary file in the same folder, fsync and rename."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def strip_timing(report: dict) -> dict:
+    """The report without its machine-dependent groups (for byte comparisons)."""
+    return {k: v for k, v in report.items() if k not in TIMING_KEYS}
+
+
+def summary(report: dict, out_path: str) -> str:
+    """A short human summary of a report."""
+    lines = [f"admsel {__version__}  {report['name']}  ({report['spec_file']})"]
+    n_opt = sum(s["status"] == "optimal" for s in report["starts"])
+    lines.append(f"status     {report['status']}  (model: {report['model']}; "
+                 f"{n_opt}/{len(report['starts'])} starts optimal)")
+    p = report["paper"]
+    if report.get("mu_M") is not None:
+        lines.append(f"mu_M       {report['mu_M']:.6f}    paper: {p['mu_M']}")
+        lines.append("A (trace 1)")
+        for row in report["A_normalized"]:
+            lines.append("  [" + "  ".join(f"{v:+.6f}" for v in row) + "]")
+        ev = report["eigenvalues"]
+        lines.append("eigenvalues " + "  ".join(f"{v:.3e}" for v in ev)
+                     + ("   active: " + ", ".join(report["active_bounds"]) if report["active_bounds"] else ""))
+    c = report["constraints"]
+    fam = " + ".join(f"{k} {v}" for k, v in c["by_family"].items())
+    cen = c["census"]
+    lines.append(f"rows       {c['total']} = {fam}  (+{cen['as_solved']['geometric_checks']} geometric checks;"
+                 f" {cen['without_sub_boxes']['total']} without sub-boxes; paper: {p['rows']})")
+    if "binding" in c:
+        b = c["binding"]
+        lines.append(f"binding    {len(b)} row(s)" + (f": {b[0]}" + (" ..." if len(b) > 1 else "") if b else ""))
+    at = p["at_paper_mu"]
+    lines.append(f"paper's A  at mu = {p['mu_M']}: {at['rows_failing']} row(s) fail (worst {at['worst_row']:+.2e});"
+                 f" holds up to mu = {p['largest_mu_satisfied']:.4f} (limited by {p['limited_by']})")
+    if "exact_check" in report:
+        e = report["exact_check"]
+        worst = max(e["states"], key=lambda s: s["worst_margin"])
+        lines.append(f"exact      {'passed' if e['passed'] else 'FAILED'}: eq. (7) sampled at {e['samples']} points,"
+                     f" worst margin {worst['worst_margin']:+.2e} ({worst['state']})")
+    t = report["timing"]
+    lines.append(f"time       build {t['build_s']:.2f} s, IPOPT {t['ipopt_s']:.2f} s for {len(report['starts'])} starts,"
+                 f" exact check {t['exact_check_s']:.2f} s")
+    lines.append(f"report     {out_path}")
+    return "\n".join(lines)
+
+
+__all__ = ["run_solve", "to_json", "write_atomic", "summary", "strip_timing", "parse_spec"]

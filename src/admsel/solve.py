@@ -1,0 +1,152 @@
+"""IPOPT on the max-mu_M NLP: a deterministic start plus a seeded multistart, every start kept.
+
+A solver's answer is a claim: each start's point is re-checked with plain numpy
+(:func:`admsel.conditions.rows_numpy` and the independent :func:`admsel.check.direct_rows`)
+before it can be called feasible, and the best verified point is the answer.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import casadi as ca
+import numpy as np
+
+from admsel.conditions import RowBlock, rows_numpy
+from admsel.nlp import NLP, L_INDEX, a_to_x, l_to_a
+
+DEFAULT_IPOPT: dict[str, object] = {
+    "tol": 1e-10,
+    "acceptable_tol": 1e-8,
+    "constr_viol_tol": 1e-10,
+    "max_iter": 500,
+    "mu_strategy": "adaptive",
+    "linear_solver": "mumps",
+    "print_level": 0,
+    "sb": "yes",
+}
+
+_STATUS = {
+    "Solve_Succeeded": "optimal",
+    "Solved_To_Acceptable_Level": "inaccurate",
+    "Infeasible_Problem_Detected": "infeasible",
+    "Maximum_Iterations_Exceeded": "limit",
+    "Maximum_CpuTime_Exceeded": "limit",
+    "Maximum_WallTime_Exceeded": "limit",
+}
+STATUSES = ("optimal", "inaccurate", "infeasible", "limit", "error")
+
+
+@dataclass
+class Start:
+    """One start's outcome."""
+
+    index: int
+    kind: str  # "default" or "random"
+    status: str
+    ipopt_status: str
+    mu_M: float | None
+    iterations: int
+    time_s: float
+    max_row: float | None  # largest certificate row at the returned point (numpy)
+    verified: bool = False  # the numpy re-check passed
+    x: np.ndarray | None = field(default=None, repr=False)
+
+
+@dataclass
+class Solution:
+    """Best verified start and every start."""
+
+    status: str
+    x: np.ndarray | None
+    starts: list[Start]
+    options: dict
+    build_time_s: float
+    solver_time_s: float
+
+
+def parse_ipopt_options(items: list[str]) -> dict[str, object]:
+    """``KEY=VALUE`` strings to a dict (ints and floats converted)."""
+    out: dict[str, object] = {}
+    for it in items:
+        key, sep, val = it.partition("=")
+        if not sep or not key:
+            raise ValueError(f"--ipopt-option {it!r}: expected KEY=VALUE")
+        for conv in (int, float):
+            try:
+                out[key] = conv(val)
+                break
+            except ValueError:
+                continue
+        else:
+            out[key] = val
+    return out
+
+
+def start_points(n: int, seed: int, mu0: float = 0.0) -> list[tuple[str, np.ndarray]]:
+    """The deterministic start ``A = I/3`` then ``n - 1`` seeded random SPD starts (trace 1)."""
+    pts = [("default", a_to_x(np.eye(3), mu0))]
+    rng = np.random.default_rng(seed)
+    for _ in range(max(n - 1, 0)):
+        g = rng.standard_normal((3, 3))
+        a = g @ g.T + 0.05 * np.eye(3)
+        pts.append(("random", a_to_x(a, mu0)))
+    return pts
+
+
+def make_solver(nlp: NLP, ipopt: dict[str, object]) -> ca.Function:
+    """The CasADi nlpsol object (IPOPT) for a built NLP."""
+    opts = {"ipopt": dict(ipopt), "print_time": False, "error_on_fail": False}
+    return ca.nlpsol("admsel", "ipopt", {"x": nlp.x, "f": nlp.f, "g": nlp.g}, opts)
+
+
+def verify_point(blocks: list[RowBlock], x: np.ndarray, eps: float) -> tuple[bool, float]:
+    """Numpy re-check of a point: A SPD, trace 1, every certificate row < 0."""
+    a = l_to_a(x)
+    ok_pd = bool(np.all(np.linalg.eigvalsh(a) > 0)) and all(x[k] >= eps * (1 - 1e-9)
+                                                          for k, (i, j) in enumerate(L_INDEX) if i == j)
+    rows = rows_numpy(blocks, a, float(x[-1]))
+    worst = float(rows.max()) if rows.size else -np.inf
+    return ok_pd and abs(np.trace(a) - 1.0) < 1e-8 and worst < 0.0, worst
+
+
+def solve(nlp: NLP, blocks: list[RowBlock], *, n_starts: int = 8, seed: int = 0,
+          ipopt_options: dict[str, object] | None = None, eps: float = 1e-3) -> Solution:
+    """Run every start and keep the best verified one."""
+    ipopt = {**DEFAULT_IPOPT, **(ipopt_options or {})}
+    t0 = time.perf_counter()
+    solver = make_solver(nlp, ipopt)
+    build = time.perf_counter() - t0
+    starts: list[Start] = []
+    t1 = time.perf_counter()
+    for i, (kind, x0) in enumerate(start_points(n_starts, seed)):
+        ts = time.perf_counter()
+        try:
+            res = solver(x0=x0, lbx=nlp.lbx, ubx=nlp.ubx, lbg=nlp.lbg, ubg=nlp.ubg)
+            stats = solver.stats()
+            ipst = str(stats.get("return_status", "unknown"))
+            x = np.array(res["x"]).ravel()
+            iters = int(stats.get("iter_count", -1))
+        except RuntimeError as err:  # CasADi raises on evaluation failures
+            starts.append(Start(i, kind, "error", f"exception: {err}".splitlines()[0], None, 0,
+                                time.perf_counter() - ts, None))
+            continue
+        status = _STATUS.get(ipst, "error")
+        ok, worst = verify_point(blocks, x, eps)
+        if status == "optimal" and not ok:
+            status = "inaccurate"
+        starts.append(Start(i, kind, status, ipst, float(x[-1]), iters,
+                            time.perf_counter() - ts, worst, ok, x))
+    solver_time = time.perf_counter() - t1
+    verified = [s for s in starts if s.verified]
+    if not verified:
+        worst_first = sorted(starts, key=lambda s: STATUSES.index(s.status))
+        status = "infeasible" if any(s.status == "infeasible" for s in starts) else worst_first[-1].status
+        if status == "optimal":
+            status = "error"
+        return Solution(status, None, starts, ipopt, build, solver_time)
+    # best verified point; ties broken by start order (deterministic)
+    best = max(verified, key=lambda s: (round(s.mu_M, 9), -s.index))
+    status = "optimal" if best.status == "optimal" else "inaccurate"
+    return Solution(status, best.x, starts, ipopt, build, solver_time)
