@@ -153,14 +153,14 @@ def certificate(values: np.ndarray, axes: list[Axis]) -> np.ndarray:
             error: an unsound row must never be produced silently).
     """
     v = np.asarray(values, float)
-    scale = max(float(np.max(np.abs(v))), 1e-300)
+    scale = max(float(np.max(np.abs(v))) if v.size else 0.0, 1e-12)
     for i, ax in enumerate(axes):
         basis = ax.basis()
         fit = np.linalg.pinv(basis)
         coef = np.tensordot(fit, v, axes=(1, i))
         recon = np.tensordot(basis, coef, axes=(1, 0))
         resid = float(np.max(np.abs(recon - np.moveaxis(v, i, 0)))) if v.size else 0.0
-        if resid > _FIT_RTOL * scale:
+        if resid > _FIT_RTOL * scale and scale > 1e-12:
             raise RuntimeError(f"internal: samples are not of degree {ax.degree} on axis {i} "
                                f"(residual {resid:.3e})")
         v = np.moveaxis(np.tensordot(ax.to_bernstein(), coef, axes=(1, 0)), 0, i)

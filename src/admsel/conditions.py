@@ -50,6 +50,10 @@ E3 = np.array([0.0, 0.0, 1.0])
 FAMILIES = ("prop1", "prop2", "prop3", "prop4", "prop5", "cond8", "slide")
 
 
+class ConditionError(ValueError):
+    """A state whose conditions can never hold, whatever the admittance."""
+
+
 @dataclass(frozen=True)
 class RowBlock:
     """Certificate rows of one family for one state: ``coeffs @ z(A, mu_M) < 0`` for every row.
@@ -164,7 +168,9 @@ def _block(family: str, state: str, rows: list[np.ndarray], labels: list[str]) -
     s = np.max(np.abs(c), axis=1)
     bad = np.flatnonzero(s == 0)
     if bad.size:
-        raise RuntimeError(f"internal: identically zero certificate row {labels[bad[0]]}")
+        raise ConditionError(f"state '{state}': {family} row {labels[bad[0]]} is identically zero, "
+                             "so it can never be negative (for a two-point state: omega = 0 for "
+                             "every A, the instantaneous centre is at infinity)")
     return RowBlock(family, state, c / s[:, None], tuple(labels), s)
 
 

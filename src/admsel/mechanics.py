@@ -74,8 +74,19 @@ def constrained_motion(
     w = wn + mu[..., None] * wt
     m_mat = np.einsum("...ik,kl,...jl->...ij", wn, a, w)  # M_ij = wn_i^T A w_j
     rhs = -np.einsum("...ik,k->...i", wn, v0)
-    det = np.linalg.det(m_mat)
-    phi = np.linalg.solve(m_mat, rhs[..., None])[..., 0]
+    m = m_mat.shape[-1]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        if m == 1:
+            det = m_mat[..., 0, 0]
+            phi = rhs / m_mat[..., 0]
+        elif m == 2:  # closed form: robust where M is singular (phi becomes inf/nan there)
+            det = m_mat[..., 0, 0] * m_mat[..., 1, 1] - m_mat[..., 0, 1] * m_mat[..., 1, 0]
+            phi = np.stack([m_mat[..., 1, 1] * rhs[..., 0] - m_mat[..., 0, 1] * rhs[..., 1],
+                            -m_mat[..., 1, 0] * rhs[..., 0] + m_mat[..., 0, 0] * rhs[..., 1]],
+                           axis=-1) / det[..., None]
+        else:
+            det = np.linalg.det(m_mat)
+            phi = np.linalg.solve(m_mat, rhs[..., None])[..., 0]
     v = v0 + np.einsum("kl,...jl,...j->...k", a, w, phi)
     return v, phi, det
 
