@@ -101,8 +101,9 @@ contact_states:
   - name: left_side
     type: e-v
     contacts:
-      # delta from B3 down the left edge: from the cut-off (B4 0.3 above the bottom) to B4.
-      - {part_edge: [B3, B4], fixture_vertex: LC, delta: [0.4767766953, 3.0]}
+      # delta from B3 down the left edge: from the cut-off (B4 0.3 above the bottom; at
+      # theta = 5 deg that is delta = 3 - 2.52322/cos 5deg = 0.46715) to B4.
+      - {part_edge: [B3, B4], fixture_vertex: LC, delta: [0.467, 3.0]}
     theta_deg: [0.0, theta_max]    # R6
     slide: [0.0, -1.0]
     note: v0 is parallel to the edge, so the contact carries no force (wn . v0 = 0).
@@ -110,7 +111,7 @@ contact_states:
   - name: right_side
     type: e-v
     contacts:
-      - {part_edge: [B1, B2], fixture_vertex: RC, delta: [0.0, 2.5232233047]}
+      - {part_edge: [B1, B2], fixture_vertex: RC, delta: [0.0, 2.533]}
     theta_deg: [-theta_max, 0.0]
     slide: [0.0, -1.0]
     note: v0 is parallel to the edge, so the contact carries no force (wn . v0 = 0).

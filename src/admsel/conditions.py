@@ -71,11 +71,23 @@ class RowBlock:
 
 @dataclass(frozen=True)
 class GeometricCheck:
-    """A condition that does not involve A (a degenerate contact that carries no force)."""
+    """A condition that does not involve A.
+
+    ``kind == "no_force"``: a degenerate contact (``wn . v0 = 0``): ``d . v0`` of ``feature`` must
+    be negative on the box (its largest Bernstein coefficient ``max_value < 0``), else no
+    admittance can be certified. ``kind == "presses"``: ``wn . v0 <= 0`` on the box, i.e. the
+    nominal motion pushes into contact ``feature`` (its index); where it does not, the contact
+    separates and the state's box is wider than the state (conservative, but worth a look).
+    """
 
     state: str
     feature: str
-    max_value: float  # largest Bernstein coefficient of d . v0; must be < 0
+    max_value: float
+    kind: str = "no_force"
+
+    @property
+    def ok(self) -> bool:
+        return self.max_value < 0 if self.kind == "no_force" else self.max_value <= 1e-12
 
 
 # --------------------------------------------------------------------------------------------
@@ -198,6 +210,8 @@ def _one_point(spec: Spec, state: StateSpec, family: str, deg_f1, deg_den, deg_s
         f0, _, _, nv, dv0 = _one_point_forms(contact, t_grid, d_grid, 0.0, v0, feats)
         f1, _, _, _, _ = _one_point_forms(contact, t_grid, d_grid, 1.0, v0, feats)
         degenerate = bool(np.max(np.abs(nv)) <= 1e-12)
+        checks.append(GeometricCheck(state.name, "0", float(np.max(bz.certificate(nv, ax_f))),
+                                     "presses"))
         if degenerate:
             # wn . v0 = 0: phi = 0, v = v0 for every A and mu; F1p = (d . v0) D, and D > 0 is
             # imposed by (8) below. What is left does not involve A.
@@ -291,6 +305,7 @@ def _two_point(spec: Spec, state: StateSpec, family: str):
     kinds = tuple(c.kind for c in state.contacts)
     v0 = np.array(spec.v0)
     sigma = state.rotation  # required sign of omega
+    checks: list[GeometricCheck] = []
     fam_rows: list = []
     fam_labs: list = []
     det_rows: list = []
@@ -306,6 +321,10 @@ def _two_point(spec: Spec, state: StateSpec, family: str):
         dvals = [next(gi) if k == "e-v" else 0.0 for k in kinds]
         theta = grids[-1] if n_ve else np.zeros_like(grids[0])
         dvals = [np.broadcast_to(np.asarray(x, float), theta.shape) for x in dvals]
+        for ci, con in enumerate((c1, c2)):
+            nv = wrenches(con, theta, dvals[ci])[0] @ v0
+            checks.append(GeometricCheck(state.name, str(ci), float(np.max(bz.certificate(nv, axes))),
+                                         "presses"))
         f = {}
         for m1, m2 in product((0.0, 1.0), repeat=2):
             f[m1, m2] = _two_point_forms(c1, c2, theta, dvals[0], dvals[1], m1, m2, v0)
@@ -323,7 +342,9 @@ def _two_point(spec: Spec, state: StateSpec, family: str):
             bil = g[1, 1] - g[1, 0] - g[0, 1] + g[0, 0]
             for mu_tag, (_, l1, l2) in corners.items():
                 if fam == "cond8" and mu_tag == "mu=(0,0)":
-                    continue  # det(Wn^T A Wn) > 0 for any positive definite A
+                    # det(Wn^T A Wn) > 0 for positive definite A unless the two normal wrenches
+                    # are parallel; then F2p(0,0) = 0 too, which the prop rows at mu=(0,0) exclude.
+                    continue
                 z = np.zeros(g[0, 0].shape[:-1] + (K,))
                 z[..., _SL_AA] = sign * g[0, 0]
                 if l1 is not None:
@@ -334,7 +355,7 @@ def _two_point(spec: Spec, state: StateSpec, family: str):
                 store_r.append(rows)
                 store_l += [f"{x}|{mu_tag}" for x in labs]
     return [_block(family, state.name, fam_rows, fam_labs),
-            _block("cond8", state.name, det_rows, det_labs)], []
+            _block("cond8", state.name, det_rows, det_labs)], checks
 
 
 def prop3_ev_ve(spec: Spec, state: StateSpec):
@@ -398,4 +419,5 @@ def census(blocks: list[RowBlock], checks: list[GeometricCheck]) -> dict:
     for b in blocks:
         by[b.family] += len(b.labels)
     by = {k: v for k, v in by.items() if v}
-    return {"by_family": by, "total": sum(by.values()), "geometric_checks": len(checks)}
+    return {"by_family": by, "total": sum(by.values()),
+            "geometric_checks": sum(c.kind == "no_force" for c in checks)}

@@ -92,8 +92,8 @@ def constraint_summary(blocks: list[RowBlock], checks, a: np.ndarray, mu: float,
         "min_slack": float(slack.min()),
         "min_slack_by_family": by_fam,
         "binding": binding,
-        "geometric_checks": [{"state": g.state, "feature": g.feature, "max_value": g.max_value}
-                             for g in checks],
+        "geometric_checks": [{"state": g.state, "feature": g.feature, "max_value": g.max_value,
+                              "kind": g.kind, "ok": g.ok} for g in checks],
     }
 
 
@@ -104,7 +104,13 @@ def run_solve(spec: Spec, *, n_starts: int = 8, seed: int = 0,
     blocks, checks = build_rows(spec)
     nlp = build_nlp(spec, blocks)
     t_build = time.perf_counter() - t0
-    geo_bad = [g for g in checks if g.max_value >= 0]
+    geo_bad = [g for g in checks if g.kind == "no_force" and not g.ok]
+    warnings = [f"state '{g.state}': contact {g.feature}: the nominal motion does not press it "
+                f"everywhere on the box (max wn.v0 = {g.max_value:.3g}); the box is wider than the state"
+                for g in checks if g.kind == "presses" and not g.ok]
+    warnings += [f"state '{g.state}': feature {g.feature}: the contact carries no force and d.v0 >= 0 "
+                 f"somewhere on the box (max {g.max_value:.3g}): no admittance can be certified"
+                 for g in geo_bad]
     sol = solve(nlp, blocks, n_starts=n_starts, seed=seed, ipopt_options=ipopt_options,
                 eps=spec.options.epsilon_diag)
     status = sol.status
@@ -123,6 +129,7 @@ def run_solve(spec: Spec, *, n_starts: int = 8, seed: int = 0,
                     "mu_M": s.mu_M, "iterations": s.iterations, "verified": s.verified,
                     "max_row": s.max_row} for s in sol.starts],
         "solver": {"name": "ipopt", "options": sol.options, "n_starts": n_starts, "seed": seed},
+        "warnings": warnings,
     }
     no_sub = parse_spec_nosub(spec)
     t_exact = 0.0
@@ -184,7 +191,7 @@ def to_json(report: dict) -> str:
 
 
 def _plain(x):
-    if isinstance(x, (np.floating, np.integer)):
+    if isinstance(x, (np.floating, np.integer, np.bool_)):
         return x.item()
     if isinstance(x, np.ndarray):
         return x.tolist()
@@ -246,6 +253,8 @@ def summary(report: dict, out_path: str) -> str:
     t = report["timing"]
     lines.append(f"time       build {t['build_s']:.2f} s, IPOPT {t['ipopt_s']:.2f} s for {len(report['starts'])} starts,"
                  f" exact check {t['exact_check_s']:.2f} s")
+    for w in report.get("warnings", []):
+        lines.append(f"warning    {w}")
     lines.append(f"report     {out_path}")
     return "\n".join(lines)
 

@@ -108,7 +108,7 @@ def verify_point(blocks: list[RowBlock], x: np.ndarray, eps: float) -> tuple[boo
                                                           for k, (i, j) in enumerate(L_INDEX) if i == j)
     rows = rows_numpy(blocks, a, float(x[-1]))
     worst = float(rows.max()) if rows.size else -np.inf
-    return ok_pd and abs(np.trace(a) - 1.0) < 1e-8 and worst < 0.0, worst
+    return bool(ok_pd and abs(np.trace(a) - 1.0) < 1e-8 and worst < 0.0), worst
 
 
 def solve(nlp: NLP, blocks: list[RowBlock], *, n_starts: int = 8, seed: int = 0,

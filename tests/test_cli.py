@@ -1,0 +1,70 @@
+"""The CLI end to end, on every shipped problem and on bad input."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from admsel import __version__
+from admsel.cli import main
+from problems import ROOT
+
+PROBLEMS = sorted((ROOT / "problems").glob("*.yaml"))
+
+
+def _run(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "admsel.cli", *map(str, args)], capture_output=True,
+                          text=True, cwd=cwd)
+
+
+@pytest.mark.parametrize("spec", PROBLEMS, ids=lambda p: p.name)
+def test_every_problem_solves(spec, tmp_path):
+    out = tmp_path / "r.json"
+    res = _run("solve", spec, "-o", out, "--starts", "3")
+    assert res.returncode == 0, res.stderr
+    rep = json.loads(out.read_text())
+    assert rep["status"] == "optimal" and rep["model"] == "sliding"
+    assert rep["exact_check"]["passed"]
+    assert "mu_M" in res.stdout and str(out) in res.stdout
+    for key in ("mu_M", "A", "A_normalized", "eigenvalues", "constraints", "paper", "starts", "solver",
+                "spec_sha256", "versions", "timing"):
+        assert key in rep
+    assert {"total", "by_family", "min_slack", "binding"} <= set(rep["constraints"])
+    assert len(rep["starts"]) == 3
+
+
+def test_version(capsys):
+    with pytest.raises(SystemExit) as e:
+        main(["--version"])
+    assert e.value.code == 0 and __version__ in capsys.readouterr().out
+
+
+def test_bad_spec_is_one_line_exit_2_and_writes_nothing(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("schema_version: 1\nname: x\n")
+    out = tmp_path / "out.json"
+    res = _run("solve", bad, "-o", out)
+    assert res.returncode == 2
+    assert res.stderr.count("\n") == 1 and "Traceback" not in res.stderr
+    assert str(bad) in res.stderr and "is missing" in res.stderr
+    assert not out.exists()
+
+
+def test_missing_file_and_bad_flags(tmp_path):
+    res = _run("solve", tmp_path / "nope.yaml")
+    assert res.returncode == 2 and "cannot be read" in res.stderr
+    res = _run("solve", ROOT / "problems" / "peg.yaml", "--starts", "0")
+    assert res.returncode == 2 and res.stderr.count("\n") == 1
+    res = _run("solve", ROOT / "problems" / "peg.yaml", "--set", "no_such_option=1", "-o", tmp_path / "x.json")
+    assert res.returncode == 2 and "unknown option" in res.stderr
+    assert not (tmp_path / "x.json").exists()
+
+
+def test_not_optimal_exits_1_and_writes_the_report(tmp_path):
+    out = tmp_path / "r.json"
+    res = _run("solve", ROOT / "problems" / "peg.yaml", "-o", out, "--starts", "1",
+               "--ipopt-option", "max_iter=2", "--quiet")
+    assert res.returncode == 1 and res.stdout == ""
+    assert json.loads(out.read_text())["status"] in ("limit", "inaccurate", "error")
