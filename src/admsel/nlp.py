@@ -2,7 +2,9 @@
 
 Decision variables ``x = (L11, L21, L22, L31, L32, L33, mu_M)`` with ``A = L L^T``:
 
-* ``A`` is symmetric positive definite because ``diag(L) >= epsilon_diag > 0``;
+* ``A`` is symmetric positive definite because ``diag(L) >= epsilon_diag > 0``; with the option
+  ``min_eigenvalue = kappa > 0`` the parametrisation is ``A = L L^T + kappa I``, which bounds
+  every eigenvalue of the trace-1 A below by kappa (a well-conditioned admittance);
 * the scale of A is fixed by ``trace(A) = ||L||_F^2 = 1``: every condition is invariant under
   ``A -> cA`` (F1p is linear, F2p and det(M) quadratic in A), so without it the problem has a
   flat direction (math-notes, "Scale invariance");
@@ -38,19 +40,26 @@ class NLP:
     labels: tuple[str, ...]
     families: tuple[str, ...]
     n_rows: int  # certificate rows (the trace equality is the last row of g)
+    kappa: float = 0.0  # A = L L^T + kappa I
 
 
-def l_to_a(x: np.ndarray) -> np.ndarray:
-    """``A = L L^T`` from the first six decision variables (numpy)."""
+def l_to_a(x: np.ndarray, kappa: float = 0.0) -> np.ndarray:
+    """``A = L L^T + kappa I`` from the first six decision variables (numpy)."""
     lm = np.zeros((3, 3))
     for k, (i, j) in enumerate(L_INDEX):
         lm[i, j] = x[k]
-    return lm @ lm.T
+    return lm @ lm.T + kappa * np.eye(3)
 
 
-def a_to_x(a: np.ndarray, mu: float) -> np.ndarray:
-    """Decision vector of a positive definite A (scaled to trace 1) and mu."""
-    lm = np.linalg.cholesky(a / np.trace(a))
+def a_to_x(a: np.ndarray, mu: float, kappa: float = 0.0) -> np.ndarray:
+    """Decision vector of a positive definite A (scaled to trace 1) and mu.
+
+    With ``kappa > 0`` the scaled A is first blended with the identity so that
+    ``A - kappa I`` is positive definite.
+    """
+    an = a / np.trace(a)
+    an = (1 - 3 * kappa) * an + kappa * np.eye(3)
+    lm = np.linalg.cholesky(an - kappa * np.eye(3))
     return np.array([lm[i, j] for i, j in L_INDEX] + [mu])
 
 
@@ -67,7 +76,8 @@ def build_nlp(spec: Spec, blocks: list[RowBlock]) -> NLP:
     lm = ca.SX.zeros(3, 3)
     for k, (i, j) in enumerate(L_INDEX):
         lm[i, j] = x[k]
-    a_sym = ca.mtimes(lm, lm.T)
+    kappa = spec.options.min_eigenvalue
+    a_sym = ca.mtimes(lm, lm.T) + kappa * ca.SX.eye(3)
     mu = x[N_X - 1]
     rows = rows_sx(blocks, a_sym, mu)
     g = ca.vertcat(rows, ca.trace(a_sym))
@@ -80,4 +90,4 @@ def build_nlp(spec: Spec, blocks: list[RowBlock]) -> NLP:
     labels = tuple(lab for b in blocks for lab in b.labels)
     families = tuple(b.family for b in blocks for _ in b.labels)
     return NLP(x=x, f=-mu, g=g, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg, labels=labels,
-               families=families, n_rows=n)
+               families=families, n_rows=n, kappa=kappa)

@@ -134,7 +134,7 @@ def run_solve(spec: Spec, *, n_starts: int = 8, seed: int = 0,
     no_sub = parse_spec_nosub(spec)
     t_exact = 0.0
     if sol.x is not None:
-        a = l_to_a(sol.x)
+        a = l_to_a(sol.x, nlp.kappa)
         mu = float(sol.x[-1])
         t1 = time.perf_counter()
         exact = check_all(spec, a, mu, **grid)
@@ -148,12 +148,15 @@ def run_solve(spec: Spec, *, n_starts: int = 8, seed: int = 0,
             "A": a.tolist(),
             "A_normalized": (a / np.trace(a)).tolist(),
             "eigenvalues": np.linalg.eigvalsh(a).tolist(),
-            "active_bounds": _active_bounds(sol.x, spec.options.epsilon_diag),
+            "active_bounds": _active_bounds(sol.x, spec.options.epsilon_diag, spec.options.mu_max),
             "constraints": constraint_summary(blocks, checks, a, mu, spec.options.margin),
             "exact_check": {"model": "sliding", "grid": grid, "passed": passed,
                             "samples": int(sum(e.samples for e in exact)),
                             "states": [e.as_dict() for e in exact]},
         })
+        if "mu_M = mu_max" in report["active_bounds"]:
+            report["warnings"].append(f"mu_M reached options.mu_max = {spec.options.mu_max}: these "
+                                      "conditions do not bound mu_M; the true optimum is larger")
         report["solver"]["iterations"] = best.iterations
         report["solver"]["best_start"] = best.index
     else:
@@ -170,9 +173,11 @@ def run_solve(spec: Spec, *, n_starts: int = 8, seed: int = 0,
     return report
 
 
-def _active_bounds(x: np.ndarray, eps: float) -> list[str]:
+def _active_bounds(x: np.ndarray, eps: float, mu_max: float) -> list[str]:
     names = ["L11", "L21", "L22", "L31", "L32", "L33"]
     out = [f"{names[k]} = epsilon_diag" for k in (0, 2, 5) if x[k] <= eps * (1 + 1e-6)]
+    if x[-1] >= mu_max * (1 - 1e-9):
+        out.append("mu_M = mu_max")
     return out
 
 

@@ -84,14 +84,14 @@ def parse_ipopt_options(items: list[str]) -> dict[str, object]:
     return out
 
 
-def start_points(n: int, seed: int, mu0: float = 0.0) -> list[tuple[str, np.ndarray]]:
+def start_points(n: int, seed: int, mu0: float = 0.0, kappa: float = 0.0) -> list[tuple[str, np.ndarray]]:
     """The deterministic start ``A = I/3`` then ``n - 1`` seeded random SPD starts (trace 1)."""
-    pts = [("default", a_to_x(np.eye(3), mu0))]
+    pts = [("default", a_to_x(np.eye(3), mu0, kappa))]
     rng = np.random.default_rng(seed)
     for _ in range(max(n - 1, 0)):
         g = rng.standard_normal((3, 3))
         a = g @ g.T + 0.05 * np.eye(3)
-        pts.append(("random", a_to_x(a, mu0)))
+        pts.append(("random", a_to_x(a, mu0, kappa)))
     return pts
 
 
@@ -101,9 +101,9 @@ def make_solver(nlp: NLP, ipopt: dict[str, object]) -> ca.Function:
     return ca.nlpsol("admsel", "ipopt", {"x": nlp.x, "f": nlp.f, "g": nlp.g}, opts)
 
 
-def verify_point(blocks: list[RowBlock], x: np.ndarray, eps: float) -> tuple[bool, float]:
+def verify_point(blocks: list[RowBlock], x: np.ndarray, eps: float, kappa: float = 0.0) -> tuple[bool, float]:
     """Numpy re-check of a point: A SPD, trace 1, every certificate row < 0."""
-    a = l_to_a(x)
+    a = l_to_a(x, kappa)
     ok_pd = bool(np.all(np.linalg.eigvalsh(a) > 0)) and all(x[k] >= eps * (1 - 1e-9)
                                                           for k, (i, j) in enumerate(L_INDEX) if i == j)
     rows = rows_numpy(blocks, a, float(x[-1]))
@@ -120,7 +120,7 @@ def solve(nlp: NLP, blocks: list[RowBlock], *, n_starts: int = 8, seed: int = 0,
     build = time.perf_counter() - t0
     starts: list[Start] = []
     t1 = time.perf_counter()
-    for i, (kind, x0) in enumerate(start_points(n_starts, seed)):
+    for i, (kind, x0) in enumerate(start_points(n_starts, seed, kappa=nlp.kappa)):
         ts = time.perf_counter()
         try:
             res = solver(x0=x0, lbx=nlp.lbx, ubx=nlp.ubx, lbg=nlp.lbg, ubg=nlp.ubg)
@@ -133,7 +133,7 @@ def solve(nlp: NLP, blocks: list[RowBlock], *, n_starts: int = 8, seed: int = 0,
                                 time.perf_counter() - ts, None))
             continue
         status = _STATUS.get(ipst, "error")
-        ok, worst = verify_point(blocks, x, eps)
+        ok, worst = verify_point(blocks, x, eps, nlp.kappa)
         if status == "optimal" and not ok:
             status = "inaccurate"
         starts.append(Start(i, kind, status, ipst, float(x[-1]), iters,

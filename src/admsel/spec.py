@@ -43,7 +43,9 @@ class Options:
     epsilon_diag: float = 1e-3
     """Lower bound on the diagonal of the Cholesky factor L (A = L L^T, trace(A) = 1)."""
     mu_max: float = 5.0
-    """Upper bound on mu_M in the NLP."""
+    """Upper bound on mu_M in the NLP (reported as an active bound if reached)."""
+    min_eigenvalue: float = 0.0
+    """Lower bound kappa on the eigenvalues of the trace-1 A (A = L L^T + kappa I); 0 = none."""
     theta_sub_boxes: int = 1
     """Default number of sub-intervals of each state's theta range (a state may override)."""
     delta_sub_boxes: int = 1
@@ -353,6 +355,10 @@ def _options(v: _V, x: Any, overrides: dict[str, str]) -> Options:
         p = f"options.{k}"
         if k in ("margin", "epsilon_diag", "mu_max"):
             out[k] = v.number(val, p, positive=True)
+        elif k == "min_eigenvalue":
+            out[k] = v.number(val, p)
+            if not 0.0 <= out[k] < 1.0 / 3.0:
+                v.fail(p, f"is {out[k]}", "a number in [0, 1/3) (eigenvalue bound of the trace-1 A)")
         elif k in ("theta_sub_boxes", "delta_sub_boxes"):
             out[k] = v.integer(val, p, 1, 64)
         elif k == "sliding_consistency":

@@ -1,0 +1,123 @@
+"""Spec generators for the paper's peg-in-hole family (Section VI, Fig. 7).
+
+:func:`peg_in_hole` derives every contact state's box from the geometry and the readings R1-R8
+written in ``problems/peg.yaml`` (which is this function's output at its defaults, with boxes
+rounded outward). It exists so that a reading (hole depth, chamfer, cut-off, theta_M, the
+two-point delta box) can be changed consistently, e.g. for ``scripts/readings.py``; a test
+checks that it reproduces the hand-written spec.
+"""
+
+from __future__ import annotations
+
+import math
+
+HALF_W, HALF_L, HOLE_HALF = 1.0, 1.5, 1.1  # peg half-width, half-length; hole half-width
+
+
+def _two_point(theta: float, yc: float) -> tuple[float, float]:
+    """Bottom-right vertex on the right wall, left edge on the left wall-top corner (theta > 0).
+
+    Returns ``(delta_ev, b1_y)``: the contact's distance from B3 down the left edge, and the
+    world height of B1.
+    """
+    c, s = math.cos(theta), math.sin(theta)
+    px = HOLE_HALF - (c * HALF_W + s * HALF_L)
+    dx = -HOLE_HALF - px
+    dy = (-HALF_W - c * dx) / s
+    py = yc - dy
+    y_body = -s * dx + c * dy
+    return HALF_L - y_body, py + s * HALF_W - c * HALF_L
+
+
+def _bisect(pred, lo: float, hi: float) -> float:
+    """Smallest x in [lo, hi] with pred(x) true, pred monotone (false then true)."""
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if pred(mid) else (mid, hi)
+    return hi
+
+
+def peg_in_hole(depth: float = 3.0, chamfer: float = 0.25, cut: float = 0.3,
+                theta_max_deg: float = 5.0, two_point_delta_box: str = "geometric",
+                name: str = "peg") -> dict:
+    """A spec document (plain dict) for the Section VI peg under the given readings.
+
+    Args:
+        depth: hole depth (R1); the hole bottom is at y = -1.5 (seated flush), its top at
+            ``-1.5 + depth``.
+        chamfer: length of the 45-degree chamfer face (R2).
+        cut: insertion cut-off, height of the contact vertex above the hole bottom (R4).
+        theta_max_deg: theta_M.
+        two_point_delta_box: option R7.
+    """
+    tm = math.radians(theta_max_deg)
+    w = chamfer / math.sqrt(2.0)
+    top = -HALF_L + depth
+    yc = top - w
+    wall = yc + HALF_L  # wall length
+    reach = wall - cut  # how far a vertex runs down a wall
+    states = [
+        {"name": "left_chamfer", "type": "v-e", "theta_deg": ["-theta_max", "theta_max"],
+         "slide": [0.0, -1.0],
+         "contacts": [{"part_vertex": "B4", "fixture_edge": "left_chamfer", "delta": [0.0, chamfer]}]},
+        {"name": "right_chamfer", "type": "v-e", "theta_deg": ["-theta_max", "theta_max"],
+         "slide": [0.0, -1.0],
+         "contacts": [{"part_vertex": "B1", "fixture_edge": "right_chamfer", "delta": [0.0, chamfer]}]},
+    ]
+    if reach > 0:
+        side = min(2 * HALF_L, reach / math.cos(tm))
+        states += [
+            {"name": "left_wall", "type": "v-e", "theta_deg": ["-theta_max", 0.0], "slide": [0.0, -1.0],
+             "contacts": [{"part_vertex": "B4", "fixture_edge": "left_wall", "delta": [0.0, reach]}]},
+            {"name": "right_wall", "type": "v-e", "theta_deg": [0.0, "theta_max"], "slide": [0.0, -1.0],
+             "contacts": [{"part_vertex": "B1", "fixture_edge": "right_wall", "delta": [cut, wall]}]},
+            {"name": "left_side", "type": "e-v", "theta_deg": [0.0, "theta_max"], "slide": [0.0, -1.0],
+             "contacts": [{"part_edge": ["B3", "B4"], "fixture_vertex": "LC",
+                           "delta": [2 * HALF_L - side, 2 * HALF_L]}]},
+            {"name": "right_side", "type": "e-v", "theta_deg": ["-theta_max", 0.0], "slide": [0.0, -1.0],
+             "contacts": [{"part_edge": ["B1", "B2"], "fixture_vertex": "RC", "delta": [0.0, side]}]},
+        ]
+
+        def exists(th: float) -> bool:
+            d, b1y = _two_point(th, yc)
+            return 0.0 <= d <= 2 * HALF_L and -HALF_L + cut <= b1y <= yc
+
+        if exists(tm):
+            ta = _bisect(exists, 1e-9, tm)
+            (d_a, y_a), (d_m, y_m) = _two_point(ta, yc), _two_point(tm, yc)
+            geo = [d_a, d_m]
+            mid = 0.5 * (d_a + d_m)
+            lo = min(max(0.0, mid - 0.5), 2 * HALF_L - 1.0)
+            paper = [lo, lo + 1.0]
+            for nm, edge, fv, ve_vertex, ve_edge, sgn in (
+                    ("two_point_ccw_tilt", ["B3", "B4"], "LC", "B1", "right_wall", 1),
+                    ("two_point_cw_tilt", ["B1", "B2"], "RC", "B4", "left_wall", -1)):
+                if sgn > 0:
+                    ev = {"geometric": geo, "paper": paper}
+                    ve = [y_a + HALF_L, y_m + HALF_L]
+                    th = [math.degrees(ta), "theta_max"]
+                else:
+                    ev = {"geometric": [2 * HALF_L - geo[1], 2 * HALF_L - geo[0]],
+                          "paper": [2 * HALF_L - paper[1], 2 * HALF_L - paper[0]]}
+                    ve = [yc - y_m, yc - y_a]
+                    th = ["-theta_max", -math.degrees(ta)]
+                states.append({"name": nm, "type": "e-v,v-e", "theta_deg": th, "slide": [0.0, -1.0],
+                               "rotation": "cw" if sgn > 0 else "ccw",
+                               "contacts": [{"part_edge": edge, "fixture_vertex": fv, "delta": ev},
+                                            {"part_vertex": ve_vertex, "fixture_edge": ve_edge, "delta": ve}]})
+    x_out = HOLE_HALF + w
+    return {
+        "schema_version": 1,
+        "name": name,
+        "part": {"vertices": {"B1": [HALF_W, -HALF_L], "B2": [HALF_W, HALF_L], "B3": [-HALF_W, HALF_L],
+                              "B4": [-HALF_W, -HALF_L]},
+                 "feature_points": ["B1", "B2", "B3", "B4"]},
+        "fixture": {"vertices": {"TL": [-x_out, top], "LC": [-HOLE_HALF, yc], "LB": [-HOLE_HALF, -HALF_L],
+                                 "RB": [HOLE_HALF, -HALF_L], "RC": [HOLE_HALF, yc], "TR": [x_out, top]},
+                    "edges": {"left_chamfer": ["TL", "LC"], "left_wall": ["LC", "LB"], "bottom": ["LB", "RB"],
+                              "right_wall": ["RB", "RC"], "right_chamfer": ["RC", "TR"]}},
+        "v0": [0.0, -1.0, 0.0],
+        "theta_max_deg": theta_max_deg,
+        "options": {"two_point_delta_box": two_point_delta_box},
+        "contact_states": states,
+    }
