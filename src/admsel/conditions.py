@@ -177,6 +177,12 @@ def _sub_axes(state: StateSpec, make):
 
 def _block(family: str, state: str, rows: list[np.ndarray], labels: list[str]) -> RowBlock:
     c = np.concatenate(rows)
+    # rows repeated across sub-boxes of a variable the function does not depend on (e.g. the
+    # delta of a v-e contact in (8)) are dropped; the first label is kept
+    _, first = np.unique(np.round(c, 12), axis=0, return_index=True)
+    keep = np.sort(first)
+    c = c[keep]
+    labels = [labels[i] for i in keep]
     s = np.max(np.abs(c), axis=1)
     bad = np.flatnonzero(s == 0)
     if bad.size:
