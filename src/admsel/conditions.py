@@ -6,10 +6,11 @@ coefficient vector over the monomial vector ``z(A, mu_M)`` of :func:`monomials`:
     z = [a, mu*a, aa, mu*aa, mu^2*aa]      (6 + 6 + 21 + 21 + 21 = 75 entries)
 
 with ``a = (A11, A22, A33, A12, A13, A23)`` and ``aa`` the 21 products ``a_i a_j`` (``i <= j``).
-A row is ``C_r . z``; :func:`rows_sx` builds the CasADi SX rows, :func:`rows_numpy` evaluates the
-same rows for a numeric A, and :func:`direct_rows` recomputes them from scratch for a numeric A
-(evaluating eqs. (10), (13)-from-(11) and (8) with plain numpy), which is how a solution is
-re-checked independently of the CasADi graph.
+A row is ``C_r . z``; :func:`admsel.nlp.rows_sx` builds the CasADi SX rows and
+:func:`rows_numpy` evaluates the same rows for a numeric A with plain numpy, which is how a solution
+is re-checked independently of the CasADi graph. The coefficient forms are tested against the
+mechanics they stand for (eqs. (9), (10), (11)) in ``tests/test_conditions.py``, and the
+certificates against the sampled exact condition in ``tests/test_soundness.py``.
 
 How each proposition is made sound (details in each docstring and in docs/conditions.md):
 

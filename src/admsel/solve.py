@@ -1,8 +1,8 @@
 """IPOPT on the max-mu_M NLP: a deterministic start plus a seeded multistart, every start kept.
 
 A solver's answer is a claim: each start's point is re-checked with plain numpy
-(:func:`admsel.conditions.rows_numpy` and the independent :func:`admsel.check.direct_rows`)
-before it can be called feasible, and the best verified point is the answer.
+(:func:`admsel.conditions.rows_numpy`, independent of the CasADi graph) before it can be called
+feasible, and the best verified point is the answer; :mod:`admsel.exact` then samples eq. (7).
 """
 
 from __future__ import annotations
