@@ -21,6 +21,7 @@ from admsel.geometry import Contact, EdgeVertex, VertexEdge, rot
 SCHEMA_VERSIONS = (1,)
 STATE_TYPES = ("e-v", "v-e", "e-v,v-e", "e-v,e-v", "v-e,v-e")
 _MAX_BYTES = 1_000_000
+_MAX_ABS = 1e9
 
 
 class SpecError(ValueError):
@@ -31,7 +32,7 @@ class SpecError(ValueError):
         msg = f"{file}: {path}: {what}" if path else f"{file}: {what}"
         if expected:
             msg += f" (expected {expected})"
-        super().__init__(msg)
+        super().__init__("".join(ch if ch.isprintable() else repr(ch)[1:-1] for ch in msg))
 
 
 @dataclass(frozen=True)
@@ -163,8 +164,8 @@ class _V:
     def number(self, x: Any, path: str, *, positive: bool = False) -> float:
         if isinstance(x, bool) or not isinstance(x, (int, float)):
             self.fail(path, f"is {_kind(x)}", "a number")
-        if not math.isfinite(x):
-            self.fail(path, f"is {x}", "a finite number")
+        if not math.isfinite(x) or abs(x) > _MAX_ABS:
+            self.fail(path, f"is {x}", f"a finite number of magnitude at most {_MAX_ABS:g}")
         if positive and x <= 0:
             self.fail(path, f"is {x}", "a positive number")
         return float(x)
@@ -238,9 +239,16 @@ def load_spec(path: str | Path, overrides: dict[str, str] | None = None) -> Spec
     except UnicodeDecodeError:
         raise SpecError(file, "", "is not UTF-8 text", "a YAML document") from None
     except yaml.YAMLError as err:
-        line = str(err).replace("\n", " ")
-        raise SpecError(file, "", f"is not valid YAML: {line}", "a YAML document") from None
+        raise SpecError(file, "", f"is not valid YAML: {_yaml_problem(err)}", "a YAML document") from None
     return parse_spec(doc, file, hashlib.sha256(raw).hexdigest(), overrides)
+
+
+def _yaml_problem(err: yaml.YAMLError) -> str:
+    """One line from a YAML error: the problem and where."""
+    problem = getattr(err, "problem", None) or str(err).splitlines()[0]
+    mark = getattr(err, "problem_mark", None)
+    where = f" (line {mark.line + 1}, column {mark.column + 1})" if mark is not None else ""
+    return " ".join(str(problem).split()) + where
 
 
 def parse_spec(doc: Any, file: str, sha256: str = "", overrides: dict[str, str] | None = None) -> Spec:
@@ -407,8 +415,8 @@ def _state(v: _V, s: Any, path: str, pverts, order, fverts, fedges, theta_max: f
     kinds = typ.split(",")
     raw_c = s["contacts"]
     if not isinstance(raw_c, list) or len(raw_c) != len(kinds):
-        v.fail(f"{path}.contacts", f"is {_kind(raw_c)}",
-               f"a list of {len(kinds)} contact(s) for type {typ}")
+        got = f"has {len(raw_c)} contact(s)" if isinstance(raw_c, list) else f"is {_kind(raw_c)}"
+        v.fail(f"{path}.contacts", got, f"a list of {len(kinds)} contact(s) for type {typ}")
     th = s["theta_deg"]
     if not isinstance(th, list) or len(th) != 2:
         v.fail(f"{path}.theta_deg", f"is {_kind(th)}", "[lo, hi] in degrees")
