@@ -57,8 +57,10 @@ def main() -> int:
         rep = run_solve(spec, n_starts=8)
         p = rep["paper"]
         if rep["mu_M"] is None:
-            print(f"| {label} | {rep['constraints']['total']} | {rep['status']} | | | "
-                  f"{p['largest_mu_satisfied']:.4f} | {p['limited_by'].split('|')[0]} | |")
+            held = "fails at 0" if p["largest_mu_satisfied"] is None else f"{p['largest_mu_satisfied']:.4f}"
+            conflict = ", ".join(rep.get("diagnosis", {}).get("slack_needed", {}))
+            print(f"| {label} | {rep['constraints']['total']} | {rep['status']} | | conflict: {conflict} | "
+                  f"{held} | {p['limited_by'].split('|')[0]}:{p['limited_by'].split('|')[1]} | |")
             continue
         a = rep["A_normalized"]
         ent = " ".join(f"{a[i][j]:.4f}" for i, j in ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)))

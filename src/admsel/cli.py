@@ -60,7 +60,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _solve(args) -> int:
-    from admsel.report import run_solve, summary, to_json, write_atomic
+    from admsel.report import error_report, run_solve, summary, to_json, write_atomic
     from admsel.solve import parse_ipopt_options
     from admsel.spec import SpecError, load_spec
 
@@ -72,7 +72,13 @@ def _solve(args) -> int:
         print(f"admsel: {err}", file=sys.stderr)
         return EXIT_BAD_INPUT
     out = Path(args.output) if args.output else Path("results") / f"{spec.name}.json"
-    report = run_solve(spec, n_starts=args.starts, seed=args.seed, ipopt_options=ipopt)
+    try:
+        report = run_solve(spec, n_starts=args.starts, seed=args.seed, ipopt_options=ipopt)
+    except Exception as err:  # a CasADi/IPOPT failure: say so, write a report that says so
+        msg = str(err).splitlines()[0] if str(err) else type(err).__name__
+        write_atomic(out, to_json(error_report(spec, f"{type(err).__name__}: {msg}")))
+        print(f"admsel: solver failure: {type(err).__name__}: {msg} (report: {out})", file=sys.stderr)
+        return EXIT_NOT_OPTIMAL
     write_atomic(out, to_json(report))
     if not args.quiet:
         print(summary(report, str(out)))

@@ -20,7 +20,7 @@ from admsel import __version__
 from admsel.conditions import RowBlock, build_rows, census, rows_numpy
 from admsel.exact import check_all
 from admsel.nlp import build_nlp, l_to_a
-from admsel.solve import solve
+from admsel.solve import diagnose_infeasible, solve
 from admsel.spec import Spec, parse_spec
 
 PAPER_MU = 0.8314
@@ -59,7 +59,7 @@ def paper_comparison(blocks: list[RowBlock]) -> dict:
     labels = _labels(blocks)
     fail = np.flatnonzero(rows >= 0)
     mu_star = max_mu_satisfied(blocks, an)
-    at = rows_numpy(blocks, an, mu_star + 1e-8) if np.isfinite(mu_star) else rows
+    at = rows_numpy(blocks, an, mu_star + 1e-8 if np.isfinite(mu_star) else 0.0)
     return {
         "mu_M": PAPER_MU,
         "A": PAPER_A,
@@ -69,7 +69,7 @@ def paper_comparison(blocks: list[RowBlock]) -> dict:
                         "failing": [labels[i] for i in fail[:20]],
                         "worst_row": float(rows.max()),
                         "worst_label": labels[int(np.argmax(rows))]},
-        "largest_mu_satisfied": mu_star,
+        "largest_mu_satisfied": mu_star if np.isfinite(mu_star) else None,  # None: fails at mu = 0
         "limited_by": labels[int(np.argmax(at))],
     }
 
@@ -163,6 +163,11 @@ def run_solve(spec: Spec, *, n_starts: int = 8, seed: int = 0,
         c = census(blocks, checks)
         report.update({"mu_M": None, "A": None, "A_normalized": None, "eigenvalues": None,
                        "constraints": {"total": c["total"], "by_family": c["by_family"]}})
+        if status == "infeasible" and not geo_bad:
+            report["diagnosis"] = diagnose_infeasible(nlp, blocks, ipopt_options, spec.options.margin)
+    if geo_bad:
+        report["diagnosis"] = {"geometric": [f"{g.state}|{g.feature}" for g in geo_bad],
+                               "families": ["geometric"]}
     report["constraints"]["census"] = {"as_solved": census(blocks, checks), "without_sub_boxes": no_sub}
     report["status"] = status
     report["timing"] = {"build_s": t_build, "solver_build_s": sol.build_time_s,
@@ -171,6 +176,15 @@ def run_solve(spec: Spec, *, n_starts: int = 8, seed: int = 0,
     report["versions"] = {"admsel": __version__, "casadi": ca.__version__, "numpy": np.__version__,
                           "python": platform.python_version()}
     return report
+
+
+def error_report(spec: Spec, message: str) -> dict:
+    """The report of a run that failed with an exception: status ``error`` and the message."""
+    return {"schema": "admsel.report/1", "name": spec.name, "spec_file": spec.file,
+            "spec_sha256": spec.sha256, "model": "sliding", "status": "error", "error": message,
+            "mu_M": None, "A": None, "A_normalized": None, "eigenvalues": None,
+            "timing": {}, "versions": {"admsel": __version__, "casadi": ca.__version__,
+                                       "numpy": np.__version__, "python": platform.python_version()}}
 
 
 def _active_bounds(x: np.ndarray, eps: float, mu_max: float) -> list[str]:
@@ -248,8 +262,10 @@ def summary(report: dict, out_path: str) -> str:
         b = c["binding"]
         lines.append(f"binding    {len(b)} row(s)" + (f": {b[0]}" + (" ..." if len(b) > 1 else "") if b else ""))
     at = p["at_paper_mu"]
+    held = ("fails even at mu = 0" if p["largest_mu_satisfied"] is None
+            else f"holds up to mu = {p['largest_mu_satisfied']:.4f}")
     lines.append(f"paper's A  at mu = {p['mu_M']}: {at['rows_failing']} row(s) fail (worst {at['worst_row']:+.2e});"
-                 f" holds up to mu = {p['largest_mu_satisfied']:.4f} (limited by {p['limited_by']})")
+                 f" {held} (limited by {p['limited_by']})")
     if "exact_check" in report:
         e = report["exact_check"]
         worst = max(e["states"], key=lambda s: s["worst_margin"])
@@ -258,6 +274,11 @@ def summary(report: dict, out_path: str) -> str:
     t = report["timing"]
     lines.append(f"time       build {t['build_s']:.2f} s, IPOPT {t['ipopt_s']:.2f} s for {len(report['starts'])} starts,"
                  f" exact check {t['exact_check_s']:.2f} s")
+    if "diagnosis" in report:
+        d = report["diagnosis"]
+        what = ", ".join(f"{k} ({v:.2g})" for k, v in d.get("slack_needed", {}).items()) or \
+            ", ".join(d.get("geometric", []))
+        lines.append(f"diagnosis  conflicting: {what}")
     for w in report.get("warnings", []):
         lines.append(f"warning    {w}")
     lines.append(f"report     {out_path}")

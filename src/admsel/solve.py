@@ -148,5 +148,49 @@ def solve(nlp: NLP, blocks: list[RowBlock], *, n_starts: int = 8, seed: int = 0,
         return Solution(status, None, starts, ipopt, build, solver_time)
     # best verified point; ties broken by start order (deterministic)
     best = max(verified, key=lambda s: (round(s.mu_M, 9), -s.index))
-    status = "optimal" if best.status == "optimal" else "inaccurate"
+    status = best.status if best.status in ("optimal", "limit") else "inaccurate"
     return Solution(status, best.x, starts, ipopt, build, solver_time)
+
+
+def diagnose_infeasible(nlp: NLP, blocks: list[RowBlock], ipopt_options: dict[str, object] | None = None,
+                        margin: float = 1e-6) -> dict:
+    """Which groups of rows conflict: a relaxation with one slack per (family, state).
+
+    Solves ``min sum(s_g)`` over A (trace 1, ``diag(L) >= eps``) at ``mu_M = 0`` subject to every
+    row of group ``g`` being ``<= -margin + s_g``, ``s_g >= 0``. The groups whose slack exceeds
+    twice the margin (they cannot even reach 0) are reported as needed: together they cannot all
+    hold for any admittance, even without friction. Every group's slack is reported too. (A local
+    solution of a nonconvex problem: the groups named suffice for a conflict at that point; they
+    are not proven to be the only ones.)
+    """
+    groups: list[str] = []
+    gidx: list[int] = []
+    for b in blocks:
+        key = f"{b.family}|{b.state}"
+        if key not in groups:
+            groups.append(key)
+        gidx += [groups.index(key)] * len(b.labels)
+    ng = len(groups)
+    x = nlp.x
+    s = ca.SX.sym("s", ng)
+    rows = nlp.g[: nlp.n_rows]
+    sel = np.zeros((nlp.n_rows, ng))
+    sel[np.arange(nlp.n_rows), gidx] = 1.0
+    g = ca.vertcat(rows - ca.mtimes(ca.DM(sel), s), nlp.g[nlp.n_rows:])
+    xs = ca.vertcat(x, s)
+    opts = {"ipopt": {**DEFAULT_IPOPT, **(ipopt_options or {})}, "print_time": False, "error_on_fail": False}
+    solver = ca.nlpsol("admsel_diag", "ipopt", {"x": xs, "f": ca.sum1(s), "g": g}, opts)
+    lbx = np.concatenate([nlp.lbx[:-1], [0.0], np.zeros(ng)])
+    ubx = np.concatenate([nlp.ubx[:-1], [0.0], np.full(ng, np.inf)])
+    best = None
+    for _, x0 in start_points(4, 1, kappa=nlp.kappa):
+        res = solver(x0=np.concatenate([x0, np.ones(ng)]), lbx=lbx, ubx=ubx, lbg=nlp.lbg, ubg=nlp.ubg)
+        val = float(res["f"])
+        if best is None or val < best[0]:
+            best = (val, np.array(res["x"]).ravel())
+    slacks = best[1][-ng:]
+    order = np.argsort(-slacks, kind="stable")
+    needed = {groups[i]: float(slacks[i]) for i in order if slacks[i] > 2 * margin}
+    return {"relaxation": "one slack per family|state, mu_M = 0", "total_slack": best[0],
+            "slack_needed": needed, "slacks": {groups[i]: float(slacks[i]) for i in order},
+            "families": sorted({k.split("|")[0] for k in needed})}

@@ -1,0 +1,72 @@
+"""When the solver cannot do it: infeasible specs, limits, exceptions, killed runs."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+import yaml
+
+from admsel import cli, report
+from admsel.examples import peg_in_hole
+from problems import PEG
+
+
+def test_infeasible_spec_is_diagnosed(tmp_path, capsys):
+    """Cut-off 0.1 above the bottom: the wall states near seating cannot be certified by any A."""
+    spec = tmp_path / "cut.yaml"
+    spec.write_text(yaml.safe_dump(peg_in_hole(cut=0.1, name="cut")))
+    out = tmp_path / "cut.json"
+    assert cli.main(["solve", str(spec), "-o", str(out), "--starts", "2"]) == 1
+    rep = json.loads(out.read_text())
+    assert rep["status"] == "infeasible" and rep["mu_M"] is None
+    needed = rep["diagnosis"]["slack_needed"]
+    assert set(needed) == {"prop2|left_wall", "prop2|right_wall"}
+    assert rep["diagnosis"]["families"] == ["prop2"]
+    assert "diagnosis" in capsys.readouterr().out
+
+
+def test_solver_exception_writes_an_error_report(tmp_path, monkeypatch, capsys):
+    def boom(*a, **k):
+        raise RuntimeError("Error in Function::call for 'admsel' [IpoptInterface] at .../casadi\nmore")
+
+    monkeypatch.setattr(report, "run_solve", boom)
+    out = tmp_path / "r.json"
+    assert cli.main(["solve", str(PEG), "-o", str(out)]) == 1
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "solver failure" in err and "Traceback" not in err
+    rep = json.loads(out.read_text())
+    assert rep["status"] == "error" and "IpoptInterface" in rep["error"]
+
+
+def test_killed_runs_leave_the_old_or_the_new_report(tmp_path):
+    """SIGKILL at several moments: the report is always the old one or a complete new one."""
+    out = tmp_path / "peg.json"
+    old = {"status": "old"}
+    out.write_text(json.dumps(old))
+    seen = set()
+    for delay in (0.3, 1.0, 1.8, 2.4, 3.0, 5.0):
+        proc = subprocess.Popen([sys.executable, "-m", "admsel.cli", "solve", str(PEG), "-o", str(out),
+                                 "--quiet", "--starts", "4"], stdout=subprocess.DEVNULL,
+                                stderr=subprocess.DEVNULL)
+        time.sleep(delay)
+        if proc.poll() is None:
+            os.kill(proc.pid, signal.SIGKILL)
+        proc.wait()
+        rep = json.loads(out.read_text())  # never a partial file
+        seen.add(rep["status"])
+        assert rep == old or rep["status"] == "optimal"
+    assert seen == {"old", "optimal"}  # both moments were exercised
+
+
+@pytest.mark.parametrize("starts", [1])
+def test_iteration_limit_is_not_optimal(tmp_path, starts):
+    out = tmp_path / "r.json"
+    assert cli.main(["solve", str(PEG), "-o", str(out), "--starts", str(starts),
+                     "--ipopt-option", "max_iter=3", "--quiet"]) == 1
+    rep = json.loads(out.read_text())
+    assert rep["status"] == "limit"
+    assert all(s["status"] != "optimal" for s in rep["starts"])
