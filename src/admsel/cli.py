@@ -1,7 +1,8 @@
-"""Command line: ``admsel solve SPEC [-o OUT] [--starts N] [--seed S] [--ipopt-option K=V ...]``.
+"""Command line: ``admsel solve SPEC ...`` and ``admsel verify REPORT|SPEC ...``.
 
-Exit codes: 0 optimal; 1 solved but not optimal (the report is written with that status) or an
-internal failure; 2 bad input (one line on stderr, nothing written).
+Exit codes: solve: 0 optimal; 1 solved but not optimal (the report is written with that status) or
+a solver failure; verify: 0 error-reducing everywhere on the grid, 1 not; both: 2 bad input (one
+line on stderr, nothing written).
 """
 
 from __future__ import annotations
@@ -56,6 +57,24 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--set", type=_kv, action="append", default=[], metavar="KEY=VALUE", dest="set_",
                    help="override a spec option, repeatable (e.g. two_point_delta_box=paper)")
     s.add_argument("--quiet", action="store_true", help="print nothing but errors")
+
+    v = sub.add_parser("verify", help="check an admittance against the exact conditions on a dense grid",
+                       description="Sample every contact state's box and mu in [0, mu_M] (two-point "
+                       "states: mu1, mu2 independently), solve every contact mode, and check that "
+                       "every consistent motion reduces error. Reads a solve report (its spec, A and "
+                       "mu_M), or a spec with --A and --mu. Writes results/<name>.verify.json.")
+    v.add_argument("target", help="a solve report (results/NAME.json) or a spec (YAML)")
+    v.add_argument("--spec", metavar="SPEC", help="spec to use instead of the report's spec_file")
+    v.add_argument("--A", dest="a_file", metavar="FILE", help="admittance: JSON/YAML 3x3 list or a mapping with 'A'")
+    v.add_argument("--mu", type=float, metavar="MU", help="friction bound (default: the report's mu_M)")
+    v.add_argument("--model", choices=("rigid", "sliding"), default="rigid",
+                   help="rigid (default): sticks and jams are failures; sliding: the paper's eq. (7) only")
+    v.add_argument("--grid", default="41,41,11", metavar="NT,ND,NMU",
+                   help="grid points per theta, delta and mu axis (default 41,41,11)")
+    v.add_argument("--largest-mu", action="store_true",
+                   help="also find by bisection the largest mu error-reducing on the grid (both models)")
+    v.add_argument("-o", "--output", metavar="PATH", help="report path (default results/<name>.verify.json)")
+    v.add_argument("--quiet", action="store_true", help="print nothing but errors")
     return p
 
 
@@ -85,12 +104,35 @@ def _solve(args) -> int:
     return EXIT_OK if report["status"] == "optimal" else EXIT_NOT_OPTIMAL
 
 
+def _verify(args) -> int:
+    from admsel.report import to_json, write_atomic
+    from admsel.spec import SpecError
+    from admsel.verify import load_target, parse_grid, run_verify, summary
+
+    try:
+        grid = parse_grid(args.grid)
+        if args.mu is not None and not (args.mu >= 0 and args.mu < 1e6):
+            raise ValueError(f"--mu {args.mu}: expected a number in [0, 1e6)")
+        spec, a, mu = load_target(args.target, args.spec, args.a_file, args.mu)
+    except (SpecError, ValueError) as err:
+        print(f"admsel: {err}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    out = Path(args.output) if args.output else Path("results") / f"{spec.name}.verify.json"
+    rep = run_verify(spec, a, mu, args.model, grid, args.largest_mu)
+    write_atomic(out, to_json(rep))
+    if not args.quiet:
+        print(summary(rep, str(out)))
+    return EXIT_OK if rep["passed"] else EXIT_NOT_OPTIMAL
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``admsel`` console script."""
     args = build_parser().parse_args(argv)
     try:
         if args.command == "solve":
             return _solve(args)
+        if args.command == "verify":
+            return _verify(args)
     except KeyboardInterrupt:
         print("admsel: interrupted", file=sys.stderr)
         return 130

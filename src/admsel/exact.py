@@ -1,15 +1,29 @@
-"""Exact error-reduction check by dense sampling (the sliding model of eq. (7)).
+"""Exact error-reduction check by dense sampling, under the sliding or the rigid model.
 
-For a given A and mu_M, each state's parameter box and the friction interval are sampled on a
-grid; at each sample the constrained motion (7) is computed for every choice of friction signs,
-Section II-A's rule decides which choices are consistent (every ``phi_i > 0`` and friction
-opposing sliding, ``v^T wt_i < 0``), and each consistent sliding motion must reduce the error:
-``d_i^T v < 0`` for every feature point (one-point states, eq. (2)) or ``omega`` of the
-error-reducing sense (two-point states, Section II-C). Samples where no sliding motion is
-consistent (the contact sticks or jams, or separates) are counted, not judged: they are outside
-the sliding model (the rigid model counts them; see the verification issue).
+For a given A and mu_M, each state's parameter box and the friction interval (two-point states:
+mu1 and mu2 independently) are sampled on a grid. At every sample every candidate contact mode
+is solved (all vectorised, no Python loop per sample):
 
-This is independent of the sufficient conditions: it is the ground truth they must imply.
+* ``free``: no contact force, ``v = v0`` (consistent where ``wn . v0 >= 0``);
+* ``slide+`` / ``slide-``: the contact slides with friction at the cone edge, eq. (7); consistent
+  iff ``phi > 0`` and friction opposes sliding (Section II-A's rule). ``slide+`` is the spec's
+  sliding direction;
+* ``stick``: the contact point does not slide (``wn.v = wt.v = 0``), force inside the cone;
+* two-point states combine these per contact; both sticking is a **jam** (``v = 0``), consistent
+  iff ``u = -A^-1 v0`` lies in the composite friction cone of the two contacts.
+
+Models:
+
+* ``sliding`` (the paper's): only free and sliding motions are solutions; each consistent one must
+  reduce error (``d_i . v < 0`` for every feature point, one-point states; ``sigma * omega > 0``,
+  two-point states). Samples with no sliding solution are counted, not judged.
+* ``rigid``: every consistent solution counts; a stick or a jam is a failure, and every other
+  consistent solution must reduce error. In a two-point state, solutions where a contact
+  separates leave the state (the part is then in a one-point state, which the spec covers if it
+  lists it); they are counted as ``separates`` and not judged here.
+
+The margin of a sample is normalised: ``max_i d_i.v / (|d_i'| |v0|)`` or ``-sigma omega / |v0|``;
+negative is error-reducing.
 """
 
 from __future__ import annotations
@@ -20,9 +34,9 @@ from itertools import product
 import numpy as np
 
 from admsel.geometry import error_line_vectors, wrenches
-from admsel.mechanics import constrained_motion
 from admsel.spec import Spec, StateSpec
 
+MODELS = ("sliding", "rigid")
 _TOL = 1e-12
 
 
@@ -33,26 +47,207 @@ class StateCheck:
     state: str
     samples: int
     violations: int
-    worst_margin: float  # max over consistent sliding solutions of the normalised margin (< 0 is good)
+    worst_margin: float  # max margin over judged solutions (< 0 is good); nan if none judged
     worst_at: dict = field(default_factory=dict)
-    no_sliding_solution: int = 0  # stick/jam/separation: outside the sliding model
-    ambiguous: int = 0  # more than one consistent choice of friction signs
-    other_sign: int = 0  # only a choice other than the spec's sliding direction is consistent
+    no_sliding_solution: int = 0  # samples with no judged solution (sliding model: stick/jam/none)
+    ambiguous: int = 0  # samples with more than one consistent judged solution
+    other_sign: int = 0  # samples where the spec's sliding direction is not consistent but another is
+    failures: dict = field(default_factory=dict)  # mode -> number of failing samples
+    first_violation: dict | None = None
 
     def as_dict(self) -> dict:
         return {"state": self.state, "samples": self.samples, "violations": self.violations,
                 "worst_margin": self.worst_margin, "worst_at": self.worst_at,
                 "no_sliding_solution": self.no_sliding_solution, "ambiguous": self.ambiguous,
-                "other_sign": self.other_sign}
+                "other_sign": self.other_sign, "failures": self.failures,
+                "first_violation": self.first_violation}
+
+
+def _bdot(x, y):
+    return np.sum(x * y, axis=-1)
+
+
+def _gram(r, a, c):
+    """``r A c^T`` for batched row stacks (matmul is much faster than a 3-operand einsum)."""
+    ra = (r.reshape(-1, 3) @ a).reshape(r.shape)
+    return np.sum(ra[..., :, None, :] * c[..., None, :, :], axis=-1)
+
+
+def _det(m: np.ndarray) -> np.ndarray:
+    """Determinant of batched 2x2 or 3x3 matrices in closed form (faster than LAPACK per matrix)."""
+    if m.shape[-1] == 2:
+        return m[..., 0, 0] * m[..., 1, 1] - m[..., 0, 1] * m[..., 1, 0]
+    if m.shape[-1] == 3:
+        return _bdot(m[..., 0, :], np.cross(m[..., 1, :], m[..., 2, :]))
+    return np.linalg.det(m)
+
+
+def _solve(m: np.ndarray, rhs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Batched ``m x = rhs`` by Cramer's rule (k <= 3); singular systems give ``ok = False``."""
+    k = m.shape[-1]
+    det = _det(m)
+    scale = np.max(np.abs(m), axis=(-2, -1)) ** k
+    ok = np.abs(det) > 1e-12 * np.maximum(scale, 1e-300)
+    safe_det = np.where(ok, det, 1.0)
+    if k > 3:
+        safe = np.where(ok[..., None, None], m, np.eye(k))
+        x = np.linalg.solve(safe, rhs[..., None])[..., 0]
+    else:
+        cols = []
+        for i in range(k):
+            mi = m.copy()
+            mi[..., :, i] = rhs
+            cols.append(_det(mi) / safe_det)
+        x = np.stack(cols, axis=-1)
+    return np.where(ok[..., None], x, 0.0), ok
+
+
+def _motion(a, v0, cols, coef):
+    """``v = v0 + A sum_k coef_k cols_k``."""
+    w = (coef[..., None, :] @ cols)[..., 0, :]
+    return v0 + w @ a.T
+
+
+def one_point_modes(a, v0, wn, wt, mu):
+    """All candidate solutions of one contact: list of ``(mode, consistent, v)``.
+
+    ``wt`` is the unit friction wrench of the spec's sliding direction (``slide+``).
+    """
+    out = []
+    nv = wn @ v0
+    out.append(("free", nv >= -_TOL, np.broadcast_to(v0, wn.shape)))
+    for sgn, name in ((1.0, "slide+"), (-1.0, "slide-")):
+        w = wn + (sgn * mu)[..., None] * wt
+        den = _bdot(wn, w @ a.T)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            phi = -nv / den
+        v = v0 + (w @ a.T) * np.where(np.isfinite(phi), phi, 0.0)[..., None]
+        ok = np.isfinite(phi) & (phi > _TOL) & (_bdot(v, sgn * wt) < -_TOL)
+        out.append((name, ok, v))
+    cols = np.stack([wn, wt], axis=-2)  # (..., 2, 3)
+    g = _gram(cols, a, cols)
+    x, ok = _solve(g, -(cols @ v0))
+    v = _motion(a, v0, cols, x)
+    ok &= (x[..., 0] > _TOL) & (np.abs(x[..., 1]) <= mu * x[..., 0])
+    out.append(("stick", ok, v))
+    return out
+
+
+def _jam(a, v0, wn1, wt1, wn2, wt2, mu1, mu2):
+    """Is ``u = -A^-1 v0`` in the composite friction cone? (both contacts sticking, ``v = 0``)."""
+    u = -np.linalg.solve(a, v0)
+    m = np.stack([wn1, wt1, wn2, wt2], axis=-1)  # (..., 3, 4): unknowns phi1, psi1, phi2, psi2
+    minors = np.stack([((-1) ** k) * _det(np.delete(m, k, axis=-1)) for k in range(4)], axis=-1)
+    kstar = np.argmax(np.abs(minors), axis=-1)
+    scale = np.max(np.abs(minors), axis=-1)
+    ok = scale > 1e-12
+    p = np.zeros(m.shape[:-2] + (4,))
+    for k in range(4):
+        sel = kstar == k
+        if not sel.any():
+            continue
+        sub = np.delete(m[sel], k, axis=-1)
+        xs, okk = _solve(sub, np.broadcast_to(u, sub.shape[:-1]).copy())
+        full = np.insert(xs, k, 0.0, axis=-1)
+        p[sel] = full
+        ok[sel] &= okk
+    n = minors / np.where(scale > 0, scale, 1.0)[..., None]
+    # constraints alpha + beta t <= 0 on x(t) = p + t n
+    rows = []
+    for i, mu_i in ((0, mu1), (2, mu2)):
+        phi_a, phi_b, psi_a, psi_b = p[..., i], n[..., i], p[..., i + 1], n[..., i + 1]
+        rows += [(-phi_a, -phi_b), (psi_a - mu_i * phi_a, psi_b - mu_i * phi_b),
+                 (-psi_a - mu_i * phi_a, -psi_b - mu_i * phi_b)]
+    lo = np.full(p.shape[:-1], -np.inf)
+    hi = np.full(p.shape[:-1], np.inf)
+    feas = ok.copy()
+    for al, be in rows:
+        with np.errstate(divide="ignore", invalid="ignore"):
+            bound = -al / be
+        lo = np.where(be < -1e-14, np.maximum(lo, bound), lo)
+        hi = np.where(be > 1e-14, np.minimum(hi, bound), hi)
+        feas &= ~((np.abs(be) <= 1e-14) & (al > 1e-12))
+    return feas & (lo <= hi)
+
+
+def two_point_modes(a, v0, wn1, wt1, wn2, wt2, mu1, mu2):
+    """All candidate solutions of two contacts: list of ``(mode, consistent, v)``.
+
+    Modes are named ``m1/m2`` with ``m`` in free, slide+, slide-, stick; ``stick/stick`` is the jam.
+    """
+    out = []
+    nv1, nv2 = wn1 @ v0, wn2 @ v0
+    v0b = np.broadcast_to(v0, wn1.shape)
+    out.append(("free/free", (nv1 >= -_TOL) & (nv2 >= -_TOL), v0b))
+    for name, ok, v in one_point_modes(a, v0, wn2, wt2, mu2):
+        if name != "free":
+            out.append((f"free/{name}", ok & (_bdot(wn1, v) >= -_TOL), v))
+    for name, ok, v in one_point_modes(a, v0, wn1, wt1, mu1):
+        if name != "free":
+            out.append((f"{name}/free", ok & (_bdot(wn2, v) >= -_TOL), v))
+    contacts = ((wn1, wt1, mu1), (wn2, wt2, mu2))
+    for m1, m2 in product(("slide+", "slide-", "stick"), repeat=2):
+        if (m1, m2) == ("stick", "stick"):
+            continue
+        cols, rows, checks = [], [wn1, wn2], []
+        for (wn, wt, mu), m in zip(contacts, (m1, m2)):
+            if m == "stick":
+                cols += [wn, wt]
+                rows.append(wt)
+                checks.append(("stick", len(cols) - 2, wt, mu))
+            else:
+                sgn = 1.0 if m == "slide+" else -1.0
+                cols.append(wn + (sgn * mu)[..., None] * wt)
+                checks.append(("slide", len(cols) - 1, sgn * wt, mu))
+        c = np.stack(cols, axis=-2)
+        r = np.stack(rows, axis=-2)
+        g = _gram(r, a, c)
+        x, ok = _solve(g, -(r @ v0))
+        v = _motion(a, v0, c, x)
+        for kind, idx, t, mu in checks:
+            ok &= x[..., idx] > _TOL
+            if kind == "stick":
+                ok &= np.abs(x[..., idx + 1]) <= mu * x[..., idx]
+            else:
+                ok &= _bdot(v, t) < -_TOL
+        out.append((f"{m1}/{m2}", ok, v))
+    out.append(("stick/stick", _jam(a, v0, wn1, wt1, wn2, wt2, mu1, mu2), np.zeros_like(v0b)))
+    return out
 
 
 def _grid(lo: float, hi: float, n: int) -> np.ndarray:
-    return np.linspace(lo, hi, n)
+    return np.linspace(lo, hi, n) if n > 1 else np.array([0.5 * (lo + hi)])
+
+
+def _judge(modes, margin_of, model: str, judged_names, fail_names):
+    """Combine modes into (margin, judged, failures dict, counts)."""
+    shape = modes[0][1].shape
+    margin = np.full(shape, -np.inf)
+    judged = np.zeros(shape, bool)
+    n_ok = np.zeros(shape, int)
+    failures = {}
+    bad = np.zeros(shape, bool)
+    for name, ok, v in modes:
+        if name in fail_names(model):
+            if ok.any():
+                failures[fail_names(model)[name]] = failures.get(fail_names(model)[name], 0) + int(ok.sum())
+            bad |= ok
+            continue
+        if name not in judged_names(model):
+            continue
+        m = margin_of(v)
+        margin = np.maximum(margin, np.where(ok, m, -np.inf))
+        judged |= ok
+        n_ok += ok
+    not_red = judged & (margin >= 0)
+    if not_red.any():
+        failures["not_reducing"] = int(not_red.sum())
+    return margin, judged, n_ok, failures, bad | not_red
 
 
 def check_one_point(spec: Spec, state: StateSpec, a: np.ndarray, mu_m: float,
-                    n_theta: int = 41, n_delta: int = 41, n_mu: int = 11) -> StateCheck:
-    """Sample a one-point state: every consistent sliding motion must satisfy ``d_i^T v < 0``."""
+                    n_theta: int = 41, n_delta: int = 41, n_mu: int = 11, model: str = "sliding") -> StateCheck:
+    """Sample a one-point state under the given model."""
     con = spec.contact(state, state.contacts[0])
     th, de, mu = np.meshgrid(_grid(*state.theta, n_theta), _grid(*state.contacts[0].delta, n_delta),
                              _grid(0.0, mu_m, n_mu), indexing="ij")
@@ -60,79 +255,97 @@ def check_one_point(spec: Spec, state: StateSpec, a: np.ndarray, mu_m: float,
     wn, wt, _ = wrenches(con, th, de)
     d = error_line_vectors(con, th, de, spec.features())
     dn = d / np.linalg.norm(d[..., :2], axis=-1, keepdims=True)
-    nv = wn @ v0
-    free = nv >= -_TOL  # no force (wn . v0 = 0) or separating: the motion is v0
-    margins = []
-    consistent = []
-    for sgn in (1.0, -1.0):
-        v, phi, det = constrained_motion(a, v0, wn[..., None, :], sgn * wt[..., None, :], mu[..., None])
-        ok = (det > 0) & (phi[..., 0] > 0) & (np.einsum("...k,...k->...", v, sgn * wt) < 0) & ~free
-        consistent.append(ok)
-        margins.append(np.max(dn @ v[..., :, None], axis=(-2, -1)) / np.linalg.norm(v0))
-    m_free = np.max(dn @ v0, axis=-1) / np.linalg.norm(v0)
-    margin = np.where(free, m_free, -np.inf)
-    for ok, m in zip(consistent, margins):
-        margin = np.maximum(margin, np.where(ok, m, -np.inf))
-    judged = free | consistent[0] | consistent[1]
-    res = StateCheck(state.name, int(th.size), int(np.sum(judged & (margin >= 0))),
+    modes = one_point_modes(a, v0, wn, wt, mu)
+
+    def margin_of(v):
+        return np.max((dn @ v[..., :, None])[..., 0], axis=-1) / np.linalg.norm(v0)
+
+    margin, judged, n_ok, failures, bad = _judge(
+        modes, margin_of, model,
+        lambda m: {"free", "slide+", "slide-"},
+        lambda m: {"stick": "stick"} if m == "rigid" else {})
+    cons = {name: ok for name, ok, _ in modes}
+    res = StateCheck(state.name, int(th.size), int(bad.sum()),
                      float(np.max(margin[judged])) if judged.any() else float("nan"))
     res.no_sliding_solution = int(np.sum(~judged))
-    res.ambiguous = int(np.sum(consistent[0] & consistent[1]))
-    res.other_sign = int(np.sum(consistent[1] & ~consistent[0]))
+    res.ambiguous = int(np.sum(n_ok > 1))
+    res.other_sign = int(np.sum(cons["slide-"] & ~cons["slide+"] & ~cons["free"]))
+    res.failures = failures
     if judged.any():
         k = np.unravel_index(np.argmax(np.where(judged, margin, -np.inf)), th.shape)
         res.worst_at = {"theta_deg": float(np.degrees(th[k])), "delta": float(de[k]), "mu": float(mu[k])}
+    if bad.any():
+        k = np.unravel_index(np.argmax(bad), th.shape)
+        modes_here = [name for name, ok, _ in modes if ok[k]]
+        feats = []
+        for name, ok, v in modes:
+            if ok[k] and name in ("free", "slide+", "slide-"):
+                vals = dn[k] @ v[k]
+                feats += [spec.feature_points[i] for i in np.flatnonzero(vals >= 0)]
+        res.first_violation = {"theta_deg": float(np.degrees(th[k])), "delta": float(de[k]),
+                               "mu": float(mu[k]), "modes": modes_here, "features": sorted(set(feats))}
     return res
 
 
 def check_two_point(spec: Spec, state: StateSpec, a: np.ndarray, mu_m: float,
-                    n_theta: int = 41, n_delta: int = 41, n_mu: int = 11) -> StateCheck:
-    """Sample a two-point state over (theta, delta_1, delta_2, mu1, mu2): every consistent sliding
-    motion must rotate in the error-reducing sense (``sigma * omega > 0``)."""
+                    n_theta: int = 41, n_delta: int = 41, n_mu: int = 11, model: str = "sliding") -> StateCheck:
+    """Sample a two-point state over (theta, delta_1, delta_2, mu1, mu2) under the given model."""
     c1, c2 = (spec.contact(state, c) for c in state.contacts)
     kinds = [c.kind for c in state.contacts]
-    n_d = [n_delta if k == "e-v" else 1 for k in kinds]  # v-e wrenches do not depend on delta
-    n_t = n_theta if "v-e" in kinds else 1
-    d1 = _grid(*state.contacts[0].delta, n_d[0]) if n_d[0] > 1 else np.array([np.mean(state.contacts[0].delta)])
-    d2 = _grid(*state.contacts[1].delta, n_d[1]) if n_d[1] > 1 else np.array([np.mean(state.contacts[1].delta)])
-    t = _grid(*state.theta, n_t) if n_t > 1 else np.array([np.mean(state.theta)])
-    mus = _grid(0.0, mu_m, n_mu)
-    th, g1, g2, m1, m2 = np.meshgrid(t, d1, d2, mus, mus, indexing="ij")
+    nd = [n_delta if k == "e-v" else 1 for k in kinds]  # a v-e wrench does not depend on delta
+    nt = n_theta if "v-e" in kinds else 1
+    axes = [_grid(*state.theta, nt), _grid(*state.contacts[0].delta, nd[0]),
+            _grid(*state.contacts[1].delta, nd[1]), _grid(0.0, mu_m, n_mu), _grid(0.0, mu_m, n_mu)]
+    th, g1, g2, m1, m2 = np.meshgrid(*axes, indexing="ij")
     v0 = np.array(spec.v0)
     wn1, wt1, _ = wrenches(c1, th, g1)
     wn2, wt2, _ = wrenches(c2, th, g2)
-    wn = np.stack([wn1, wn2], axis=-2)
-    mu = np.stack([m1, m2], axis=-1)
+    modes = two_point_modes(a, v0, wn1, wt1, wn2, wt2, m1, m2)
     sigma = state.rotation
-    margin = np.full(th.shape, -np.inf)
-    n_ok = np.zeros(th.shape, int)
-    spec_ok = None
-    for s1, s2 in product((1.0, -1.0), repeat=2):
-        wt = np.stack([s1 * wt1, s2 * wt2], axis=-2)
-        v, phi, det = constrained_motion(a, v0, wn, wt, mu)
-        ok = (det > 0) & np.all(phi > 0, axis=-1) & np.all(np.einsum("...k,...jk->...j", v, wt) < 0, axis=-1)
-        if spec_ok is None:
-            spec_ok = ok
-        n_ok += ok
-        margin = np.maximum(margin, np.where(ok, -sigma * v[..., 2] / np.linalg.norm(v0), -np.inf))
-    judged = n_ok > 0
-    res = StateCheck(state.name, int(th.size), int(np.sum(judged & (margin >= 0))),
+    slides = {f"{x}/{y}" for x in ("slide+", "slide-") for y in ("slide+", "slide-")}
+
+    def fails(model):
+        if model != "rigid":
+            return {}
+        out = {"stick/stick": "jam"}
+        out.update({f"{x}/{y}": "stick" for x, y in (("stick", "slide+"), ("stick", "slide-"),
+                                                     ("slide+", "stick"), ("slide-", "stick"))})
+        return out
+
+    margin, judged, n_ok, failures, bad = _judge(modes, lambda v: -sigma * v[..., 2] / np.linalg.norm(v0),
+                                                 model, lambda m: slides, fails)
+    cons = {name: ok for name, ok, _ in modes}
+    separates = np.zeros(th.shape, bool)
+    for name, ok, _ in modes:
+        if "free" in name:
+            separates |= ok
+    if separates.any():
+        failures = {**failures, "separates (not judged)": int(separates.sum())}
+    res = StateCheck(state.name, int(th.size), int(bad.sum()),
                      float(np.max(margin[judged])) if judged.any() else float("nan"))
     res.no_sliding_solution = int(np.sum(~judged))
     res.ambiguous = int(np.sum(n_ok > 1))
-    res.other_sign = int(np.sum(judged & ~spec_ok))
+    res.other_sign = int(np.sum(judged & ~cons["slide+/slide+"]))
+    res.failures = failures
     if judged.any():
         k = np.unravel_index(np.argmax(np.where(judged, margin, -np.inf)), th.shape)
         res.worst_at = {"theta_deg": float(np.degrees(th[k])), "delta": [float(g1[k]), float(g2[k])],
                         "mu": [float(m1[k]), float(m2[k])]}
+    if bad.any():
+        k = np.unravel_index(np.argmax(bad), th.shape)
+        res.first_violation = {"theta_deg": float(np.degrees(th[k])), "delta": [float(g1[k]), float(g2[k])],
+                               "mu": [float(m1[k]), float(m2[k])],
+                               "modes": [name for name, ok, _ in modes if ok[k]]}
     return res
 
 
 def check_all(spec: Spec, a: np.ndarray, mu_m: float, n_theta: int = 41, n_delta: int = 41,
-              n_mu: int = 11) -> list[StateCheck]:
+              n_mu: int = 11, model: str = "sliding") -> list[StateCheck]:
     """Sample every state of a spec."""
+    if model not in MODELS:
+        raise ValueError(f"model {model!r}: expected one of {', '.join(MODELS)}")
     out = []
     for st in spec.states:
         fn = check_one_point if len(st.contacts) == 1 else check_two_point
-        out.append(fn(spec, st, a, mu_m, n_theta, n_delta, n_mu))
+        out.append(fn(spec, st, a, mu_m, n_theta, n_delta, n_mu, model))
     return out

@@ -1,0 +1,160 @@
+"""``admsel verify``: the exact error-reduction conditions for a given A and mu_M, on a dense grid.
+
+Reads a solve report (its spec, ``A`` and ``mu_M``) or a spec with an A from a file, samples every
+contact state under the sliding or the rigid model (:mod:`admsel.exact`), and optionally finds by
+bisection the largest mu at which the A is still error-reducing everywhere on the grid.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from admsel import __version__
+from admsel.exact import check_all
+from admsel.spec import Spec, SpecError, load_spec
+
+DEFAULT_GRID = (41, 41, 11)
+
+
+def parse_grid(text: str) -> tuple[int, int, int]:
+    """``"NT,ND,NMU"`` -> three integers >= 2."""
+    parts = text.split(",")
+    try:
+        vals = tuple(int(p) for p in parts)
+    except ValueError:
+        vals = ()
+    if len(vals) != 3 or min(vals) < 2 or max(vals) > 2001:
+        raise ValueError(f"--grid {text!r}: expected N_THETA,N_DELTA,N_MU, integers in [2, 2001]")
+    return vals  # type: ignore[return-value]
+
+
+def load_matrix(path: str) -> np.ndarray:
+    """A 3x3 symmetric positive definite matrix from JSON/YAML: a list of rows or a mapping with ``A``."""
+    try:
+        doc = yaml.safe_load(Path(path).read_text())
+    except (OSError, yaml.YAMLError, UnicodeDecodeError) as err:
+        raise SpecError(path, "", f"cannot be read as JSON/YAML ({type(err).__name__})") from None
+    if isinstance(doc, dict):
+        if "A" not in doc:
+            raise SpecError(path, "A", "is missing", "a 3x3 matrix")
+        doc = doc["A"]
+    try:
+        a = np.array(doc, dtype=float)
+    except (TypeError, ValueError):
+        raise SpecError(path, "A", "is not numeric", "a 3x3 matrix of numbers") from None
+    if a.shape != (3, 3) or not np.all(np.isfinite(a)):
+        raise SpecError(path, "A", f"has shape {a.shape}", "a finite 3x3 matrix")
+    if not np.allclose(a, a.T, atol=1e-9 * max(1.0, np.abs(a).max())):
+        raise SpecError(path, "A", "is not symmetric", "a symmetric matrix")
+    if np.linalg.eigvalsh(a).min() <= 0:
+        raise SpecError(path, "A", "is not positive definite", "a positive definite matrix")
+    return a
+
+
+def load_target(arg: str, spec_path: str | None, a_path: str | None, mu: float | None) -> tuple[Spec, np.ndarray, float]:
+    """Resolve ``(spec, A, mu_M)`` from the command line."""
+    if arg.endswith(".json"):
+        try:
+            rep = json.loads(Path(arg).read_text())
+        except (OSError, ValueError) as err:
+            raise SpecError(arg, "", f"cannot be read as a report ({type(err).__name__})") from None
+        if not isinstance(rep, dict) or "spec_file" not in rep:
+            raise SpecError(arg, "spec_file", "is missing", "an admsel solve report")
+        spec = load_spec(spec_path or rep["spec_file"])
+        a = load_matrix(a_path) if a_path else (np.array(rep["A"], float) if rep.get("A") is not None else None)
+        if a is None:
+            raise SpecError(arg, "A", "is empty (the solve found no admittance)", "a report with an A, or --A FILE")
+        mu_v = mu if mu is not None else rep.get("mu_M")
+        if mu_v is None:
+            raise SpecError(arg, "mu_M", "is empty", "a report with mu_M, or --mu")
+        return spec, a, float(mu_v)
+    spec = load_spec(spec_path or arg)
+    if a_path is None or mu is None:
+        raise SpecError(arg, "", "is a spec: --A FILE and --mu MU are needed", "a report, or a spec with --A and --mu")
+    return spec, load_matrix(a_path), float(mu)
+
+
+def largest_mu(spec: Spec, a: np.ndarray, grid: tuple[int, int, int], model: str,
+               hi: float = 4.0, tol: float = 1e-3) -> float | None:
+    """Largest mu in [0, hi] at which A is error-reducing on the whole grid (bisection, to ``tol``).
+
+    Assumes the failing set grows with mu (checked only at the bisection points). ``None`` if A
+    already fails at mu = 0; ``hi`` if it never fails up to ``hi``.
+    """
+    def ok(mu: float) -> bool:
+        return all(r.violations == 0 for r in check_all(spec, a, mu, *grid, model=model))
+
+    if not ok(0.0):
+        return None
+    if ok(hi):
+        return hi
+    lo = 0.0
+    while hi - lo > tol:
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if ok(mid) else (lo, mid)
+    return lo
+
+
+def run_verify(spec: Spec, a: np.ndarray, mu: float, model: str, grid: tuple[int, int, int],
+               find_largest: bool = False) -> dict:
+    """The verification report (plain types)."""
+    t0 = time.perf_counter()
+    states = check_all(spec, a, mu, *grid, model=model)
+    t1 = time.perf_counter()
+    out = {
+        "schema": "admsel.verify/1",
+        "name": spec.name,
+        "spec_file": spec.file,
+        "spec_sha256": spec.sha256,
+        "model": model,
+        "mu_M": mu,
+        "A": np.asarray(a).tolist(),
+        "grid": {"n_theta": grid[0], "n_delta": grid[1], "n_mu": grid[2]},
+        "samples": int(sum(s.samples for s in states)),
+        "passed": all(s.violations == 0 for s in states),
+        "states": [s.as_dict() for s in states],
+        "versions": {"admsel": __version__},
+    }
+    timing = {"check_s": t1 - t0}
+    if find_largest:
+        out["largest_mu"] = {m: largest_mu(spec, a, grid, m) for m in ("sliding", "rigid")}
+        out["largest_mu_note"] = ("bisection on [0, 4] to 1e-3 on the same grid; 4 means no failure up to 4; "
+                                  "the sliding model does not judge sticking or jamming samples")
+        timing["largest_mu_s"] = time.perf_counter() - t1
+    out["timing"] = timing
+    return out
+
+
+def _g(x) -> str:
+    return "[" + ", ".join(f"{v:.4g}" for v in x) + "]" if isinstance(x, list) else f"{x:.4g}"
+
+
+def summary(rep: dict, out_path: str) -> str:
+    """A short table for the terminal."""
+    lines = [f"admsel verify  {rep['name']}  model {rep['model']}  mu_M = {rep['mu_M']:.6g}  "
+             f"grid {rep['grid']['n_theta']}x{rep['grid']['n_delta']}x{rep['grid']['n_mu']}"]
+    lines.append(f"{'state':<22} {'samples':>8} {'violations':>10} {'worst margin':>13}  failures / first violation")
+    for s in rep["states"]:
+        fails = ", ".join(f"{k} {v}" for k, v in s["failures"].items())
+        fv = s["first_violation"]
+        where = ""
+        if fv:
+            where = (f"  at theta={fv['theta_deg']:.4g} delta={_g(fv['delta'])} mu={_g(fv['mu'])}"
+                     f" ({', '.join(fv['modes'])})")
+            if fv.get("features"):
+                where += f" features {','.join(fv['features'])}"
+        wm = "n/a" if s["worst_margin"] != s["worst_margin"] else f"{s['worst_margin']:+.3e}"
+        lines.append(f"{s['state']:<22} {s['samples']:>8} {s['violations']:>10} {wm:>13}  {fails}{where}")
+    lines.append(f"result     {'PASSED' if rep['passed'] else 'FAILED'}: {rep['samples']} samples, "
+                 f"{sum(s['violations'] for s in rep['states'])} violating")
+    if "largest_mu" in rep:
+        lm = rep["largest_mu"]
+        fmt = {k: ("fails at 0" if v is None else f"{v:.4f}") for k, v in lm.items()}
+        lines.append(f"largest mu error-reducing on the grid: sliding {fmt['sliding']}, rigid {fmt['rigid']}")
+    lines.append(f"report     {out_path}")
+    return "\n".join(lines)

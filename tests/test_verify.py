@@ -1,0 +1,135 @@
+"""`admsel verify`: the exact conditions under the sliding and the rigid model."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from admsel import mechanics as mc
+from admsel.cli import main
+from admsel.exact import _jam, check_all, one_point_modes, two_point_modes
+from problems import PAPER_A, PEG, ROOT, peg, random_spd
+
+GRID = "25,25,9"
+
+
+def _rand_pair(rng):
+    r = rng.uniform(-2, 2, (2, 2))
+    ang = rng.uniform(0, 2 * np.pi, 2)
+    n = np.stack([np.cos(ang), np.sin(ang)], -1)
+    t = np.stack([-n[:, 1], n[:, 0]], -1)
+    return mc.unit_wrench(r, n), mc.unit_wrench(r, t)
+
+
+def test_jam_matches_brute_force():
+    """u = -A^-1 v0 in the composite friction cone, against a dense scan of the solution line."""
+    rng = np.random.default_rng(0)
+    agree = hits = 0
+    for _ in range(300):
+        a = random_spd(rng)
+        wn, wt = _rand_pair(rng)
+        v0 = rng.normal(size=3)
+        mu1, mu2 = rng.uniform(0, 2, 2)
+        fast = bool(_jam(a, v0, wn[:1], wt[:1], wn[1:], wt[1:], np.array([mu1]), np.array([mu2]))[0])
+        m = np.stack([wn[0], wt[0], wn[1], wt[1]], axis=-1)
+        u = -np.linalg.solve(a, v0)
+        p = np.linalg.lstsq(m, u, rcond=None)[0]
+        n = np.linalg.svd(m)[2][-1]
+        ts = np.linspace(-1e3, 1e3, 400001)
+        x = p[None, :] + ts[:, None] * n[None, :]
+        ok = ((x[:, 0] >= 0) & (x[:, 2] >= 0) & (np.abs(x[:, 1]) <= mu1 * x[:, 0])
+              & (np.abs(x[:, 3]) <= mu2 * x[:, 2]))
+        slow = bool(ok.any())
+        agree += fast == slow
+        hits += slow
+    assert agree >= 297 and hits >= 20  # boundary cases of the scan may differ
+
+
+def test_modes_satisfy_their_constraints():
+    rng = np.random.default_rng(1)
+    for _ in range(50):
+        a = random_spd(rng)
+        wn, wt = _rand_pair(rng)
+        v0 = rng.normal(size=3)
+        mu = rng.uniform(0, 1.5, 2)
+        for name, ok, v in two_point_modes(a, v0, wn[:1], wt[:1], wn[1:], wt[1:], mu[:1], mu[1:]):
+            ok, v = bool(ok[0]), v[0]
+            if ok and name != "free/free":
+                for i, m in enumerate(name.split("/")):
+                    if m != "free":
+                        assert abs(wn[i] @ v) < 1e-9, name
+                    if m == "stick":
+                        assert abs(wt[i] @ v) < 1e-9, name
+        for name, ok, v in one_point_modes(a, v0, wn[:1], wt[:1], mu[:1]):
+            ok, v = bool(ok[0]), v[0]
+            if ok and name == "stick":
+                assert abs(wn[0] @ v) < 1e-9 and abs(wt[0] @ v) < 1e-9
+
+
+def test_sliding_model_agrees_with_eq7_on_the_solution():
+    """Under the sliding model the committed optimum passes (the solve report says so too)."""
+    rep = json.loads((ROOT / "results" / "peg.json").read_text())
+    res = check_all(peg(), np.array(rep["A"]), rep["mu_M"], 25, 25, 9, model="sliding")
+    assert all(r.violations == 0 for r in res)
+
+
+def test_rigid_model_finds_the_jam_of_our_optimum_and_not_of_the_paper_a():
+    spec = peg()
+    rep = json.loads((ROOT / "results" / "peg.json").read_text())
+    ours = {r.state: r for r in check_all(spec, np.array(rep["A"]), rep["mu_M"], 25, 25, 9, model="rigid")}
+    assert ours["two_point_ccw_tilt"].failures.get("jam", 0) > 0
+    assert set(ours["two_point_ccw_tilt"].first_violation) >= {"theta_deg", "delta", "mu", "modes"}
+    paper = check_all(spec, PAPER_A, 0.8314, 25, 25, 9, model="rigid")
+    assert all(r.violations == 0 for r in paper)
+
+
+def test_cli_verify_report_sliding_passes(tmp_path, capsys):
+    out = tmp_path / "v.json"
+    assert main(["verify", str(ROOT / "results" / "peg.json"), "--model", "sliding", "--grid", GRID,
+                 "-o", str(out)]) == 0
+    rep = json.loads(out.read_text())
+    assert rep["passed"] and rep["model"] == "sliding" and rep["samples"] > 0
+    assert "PASSED" in capsys.readouterr().out
+
+
+def test_cli_verify_wrong_a_fails_and_names_the_configuration(tmp_path, capsys):
+    a_file = tmp_path / "a.json"
+    a_file.write_text(json.dumps({"A": [[1.0, 0, 0], [0, 1.0, 0], [0, 0, 50.0]]}))
+    out = tmp_path / "v.json"
+    assert main(["verify", str(PEG), "--A", str(a_file), "--mu", "1.5", "--model", "sliding",
+                 "--grid", GRID, "-o", str(out)]) == 1
+    rep = json.loads(out.read_text())
+    bad = [s for s in rep["states"] if s["violations"]]
+    assert bad and bad[0]["first_violation"]["features"]
+    assert "FAILED" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("args", [
+    ["verify", str(PEG)],  # a spec needs --A and --mu
+    ["verify", str(PEG), "--A", "/nonexistent.json", "--mu", "1"],
+    ["verify", str(ROOT / "results" / "peg.json"), "--grid", "3,3"],
+    ["verify", str(ROOT / "results" / "peg.json"), "--mu", "-1"],
+])
+def test_cli_verify_bad_input(args, tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "Traceback" not in err
+    assert not (tmp_path / "results").exists()
+
+
+def test_cli_verify_not_spd(tmp_path, capsys):
+    a_file = tmp_path / "a.yaml"
+    a_file.write_text("[[1, 0, 0], [0, -1, 0], [0, 0, 1]]\n")
+    assert main(["verify", str(PEG), "--A", str(a_file), "--mu", "1"]) == 2
+    assert "positive definite" in capsys.readouterr().err
+
+
+def test_verify_entry_point(tmp_path):
+    res = subprocess.run([sys.executable, "-m", "admsel.cli", "verify", str(ROOT / "results" / "peg.json"),
+                          "--grid", GRID, "-o", str(tmp_path / "v.json"), "--quiet"],
+                         capture_output=True, text=True)
+    assert res.returncode == 1 and res.stdout == ""  # our optimum jams under the rigid model
+    assert json.loads((tmp_path / "v.json").read_text())["model"] == "rigid"
