@@ -48,13 +48,14 @@ def test_killed_runs_leave_the_old_or_the_new_report(tmp_path):
     old = {"status": "old"}
     out.write_text(json.dumps(old))
     seen = set()
-    for delay in (0.3, 1.0, 1.8, 2.4, 3.0, 5.0):
+    for delay in (0.3, 1.0, 1.8, 2.4, 3.0, None):  # None: let the last run finish
         proc = subprocess.Popen([sys.executable, "-m", "admsel.cli", "solve", str(PEG), "-o", str(out),
                                  "--quiet", "--starts", "4"], stdout=subprocess.DEVNULL,
                                 stderr=subprocess.DEVNULL)
-        time.sleep(delay)
-        if proc.poll() is None:
-            os.kill(proc.pid, signal.SIGKILL)
+        if delay is not None:
+            time.sleep(delay)
+            if proc.poll() is None:
+                os.kill(proc.pid, signal.SIGKILL)
         proc.wait()
         rep = json.loads(out.read_text())  # never a partial file
         seen.add(rep["status"])

@@ -108,10 +108,11 @@ def _motion(a, v0, cols, coef):
     return v0 + w @ a.T
 
 
-def one_point_modes(a, v0, wn, wt, mu):
+def one_point_modes(a, v0, wn, wt, mu, stick: bool = True):
     """All candidate solutions of one contact: list of ``(mode, consistent, v)``.
 
-    ``wt`` is the unit friction wrench of the spec's sliding direction (``slide+``).
+    ``wt`` is the unit friction wrench of the spec's sliding direction (``slide+``); ``stick=False``
+    leaves out the sticking mode (not a solution of the sliding model).
     """
     out = []
     nv = wn @ v0
@@ -124,6 +125,8 @@ def one_point_modes(a, v0, wn, wt, mu):
         v = v0 + (w @ a.T) * np.where(np.isfinite(phi), phi, 0.0)[..., None]
         ok = np.isfinite(phi) & (phi > _TOL) & (_bdot(v, sgn * wt) < -_TOL)
         out.append((name, ok, v))
+    if not stick:
+        return out
     cols = np.stack([wn, wt], axis=-2)  # (..., 2, 3)
     g = _gram(cols, a, cols)
     x, ok = _solve(g, -(cols @ v0))
@@ -170,12 +173,15 @@ def _jam(a, v0, wn1, wt1, wn2, wt2, mu1, mu2):
     return feas & (lo <= hi)
 
 
-def two_point_modes(a, v0, wn1, wt1, wn2, wt2, mu1, mu2):
+def two_point_modes(a, v0, wn1, wt1, wn2, wt2, mu1, mu2, sliding_only: bool = False):
     """All candidate solutions of two contacts: list of ``(mode, consistent, v)``.
 
     Modes are named ``m1/m2`` with ``m`` in free, slide+, slide-, stick; ``stick/stick`` is the jam.
+    ``sliding_only`` computes just the four ``slide/slide`` modes (the sliding model's solutions).
     """
     out = []
+    if sliding_only:
+        return _contact_modes(a, v0, ((wn1, wt1, mu1), (wn2, wt2, mu2)), ("slide+", "slide-"))
     nv1, nv2 = wn1 @ v0, wn2 @ v0
     v0b = np.broadcast_to(v0, wn1.shape)
     out.append(("free/free", (nv1 >= -_TOL) & (nv2 >= -_TOL), v0b))
@@ -185,8 +191,16 @@ def two_point_modes(a, v0, wn1, wt1, wn2, wt2, mu1, mu2):
     for name, ok, v in one_point_modes(a, v0, wn1, wt1, mu1):
         if name != "free":
             out.append((f"{name}/free", ok & (_bdot(wn2, v) >= -_TOL), v))
-    contacts = ((wn1, wt1, mu1), (wn2, wt2, mu2))
-    for m1, m2 in product(("slide+", "slide-", "stick"), repeat=2):
+    out += _contact_modes(a, v0, ((wn1, wt1, mu1), (wn2, wt2, mu2)), ("slide+", "slide-", "stick"))
+    out.append(("stick/stick", _jam(a, v0, wn1, wt1, wn2, wt2, mu1, mu2), np.zeros_like(v0b)))
+    return out
+
+
+def _contact_modes(a, v0, contacts, kinds):
+    """Both contacts maintained, each sliding or sticking (not both sticking)."""
+    out = []
+    wn1, wn2 = contacts[0][0], contacts[1][0]
+    for m1, m2 in product(kinds, repeat=2):
         if (m1, m2) == ("stick", "stick"):
             continue
         cols, rows, checks = [], [wn1, wn2], []
@@ -211,7 +225,6 @@ def two_point_modes(a, v0, wn1, wt1, wn2, wt2, mu1, mu2):
             else:
                 ok &= _bdot(v, t) < -_TOL
         out.append((f"{m1}/{m2}", ok, v))
-    out.append(("stick/stick", _jam(a, v0, wn1, wt1, wn2, wt2, mu1, mu2), np.zeros_like(v0b)))
     return out
 
 
@@ -255,7 +268,7 @@ def check_one_point(spec: Spec, state: StateSpec, a: np.ndarray, mu_m: float,
     wn, wt, _ = wrenches(con, th, de)
     d = error_line_vectors(con, th, de, spec.features())
     dn = d / np.linalg.norm(d[..., :2], axis=-1, keepdims=True)
-    modes = one_point_modes(a, v0, wn, wt, mu)
+    modes = one_point_modes(a, v0, wn, wt, mu, stick=model == "rigid")
 
     def margin_of(v):
         return np.max((dn @ v[..., :, None])[..., 0], axis=-1) / np.linalg.norm(v0)
@@ -300,7 +313,7 @@ def check_two_point(spec: Spec, state: StateSpec, a: np.ndarray, mu_m: float,
     v0 = np.array(spec.v0)
     wn1, wt1, _ = wrenches(c1, th, g1)
     wn2, wt2, _ = wrenches(c2, th, g2)
-    modes = two_point_modes(a, v0, wn1, wt1, wn2, wt2, m1, m2)
+    modes = two_point_modes(a, v0, wn1, wt1, wn2, wt2, m1, m2, sliding_only=model != "rigid")
     sigma = state.rotation
     slides = {f"{x}/{y}" for x in ("slide+", "slide-") for y in ("slide+", "slide-")}
 
