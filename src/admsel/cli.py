@@ -56,6 +56,10 @@ def build_parser() -> argparse.ArgumentParser:
                    help="IPOPT option, repeatable (e.g. max_iter=100)")
     s.add_argument("--set", type=_kv, action="append", default=[], metavar="KEY=VALUE", dest="set_",
                    help="override a spec option, repeatable (e.g. two_point_delta_box=paper)")
+    s.add_argument("--no-jam", action="store_true",
+                   help="also exclude jamming in two-point states (rigid model; sampled condition)")
+    s.add_argument("--no-jam-grid", type=_positive, default=5, metavar="N",
+                   help="values per variable of the no-jam samples of each two-point state (default 5)")
     s.add_argument("--quiet", action="store_true", help="print nothing but errors")
 
     v = sub.add_parser("verify", help="check an admittance against the exact conditions on a dense grid",
@@ -92,7 +96,8 @@ def _solve(args) -> int:
         return EXIT_BAD_INPUT
     out = Path(args.output) if args.output else Path("results") / f"{spec.name}.json"
     try:
-        report = run_solve(spec, n_starts=args.starts, seed=args.seed, ipopt_options=ipopt)
+        report = run_solve(spec, n_starts=args.starts, seed=args.seed, ipopt_options=ipopt,
+                           no_jam_grid=args.no_jam_grid if args.no_jam else None)
     except Exception as err:  # a CasADi/IPOPT failure: say so, write a report that says so
         msg = str(err).splitlines()[0] if str(err) else type(err).__name__
         write_atomic(out, to_json(error_report(spec, f"{type(err).__name__}: {msg}")))

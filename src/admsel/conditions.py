@@ -428,3 +428,29 @@ def census(blocks: list[RowBlock], checks: list[GeometricCheck]) -> dict:
     by = {k: v for k, v in by.items() if v}
     return {"by_family": by, "total": sum(by.values()),
             "geometric_checks": sum(c.kind == "no_force" for c in checks)}
+
+
+def nojam_samples(spec: Spec, n: int = 11) -> list[tuple[str, np.ndarray]]:
+    """Configurations of every two-point state at which the no-jam certificate is imposed.
+
+    A grid of ``n`` values of each variable the wrenches depend on (theta for v-e contacts, delta
+    for e-v contacts). Returns ``(label, g)`` with ``g`` (4, 3, 2): the cone generators
+    ``wn_i +- mu wt_i`` as (base, slope) pairs. This is a *sampled* condition: between samples a
+    jam is not excluded by proof; ``admsel verify --model rigid`` checks a finer grid.
+    """
+    out = []
+    for st in spec.states:
+        if len(st.contacts) != 2:
+            continue
+        c1, c2 = (spec.contact(st, c) for c in st.contacts)
+        kinds = [c.kind for c in st.contacts]
+        thetas = np.linspace(*st.theta, n) if "v-e" in kinds else np.array([np.mean(st.theta)])
+        d1 = np.linspace(*st.contacts[0].delta, n) if kinds[0] == "e-v" else np.array([np.mean(st.contacts[0].delta)])
+        d2 = np.linspace(*st.contacts[1].delta, n) if kinds[1] == "e-v" else np.array([np.mean(st.contacts[1].delta)])
+        for th, a, b in product(thetas, d1, d2):
+            wn1, wt1, _ = wrenches(c1, th, a)
+            wn2, wt2, _ = wrenches(c2, th, b)
+            gen = np.stack([np.stack([wn, s * wt], axis=-1)
+                            for wn, wt in ((wn1, wt1), (wn2, wt2)) for s in (1.0, -1.0)])
+            out.append((f"{st.name}|theta={np.degrees(th):.4f},delta=({a:.4f},{b:.4f})", gen))
+    return out

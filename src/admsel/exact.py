@@ -139,6 +139,7 @@ def one_point_modes(a, v0, wn, wt, mu, stick: bool = True):
 def _jam(a, v0, wn1, wt1, wn2, wt2, mu1, mu2):
     """Is ``u = -A^-1 v0`` in the composite friction cone? (both contacts sticking, ``v = 0``)."""
     u = -np.linalg.solve(a, v0)
+    u = u / np.linalg.norm(u)  # the cone condition is homogeneous: normalise (A may be ill-conditioned)
     m = np.stack([wn1, wt1, wn2, wt2], axis=-1)  # (..., 3, 4): unknowns phi1, psi1, phi2, psi2
     minors = np.stack([((-1) ** k) * _det(np.delete(m, k, axis=-1)) for k in range(4)], axis=-1)
     kstar = np.argmax(np.abs(minors), axis=-1)

@@ -24,6 +24,7 @@ from admsel.spec import Spec
 
 L_INDEX = ((0, 0), (1, 0), (1, 1), (2, 0), (2, 1), (2, 2))
 N_X = len(L_INDEX) + 1
+MU = N_X - 1  # index of mu_M in x; no-jam variables (u, y) follow it
 
 
 @dataclass(frozen=True)
@@ -39,8 +40,11 @@ class NLP:
     ubg: np.ndarray
     labels: tuple[str, ...]
     families: tuple[str, ...]
-    n_rows: int  # certificate rows (the trace equality is the last row of g)
+    n_rows: int  # certificate rows (the first n_rows rows of g)
     kappa: float = 0.0  # A = L L^T + kappa I
+    n_nojam: int = 0  # number of no-jam samples (a certificate z, 3 variables, per sample after mu)
+    v0: tuple[float, float, float] = (0.0, -1.0, 0.0)
+    nojam_gens: np.ndarray | None = None  # (n_nojam, 4, 3, 2): cone generators (base, slope)
 
 
 def l_to_a(x: np.ndarray, kappa: float = 0.0) -> np.ndarray:
@@ -63,6 +67,19 @@ def a_to_x(a: np.ndarray, mu: float, kappa: float = 0.0) -> np.ndarray:
     return np.array([lm[i, j] for i, j in L_INDEX] + [mu])
 
 
+def nojam_rows_numpy(nlp: NLP, x: np.ndarray) -> np.ndarray:
+    """The no-jam certificate rows at a point, with numpy (each must be <= 0)."""
+    if not nlp.n_nojam:
+        return np.zeros(0)
+    a = l_to_a(x, nlp.kappa)
+    mu = x[MU]
+    z = x[N_X:N_X + 3 * nlp.n_nojam].reshape(-1, 3)
+    g = nlp.nojam_gens[..., 0] + mu * nlp.nojam_gens[..., 1]  # (n, 4, 3)
+    cone = -np.einsum("nj,nkj->nk", z @ a.T, g)
+    sep = 1.0 - z @ np.array(nlp.v0)
+    return np.concatenate([cone.ravel(), sep])
+
+
 def rows_sx(blocks: list[RowBlock], a_sym: ca.SX, mu: ca.SX) -> ca.SX:
     """The certificate rows as one SX column: ``C z(A, mu)``."""
     z = ca.vertcat(*monomials(sym_vec(a_sym), mu))
@@ -70,24 +87,58 @@ def rows_sx(blocks: list[RowBlock], a_sym: ca.SX, mu: ca.SX) -> ca.SX:
     return ca.mtimes(ca.DM(c), z)
 
 
-def build_nlp(spec: Spec, blocks: list[RowBlock]) -> NLP:
-    """Assemble the NLP of the module docstring from a spec's certificate rows."""
-    x = ca.SX.sym("x", N_X)
+def build_nlp(spec: Spec, blocks: list[RowBlock], nojam: list | None = None) -> NLP:
+    """Assemble the NLP of the module docstring from a spec's certificate rows.
+
+    Args:
+        nojam: optional no-jam samples ``(label, g)`` with ``g`` of shape (4, 3, 2): at one
+            two-point configuration, the friction-cone generators ``wn_i + s mu wt_i`` as
+            ``g[k] = (base, slope)`` pairs (``wn_i``, ``s wt_i``). For each sample a Farkas
+            certificate ``y`` is added: ``y . (base + mu_M slope) >= 0`` for the four generators and
+            ``y . u <= -1`` with ``A u = -v0``: then ``u = -A^-1 v0`` is outside the composite
+            friction cone at ``(mu_M, mu_M)``, hence at every ``mu1, mu2 <= mu_M`` (the cone grows
+            with mu), i.e. the configuration cannot jam. Written without ``A^-1``: by Farkas'
+            lemma ``A G lambda = -v0, lambda >= 0`` (a jam: ``v = v0 + A w = 0`` with ``w`` in the
+            cone of the generators G) has no solution iff some ``z`` has ``(A z) . g_k >= 0`` for
+            every generator and ``v0 . z > 0``; one ``z`` per sample, ``v0 . z >= 1``.
+    """
+    nojam = nojam or []
+    ns = len(nojam)
+    opt = spec.options
+    x = ca.SX.sym("x", N_X + 3 * ns)
     lm = ca.SX.zeros(3, 3)
     for k, (i, j) in enumerate(L_INDEX):
         lm[i, j] = x[k]
     kappa = spec.options.min_eigenvalue
     a_sym = ca.mtimes(lm, lm.T) + kappa * ca.SX.eye(3)
-    mu = x[N_X - 1]
+    mu = x[MU]
     rows = rows_sx(blocks, a_sym, mu)
-    g = ca.vertcat(rows, ca.trace(a_sym))
     n = rows.shape[0]
     opt = spec.options
-    lbx = np.array([opt.epsilon_diag if i == j else -1.0 for i, j in L_INDEX] + [0.0])
-    ubx = np.array([1.0] * len(L_INDEX) + [opt.mu_max])
-    lbg = np.concatenate([np.full(n, -np.inf), [1.0]])
-    ubg = np.concatenate([np.full(n, -opt.margin), [1.0]])
-    labels = tuple(lab for b in blocks for lab in b.labels)
-    families = tuple(b.family for b in blocks for _ in b.labels)
-    return NLP(x=x, f=-mu, g=g, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg, labels=labels,
-               families=families, n_rows=n, kappa=kappa)
+    labels = [lab for b in blocks for lab in b.labels]
+    families = [b.family for b in blocks for _ in b.labels]
+    extra, lb_extra, ub_extra = [], [], []
+    if ns:
+        v0 = ca.DM(list(spec.v0))
+        for s_i, (label, gen) in enumerate(nojam):
+            z = x[N_X + 3 * s_i:N_X + 3 + 3 * s_i]
+            az = ca.mtimes(a_sym, z)
+            for k in range(gen.shape[0]):
+                extra.append(-ca.dot(az, ca.DM(gen[k, :, 0]) + mu * ca.DM(gen[k, :, 1])))
+                lb_extra.append(-np.inf)
+                ub_extra.append(-opt.margin)  # strictly positive: robust to solver tolerance
+                labels.append(f"nojam|{label}|cone{k}")
+                families.append("nojam")
+            extra.append(1.0 - ca.dot(v0, z))
+            lb_extra.append(-np.inf)
+            ub_extra.append(0.0)
+            labels.append(f"nojam|{label}|separation")
+            families.append("nojam")
+    g = ca.vertcat(rows, *extra, ca.trace(a_sym))
+    lbx = np.array([opt.epsilon_diag if i == j else -1.0 for i, j in L_INDEX] + [0.0] + [-np.inf] * (x.shape[0] - N_X))
+    ubx = np.array([1.0] * len(L_INDEX) + [opt.mu_max] + [np.inf] * (x.shape[0] - N_X))
+    lbg = np.concatenate([np.full(n, -np.inf), lb_extra, [1.0]])
+    ubg = np.concatenate([np.full(n, -opt.margin), ub_extra, [1.0]])
+    return NLP(x=x, f=-mu, g=g, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg, labels=tuple(labels),
+               families=tuple(families), n_rows=n, kappa=kappa, n_nojam=ns, v0=spec.v0,
+               nojam_gens=np.array([g for _, g in nojam]) if ns else None)

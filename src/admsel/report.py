@@ -17,9 +17,9 @@ import casadi as ca
 import numpy as np
 
 from admsel import __version__
-from admsel.conditions import RowBlock, build_rows, census, rows_numpy
+from admsel.conditions import RowBlock, build_rows, census, nojam_samples, rows_numpy
 from admsel.exact import check_all
-from admsel.nlp import build_nlp, l_to_a
+from admsel.nlp import MU, build_nlp, l_to_a, nojam_rows_numpy
 from admsel.solve import diagnose_infeasible, solve
 from admsel.spec import Spec, parse_spec
 
@@ -98,11 +98,18 @@ def constraint_summary(blocks: list[RowBlock], checks, a: np.ndarray, mu: float,
 
 
 def run_solve(spec: Spec, *, n_starts: int = 8, seed: int = 0,
-              ipopt_options: dict | None = None, exact_grid: dict | None = None) -> dict:
-    """Build, solve, re-check and report. Pure apart from timing; writes nothing."""
+              ipopt_options: dict | None = None, exact_grid: dict | None = None,
+              no_jam_grid: int | None = None) -> dict:
+    """Build, solve, re-check and report. Pure apart from timing; writes nothing.
+
+    ``no_jam_grid``: if given, add the sampled no-jam certificate of every two-point state on
+    that many values per variable; the guarantee is then for the rigid model (jams count) and
+    the exact check uses the rigid model on its (finer) grid.
+    """
     t0 = time.perf_counter()
     blocks, checks = build_rows(spec)
-    nlp = build_nlp(spec, blocks)
+    nojam = nojam_samples(spec, no_jam_grid) if no_jam_grid else None
+    nlp = build_nlp(spec, blocks, nojam)
     t_build = time.perf_counter() - t0
     geo_bad = [g for g in checks if g.kind == "no_force" and not g.ok]
     warnings = [f"state '{g.state}': contact {g.feature}: the nominal motion does not press it "
@@ -122,7 +129,7 @@ def run_solve(spec: Spec, *, n_starts: int = 8, seed: int = 0,
         "name": spec.name,
         "spec_file": spec.file,
         "spec_sha256": spec.sha256,
-        "model": "sliding",
+        "model": "rigid" if no_jam_grid else "sliding",
         "options": {k: getattr(spec.options, k) for k in spec.options.field_names()},
         "paper": paper_comparison(blocks),
         "starts": [{"index": s.index, "kind": s.kind, "status": s.status, "ipopt_status": s.ipopt_status,
@@ -135,12 +142,18 @@ def run_solve(spec: Spec, *, n_starts: int = 8, seed: int = 0,
     t_exact = 0.0
     if sol.x is not None:
         a = l_to_a(sol.x, nlp.kappa)
-        mu = float(sol.x[-1])
+        mu = float(sol.x[MU])
         t1 = time.perf_counter()
-        exact = check_all(spec, a, mu, **grid)
+        model = report["model"]
+        exact = check_all(spec, a, mu, **grid, model=model)
         t_exact = time.perf_counter() - t1
         passed = all(e.violations == 0 for e in exact)
-        if not passed:
+        if not passed and no_jam_grid:
+            # the no-jam condition is sampled: a jam between samples is a limitation, not a bug
+            status = "inaccurate"
+            warnings.append("the rigid-model check found jams or sticks between the no-jam samples; "
+                            "increase --no-jam-grid")
+        elif not passed:
             status = "error"  # a sound certificate cannot be violated: never report it as optimal
         best = next(s for s in sol.starts if s.x is sol.x)
         report.update({
@@ -150,7 +163,7 @@ def run_solve(spec: Spec, *, n_starts: int = 8, seed: int = 0,
             "eigenvalues": np.linalg.eigvalsh(a).tolist(),
             "active_bounds": _active_bounds(sol.x, spec.options.epsilon_diag, spec.options.mu_max),
             "constraints": constraint_summary(blocks, checks, a, mu, spec.options.margin),
-            "exact_check": {"model": "sliding", "grid": grid, "passed": passed,
+            "exact_check": {"model": model, "grid": grid, "passed": passed,
                             "samples": int(sum(e.samples for e in exact)),
                             "states": [e.as_dict() for e in exact]},
         })
@@ -169,6 +182,17 @@ def run_solve(spec: Spec, *, n_starts: int = 8, seed: int = 0,
         report["diagnosis"] = {"geometric": [f"{g.state}|{g.feature}" for g in geo_bad],
                                "families": ["geometric"]}
     report["constraints"]["census"] = {"as_solved": census(blocks, checks), "without_sub_boxes": no_sub}
+    if no_jam_grid:
+        report["no_jam"] = "sampled"
+        report["no_jam_grid"] = no_jam_grid
+        report["constraints"]["no_jam_samples"] = len(nojam)
+        if sol.x is not None:
+            nj_rows = nojam_rows_numpy(nlp, sol.x)
+            nj_labels = nlp.labels[nlp.n_rows:nlp.n_rows + len(nj_rows)]
+            report["constraints"]["no_jam_min_slack"] = float(-nj_rows.max())
+            report["constraints"]["no_jam_binding"] = [
+                lab for lab, r in zip(nj_labels, nj_rows) if -r <= spec.options.margin + BINDING_TOL
+                and not lab.endswith("separation")]
     report["status"] = status
     report["timing"] = {"build_s": t_build, "solver_build_s": sol.build_time_s,
                         "ipopt_s": sol.solver_time_s,
@@ -190,7 +214,7 @@ def error_report(spec: Spec, message: str) -> dict:
 def _active_bounds(x: np.ndarray, eps: float, mu_max: float) -> list[str]:
     names = ["L11", "L21", "L22", "L31", "L32", "L33"]
     out = [f"{names[k]} = epsilon_diag" for k in (0, 2, 5) if x[k] <= eps * (1 + 1e-6)]
-    if x[-1] >= mu_max * (1 - 1e-9):
+    if x[MU] >= mu_max * (1 - 1e-9):
         out.append("mu_M = mu_max")
     return out
 
@@ -259,8 +283,11 @@ def summary(report: dict, out_path: str) -> str:
     lines.append(f"rows       {c['total']} = {fam}  (+{cen['as_solved']['geometric_checks']} geometric checks;"
                  f" {cen['without_sub_boxes']['total']} without sub-boxes; paper: {p['rows']})")
     if "binding" in c:
-        b = c["binding"]
+        b = c["binding"] + c.get("no_jam_binding", [])
         lines.append(f"binding    {len(b)} row(s)" + (f": {b[0]}" + (" ..." if len(b) > 1 else "") if b else ""))
+    if "no_jam" in report:
+        lines.append(f"no-jam     {report['no_jam']}: a Farkas certificate at {c['no_jam_samples']} two-point "
+                     f"configurations ({report['no_jam_grid']} per variable); checked on the finer exact grid")
     at = p["at_paper_mu"]
     held = ("fails even at mu = 0" if p["largest_mu_satisfied"] is None
             else f"holds up to mu = {p['largest_mu_satisfied']:.4f}")

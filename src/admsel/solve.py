@@ -14,13 +14,14 @@ import casadi as ca
 import numpy as np
 
 from admsel.conditions import RowBlock, rows_numpy
-from admsel.nlp import NLP, L_INDEX, a_to_x, l_to_a
+from admsel.nlp import MU, NLP, L_INDEX, a_to_x, l_to_a, nojam_rows_numpy
 
 DEFAULT_IPOPT: dict[str, object] = {
     "tol": 1e-10,
     "acceptable_tol": 1e-8,
     "constr_viol_tol": 1e-10,
     "max_iter": 500,
+    "max_wall_time": 30.0,
     "mu_strategy": "adaptive",
     "linear_solver": "mumps",
     "print_level": 0,
@@ -34,6 +35,7 @@ _STATUS = {
     "Maximum_Iterations_Exceeded": "limit",
     "Maximum_CpuTime_Exceeded": "limit",
     "Maximum_WallTime_Exceeded": "limit",
+    "Maximum_WallTime_Exceeded_": "limit",
 }
 STATUSES = ("optimal", "inaccurate", "infeasible", "limit", "error")
 
@@ -101,12 +103,29 @@ def make_solver(nlp: NLP, ipopt: dict[str, object]) -> ca.Function:
     return ca.nlpsol("admsel", "ipopt", {"x": nlp.x, "f": nlp.f, "g": nlp.g}, opts)
 
 
+def _extend_start(nlp: NLP, x0: np.ndarray) -> np.ndarray:
+    """Append a no-jam certificate per sample, feasible at ``mu = 0``.
+
+    At mu = 0 the friction cone is spanned by ``wn1, wn2``; ``q = +-(wn1 x wn2)`` is orthogonal
+    to it, so ``z = A^-1 q`` scaled to ``v0 . z = 1`` satisfies every row of the certificate.
+    """
+    if not nlp.n_nojam:
+        return x0
+    a = l_to_a(x0, nlp.kappa)
+    v0 = np.array(nlp.v0)
+    q = np.cross(nlp.nojam_gens[:, 0, :, 0], nlp.nojam_gens[:, 2, :, 0])
+    z = np.linalg.solve(a, q.T).T
+    s = z @ v0
+    z = z / np.where(np.abs(s) > 1e-12, s, 1.0)[:, None]
+    return np.concatenate([x0, z.ravel()])
+
+
 def verify_point(blocks: list[RowBlock], x: np.ndarray, eps: float, kappa: float = 0.0) -> tuple[bool, float]:
     """Numpy re-check of a point: A SPD, trace 1, every certificate row < 0."""
     a = l_to_a(x, kappa)
     ok_pd = bool(np.all(np.linalg.eigvalsh(a) > 0)) and all(x[k] >= eps * (1 - 1e-9)
                                                           for k, (i, j) in enumerate(L_INDEX) if i == j)
-    rows = rows_numpy(blocks, a, float(x[-1]))
+    rows = rows_numpy(blocks, a, float(x[MU]))
     worst = float(rows.max()) if rows.size else -np.inf
     return bool(ok_pd and abs(np.trace(a) - 1.0) < 1e-8 and worst < 0.0), worst
 
@@ -122,6 +141,7 @@ def solve(nlp: NLP, blocks: list[RowBlock], *, n_starts: int = 8, seed: int = 0,
     t1 = time.perf_counter()
     for i, (kind, x0) in enumerate(start_points(n_starts, seed, kappa=nlp.kappa)):
         ts = time.perf_counter()
+        x0 = _extend_start(nlp, x0)
         try:
             res = solver(x0=x0, lbx=nlp.lbx, ubx=nlp.ubx, lbg=nlp.lbg, ubg=nlp.ubg)
             stats = solver.stats()
@@ -134,9 +154,11 @@ def solve(nlp: NLP, blocks: list[RowBlock], *, n_starts: int = 8, seed: int = 0,
             continue
         status = _STATUS.get(ipst, "error")
         ok, worst = verify_point(blocks, x, eps, nlp.kappa)
+        if ok and nlp.n_nojam:
+            ok = bool(nojam_rows_numpy(nlp, x).max() <= 0.0)
         if status == "optimal" and not ok:
             status = "inaccurate"
-        starts.append(Start(i, kind, status, ipst, float(x[-1]), iters,
+        starts.append(Start(i, kind, status, ipst, float(x[MU]), iters,
                             time.perf_counter() - ts, worst, ok, x))
     solver_time = time.perf_counter() - t1
     verified = [s for s in starts if s.verified]
@@ -180,11 +202,13 @@ def diagnose_infeasible(nlp: NLP, blocks: list[RowBlock], ipopt_options: dict[st
     xs = ca.vertcat(x, s)
     opts = {"ipopt": {**DEFAULT_IPOPT, **(ipopt_options or {})}, "print_time": False, "error_on_fail": False}
     solver = ca.nlpsol("admsel_diag", "ipopt", {"x": xs, "f": ca.sum1(s), "g": g}, opts)
-    lbx = np.concatenate([nlp.lbx[:-1], [0.0], np.zeros(ng)])
-    ubx = np.concatenate([nlp.ubx[:-1], [0.0], np.full(ng, np.inf)])
+    lbx = np.concatenate([nlp.lbx, np.zeros(ng)])
+    ubx = np.concatenate([nlp.ubx, np.full(ng, np.inf)])
+    lbx[MU] = ubx[MU] = 0.0
     best = None
     for _, x0 in start_points(4, 1, kappa=nlp.kappa):
-        res = solver(x0=np.concatenate([x0, np.ones(ng)]), lbx=lbx, ubx=ubx, lbg=nlp.lbg, ubg=nlp.ubg)
+        res = solver(x0=np.concatenate([_extend_start(nlp, x0), np.ones(ng)]), lbx=lbx, ubx=ubx,
+                     lbg=nlp.lbg, ubg=nlp.ubg)
         val = float(res["f"])
         if best is None or val < best[0]:
             best = (val, np.array(res["x"]).ravel())
