@@ -79,6 +79,24 @@ def build_parser() -> argparse.ArgumentParser:
                    help="also find by bisection the largest mu error-reducing on the grid (both models)")
     v.add_argument("-o", "--output", metavar="PATH", help="report path (default results/<name>.verify.json)")
     v.add_argument("--quiet", action="store_true", help="print nothing but errors")
+
+    b = sub.add_parser("bound", help="the largest mu any admittance can guarantee on a grid (exact conditions)",
+                       description="Maximise mu over admittances subject to the exact conditions at "
+                       "sampled configurations: an estimate from above of what any A can guarantee "
+                       "on that grid. The gap to `admsel solve` is the price of the sufficient conditions.")
+    b.add_argument("spec", help="problem spec (YAML)")
+    b.add_argument("--grid", type=_positive, default=11, metavar="N",
+                   help="values per variable of each state's box (default 11)")
+    b.add_argument("--policy", choices=("rigid", "sliding"), default="rigid",
+                   help="rigid (default): a jam counts as a failure; sliding: the paper's model")
+    b.add_argument("--no-jam-grid", type=_positive, default=5, metavar="N",
+                   help="no-jam samples per variable of each two-point state (rigid policy; default 5)")
+    b.add_argument("--starts", type=_positive, default=4, metavar="N", help="starts (default 4)")
+    b.add_argument("--seed", type=int, default=0, metavar="S")
+    b.add_argument("--set", type=_kv, action="append", default=[], metavar="KEY=VALUE", dest="set_",
+                   help="override a spec option, repeatable")
+    b.add_argument("-o", "--output", metavar="PATH", help="report path (default results/<name>.bound.json)")
+    b.add_argument("--quiet", action="store_true", help="print nothing but errors")
     return p
 
 
@@ -130,6 +148,31 @@ def _verify(args) -> int:
     return EXIT_OK if rep["passed"] else EXIT_NOT_OPTIMAL
 
 
+def _bound(args) -> int:
+    from admsel.bound import run_bound
+    from admsel.report import to_json, write_atomic
+    from admsel.spec import SpecError, load_spec
+
+    try:
+        spec = load_spec(args.spec, dict(kv.split("=", 1) for kv in args.set_))
+    except SpecError as err:
+        print(f"admsel: {err}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    out = Path(args.output) if args.output else Path("results") / f"{spec.name}.bound.json"
+    rep = run_bound(spec, grid=args.grid, policy=args.policy, no_jam_grid=args.no_jam_grid,
+                    n_starts=args.starts, seed=args.seed)
+    write_atomic(out, to_json(rep))
+    if not args.quiet:
+        mb = "none" if rep["mu_bound"] is None else f"{rep['mu_bound']:.6f}"
+        ms = "none" if rep["mu_bound_sliding"] is None else f"{rep['mu_bound_sliding']:.6f}"
+        print(f"admsel bound  {rep['name']}  policy {rep['policy']}  grid {rep['grid']} per variable "
+              f"({rep['rows']} rows, {rep['no_jam_samples']} no-jam samples)")
+        print(f"mu_bound   {mb} ({rep['status']}); sliding policy {ms}")
+        print(f"note       {rep['note']}")
+        print(f"report     {out}")
+    return EXIT_OK if rep["status"] == "optimal" else EXIT_NOT_OPTIMAL
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``admsel`` console script."""
     args = build_parser().parse_args(argv)
@@ -138,6 +181,8 @@ def main(argv: list[str] | None = None) -> int:
             return _solve(args)
         if args.command == "verify":
             return _verify(args)
+        if args.command == "bound":
+            return _bound(args)
     except KeyboardInterrupt:
         print("admsel: interrupted", file=sys.stderr)
         return 130

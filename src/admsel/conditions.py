@@ -454,3 +454,78 @@ def nojam_samples(spec: Spec, n: int = 11) -> list[tuple[str, np.ndarray]]:
                             for wn, wt in ((wn1, wt1), (wn2, wt2)) for s in (1.0, -1.0)])
             out.append((f"{st.name}|theta={np.degrees(th):.4f},delta=({a:.4f},{b:.4f})", gen))
     return out
+
+
+def sampled_rows(spec: Spec, n: int = 21) -> list[RowBlock]:
+    """The exact conditions at grid configurations, as rows in the same form as the certificates.
+
+    At a fixed configuration F1p, D and the sliding test are affine in mu and F2p, det(M) are
+    bilinear in (mu1, mu2), so their values at the friction extremes are exact for the whole
+    friction interval. On a grid of ``n`` values per variable of each state's box these rows are
+    *necessary* for error reduction at those configurations: any A that satisfies the sufficient
+    conditions satisfies them, and the largest mu they allow is an upper bound (for that grid) on
+    what any admittance can guarantee (``admsel bound``).
+    """
+    v0 = np.array(spec.v0)
+    feats = spec.features()
+    blocks: list[RowBlock] = []
+    for st in spec.states:
+        if len(st.contacts) == 1:
+            con = spec.contact(st, st.contacts[0])
+            d, t = np.meshgrid(np.linspace(*st.contacts[0].delta, n), np.linspace(*st.theta, n), indexing="ij")
+            f0, g0, s0, nv, _ = _one_point_forms(con, t, d, 0.0, v0, feats)
+            f1, g1, s1, _, _ = _one_point_forms(con, t, d, 1.0, v0, feats)
+            fam = "prop1" if con.kind == "e-v" else "prop2"
+            parts = [(fam, f0, f1, True), ("cond8", -g0, -g1, False)]
+            if spec.options.sliding_consistency and np.max(np.abs(nv)) > 1e-12:
+                parts.append(("slide", s0, s1, False))
+            for family, c0, c1, per_feature in parts:
+                rows, labs = [], []
+                cols = range(len(spec.feature_points)) if per_feature else [None]
+                for k in cols:
+                    a0 = c0[..., k, :] if k is not None else c0
+                    a1 = c1[..., k, :] if k is not None else c1
+                    nm = spec.feature_points[k] if k is not None else "-"
+                    if family == fam and np.max(np.abs(nv)) <= 1e-12:
+                        continue  # degenerate contact: v = v0, only (8) and the geometric check
+                    for mu_tag, lin_part in (("mu=0", None), ("mu=M", a1 - a0)):
+                        if family == "cond8" and mu_tag == "mu=0":
+                            continue
+                        z = np.zeros(a0.shape[:-1] + (K,))
+                        z[..., _SL_A] = a0
+                        if lin_part is not None:
+                            z[..., _SL_MUA] = lin_part
+                        rows.append(z.reshape(-1, K))
+                        labs += [f"{family}|{st.name}|{nm}|sample{i}|{mu_tag}" for i in range(d.size)]
+                if rows:
+                    blocks.append(_block(family, st.name, rows, labs))
+        else:
+            c1, c2 = (spec.contact(st, c) for c in st.contacts)
+            kinds = [c.kind for c in st.contacts]
+            axes = [np.linspace(*st.theta, n) if "v-e" in kinds else np.array([np.mean(st.theta)])]
+            axes += [np.linspace(*c.delta, n) if c.kind == "e-v" else np.array([np.mean(c.delta)])
+                     for c in st.contacts]
+            th, d1, d2 = np.meshgrid(*axes, indexing="ij")
+            f = {(m1, m2): _two_point_forms(c1, c2, th, d1, d2, m1, m2, v0)
+                 for m1, m2 in product((0.0, 1.0), repeat=2)}
+            fam = "prop3" if sorted(kinds) == ["e-v", "v-e"] else ("prop4" if kinds[0] == "e-v" else "prop5")
+            for which, family, sign in ((0, fam, -st.rotation), (1, "cond8", -1.0)):
+                g = {k: v[which] for k, v in f.items()}
+                corners = {"mu=(0,0)": (g[0, 0], None, None), "mu=(M,0)": (g[0, 0], g[1, 0] - g[0, 0], None),
+                           "mu=(0,M)": (g[0, 0], g[0, 1] - g[0, 0], None),
+                           "mu=(M,M)": (g[0, 0], g[1, 0] + g[0, 1] - 2 * g[0, 0],
+                                        g[1, 1] - g[1, 0] - g[0, 1] + g[0, 0])}
+                rows, labs = [], []
+                for tag, (q0, q1, q2) in corners.items():
+                    if family == "cond8" and tag == "mu=(0,0)":
+                        continue
+                    z = np.zeros(q0.shape[:-1] + (K,))
+                    z[..., _SL_AA] = sign * q0
+                    if q1 is not None:
+                        z[..., _SL_MUAA] = sign * q1
+                    if q2 is not None:
+                        z[..., _SL_MU2AA] = sign * q2
+                    rows.append(z.reshape(-1, K))
+                    labs += [f"{family}|{st.name}|-|sample{i}|{tag}" for i in range(th.size)]
+                blocks.append(_block(family, st.name, rows, labs))
+    return blocks

@@ -131,15 +131,17 @@ def verify_point(blocks: list[RowBlock], x: np.ndarray, eps: float, kappa: float
 
 
 def solve(nlp: NLP, blocks: list[RowBlock], *, n_starts: int = 8, seed: int = 0,
-          ipopt_options: dict[str, object] | None = None, eps: float = 1e-3) -> Solution:
-    """Run every start and keep the best verified one."""
+          ipopt_options: dict[str, object] | None = None, eps: float = 1e-3,
+          extra_starts: list[np.ndarray] | None = None) -> Solution:
+    """Run every start (``extra_starts`` first, e.g. a warm start) and keep the best verified one."""
     ipopt = {**DEFAULT_IPOPT, **(ipopt_options or {})}
     t0 = time.perf_counter()
     solver = make_solver(nlp, ipopt)
     build = time.perf_counter() - t0
     starts: list[Start] = []
     t1 = time.perf_counter()
-    for i, (kind, x0) in enumerate(start_points(n_starts, seed, kappa=nlp.kappa)):
+    pts = [("warm", x) for x in (extra_starts or [])] + start_points(n_starts, seed, kappa=nlp.kappa)
+    for i, (kind, x0) in enumerate(pts):
         ts = time.perf_counter()
         x0 = _extend_start(nlp, x0)
         try:
