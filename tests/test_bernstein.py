@@ -29,7 +29,8 @@ def test_trig_axis_bounds_the_arc(box):
 
         def f(t):
             c, s = np.cos(t), np.sin(t)
-            return k[0] + k[1] * c + k[2] * s + k[3] * np.cos(2 * t) + k[4] * np.sin(2 * t) + k[5] * c**3 + k[6] * s * c * c
+            return (k[0] + k[1] * c + k[2] * s + k[3] * np.cos(2 * t) + k[4] * np.sin(2 * t)
+                    + k[5] * c**3 + k[6] * s * c * c)
 
         b = bz.certificate(f(ax.nodes()), [ax])
         assert f(th).max() <= b.max() + 1e-9
@@ -44,7 +45,8 @@ def test_literal_corner_forms_are_reproduced():
     d, t = np.meshgrid(axes[0].nodes(), axes[1].nodes(), indexing="ij")
     for _ in range(20):
         k = rng.normal(size=6)
-        vals = k[0] + k[1] * d + (k[2] + k[3] * d) * np.cos(t) + (k[4] + k[5] * d) * np.sin(t)
+        vals = (k[0] + k[1] * d + (k[2] + k[3] * d) * np.cos(t)
+                + (k[4] + k[5] * d) * np.sin(t))
         b = bz.certificate(vals, axes)
         c_lo, c_hi, s_lo, s_hi = axes[1].cos_sin_box()
         corners = [k[0] + k[1] * dd + (k[2] + k[3] * dd) * cc + (k[4] + k[5] * dd) * ss

@@ -209,7 +209,7 @@ def _one_point(spec: Spec, state: StateSpec, family: str, deg_f1, deg_den, deg_s
     checks: list[GeometricCheck] = []
 
     for tag, (tb, dbs) in _sub_axes(state, lambda tb, dbs: (tb, dbs)):
-        def axes_for(deg):
+        def axes_for(deg, tb=tb, dbs=dbs):
             return [bz.PolyAxis(*dbs[0], deg[0]), bz.TrigAxis(*tb, deg[1])]
 
         ax_f = axes_for(deg_f1)

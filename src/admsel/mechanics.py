@@ -110,6 +110,17 @@ def f1p_denominator(a: np.ndarray, wn: np.ndarray, wt: np.ndarray, mu) -> np.nda
     return _quad(wn, a, wn + mu[..., None] * wt)
 
 
+def _f2p_terms(a, v0, wn, wt, mu):
+    """``M = Wn^T A W``, ``det(M)``, ``wn_i . v0`` and ``a3 . w_i`` for two contacts."""
+    mu = np.asarray(mu, float)
+    w = wn + mu[..., None] * wt
+    m = np.einsum("...ik,kl,...jl->...ij", wn, a, w)
+    nv = np.einsum("...ik,k->...i", wn, v0)
+    aw = np.einsum("k,...jk->...j", a[:, 2], w)
+    det = m[..., 0, 0] * m[..., 1, 1] - m[..., 0, 1] * m[..., 1, 0]
+    return m, det, nv, aw
+
+
 def f2p(a: np.ndarray, v0: np.ndarray, wn: np.ndarray, wt: np.ndarray, mu: np.ndarray) -> np.ndarray:
     """Two-point error-reduction function, derived from eq. (11) (``F2p = det(M) * omega``).
 
@@ -128,20 +139,9 @@ def f2p(a: np.ndarray, v0: np.ndarray, wn: np.ndarray, wt: np.ndarray, mu: np.nd
         wn, wt: (..., 2, 3) unit wrenches of the two contacts (friction sign applied).
         mu: (..., 2) friction coefficients.
     """
-    mu = np.asarray(mu, float)
-    w = wn + mu[..., None] * wt
-    m = np.einsum("...ik,kl,...jl->...ij", wn, a, w)
-    a3 = a[:, 2]
-    nv = np.einsum("...ik,k->...i", wn, v0)
-    aw = np.einsum("k,...jk->...j", a3, w)
-    det = m[..., 0, 0] * m[..., 1, 1] - m[..., 0, 1] * m[..., 1, 0]
-    return (
-        det * v0[2]
-        - nv[..., 0] * aw[..., 0] * m[..., 1, 1]
-        + nv[..., 1] * aw[..., 0] * m[..., 0, 1]
-        + nv[..., 0] * aw[..., 1] * m[..., 1, 0]
-        - nv[..., 1] * aw[..., 1] * m[..., 0, 0]
-    )
+    m, det, nv, aw = _f2p_terms(a, v0, wn, wt, mu)
+    return (det * v0[2] - nv[..., 0] * aw[..., 0] * m[..., 1, 1] + nv[..., 1] * aw[..., 0] * m[..., 0, 1]
+            + nv[..., 0] * aw[..., 1] * m[..., 1, 0] - nv[..., 1] * aw[..., 1] * m[..., 0, 0])
 
 
 def f2p_printed_eq13(a: np.ndarray, v0: np.ndarray, wn: np.ndarray, wt: np.ndarray, mu) -> np.ndarray:
@@ -150,20 +150,9 @@ def f2p_printed_eq13(a: np.ndarray, v0: np.ndarray, wn: np.ndarray, wt: np.ndarr
     The printed cross terms use ``wn1^T A w2`` where ``wn2^T A w1`` belongs and vice versa.
     It agrees with :func:`f2p` when ``mu = 0`` (then M is symmetric) and not otherwise.
     """
-    mu = np.asarray(mu, float)
-    w = wn + mu[..., None] * wt
-    m = np.einsum("...ik,kl,...jl->...ij", wn, a, w)
-    a3 = a[:, 2]
-    nv = np.einsum("...ik,k->...i", wn, v0)
-    aw = np.einsum("k,...jk->...j", a3, w)
-    det = m[..., 0, 0] * m[..., 1, 1] - m[..., 0, 1] * m[..., 1, 0]
-    return (
-        det * v0[2]
-        - nv[..., 0] * aw[..., 0] * m[..., 1, 1]
-        + nv[..., 0] * aw[..., 1] * m[..., 0, 1]
-        + nv[..., 1] * aw[..., 0] * m[..., 1, 0]
-        - nv[..., 1] * aw[..., 1] * m[..., 0, 0]
-    )
+    m, det, nv, aw = _f2p_terms(a, v0, wn, wt, mu)
+    return (det * v0[2] - nv[..., 0] * aw[..., 0] * m[..., 1, 1] + nv[..., 0] * aw[..., 1] * m[..., 0, 1]
+            + nv[..., 1] * aw[..., 0] * m[..., 1, 0] - nv[..., 1] * aw[..., 1] * m[..., 0, 0])
 
 
 def sliding_consistent(

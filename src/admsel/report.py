@@ -299,7 +299,8 @@ def summary(report: dict, out_path: str) -> str:
         lines.append(f"exact      {'passed' if e['passed'] else 'FAILED'}: eq. (7) sampled at {e['samples']} points,"
                      f" worst margin {worst['worst_margin']:+.2e} ({worst['state']})")
     t = report["timing"]
-    lines.append(f"time       build {t['build_s']:.2f} s, IPOPT {t['ipopt_s']:.2f} s for {len(report['starts'])} starts,"
+    n_st = len(report["starts"])
+    lines.append(f"time       build {t['build_s']:.2f} s, IPOPT {t['ipopt_s']:.2f} s for {n_st} starts,"
                  f" exact check {t['exact_check_s']:.2f} s")
     if "diagnosis" in report:
         d = report["diagnosis"]

@@ -56,7 +56,8 @@ def load_matrix(path: str) -> np.ndarray:
     return a
 
 
-def load_target(arg: str, spec_path: str | None, a_path: str | None, mu: float | None) -> tuple[Spec, np.ndarray, float]:
+def load_target(arg: str, spec_path: str | None, a_path: str | None,
+                mu: float | None) -> tuple[Spec, np.ndarray, float]:
     """Resolve ``(spec, A, mu_M)`` from the command line."""
     if arg.endswith(".json"):
         try:
