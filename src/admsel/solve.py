@@ -171,7 +171,10 @@ def solve(nlp: NLP, blocks: list[RowBlock], *, n_starts: int = 8, seed: int = 0,
             status = "error"
         return Solution(status, None, starts, ipopt, build, solver_time)
     # best verified point; ties broken by start order (deterministic)
-    best = max(verified, key=lambda s: (round(s.mu_M, 9), -s.index))
+    # the largest verified mu; among starts within 1e-7 of it an optimal one, then the first
+    top = max(s.mu_M for s in verified)
+    near = [s for s in verified if s.mu_M >= top - 1e-7 * max(1.0, abs(top))]
+    best = next((s for s in near if s.status == "optimal"), near[0])
     status = best.status if best.status in ("optimal", "limit") else "inaccurate"
     return Solution(status, best.x, starts, ipopt, build, solver_time)
 
