@@ -54,11 +54,12 @@ def run_bound(spec: Spec, *, grid: int = 11, policy: str = "rigid", no_jam_grid:
         "status": sol.status,
         "mu_bound": float(sol.x[MU]) if sol.x is not None else None,
         "mu_bound_sliding": float(sliding.x[MU]) if sliding.x is not None else None,
-        "A": l_to_a(sol.x).tolist() if sol.x is not None else None,
+        "A": l_to_a(sol.x, spec.options.min_eigenvalue).tolist() if sol.x is not None else None,
         "starts": [{"index": s.index, "kind": s.kind, "status": s.status, "mu_M": s.mu_M,
                     "verified": s.verified} for s in sol.starts],
         "note": ("an estimate from above of the largest mu that any admittance can guarantee on this "
-                 "grid (exact conditions at sampled configurations; local optimisation, multistart)"),
+                 "grid (exact conditions at sampled configurations), if the multistart finds the global "
+                 "optimum; IPOPT is a local solver, so a start can miss it and report a lower value"),
         "versions": {"admsel": __version__},
         "timing": {"total_s": time.perf_counter() - t0},
     }

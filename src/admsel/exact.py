@@ -10,7 +10,9 @@ is solved (all vectorised, no Python loop per sample):
   sliding direction;
 * ``stick``: the contact point does not slide (``wn.v = wt.v = 0``), force inside the cone;
 * two-point states combine these per contact; both sticking is a **jam** (``v = 0``), consistent
-  iff ``u = -A^-1 v0`` lies in the composite friction cone of the two contacts.
+  iff ``u = -A^-1 v0`` lies in the composite friction cone of the two contacts. (One contact
+  sticking while the other slides also forces ``v = 0``: three independent constraints on a
+  3-vector; it is a jam with one force on its cone edge, and counted as a jam.)
 
 Models:
 
@@ -57,7 +59,8 @@ class StateCheck:
 
     def as_dict(self) -> dict:
         return {"state": self.state, "samples": self.samples, "violations": self.violations,
-                "worst_margin": self.worst_margin, "worst_at": self.worst_at,
+                "worst_margin": self.worst_margin if np.isfinite(self.worst_margin) else None,
+                "worst_at": self.worst_at,
                 "no_sliding_solution": self.no_sliding_solution, "ambiguous": self.ambiguous,
                 "other_sign": self.other_sign, "failures": self.failures,
                 "first_violation": self.first_violation}
@@ -192,7 +195,10 @@ def two_point_modes(a, v0, wn1, wt1, wn2, wt2, mu1, mu2, sliding_only: bool = Fa
     for name, ok, v in one_point_modes(a, v0, wn1, wt1, mu1):
         if name != "free":
             out.append((f"{name}/free", ok & (_bdot(wn2, v) >= -_TOL), v))
-    out += _contact_modes(a, v0, ((wn1, wt1, mu1), (wn2, wt2, mu2)), ("slide+", "slide-", "stick"))
+    # one contact sticking while both stay in contact imposes three independent constraints on v,
+    # so v = 0: that is a jam (with the sliding contact's force on its cone edge), which the jam
+    # test covers; it is not listed as a separate mode
+    out += _contact_modes(a, v0, ((wn1, wt1, mu1), (wn2, wt2, mu2)), ("slide+", "slide-"))
     out.append(("stick/stick", _jam(a, v0, wn1, wt1, wn2, wt2, mu1, mu2), np.zeros_like(v0b)))
     return out
 

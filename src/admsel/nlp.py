@@ -23,6 +23,7 @@ from admsel.conditions import RowBlock, monomials, sym_vec
 from admsel.spec import Spec
 
 L_INDEX = ((0, 0), (1, 0), (1, 1), (2, 0), (2, 1), (2, 2))
+Z_MAX = 10.0  # bound on each entry of a no-jam certificate z (with v0 . z >= 1: a scale for the margin)
 N_X = len(L_INDEX) + 1
 MU = N_X - 1  # index of mu_M in x; no-jam variables (u, y) follow it
 
@@ -100,7 +101,10 @@ def build_nlp(spec: Spec, blocks: list[RowBlock], nojam: list | None = None) -> 
             with mu), i.e. the configuration cannot jam. Written without ``A^-1``: by Farkas'
             lemma ``A G lambda = -v0, lambda >= 0`` (a jam: ``v = v0 + A w = 0`` with ``w`` in the
             cone of the generators G) has no solution iff some ``z`` has ``(A z) . g_k >= 0`` for
-            every generator and ``v0 . z > 0``; one ``z`` per sample, ``v0 . z >= 1``.
+            every generator and ``v0 . z > 0``; one ``z`` per sample, ``v0 . z >= 1``,
+            ``|z_i| <= Z_MAX`` and ``(A z) . g_k >= margin``: with z bounded, the margin is a
+            relative one (``u`` is kept a finite angle away from the cone), robust to the
+            solver's tolerance even when A is nearly singular.
     """
     nojam = nojam or []
     ns = len(nojam)
@@ -135,8 +139,8 @@ def build_nlp(spec: Spec, blocks: list[RowBlock], nojam: list | None = None) -> 
             labels.append(f"nojam|{label}|separation")
             families.append("nojam")
     g = ca.vertcat(rows, *extra, ca.trace(a_sym))
-    lbx = np.array([opt.epsilon_diag if i == j else -1.0 for i, j in L_INDEX] + [0.0] + [-np.inf] * (x.shape[0] - N_X))
-    ubx = np.array([1.0] * len(L_INDEX) + [opt.mu_max] + [np.inf] * (x.shape[0] - N_X))
+    lbx = np.array([opt.epsilon_diag if i == j else -1.0 for i, j in L_INDEX] + [0.0] + [-Z_MAX] * (x.shape[0] - N_X))
+    ubx = np.array([1.0] * len(L_INDEX) + [opt.mu_max] + [Z_MAX] * (x.shape[0] - N_X))
     lbg = np.concatenate([np.full(n, -np.inf), lb_extra, [1.0]])
     ubg = np.concatenate([np.full(n, -opt.margin), ub_extra, [1.0]])
     return NLP(x=x, f=-mu, g=g, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg, labels=tuple(labels),

@@ -14,7 +14,7 @@ import casadi as ca
 import numpy as np
 
 from admsel.conditions import RowBlock, rows_numpy
-from admsel.nlp import MU, NLP, L_INDEX, a_to_x, l_to_a, nojam_rows_numpy
+from admsel.nlp import MU, NLP, L_INDEX, Z_MAX, a_to_x, l_to_a, nojam_rows_numpy
 
 DEFAULT_IPOPT: dict[str, object] = {
     "tol": 1e-10,
@@ -117,7 +117,7 @@ def _extend_start(nlp: NLP, x0: np.ndarray) -> np.ndarray:
     z = np.linalg.solve(a, q.T).T
     s = z @ v0
     z = z / np.where(np.abs(s) > 1e-12, s, 1.0)[:, None]
-    return np.concatenate([x0, z.ravel()])
+    return np.concatenate([x0, np.clip(z, -Z_MAX, Z_MAX).ravel()])
 
 
 def verify_point(blocks: list[RowBlock], x: np.ndarray, eps: float, kappa: float = 0.0) -> tuple[bool, float]:

@@ -43,6 +43,11 @@ def load_matrix(path: str) -> np.ndarray:
         if "A" not in doc:
             raise SpecError(path, "A", "is missing", "a 3x3 matrix")
         doc = doc["A"]
+    return check_matrix(doc, path)
+
+
+def check_matrix(doc, path: str) -> np.ndarray:
+    """Validate a 3x3 symmetric positive definite matrix (``SpecError`` naming ``path`` and ``A``)."""
     try:
         a = np.array(doc, dtype=float)
     except (TypeError, ValueError):
@@ -64,20 +69,35 @@ def load_target(arg: str, spec_path: str | None, a_path: str | None,
             rep = json.loads(Path(arg).read_text())
         except (OSError, ValueError) as err:
             raise SpecError(arg, "", f"cannot be read as a report ({type(err).__name__})") from None
-        if not isinstance(rep, dict) or "spec_file" not in rep:
-            raise SpecError(arg, "spec_file", "is missing", "an admsel solve report")
-        spec = load_spec(spec_path or rep["spec_file"])
-        a = load_matrix(a_path) if a_path else (np.array(rep["A"], float) if rep.get("A") is not None else None)
-        if a is None:
+        if not isinstance(rep, dict) or not isinstance(rep.get("spec_file"), str):
+            raise SpecError(arg, "spec_file", "is missing or not a path", "an admsel solve report")
+        spec = load_spec(spec_path or _find_spec(rep["spec_file"], arg))
+        if not spec_path and rep.get("spec_sha256") not in (None, spec.sha256):
+            raise SpecError(arg, "spec_sha256", f"does not match {spec.file} (the spec changed since the solve)",
+                            "the spec the report was solved from, or --spec SPEC")
+        if a_path:
+            a = load_matrix(a_path)
+        elif rep.get("A") is None:
             raise SpecError(arg, "A", "is empty (the solve found no admittance)", "a report with an A, or --A FILE")
+        else:
+            a = check_matrix(rep["A"], arg)
         mu_v = mu if mu is not None else rep.get("mu_M")
-        if mu_v is None:
-            raise SpecError(arg, "mu_M", "is empty", "a report with mu_M, or --mu")
+        if isinstance(mu_v, bool) or not isinstance(mu_v, (int, float)) or not 0 <= mu_v < 1e6:
+            raise SpecError(arg, "mu_M", f"is {mu_v!r}", "a number in [0, 1e6), or --mu")
         return spec, a, float(mu_v)
     spec = load_spec(spec_path or arg)
     if a_path is None or mu is None:
         raise SpecError(arg, "", "is a spec: --A FILE and --mu MU are needed", "a report, or a spec with --A and --mu")
     return spec, load_matrix(a_path), float(mu)
+
+
+def _find_spec(path: str, report: str) -> str:
+    """The report's spec path as written, else relative to the report's folder or its parent."""
+    for base in (Path("."), Path(report).parent, Path(report).parent.parent):
+        cand = base / path
+        if cand.exists():
+            return str(cand)
+    return path
 
 
 def largest_mu(spec: Spec, a: np.ndarray, grid: tuple[int, int, int], model: str,
@@ -118,6 +138,7 @@ def run_verify(spec: Spec, a: np.ndarray, mu: float, model: str, grid: tuple[int
         "grid": {"n_theta": grid[0], "n_delta": grid[1], "n_mu": grid[2]},
         "samples": int(sum(s.samples for s in states)),
         "passed": all(s.violations == 0 for s in states),
+        "not_judged": int(sum(s.no_sliding_solution for s in states)),
         "states": [s.as_dict() for s in states],
         "versions": {"admsel": __version__},
     }
@@ -139,7 +160,8 @@ def summary(rep: dict, out_path: str) -> str:
     """A short table for the terminal."""
     lines = [f"admsel verify  {rep['name']}  model {rep['model']}  mu_M = {rep['mu_M']:.6g}  "
              f"grid {rep['grid']['n_theta']}x{rep['grid']['n_delta']}x{rep['grid']['n_mu']}"]
-    lines.append(f"{'state':<22} {'samples':>8} {'violations':>10} {'worst margin':>13}  failures / first violation")
+    lines.append(f"{'state':<22} {'samples':>8} {'violations':>10} {'not judged':>10} {'worst margin':>13}"
+                 "  failures / first violation")
     for s in rep["states"]:
         fails = ", ".join(f"{k} {v}" for k, v in s["failures"].items())
         fv = s["first_violation"]
@@ -149,10 +171,14 @@ def summary(rep: dict, out_path: str) -> str:
                      f" ({', '.join(fv['modes'])})")
             if fv.get("features"):
                 where += f" features {','.join(fv['features'])}"
-        wm = "n/a" if s["worst_margin"] != s["worst_margin"] else f"{s['worst_margin']:+.3e}"
-        lines.append(f"{s['state']:<22} {s['samples']:>8} {s['violations']:>10} {wm:>13}  {fails}{where}")
+        wm = "n/a" if s["worst_margin"] is None else f"{s['worst_margin']:+.3e}"
+        lines.append(f"{s['state']:<22} {s['samples']:>8} {s['violations']:>10} {s['no_sliding_solution']:>10} "
+                     f"{wm:>13}  {fails}{where}")
+    unjudged = sum(s["no_sliding_solution"] for s in rep["states"])
+    note = f", {unjudged} not judged (no {'sliding ' if rep['model'] == 'sliding' else ''}solution there)" \
+        if unjudged else ""
     lines.append(f"result     {'PASSED' if rep['passed'] else 'FAILED'}: {rep['samples']} samples, "
-                 f"{sum(s['violations'] for s in rep['states'])} violating")
+                 f"{sum(s['violations'] for s in rep['states'])} violating{note}")
     if "largest_mu" in rep:
         lm = rep["largest_mu"]
         fmt = {k: ("fails at 0" if v is None else f"{v:.4f}") for k, v in lm.items()}
