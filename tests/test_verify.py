@@ -133,3 +133,35 @@ def test_verify_entry_point(tmp_path):
                          capture_output=True, text=True)
     assert res.returncode == 1 and res.stdout == ""  # our optimum jams under the rigid model
     assert json.loads((tmp_path / "v.json").read_text())["model"] == "rigid"
+
+
+@pytest.mark.parametrize("field,value,msg", [
+    ("A", [[1, 0, 0], [0, -1, 0], [0, 0, 1]], "positive definite"),
+    ("A", [[1, 0], [0, 1]], "shape"),
+    ("mu_M", -1.0, "mu_M"),
+    ("mu_M", "abc", "mu_M"),
+    ("spec_file", 5, "spec_file"),
+    ("spec_sha256", "0" * 64, "spec changed"),
+])
+def test_cli_verify_checks_the_report(field, value, msg, tmp_path, capsys):
+    rep = json.loads((ROOT / "results" / "peg.json").read_text())
+    rep["spec_file"] = str(PEG)
+    rep[field] = value
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps(rep))
+    assert main(["verify", str(bad), "-o", str(tmp_path / "v.json")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and msg in err and str(bad) in err
+    assert not (tmp_path / "v.json").exists()
+
+
+def test_cli_verify_from_another_folder_and_states_without_judged_samples(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)  # the report's spec_file is relative to the repository
+    a_file = tmp_path / "a.json"
+    a_file.write_text("[[1, 0, 0], [0, 1, 0], [0, 0, 1]]")
+    assert main(["verify", str(ROOT / "results" / "peg.json"), "--model", "sliding", "--grid", "5,5,3",
+                 "--quiet", "-o", "v.json"]) == 0
+    assert main(["verify", str(PEG), "--A", str(a_file), "--mu", "0", "--grid", "5,5,3", "--quiet",
+                 "-o", "w.json"]) in (0, 1)
+    rep = json.loads((tmp_path / "w.json").read_text())  # no NaN: strict JSON
+    assert all(s["worst_margin"] is None or s["worst_margin"] == s["worst_margin"] for s in rep["states"])
