@@ -71,3 +71,18 @@ def test_iteration_limit_is_not_optimal(tmp_path, starts):
     rep = json.loads(out.read_text())
     assert rep["status"] == "limit"
     assert all(s["status"] != "optimal" for s in rep["starts"])
+
+
+def test_state_that_can_never_hold_is_bad_input(tmp_path, capsys):
+    """Two parallel walls: omega = 0 for every A (instantaneous centre at infinity)."""
+    doc = yaml.safe_load(PEG.read_text())
+    doc["contact_states"] = [{
+        "name": "parallel", "type": "e-v,e-v", "theta_deg": [1.0, 2.0], "slide": [0.0, -1.0], "rotation": "cw",
+        "contacts": [{"part_edge": ["B3", "B4"], "fixture_vertex": "LC", "delta": [0.5, 1.0]},
+                     {"part_edge": ["B1", "B2"], "fixture_vertex": "RC", "delta": [2.0, 2.5]}]}]
+    spec = tmp_path / "par.yaml"
+    spec.write_text(yaml.safe_dump(doc))
+    out = tmp_path / "r.json"
+    assert cli.main(["solve", str(spec), "-o", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "identically zero" in err and not out.exists()

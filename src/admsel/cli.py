@@ -101,6 +101,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _solve(args) -> int:
+    from admsel.conditions import ConditionError
     from admsel.report import error_report, run_solve, summary, to_json, write_atomic
     from admsel.solve import parse_ipopt_options
     from admsel.spec import SpecError, load_spec
@@ -116,6 +117,9 @@ def _solve(args) -> int:
     try:
         report = run_solve(spec, n_starts=args.starts, seed=args.seed, ipopt_options=ipopt,
                            no_jam_grid=args.no_jam_grid if args.no_jam else None)
+    except ConditionError as err:  # a state whose conditions can never hold: the spec's problem
+        print(f"admsel: {spec.file}: {err}", file=sys.stderr)
+        return EXIT_BAD_INPUT
     except Exception as err:  # a CasADi/IPOPT failure: say so, write a report that says so
         msg = str(err).splitlines()[0] if str(err) else type(err).__name__
         write_atomic(out, to_json(error_report(spec, f"{type(err).__name__}: {msg}")))
