@@ -8,6 +8,7 @@ line on stderr, nothing written).
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
 
@@ -97,6 +98,20 @@ def build_parser() -> argparse.ArgumentParser:
                    help="override a spec option, repeatable")
     b.add_argument("-o", "--output", metavar="PATH", help="report path (default results/<name>.bound.json)")
     b.add_argument("--quiet", action="store_true", help="print nothing but errors")
+
+    w = sub.add_parser("sweep", help="solve the max-mu_M problem over a grid of theta_M values (resumable)",
+                       description="Solve every point of a theta_M grid (each an independent "
+                       "deterministic multistart), in worker processes, appending each finished point "
+                       "to a journal; started again, a sweep skips the journaled points. Writes "
+                       "results/<name>.sweep.json and .csv.")
+    w.add_argument("spec", help="problem spec (YAML); a generator spec regenerates its boxes per point")
+    w.add_argument("--theta-max", required=True, metavar="START:STOP:N", help="theta_M grid in degrees")
+    w.add_argument("--workers", type=_positive, default=os.cpu_count() or 1, metavar="K",
+                   help="worker processes (default: the number of cores)")
+    w.add_argument("--starts", type=_positive, default=8, metavar="N", help="starts per point (default 8)")
+    w.add_argument("--seed", type=int, default=0, metavar="S")
+    w.add_argument("-o", "--output", metavar="PATH", help="sweep JSON (default results/<name>.sweep.json)")
+    w.add_argument("--quiet", action="store_true", help="print nothing but errors")
     return p
 
 
@@ -177,6 +192,40 @@ def _bound(args) -> int:
     return EXIT_OK if rep["status"] == "optimal" else EXIT_NOT_OPTIMAL
 
 
+def _sweep(args) -> int:
+    from admsel.spec import SpecError, load_document
+    from admsel.sweep import run_sweep
+
+    try:
+        from admsel.sweep import parse_range, point_document
+
+        thetas = parse_range(args.theta_max, "--theta-max")
+        base, file, _ = load_document(args.spec)
+        name = base.get("name") if isinstance(base, dict) and isinstance(base.get("name"), str) else "sweep"
+        for th in thetas:
+            point_document(base, file, th) if isinstance(base, dict) else None
+    except (SpecError, ValueError) as err:
+        print(f"admsel: {err}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    out = Path(args.output) if args.output else Path("results") / f"{name}.sweep.json"
+
+    def progress(point, n_done, n_all):
+        if not args.quiet:
+            mu = "-" if point["mu_M"] is None else f"{point['mu_M']:.6f}"
+            print(f"[{n_done}/{n_all}] theta_M = {point['theta_M_deg']:g} deg: {point['status']}, mu_M = {mu} "
+                  f"({point['time_s']:.1f} s)", flush=True)
+
+    try:
+        res = run_sweep(args.spec, thetas, out, workers=args.workers, n_starts=args.starts, seed=args.seed,
+                        progress=progress)
+    except SpecError as err:
+        print(f"admsel: {err}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    if not args.quiet:
+        print(f"sweep      {len(res['points'])} points -> {out} and {out.with_suffix('.csv')}")
+    return EXIT_OK if all(p["status"] == "optimal" for p in res["points"]) else EXIT_NOT_OPTIMAL
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``admsel`` console script."""
     args = build_parser().parse_args(argv)
@@ -187,6 +236,8 @@ def main(argv: list[str] | None = None) -> int:
             return _verify(args)
         if args.command == "bound":
             return _bound(args)
+        if args.command == "sweep":
+            return _sweep(args)
     except KeyboardInterrupt:
         print("admsel: interrupted", file=sys.stderr)
         return 130

@@ -217,15 +217,11 @@ class _SafeLoader(yaml.SafeLoader):
         return super().compose_node(parent, index)
 
 
-def load_spec(path: str | Path, overrides: dict[str, str] | None = None) -> Spec:
-    """Read, parse and validate a spec file.
-
-    Args:
-        path: the YAML file.
-        overrides: ``options`` entries given as strings (``--set KEY=VALUE``), applied last.
+def load_document(path: str | Path) -> tuple[Any, str, str]:
+    """Read and safely parse a YAML file: ``(document, file, sha256)``.
 
     Raises:
-        SpecError: with a one-line message naming the file and the field.
+        SpecError: unreadable, too large, not UTF-8, not YAML, or using aliases or Python tags.
     """
     file = str(path)
     try:
@@ -240,7 +236,21 @@ def load_spec(path: str | Path, overrides: dict[str, str] | None = None) -> Spec
         raise SpecError(file, "", "is not UTF-8 text", "a YAML document") from None
     except yaml.YAMLError as err:
         raise SpecError(file, "", f"is not valid YAML: {_yaml_problem(err)}", "a YAML document") from None
-    return parse_spec(doc, file, hashlib.sha256(raw).hexdigest(), overrides)
+    return doc, file, hashlib.sha256(raw).hexdigest()
+
+
+def load_spec(path: str | Path, overrides: dict[str, str] | None = None) -> Spec:
+    """Read, parse and validate a spec file.
+
+    Args:
+        path: the YAML file.
+        overrides: ``options`` entries given as strings (``--set KEY=VALUE``), applied last.
+
+    Raises:
+        SpecError: with a one-line message naming the file and the field.
+    """
+    doc, file, sha = load_document(path)
+    return parse_spec(doc, file, sha, overrides)
 
 
 def _yaml_problem(err: yaml.YAMLError) -> str:
@@ -252,8 +262,14 @@ def _yaml_problem(err: yaml.YAMLError) -> str:
 
 
 def parse_spec(doc: Any, file: str, sha256: str = "", overrides: dict[str, str] | None = None) -> Spec:
-    """Validate a parsed YAML document into a :class:`Spec`."""
+    """Validate a parsed YAML document into a :class:`Spec`.
+
+    A document with a ``generator`` key describes a family of problems by its geometry (today
+    ``peg_in_hole``, :func:`admsel.examples.peg_in_hole`); it is expanded first.
+    """
     v = _V(file)
+    if isinstance(doc, dict) and "generator" in doc:
+        doc = _expand_generator(v, doc)
     top = v.mapping(doc, "", {"schema_version", "name", "part", "fixture", "v0", "theta_max_deg",
                               "contact_states"}, {"description", "options"})
     if top["schema_version"] not in SCHEMA_VERSIONS or isinstance(top["schema_version"], bool):
@@ -318,6 +334,36 @@ def parse_spec(doc: Any, file: str, sha256: str = "", overrides: dict[str, str] 
         for j, c in enumerate(st.contacts):
             _check_slide(v, spec, st, c, f"contact_states[{i}].contacts[{j}]")
     return spec
+
+
+GENERATOR_PARAMETERS = {"depth", "chamfer", "cut", "two_point_delta_box"}
+
+
+def _expand_generator(v: _V, doc: dict) -> dict:
+    from admsel.examples import peg_in_hole
+
+    top = v.mapping(doc, "", {"schema_version", "name", "generator", "theta_max_deg"},
+                    {"description", "parameters", "options"})
+    if top["generator"] != "peg_in_hole":
+        v.fail("generator", f"is {_kind(top['generator'])}", "'peg_in_hole'")
+    params = v.mapping(top.get("parameters") or {}, "parameters", set(), GENERATOR_PARAMETERS)
+    kw = {}
+    for k, val in params.items():
+        if k == "two_point_delta_box":
+            if val not in ("geometric", "paper"):
+                v.fail(f"parameters.{k}", f"is {_kind(val)}", "'geometric' or 'paper'")
+            kw[k] = val
+        else:
+            kw[k] = v.number(val, f"parameters.{k}", positive=True)
+    theta = v.number(top["theta_max_deg"], "theta_max_deg")
+    if not 0 < theta < 90:
+        v.fail("theta_max_deg", f"is {theta}", "a number in (0, 90)")
+    name = top["name"] if isinstance(top["name"], str) else "peg"
+    out = peg_in_hole(theta_max_deg=theta, name=name, **kw)
+    out["schema_version"] = top["schema_version"]
+    if top.get("options"):
+        out["options"] = {**out.get("options", {}), **top["options"]}
+    return out
 
 
 def _vertices(v: _V, x: Any, path: str) -> dict[str, tuple[float, float]]:
