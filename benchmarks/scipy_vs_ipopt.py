@@ -19,7 +19,7 @@ import numpy as np
 from scipy.optimize import Bounds, NonlinearConstraint, minimize
 
 from admsel.conditions import PAIRS, build_rows, monomials, sym_vec
-from admsel.nlp import L_INDEX, MU, build_nlp, l_to_a
+from admsel.nlp import L_INDEX, MU, build_nlp
 from admsel.solve import make_solver, DEFAULT_IPOPT, start_points, verify_point
 from admsel.spec import load_spec
 
@@ -74,13 +74,17 @@ def main() -> int:
     cons, cons_jac = _numpy_problem(blocks, spec.options.margin)
     lb = np.array([spec.options.epsilon_diag if i == j else -1.0 for i, j in L_INDEX] + [0.0])
     ub = np.array([1.0] * 6 + [spec.options.mu_max])
-    n = len(blocks and np.concatenate([b.coeffs for b in blocks]))
+    n = sum(len(b.labels) for b in blocks)
     nl = NonlinearConstraint(cons, np.concatenate([np.zeros(n), [0.0]]),
                              np.concatenate([np.full(n, np.inf), [0.0]]), jac=cons_jac)
     slsqp_cons = [{"type": "ineq", "fun": lambda x: cons(x)[:-1], "jac": lambda x: cons_jac(x)[:-1]},
                   {"type": "eq", "fun": lambda x: cons(x)[-1:], "jac": lambda x: cons_jac(x)[-1:]}]
-    obj = (lambda x: -x[MU])
-    grad = (lambda x: np.eye(7)[MU] * -1.0)
+    def obj(x):
+        return -x[MU]
+
+    def grad(x):
+        return -np.eye(7)[MU]
+
     totals = {"ipopt": [0.0, []], "SLSQP": [0.0, []], "trust-constr": [0.0, []]}
     print(f"{'start':>5} {'method':<13} {'time':>8} {'mu_M':>10} {'feasible':>8}")
     for i, (_, x0) in enumerate(start_points(args.starts, 0)):
