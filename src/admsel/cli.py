@@ -112,6 +112,20 @@ def build_parser() -> argparse.ArgumentParser:
     w.add_argument("--seed", type=int, default=0, metavar="S")
     w.add_argument("-o", "--output", metavar="PATH", help="sweep JSON (default results/<name>.sweep.json)")
     w.add_argument("--quiet", action="store_true", help="print nothing but errors")
+
+    m = sub.add_parser("simulate", help="quasi-static insertions with rigid contact, many random trials",
+                       description="Start each trial at a random misalignment above the fixture and move "
+                       "by v = v0 + A w with Coulomb friction at every active contact (all contact modes "
+                       "solved; a consistent jam ends the trial). Reports the success rate and the "
+                       "failure modes.")
+    m.add_argument("spec", help="problem spec (YAML)")
+    m.add_argument("--A", dest="a_file", required=True, metavar="FILE|REPORT",
+                   help="admittance: a solve report, or JSON/YAML 3x3 list or mapping with 'A'")
+    m.add_argument("--mu", type=float, required=True, metavar="MU", help="friction coefficient at every contact")
+    m.add_argument("--trials", type=_positive, default=100, metavar="N", help="number of trials (default 100)")
+    m.add_argument("--seed", type=int, default=0, metavar="S")
+    m.add_argument("-o", "--output", metavar="PATH", help="report path (default results/<name>.simulate.json)")
+    m.add_argument("--quiet", action="store_true", help="print nothing but errors")
     return p
 
 
@@ -226,6 +240,36 @@ def _sweep(args) -> int:
     return EXIT_OK if all(p["status"] == "optimal" for p in res["points"]) else EXIT_NOT_OPTIMAL
 
 
+def _simulate(args) -> int:
+    from admsel.report import to_json, write_atomic
+    from admsel.simulate import simulate
+    from admsel.spec import SpecError, load_spec
+    from admsel.verify import load_matrix
+
+    try:
+        if not (args.mu >= 0 and args.mu < 1e6):
+            raise ValueError(f"--mu {args.mu}: expected a number in [0, 1e6)")
+        spec = load_spec(args.spec)
+        a = load_matrix(args.a_file)
+    except (SpecError, ValueError) as err:
+        print(f"admsel: {err}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    out = Path(args.output) if args.output else Path("results") / f"{spec.name}.simulate.json"
+    rep = simulate(spec, a, args.mu, trials=args.trials, seed=args.seed)
+    rep = {"schema": "admsel.simulate/1", "name": spec.name, "spec_file": spec.file, "spec_sha256": spec.sha256,
+           "A": a.tolist(), **rep}
+    write_atomic(out, to_json(rep))
+    if not args.quiet:
+        fails = ", ".join(f"{k} {v}" for k, v in rep["failures"].items()) or "none"
+        print(f"admsel simulate  {spec.name}  mu = {args.mu:g}  {args.trials} trials (seed {args.seed})")
+        print(f"success    {rep['success_rate']:.3f}; failures: {fails}")
+        print(f"tilt       {rep['left_theta_box']} trial(s) tilted beyond theta_M "
+              f"(max {rep['max_tilt_deg']:.1f} deg); {rep['failures_after_leaving_theta_box']} of the failures "
+              f"came after leaving it; error measure grew in {rep['error_grew']} trial(s)")
+        print(f"report     {out}")
+    return EXIT_OK if rep["success_rate"] == 1.0 else EXIT_NOT_OPTIMAL
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``admsel`` console script."""
     args = build_parser().parse_args(argv)
@@ -238,6 +282,8 @@ def main(argv: list[str] | None = None) -> int:
             return _bound(args)
         if args.command == "sweep":
             return _sweep(args)
+        if args.command == "simulate":
+            return _simulate(args)
     except KeyboardInterrupt:
         print("admsel: interrupted", file=sys.stderr)
         return 130
