@@ -22,6 +22,10 @@ def test_large_friction_with_a_bad_admittance_wedges():
     r = simulate(spec, np.eye(3) / 3, 1.5, trials=40, seed=3)
     assert r["success_rate"] < 0.8
     assert r["failures"].get("jam", 0) > 0
+    w = r["worst"]  # the worst failure, replayed from its initial pose
+    assert w["outcome"] in r["failures"] and len(w["trajectory"]) > 1
+    replay = simulate(spec, np.eye(3) / 3, 1.5, init=[w["initial_pose"]])
+    assert replay["outcomes"] == [w["outcome"]]
 
 
 def test_error_never_grows_for_a_verified_case_and_results_are_seeded():

@@ -108,8 +108,12 @@ def _pick(modes, prefer):
 
 
 def simulate(spec: Spec, a: np.ndarray, mu: float, trials: int = 100, seed: int = 0, depth_cut: float = 0.3,
-             step: float = 0.004, max_steps: int = 4000, record: int = 3) -> dict:
-    """Run ``trials`` insertions at friction ``mu``; returns outcome counts and a few trajectories."""
+             step: float = 0.004, max_steps: int = 4000, record: int = 3, init: np.ndarray | None = None) -> dict:
+    """Run ``trials`` insertions at friction ``mu``; returns outcome counts and a few trajectories.
+
+    ``init`` (trials x 3: x, y, theta) replaces the random initial poses (used to replay a trial).
+    The worst failure (the failed trial that tilted most) is replayed and its trajectory returned.
+    """
     rng = np.random.default_rng(seed)
     edges, corners = _fixture(spec)
     body = np.array([spec.part_vertices[k] for k in spec.part_order])
@@ -124,7 +128,9 @@ def simulate(spec: Spec, a: np.ndarray, mu: float, trials: int = 100, seed: int 
     lateral = np.maximum(opening - extent - 0.01, 0.0)
     x0 = rng.uniform(-1.0, 1.0, trials) * lateral
     low0 = np.min(rot(theta0[:, None], body[None])[..., 1], axis=1)
-    pose = np.stack([x0, top + 0.02 - low0, theta0], axis=1)
+    pose = np.stack([x0, top + 0.02 - low0, theta0], axis=1) if init is None else np.array(init, float)
+    trials = pose.shape[0]
+    pose0 = pose.copy()
     v0 = np.array(spec.v0)
     outcome = np.full(trials, "", dtype=object)
     best_y = pose[:, 1].copy()
@@ -209,5 +215,16 @@ def simulate(spec: Spec, a: np.ndarray, mu: float, trials: int = 100, seed: int 
             "failures_after_leaving_theta_box": int(np.sum(left & (outcome != "success"))),
             "max_tilt_deg": float(np.degrees(max_tilt.max())),
             "outcomes": outcome.tolist(),
-            "worst": None if not fail.size else {"trial": int(fail[0]), "outcome": str(outcome[fail[0]])},
+            "worst": _worst(spec, a, mu, pose0, fail, max_tilt, outcome, depth_cut, step, max_steps, init),
             "trajectories": traj}
+
+
+def _worst(spec, a, mu, pose0, fail, max_tilt, outcome, depth_cut, step, max_steps, init):
+    """Replay the failed trial with the largest tilt and return its trajectory."""
+    if not fail.size or init is not None:
+        return None
+    k = int(fail[np.argmax(max_tilt[fail])])
+    rep = simulate(spec, a, mu, depth_cut=depth_cut, step=step, max_steps=max_steps, record=1,
+                   init=pose0[k:k + 1])
+    return {"trial": k, "outcome": str(outcome[k]), "max_tilt_deg": float(np.degrees(max_tilt[k])),
+            "initial_pose": pose0[k].tolist(), "trajectory": rep["trajectories"][0]}
