@@ -45,3 +45,16 @@ def test_cli_simulate(tmp_path, capsys):
     assert {"success_rate", "trials", "failures", "seed"} <= set(rep) and rep["trials"] == 10
     assert "success" in capsys.readouterr().out
     assert main(["simulate", str(PEG), "--A", "/nonexistent", "--mu", "0.1"]) == 2
+
+
+def test_plot_draws_the_fixture_and_the_trajectories(tmp_path):
+    from admsel.plot import plot_simulation
+
+    spec = peg()
+    r = simulate(spec, np.eye(3) / 3, 1.5, trials=8, seed=3)
+    png = tmp_path / "s.png"
+    xmin, xmax, ymin, ymax = plot_simulation(spec, r, png)
+    assert png.stat().st_size > 10_000
+    fv = np.array(list(spec.fixture_vertices.values()))
+    assert xmin <= fv[:, 0].min() and xmax >= fv[:, 0].max() and ymin <= fv[:, 1].min()
+    assert ymax >= max(p[1] for t in r["trajectories"] for p in t)

@@ -125,6 +125,8 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("--trials", type=_positive, default=100, metavar="N", help="number of trials (default 100)")
     m.add_argument("--seed", type=int, default=0, metavar="S")
     m.add_argument("-o", "--output", metavar="PATH", help="report path (default results/<name>.simulate.json)")
+    m.add_argument("--plot", metavar="PNG", help="draw the fixture, a few trajectories and the worst failure "
+                   "(needs matplotlib: pip install 'admsel[plot]')")
     m.add_argument("--quiet", action="store_true", help="print nothing but errors")
     return p
 
@@ -255,10 +257,22 @@ def _simulate(args) -> int:
         print(f"admsel: {err}", file=sys.stderr)
         return EXIT_BAD_INPUT
     out = Path(args.output) if args.output else Path("results") / f"{spec.name}.simulate.json"
+    if args.plot:
+        from admsel.plot import PlotUnavailable, _pyplot
+
+        try:
+            _pyplot()
+        except PlotUnavailable as err:
+            print(f"admsel: --plot: {err}", file=sys.stderr)
+            return EXIT_BAD_INPUT
     rep = simulate(spec, a, args.mu, trials=args.trials, seed=args.seed)
     rep = {"schema": "admsel.simulate/1", "name": spec.name, "spec_file": spec.file, "spec_sha256": spec.sha256,
            "A": a.tolist(), **rep}
     write_atomic(out, to_json(rep))
+    if args.plot:
+        from admsel.plot import plot_simulation
+
+        plot_simulation(spec, rep, args.plot)
     if not args.quiet:
         fails = ", ".join(f"{k} {v}" for k, v in rep["failures"].items()) or "none"
         print(f"admsel simulate  {spec.name}  mu = {args.mu:g}  {args.trials} trials (seed {args.seed})")
