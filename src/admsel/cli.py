@@ -38,6 +38,17 @@ def _positive(text: str) -> int:
     return n
 
 
+def _add_starts(p: argparse.ArgumentParser, default: int, what: str = "starts") -> None:
+    p.add_argument("--starts", type=_positive, default=default, metavar="N",
+                   help=f"{what}: the deterministic one plus N-1 seeded random ones (default {default})")
+    p.add_argument("--seed", type=int, default=0, metavar="S", help="seed of the random starts (default 0)")
+
+
+def _add_output(p: argparse.ArgumentParser, default: str) -> None:
+    p.add_argument("-o", "--output", metavar="PATH", help=f"report path (default {default})")
+    p.add_argument("--quiet", action="store_true", help="print nothing but errors")
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="admsel", description="Admittance selection for force-guided assembly of "
                 "polygonal parts despite friction (Huang & Schimmels 2004), with sound conditions.")
@@ -49,10 +60,7 @@ def build_parser() -> argparse.ArgumentParser:
                        "starts, re-check the best point with numpy and by sampling eq. (7), and "
                        "write results/<name>.json.")
     s.add_argument("spec", help="problem spec (YAML), e.g. problems/peg.yaml")
-    s.add_argument("-o", "--output", metavar="PATH", help="report path (default results/<name>.json)")
-    s.add_argument("--starts", type=_positive, default=8, metavar="N",
-                   help="number of starts: the deterministic one plus N-1 seeded random ones (default 8)")
-    s.add_argument("--seed", type=int, default=0, metavar="S", help="seed of the random starts (default 0)")
+    _add_starts(s, 8)
     s.add_argument("--ipopt-option", type=_kv, action="append", default=[], metavar="KEY=VALUE",
                    help="IPOPT option, repeatable (e.g. max_iter=100)")
     s.add_argument("--set", type=_kv, action="append", default=[], metavar="KEY=VALUE", dest="set_",
@@ -61,7 +69,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="also exclude jamming in two-point states (rigid model; sampled condition)")
     s.add_argument("--no-jam-grid", type=_positive, default=5, metavar="N",
                    help="values per variable of the no-jam samples of each two-point state (default 5)")
-    s.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    _add_output(s, "results/<name>.json")
 
     v = sub.add_parser("verify", help="check an admittance against the exact conditions on a dense grid",
                        description="Sample every contact state's box and mu in [0, mu_M] (two-point "
@@ -78,8 +86,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="grid points per theta, delta and mu axis (default 41,41,11)")
     v.add_argument("--largest-mu", action="store_true",
                    help="also find by bisection the largest mu error-reducing on the grid (both models)")
-    v.add_argument("-o", "--output", metavar="PATH", help="report path (default results/<name>.verify.json)")
-    v.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    _add_output(v, "results/<name>.verify.json")
 
     b = sub.add_parser("bound", help="the largest mu any admittance can guarantee on a grid (exact conditions)",
                        description="Maximise mu over admittances subject to the exact conditions at "
@@ -92,12 +99,10 @@ def build_parser() -> argparse.ArgumentParser:
                    help="rigid (default): a jam counts as a failure; sliding: the paper's model")
     b.add_argument("--no-jam-grid", type=_positive, default=5, metavar="N",
                    help="no-jam samples per variable of each two-point state (rigid policy; default 5)")
-    b.add_argument("--starts", type=_positive, default=4, metavar="N", help="starts (default 4)")
-    b.add_argument("--seed", type=int, default=0, metavar="S")
+    _add_starts(b, 4)
     b.add_argument("--set", type=_kv, action="append", default=[], metavar="KEY=VALUE", dest="set_",
                    help="override a spec option, repeatable")
-    b.add_argument("-o", "--output", metavar="PATH", help="report path (default results/<name>.bound.json)")
-    b.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    _add_output(b, "results/<name>.bound.json")
 
     w = sub.add_parser("sweep", help="solve the max-mu_M problem over a grid of theta_M values (resumable)",
                        description="Solve every point of a theta_M grid (each an independent "
@@ -108,10 +113,8 @@ def build_parser() -> argparse.ArgumentParser:
     w.add_argument("--theta-max", required=True, metavar="START:STOP:N", help="theta_M grid in degrees")
     w.add_argument("--workers", type=_positive, default=os.cpu_count() or 1, metavar="K",
                    help="worker processes (default: the number of cores)")
-    w.add_argument("--starts", type=_positive, default=8, metavar="N", help="starts per point (default 8)")
-    w.add_argument("--seed", type=int, default=0, metavar="S")
-    w.add_argument("-o", "--output", metavar="PATH", help="sweep JSON (default results/<name>.sweep.json)")
-    w.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    _add_starts(w, 8, "starts per point")
+    _add_output(w, "results/<name>.sweep.json")
 
     m = sub.add_parser("simulate", help="quasi-static insertions with rigid contact, many random trials",
                        description="Start each trial at a random misalignment above the fixture and move "
@@ -123,7 +126,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="admittance: a solve report, or JSON/YAML 3x3 list or mapping with 'A'")
     m.add_argument("--mu", type=float, required=True, metavar="MU", help="friction coefficient at every contact")
     m.add_argument("--trials", type=_positive, default=100, metavar="N", help="number of trials (default 100)")
-    m.add_argument("--seed", type=int, default=0, metavar="S")
+    m.add_argument("--seed", type=int, default=0, metavar="S", help="seed of the initial poses (default 0)")
     m.add_argument("-o", "--output", metavar="PATH", help="report path (default results/<name>.simulate.json)")
     m.add_argument("--plot", metavar="PNG", help="draw the fixture, a few trajectories and the worst failure "
                    "(needs matplotlib: pip install 'admsel[plot]')")
@@ -218,8 +221,9 @@ def _sweep(args) -> int:
         thetas = parse_range(args.theta_max, "--theta-max")
         base, file, _ = load_document(args.spec)
         name = base.get("name") if isinstance(base, dict) and isinstance(base.get("name"), str) else "sweep"
-        for th in thetas:
-            point_document(base, file, th) if isinstance(base, dict) else None
+        if isinstance(base, dict):
+            for th in thetas:  # refuse a theta_M the spec cannot be swept to, before any work
+                point_document(base, file, th)
     except (SpecError, ValueError) as err:
         print(f"admsel: {err}", file=sys.stderr)
         return EXIT_BAD_INPUT
