@@ -6,6 +6,7 @@ import numpy as np
 
 from admsel.cli import main
 from admsel.simulate import simulate
+from admsel.geometry import rot
 from problems import PEG, ROOT, peg
 
 
@@ -58,3 +59,135 @@ def test_plot_draws_the_fixture_and_the_trajectories(tmp_path):
     fv = np.array(list(spec.fixture_vertices.values()))
     assert xmin <= fv[:, 0].min() and xmax >= fv[:, 0].max() and ymin <= fv[:, 1].min()
     assert ymax >= max(p[1] for t in r["trajectories"] for p in t)
+
+
+def _state_poses(spec, state, n=9):
+    """Poses (x, y, theta) inside a state's box, away from the box's ends (there a vertex meets a
+    corner, which is the vertex-vertex case), with the wrenches the certified geometry gives."""
+    from admsel.geometry import body_pose, wrenches
+
+    c1 = spec.contact(state, state.contacts[0])
+    th = np.linspace(*state.theta, n)[1:-1]
+    lo, hi = state.contacts[0].delta
+    d = np.linspace(lo, hi, n)[1:-1]
+    if len(state.contacts) == 1:
+        th, d = (x.ravel() for x in np.meshgrid(th, d))
+    else:
+        # the pose of a two-point state is fixed by theta: put contact 2's vertex on its edge
+        c2 = spec.contact(state, state.contacts[1])
+        r2 = np.array(c2.r)
+        gap = [(body_pose(c1, th, np.full_like(th, x)) + rot(th, np.broadcast_to(r2, (th.size, 2))) - c2.p0) @ np.array(c2.n)
+               for x in (0.0, 1.0)]
+        d = -gap[0] / (gap[1] - gap[0])
+        keep = (d > lo) & (d < hi)
+        th, d = th[keep], d[keep]
+    p = body_pose(c1, th, d)
+    wn = [wrenches(spec.contact(state, c), th, d)[0] for c in state.contacts[:1]]
+    return np.column_stack([p, th]), wn
+
+
+def test_contact_detection_finds_each_state_with_its_certified_wrench():
+    """Inside every state's box, the simulator sees exactly that state's contacts, and the first
+    contact's normal wrench is the one the conditions were certified with."""
+    from admsel.simulate import _contacts, _fixture
+
+    spec = peg()
+    edges, corners = _fixture(spec)
+    for st in spec.states:
+        pose, (wn1,) = _state_poses(spec, st)
+        assert len(pose) > 5, st.name
+        gaps, wn, _, _ = _contacts(spec, edges, corners, pose)
+        active = np.isfinite(gaps)
+        assert np.all(active.sum(axis=1) == len(st.contacts)), st.name
+        assert np.all(np.abs(gaps[active]) < 1e-9), st.name
+        match = np.any(np.all(np.abs(wn - wn1[:, None, :]) < 1e-9, axis=2) & active, axis=1)
+        assert np.all(match), st.name
+
+
+def _fixture_solids(spec):
+    """The peg's fixture as two solid blocks (test-only; the spec gives the boundary polyline)."""
+    fv = spec.fixture_vertices
+    left = [fv["TL"], fv["LC"], fv["LB"], (fv["LB"][0] - 5, fv["LB"][1] - 1), (fv["TL"][0] - 5, fv["TL"][1])]
+    right = [fv["RB"], fv["RC"], fv["TR"], (fv["TR"][0] + 5, fv["TR"][1]), (fv["RB"][0] + 5, fv["RB"][1] - 1)]
+    bottom = [fv["LB"], fv["RB"], (fv["RB"][0] + 5, fv["RB"][1] - 1), (fv["LB"][0] - 5, fv["LB"][1] - 1)]
+    return [np.array(x, float) for x in (left, right, bottom)]
+
+
+def _depth_inside(poly, pts):
+    """How deep each point lies inside a convex polygon (0 outside), either orientation."""
+    poly = np.asarray(poly, float)
+    x, y = poly[:, 0], poly[:, 1]
+    orient = np.sign(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))  # +1 counter-clockwise
+    d = []
+    for k in range(len(poly)):
+        e = poly[(k + 1) % len(poly)] - poly[k]
+        d.append(orient * ((pts - poly[k]) @ np.array([-e[1], e[0]])) / np.linalg.norm(e))
+    return np.maximum(np.min(d, axis=0), 0.0)
+
+
+def test_no_trajectory_penetrates_the_fixture():
+    """Independent of the contact search: no part vertex inside the fixture's solids and no fixture
+    corner inside the part, deeper than a few steps' motion, at any recorded pose of any trial."""
+    spec = peg()
+    body = np.array([spec.part_vertices[k] for k in spec.part_order])
+    solids = _fixture_solids(spec)
+    corners = np.array([spec.fixture_vertices[k] for k in ("LC", "RC", "TL", "TR")])
+    for a, mu in ((np.array(json.loads((ROOT / "results" / "peg.json").read_text())["A"]), 0.5),
+                  (np.eye(3) / 3, 1.0)):
+        r = simulate(spec, a, mu, trials=24, seed=11, record=24)
+        for traj in r["trajectories"]:
+            poses = np.array(traj)
+            world = poses[:, None, :2] + rot(poses[:, 2][:, None], body[None])
+            for s in solids:
+                assert _depth_inside(s, world.reshape(-1, 2)).max() < 0.02
+            for pz, w in zip(poses, world):
+                assert _depth_inside(w, corners).max() < 0.02, pz
+
+
+def test_a_vertex_at_a_fixture_corner_is_one_contact_along_the_separating_axis():
+    """The peg's lower left vertex B4 at the wall-top corner LC (both ends of the left chamfer's
+    and the left wall's interiors): one contact, whose normal is the separating axis of largest
+    gap. Just below the corner, tilted counter-clockwise, that is the peg's left edge."""
+    from admsel.mechanics import unit_wrench
+    from admsel.simulate import _contacts, _fixture
+
+    spec = peg()
+    edges, corners = _fixture(spec)
+    b4, lc = np.array(spec.part_vertices["B4"]), np.array(spec.fixture_vertices["LC"])
+    for th, drop, normal_body in ((np.radians(2.0), 0.001, np.array([1.0, 0.0])),
+                                  (np.radians(-2.0), 0.0, None)):
+        p = lc + np.array([0.0, -drop]) - rot(th, b4)
+        gaps, wn, _, push = _contacts(spec, edges, corners, np.array([[p[0], p[1], th]]))
+        active = np.flatnonzero(np.isfinite(gaps[0]))
+        assert active.size == 1
+        k = active[0]
+        assert -drop - 1e-12 <= gaps[0, k] <= 1e-12
+        if normal_body is not None:  # the left edge's inward normal, at the vertex
+            np.testing.assert_allclose(wn[0, k], unit_wrench(b4, normal_body), atol=1e-12)
+            np.testing.assert_allclose(push[0, k], rot(th, normal_body), atol=1e-12)
+
+
+def test_simulation_jams_exactly_where_the_exact_rigid_check_finds_a_jam():
+    """Started inside a two-point state's box, the first step ends in a jam exactly at the poses
+    where the exact rigid model (verify's) says a jam is consistent, with mu1 = mu2 = mu."""
+    from admsel.exact import two_point_modes
+    from admsel.geometry import body_pose, wrenches
+
+    spec = peg()
+    a = np.array(json.loads((ROOT / "results" / "peg.json").read_text())["A"])
+    mu = 1.15  # the sliding optimum jams somewhere above 1.084 (README)
+    st = next(s for s in spec.states if len(s.contacts) == 2)
+    pose, _ = _state_poses(spec, st, n=81)
+    c1, c2 = (spec.contact(st, c) for c in st.contacts)
+    r = simulate(spec, a, mu, init=pose, max_steps=1)
+    # contact 1's delta at each pose: solve p = v - R(q0 + d re) for d
+    d1 = np.array([np.linalg.lstsq(-rot(t, np.array(c1.re))[:, None],
+                                   p[:2] - np.array(c1.v) + rot(t, np.array(c1.q0)), rcond=None)[0][0]
+                   for *p, t in pose])
+    np.testing.assert_allclose(body_pose(c1, pose[:, 2], d1), pose[:, :2], atol=1e-12)
+    wn1, wt1, _ = wrenches(c1, pose[:, 2], d1)
+    wn2, wt2, _ = wrenches(c2, pose[:, 2], np.zeros(len(pose)))
+    m = np.full(len(pose), mu)
+    jam = two_point_modes(a, np.array(spec.v0), wn1, wt1, wn2, wt2, m, m)[-1][1]
+    assert 0 < jam.sum() < len(pose)  # the case is not trivial: some poses jam, some do not
+    assert [o == "jam" for o in r["outcomes"]] == jam.tolist()
