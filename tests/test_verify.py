@@ -165,3 +165,24 @@ def test_cli_verify_from_another_folder_and_states_without_judged_samples(tmp_pa
                  "-o", "w.json"]) in (0, 1)
     rep = json.loads((tmp_path / "w.json").read_text())  # no NaN: strict JSON
     assert all(s["worst_margin"] is None or s["worst_margin"] == s["worst_margin"] for s in rep["states"])
+
+
+def test_tilt_growth_at_theta_max_agrees_with_a_simulated_step():
+    """verify's ``tilt_grows_at_theta_max`` on the left wall (theta = -theta_M) says the same as one
+    quasi-static step of the simulator from there: our optimum's coupling A13 < 0 turns the wall's
+    push into a clockwise rotation (the tilt grows), the identity's into a counter-clockwise one."""
+    from admsel.exact import check_one_point
+    from admsel.geometry import body_pose
+    from admsel.simulate import simulate
+
+    spec = peg()
+    st = next(s for s in spec.states if s.name == "left_wall")
+    con = spec.contact(st, st.contacts[0])
+    ours = np.array(json.loads((ROOT / "results" / "peg.json").read_text())["A"])
+    for a, grows in ((ours, True), (np.eye(3) / 3, False)):
+        chk = check_one_point(spec, st, a, 0.2, n_theta=5, n_delta=5, n_mu=3)
+        assert chk.tilt_grows == (5 * 3 if grows else 0)  # every sample on the edge, or none
+        th = -spec.theta_max
+        pose = [*body_pose(con, th, np.mean(st.contacts[0].delta)), th]
+        r = simulate(spec, a, 0.2, init=[pose], max_steps=2, record=1)
+        assert (r["trajectories"][0][-1][2] < th) == grows

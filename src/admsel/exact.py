@@ -56,6 +56,7 @@ class StateCheck:
     other_sign: int = 0  # samples where the spec's sliding direction is not consistent but another is
     failures: dict = field(default_factory=dict)  # mode -> number of failing samples
     first_violation: dict | None = None
+    tilt_grows: int | None = None  # see tilt_grows_at_theta_max; None where the box stops short of theta_M
 
     def as_dict(self) -> dict:
         return {"state": self.state, "samples": self.samples, "violations": self.violations,
@@ -63,7 +64,7 @@ class StateCheck:
                 "worst_at": self.worst_at,
                 "no_sliding_solution": self.no_sliding_solution, "ambiguous": self.ambiguous,
                 "other_sign": self.other_sign, "failures": self.failures,
-                "first_violation": self.first_violation}
+                "first_violation": self.first_violation, "tilt_grows_at_theta_max": self.tilt_grows}
 
 
 def _bdot(x, y):
@@ -265,6 +266,24 @@ def _judge(modes, margin_of, model: str, judged_names, fail_names):
     return margin, judged, n_ok, failures, bad | not_red
 
 
+def tilt_grows_at_theta_max(theta: np.ndarray, theta_max: float, modes, judged_names) -> int | None:
+    """Samples on the box edge ``|theta| = theta_M`` where a consistent motion makes ``|theta|`` grow.
+
+    Not a condition of the paper: eqs. (2)-(7) ask every feature point to approach its mated
+    location, which allows the tilt to grow. Where the tilt grows at theta_M the motion leaves the
+    certified set, so the instantaneous guarantee does not cover the rest of the insertion (the
+    certified set is not invariant). ``None`` where no sample lies on that edge.
+    """
+    edge = np.abs(theta) >= theta_max * (1 - 1e-12)
+    if not edge.any():
+        return None
+    grows = np.zeros(theta.shape, bool)
+    for name, ok, v in modes:
+        if name in judged_names:
+            grows |= ok & edge & (np.sign(theta) * v[..., 2] > _TOL)
+    return int(grows.sum())
+
+
 def check_one_point(spec: Spec, state: StateSpec, a: np.ndarray, mu_m: float,
                     n_theta: int = 41, n_delta: int = 41, n_mu: int = 11, model: str = "sliding") -> StateCheck:
     """Sample a one-point state under the given model."""
@@ -290,6 +309,7 @@ def check_one_point(spec: Spec, state: StateSpec, a: np.ndarray, mu_m: float,
     res.no_sliding_solution = int(np.sum(~judged))
     res.ambiguous = int(np.sum(n_ok > 1))
     res.other_sign = int(np.sum(cons["slide-"] & ~cons["slide+"] & ~cons["free"]))
+    res.tilt_grows = tilt_grows_at_theta_max(th, spec.theta_max, modes, {"free", "slide+", "slide-"})
     res.failures = failures
     if judged.any():
         k = np.unravel_index(np.argmax(np.where(judged, margin, -np.inf)), th.shape)

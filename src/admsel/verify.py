@@ -139,6 +139,7 @@ def run_verify(spec: Spec, a: np.ndarray, mu: float, model: str, grid: tuple[int
         "samples": int(sum(s.samples for s in states)),
         "passed": all(s.violations == 0 for s in states),
         "not_judged": int(sum(s.no_sliding_solution for s in states)),
+        "tilt_grows_at_theta_max": int(sum(s.tilt_grows or 0 for s in states)),
         "states": [s.as_dict() for s in states],
         "versions": {"admsel": __version__},
     }
@@ -179,6 +180,11 @@ def summary(rep: dict, out_path: str) -> str:
         if unjudged else ""
     lines.append(f"result     {'PASSED' if rep['passed'] else 'FAILED'}: {rep['samples']} samples, "
                  f"{sum(s['violations'] for s in rep['states'])} violating{note}")
+    grows = [f"{s['state']} {s['tilt_grows_at_theta_max']}" for s in rep["states"]
+             if s.get("tilt_grows_at_theta_max")]
+    if grows:
+        lines.append(f"note       the tilt grows at |theta| = theta_M ({', '.join(grows)} samples): motions leave "
+                     "the certified box there (not a condition of the paper; see README)")
     if "largest_mu" in rep:
         lm = rep["largest_mu"]
         fmt = {k: ("fails at 0" if v is None else f"{v:.4f}") for k, v in lm.items()}
