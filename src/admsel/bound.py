@@ -14,6 +14,7 @@ sliding model still counts the sliding motion).
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 
 import numpy as np
 
@@ -28,8 +29,9 @@ POLICIES = ("rigid", "sliding")
 
 def run_bound(spec: Spec, *, grid: int = 11, policy: str = "rigid", no_jam_grid: int = 5,
               n_starts: int = 4, seed: int = 0, ipopt_options: dict | None = None) -> dict:
-    """The bound report (plain types)."""
+    """The bound report (plain types). Always maximises mu (``options.objective`` is ignored)."""
     t0 = time.perf_counter()
+    spec = replace(spec, options=replace(spec.options, objective="mu"))
     blocks = sampled_rows(spec, grid)
     sliding = solve(build_nlp(spec, blocks), blocks, n_starts=n_starts, seed=seed,
                     ipopt_options=ipopt_options, eps=spec.options.epsilon_diag)

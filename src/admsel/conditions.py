@@ -420,6 +420,43 @@ def build_rows(spec: Spec) -> tuple[list[RowBlock], list[GeometricCheck]]:
     return blocks, checks
 
 
+FRICTIONLESS_TAGS = ("mu=0", "mu=(0,0)")
+
+
+def frictionless_rows(blocks: list[RowBlock]) -> list[RowBlock]:
+    """The rows that matter when ``mu_M = 0`` (the frictionless case, Huang & Schimmels 2003).
+
+    Without friction the friction extremes collapse (a row tagged ``mu=M`` or ``mu=(M,0)`` is there
+    its ``mu=0`` row times a positive factor: the same condition, scaled by a largest coefficient
+    that includes friction terms which vanish at ``mu = 0``); condition (8) holds for every
+    positive definite A (``D = wn^T A wn > 0``; ``det(Wn^T A Wn) > 0`` unless the two normal
+    wrenches are parallel, where ``F2p(0,0) = det(M) omega = 0``, which the Proposition rows
+    exclude); and the sliding test only fixes the sign of a friction force that is zero. Kept: the Proposition rows at ``mu = 0``, unchanged
+    (same coefficients, scale and labels). Their margin is what the margin objective maximises;
+    (8) would otherwise bind through the conservativeness of its certificate (the middle Bernstein
+    coefficient of a positive quadratic can be negative), not through any physical limit.
+    """
+    out = []
+    for b in blocks:
+        if not b.family.startswith("prop"):
+            continue
+        keep = [i for i, lab in enumerate(b.labels) if lab.rsplit("|", 1)[-1] in FRICTIONLESS_TAGS]
+        if keep:
+            out.append(RowBlock(b.family, b.state, b.coeffs[keep], tuple(b.labels[i] for i in keep),
+                                b.scale[keep]))
+    return out
+
+
+def solved_rows(spec: Spec) -> tuple[list[RowBlock], list[RowBlock], list[GeometricCheck]]:
+    """``(all rows, the rows the NLP imposes, geometric checks)`` for the spec's objective.
+
+    ``options.objective == "margin"`` imposes :func:`frictionless_rows`; ``mu`` imposes every row.
+    """
+    blocks, checks = build_rows(spec)
+    solved = frictionless_rows(blocks) if spec.options.objective == "margin" else blocks
+    return blocks, solved, checks
+
+
 def census(blocks: list[RowBlock], checks: list[GeometricCheck]) -> dict:
     """Number of rows by family (and of geometric checks), plus the total."""
     by = {f: 0 for f in FAMILIES}

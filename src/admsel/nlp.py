@@ -9,7 +9,10 @@ Decision variables ``x = (L11, L21, L22, L31, L32, L33, mu_M)`` with ``A = L L^T
   ``A -> cA`` (F1p is linear, F2p and det(M) quadratic in A), so without it the problem has a
   flat direction (math-notes, "Scale invariance");
 * every certificate row of :mod:`admsel.conditions` must be ``<= -margin``;
-* objective: maximise ``mu_M``.
+* objective (``options.objective``): ``mu`` (default) maximises ``mu_M``; ``margin`` is the
+  frictionless special case (Huang & Schimmels 2003): ``mu_M`` is fixed to 0 and a last decision
+  variable ``t >= margin`` is maximised subject to every row ``C z(A, 0) <= -t``, i.e. the smallest
+  distance of any certificate row from 0 (rows scaled to unit largest coefficient, trace(A) = 1).
 """
 
 from __future__ import annotations
@@ -46,6 +49,8 @@ class NLP:
     n_nojam: int = 0  # number of no-jam samples (a certificate z, 3 variables, per sample after mu)
     v0: tuple[float, float, float] = (0.0, -1.0, 0.0)
     nojam_gens: np.ndarray | None = None  # (n_nojam, 4, 3, 2): cone generators (base, slope)
+    objective: str = "mu"  # "mu": maximise mu_M; "margin": mu_M = 0, maximise the row margin t
+    i_obj: int = MU  # index in x of the maximised variable (mu_M, or t: the last variable)
 
 
 def l_to_a(x: np.ndarray, kappa: float = 0.0) -> np.ndarray:
@@ -109,7 +114,8 @@ def build_nlp(spec: Spec, blocks: list[RowBlock], nojam: list | None = None) -> 
     nojam = nojam or []
     ns = len(nojam)
     opt = spec.options
-    x = ca.SX.sym("x", N_X + 3 * ns)
+    margin_obj = opt.objective == "margin"
+    x = ca.SX.sym("x", N_X + 3 * ns + int(margin_obj))
     lm = ca.SX.zeros(3, 3)
     for k, (i, j) in enumerate(L_INDEX):
         lm[i, j] = x[k]
@@ -118,7 +124,8 @@ def build_nlp(spec: Spec, blocks: list[RowBlock], nojam: list | None = None) -> 
     mu = x[MU]
     rows = rows_sx(blocks, a_sym, mu)
     n = rows.shape[0]
-    opt = spec.options
+    if margin_obj:  # rows + t <= 0 with t >= margin: the same bound as below when t = margin
+        rows = rows + x[-1]
     labels = [lab for b in blocks for lab in b.labels]
     families = [b.family for b in blocks for _ in b.labels]
     extra, lb_extra, ub_extra = [], [], []
@@ -139,10 +146,17 @@ def build_nlp(spec: Spec, blocks: list[RowBlock], nojam: list | None = None) -> 
             labels.append(f"nojam|{label}|separation")
             families.append("nojam")
     g = ca.vertcat(rows, *extra, ca.trace(a_sym))
-    lbx = np.array([opt.epsilon_diag if i == j else -1.0 for i, j in L_INDEX] + [0.0] + [-Z_MAX] * (x.shape[0] - N_X))
-    ubx = np.array([1.0] * len(L_INDEX) + [opt.mu_max] + [Z_MAX] * (x.shape[0] - N_X))
+    lbx = np.array([opt.epsilon_diag if i == j else -1.0 for i, j in L_INDEX] + [0.0] + [-Z_MAX] * 3 * ns)
+    ubx = np.array([1.0] * len(L_INDEX) + [opt.mu_max] + [Z_MAX] * 3 * ns)
     lbg = np.concatenate([np.full(n, -np.inf), lb_extra, [1.0]])
     ubg = np.concatenate([np.full(n, -opt.margin), ub_extra, [1.0]])
-    return NLP(x=x, f=-mu, g=g, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg, labels=tuple(labels),
+    i_obj = MU
+    if margin_obj:
+        ubx[MU] = 0.0  # mu_M = 0: frictionless
+        lbx, ubx = np.append(lbx, opt.margin), np.append(ubx, np.inf)
+        ubg[:n] = 0.0
+        i_obj = x.shape[0] - 1
+    return NLP(x=x, f=-x[i_obj], g=g, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg, labels=tuple(labels),
                families=tuple(families), n_rows=n, kappa=kappa, n_nojam=ns, v0=spec.v0,
-               nojam_gens=np.array([g for _, g in nojam]) if ns else None)
+               nojam_gens=np.array([g for _, g in nojam]) if ns else None,
+               objective=opt.objective, i_obj=i_obj)

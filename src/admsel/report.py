@@ -17,7 +17,7 @@ import casadi as ca
 import numpy as np
 
 from admsel import __version__
-from admsel.conditions import RowBlock, build_rows, census, nojam_samples, rows_numpy
+from admsel.conditions import RowBlock, census, nojam_samples, rows_numpy, solved_rows
 from admsel.exact import check_all
 from admsel.nlp import MU, build_nlp, l_to_a, nojam_rows_numpy
 from admsel.solve import diagnose_infeasible, solve
@@ -74,8 +74,13 @@ def paper_comparison(blocks: list[RowBlock]) -> dict:
     }
 
 
-def constraint_summary(blocks: list[RowBlock], checks, a: np.ndarray, mu: float, margin: float) -> dict:
-    """Census, smallest slack (overall and per family) and binding rows at the solution."""
+def constraint_summary(blocks: list[RowBlock], checks, a: np.ndarray, mu: float, margin: float,
+                       binding_at: float | None = None) -> dict:
+    """Census, smallest slack (overall and per family) and binding rows at the solution.
+
+    A row binds if its slack is within ``BINDING_TOL`` of ``binding_at`` (default: ``margin``;
+    for the margin objective, the maximised margin).
+    """
     rows = rows_numpy(blocks, a, mu)
     labels = _labels(blocks)
     fams = [b.family for b in blocks for _ in b.labels]
@@ -83,7 +88,8 @@ def constraint_summary(blocks: list[RowBlock], checks, a: np.ndarray, mu: float,
     by_fam: dict[str, float] = {}
     for f, s in zip(fams, slack):
         by_fam[f] = min(by_fam.get(f, np.inf), float(s))
-    binding = [labels[i] for i in np.flatnonzero(slack <= margin + BINDING_TOL)]
+    at = margin if binding_at is None else binding_at
+    binding = [labels[i] for i in np.flatnonzero(slack <= at + BINDING_TOL)]
     c = census(blocks, checks)
     return {
         "total": c["total"],
@@ -107,7 +113,7 @@ def run_solve(spec: Spec, *, n_starts: int = 8, seed: int = 0,
     the exact check uses the rigid model on its (finer) grid.
     """
     t0 = time.perf_counter()
-    blocks, checks = build_rows(spec)
+    all_blocks, blocks, checks = solved_rows(spec)  # blocks: the rows imposed (objective margin: mu = 0)
     nojam = nojam_samples(spec, no_jam_grid) if no_jam_grid else None
     nlp = build_nlp(spec, blocks, nojam)
     t_build = time.perf_counter() - t0
@@ -121,17 +127,21 @@ def run_solve(spec: Spec, *, n_starts: int = 8, seed: int = 0,
     sol = solve(nlp, blocks, n_starts=n_starts, seed=seed, ipopt_options=ipopt_options,
                 eps=spec.options.epsilon_diag)
     status = sol.status
+    margin_obj = spec.options.objective == "margin"
     if geo_bad:
         status = "infeasible"
     grid = {**EXACT_GRID, **(exact_grid or {})}
+    if margin_obj:
+        grid["n_mu"] = 1  # mu_M = 0: one friction value
     report: dict = {
         "schema": "admsel.report/1",
         "name": spec.name,
         "spec_file": spec.file,
         "spec_sha256": spec.sha256,
         "model": "rigid" if no_jam_grid else "sliding",
+        "objective": spec.options.objective,
         "options": {k: getattr(spec.options, k) for k in spec.options.field_names()},
-        "paper": paper_comparison(blocks),
+        "paper": paper_comparison(all_blocks),
         "starts": [{"index": s.index, "kind": s.kind, "status": s.status, "ipopt_status": s.ipopt_status,
                     "mu_M": s.mu_M, "iterations": s.iterations, "verified": s.verified,
                     "max_row": s.max_row} for s in sol.starts],
@@ -162,11 +172,14 @@ def run_solve(spec: Spec, *, n_starts: int = 8, seed: int = 0,
             "A_normalized": (a / np.trace(a)).tolist(),
             "eigenvalues": np.linalg.eigvalsh(a).tolist(),
             "active_bounds": _active_bounds(sol.x, spec.options.epsilon_diag, spec.options.mu_max),
-            "constraints": constraint_summary(blocks, checks, a, mu, spec.options.margin),
+            "constraints": constraint_summary(blocks, checks, a, mu, spec.options.margin,
+                                              best.value if margin_obj else None),
             "exact_check": {"model": model, "grid": grid, "passed": passed,
                             "samples": int(sum(e.samples for e in exact)),
                             "states": [e.as_dict() for e in exact]},
         })
+        if margin_obj:
+            report.update(frictionless_summary(all_blocks, a, best.value))
         if "mu_M = mu_max" in report["active_bounds"]:
             report["warnings"].append(f"mu_M reached options.mu_max = {spec.options.mu_max}: these "
                                       "conditions do not bound mu_M; the true optimum is larger")
@@ -176,6 +189,8 @@ def run_solve(spec: Spec, *, n_starts: int = 8, seed: int = 0,
         c = census(blocks, checks)
         report.update({"mu_M": None, "A": None, "A_normalized": None, "eigenvalues": None,
                        "constraints": {"total": c["total"], "by_family": c["by_family"]}})
+        if margin_obj:
+            report.update({"margin_M": None, "largest_mu_satisfied": None})
         if status == "infeasible" and not geo_bad:
             report["diagnosis"] = diagnose_infeasible(nlp, blocks, ipopt_options, spec.options.margin)
     if geo_bad:
@@ -202,6 +217,20 @@ def run_solve(spec: Spec, *, n_starts: int = 8, seed: int = 0,
     return report
 
 
+def frictionless_summary(blocks: list[RowBlock], a: np.ndarray, margin_m: float) -> dict:
+    """The keys of a margin-objective report (the frictionless special case, Huang & Schimmels 2003).
+
+    ``margin_M``: the maximised margin, re-checked with numpy: every certificate row at mu = 0 is
+    ``<= -margin_M`` (rows scaled to unit largest coefficient, trace(A) = 1).
+    ``largest_mu_satisfied``: the largest mu at which the same A still satisfies every row of the
+    friction problem (``blocks``: all rows, (8) and the sliding test included), i.e. how much
+    friction the frictionless optimum tolerates (bisection to 1e-9; ``None`` if none).
+    """
+    mu_star = max_mu_satisfied(blocks, a)
+    return {"margin_M": float(margin_m),
+            "largest_mu_satisfied": mu_star if np.isfinite(mu_star) else None}
+
+
 def error_report(spec: Spec, message: str) -> dict:
     """The report of a run that failed with an exception: status ``error`` and the message."""
     return {"schema": "admsel.report/1", "name": spec.name, "spec_file": spec.file,
@@ -224,7 +253,7 @@ def parse_spec_nosub(spec: Spec) -> dict:
     from dataclasses import replace
 
     states = tuple(replace(s, theta_sub_boxes=1, delta_sub_boxes=1) for s in spec.states)
-    blocks, checks = build_rows(replace(spec, states=states))
+    _, blocks, checks = solved_rows(replace(spec, states=states))
     return census(blocks, checks)
 
 
@@ -241,8 +270,8 @@ def _plain(x):
     raise TypeError(f"not JSON serialisable: {type(x).__name__}")
 
 
-def write_atomic(path: str | Path, text: str) -> None:
-    """Write ``text`` to ``path`` via a temporary file in the same folder, fsync and rename."""
+def write_atomic(path: str | Path, text: str | bytes) -> None:
+    """Write ``text`` (or bytes, e.g. a PNG) to ``path`` via a temporary file in the same folder, fsync and rename."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
@@ -250,7 +279,7 @@ def write_atomic(path: str | Path, text: str) -> None:
     os.umask(umask)
     os.chmod(tmp, 0o666 & ~umask)  # an ordinary file, not mkstemp's 0600
     try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+        with (os.fdopen(fd, "wb") if isinstance(text, bytes) else os.fdopen(fd, "w", encoding="utf-8")) as fh:
             fh.write(text)
             fh.flush()
             os.fsync(fh.fileno())
@@ -272,8 +301,14 @@ def summary(report: dict, out_path: str) -> str:
     lines.append(f"status     {report['status']}  (model: {report['model']}; "
                  f"{n_opt}/{len(report['starts'])} starts optimal)")
     p = report["paper"]
-    if report.get("mu_M") is not None:
+    if report.get("margin_M") is not None:
+        lm = report["largest_mu_satisfied"]
+        lines.append(f"margin_M   {report['margin_M']:.6e}  (objective margin: mu_M fixed to 0; every row "
+                     f"<= -margin_M; the A satisfies every row up to mu = "
+                     f"{'none' if lm is None else f'{lm:.4f}'})")
+    elif report.get("mu_M") is not None:
         lines.append(f"mu_M       {report['mu_M']:.6f}    paper: {p['mu_M']}")
+    if report.get("mu_M") is not None:
         lines.append("A (trace 1)")
         for row in report["A_normalized"]:
             lines.append("  [" + "  ".join(f"{v:+.6f}" for v in row) + "]")
@@ -298,9 +333,13 @@ def summary(report: dict, out_path: str) -> str:
                  f" {held} (limited by {p['limited_by']})")
     if "exact_check" in report:
         e = report["exact_check"]
-        worst = max(e["states"], key=lambda s: s["worst_margin"])
-        lines.append(f"exact      {'passed' if e['passed'] else 'FAILED'}: eq. (7) sampled at {e['samples']} points,"
-                     f" worst margin {worst['worst_margin']:+.2e} ({worst['state']})")
+        judged = [s for s in e["states"] if s["worst_margin"] is not None]  # None: no sample judged
+        worst = (f"worst margin {max(judged, key=lambda s: s['worst_margin'])['worst_margin']:+.2e} "
+                 f"({max(judged, key=lambda s: s['worst_margin'])['state']})" if judged else "no sample judged")
+        unjudged = [s["state"] for s in e["states"] if s["worst_margin"] is None]
+        lines.append(f"exact      {'passed' if e['passed'] else 'FAILED'}: eq. (7) sampled at {e['samples']} points, "
+                     + worst + (f"; not judged anywhere (no sliding motion keeps the contacts): {', '.join(unjudged)}"
+                                if unjudged and judged else ""))
     t = report["timing"]
     n_st = len(report["starts"])
     lines.append(f"time       build {t['build_s']:.2f} s, IPOPT {t['ipopt_s']:.2f} s for {n_st} starts,"

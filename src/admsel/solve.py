@@ -54,6 +54,16 @@ class Start:
     max_row: float | None  # largest certificate row at the returned point (numpy)
     verified: bool = False  # the numpy re-check passed
     x: np.ndarray | None = field(default=None, repr=False)
+    value: float | None = None  # the maximised quantity: mu_M, or (objective margin) -max_row
+
+    @staticmethod
+    def objective_value(nlp: NLP, x: np.ndarray, max_row: float) -> float:
+        """What the start achieved: mu_M, or for the margin objective the re-checked margin ``-max_row``.
+
+        The margin is taken from the numpy rows, not from IPOPT's ``t``: every row is then
+        ``<= -value`` by construction.
+        """
+        return -max_row if nlp.objective == "margin" else float(x[MU])
 
 
 @dataclass
@@ -109,6 +119,8 @@ def _extend_start(nlp: NLP, x0: np.ndarray) -> np.ndarray:
     At mu = 0 the friction cone is spanned by ``wn1, wn2``; ``q = +-(wn1 x wn2)`` is orthogonal
     to it, so ``z = A^-1 q`` scaled to ``v0 . z = 1`` satisfies every row of the certificate.
     """
+    if nlp.objective == "margin":  # the margin variable t, last, at its lower bound
+        x0 = np.append(x0, nlp.lbx[-1])
     if not nlp.n_nojam:
         return x0
     a = l_to_a(x0, nlp.kappa)
@@ -117,7 +129,10 @@ def _extend_start(nlp: NLP, x0: np.ndarray) -> np.ndarray:
     z = np.linalg.solve(a, q.T).T
     s = z @ v0
     z = z / np.where(np.abs(s) > 1e-12, s, 1.0)[:, None]
-    return np.concatenate([x0, np.clip(z, -Z_MAX, Z_MAX).ravel()])
+    z = np.clip(z, -Z_MAX, Z_MAX).ravel()
+    if nlp.objective == "margin":
+        return np.concatenate([x0[:-1], z, x0[-1:]])
+    return np.concatenate([x0, z])
 
 
 def verify_point(blocks: list[RowBlock], x: np.ndarray, eps: float, kappa: float = 0.0) -> tuple[bool, float]:
@@ -161,7 +176,7 @@ def solve(nlp: NLP, blocks: list[RowBlock], *, n_starts: int = 8, seed: int = 0,
         if status == "optimal" and not ok:
             status = "inaccurate"
         starts.append(Start(i, kind, status, ipst, float(x[MU]), iters,
-                            time.perf_counter() - ts, worst, ok, x))
+                            time.perf_counter() - ts, worst, ok, x, Start.objective_value(nlp, x, worst)))
     solver_time = time.perf_counter() - t1
     verified = [s for s in starts if s.verified]
     if not verified:
@@ -171,9 +186,9 @@ def solve(nlp: NLP, blocks: list[RowBlock], *, n_starts: int = 8, seed: int = 0,
             status = "error"
         return Solution(status, None, starts, ipopt, build, solver_time)
     # best verified point; ties broken by start order (deterministic)
-    # the largest verified mu; among starts within 1e-7 of it an optimal one, then the first
-    top = max(s.mu_M for s in verified)
-    near = [s for s in verified if s.mu_M >= top - 1e-7 * max(1.0, abs(top))]
+    # the largest verified mu (or margin); among starts within 1e-7 of it an optimal one, then the first
+    top = max(s.value for s in verified)
+    near = [s for s in verified if s.value >= top - 1e-7 * max(1.0, abs(top))]
     best = next((s for s in near if s.status == "optimal"), near[0])
     status = best.status if best.status in ("optimal", "limit") else "inaccurate"
     return Solution(status, best.x, starts, ipopt, build, solver_time)

@@ -20,6 +20,7 @@ from admsel.geometry import Contact, EdgeVertex, VertexEdge, rot
 
 SCHEMA_VERSIONS = (1,)
 STATE_TYPES = ("e-v", "v-e", "e-v,v-e", "e-v,e-v", "v-e,v-e")
+OBJECTIVES = ("mu", "margin")
 _MAX_BYTES = 1_000_000
 _MAX_ABS = 1e9
 
@@ -55,6 +56,8 @@ class Options:
     """Also certify that each one-point contact slides in the spec's direction (Section II-A rule)."""
     two_point_delta_box: str = "geometric"
     """Which delta box a two-point state uses when it gives several (``geometric`` or ``paper``)."""
+    objective: str = "mu"
+    """What ``solve`` maximises: ``mu`` (mu_M) or ``margin`` (mu_M = 0, the smallest certificate-row margin)."""
 
     @staticmethod
     def field_names() -> list[str]:
@@ -422,6 +425,10 @@ def _options(v: _V, x: Any, overrides: dict[str, str]) -> Options:
         elif k == "two_point_delta_box":
             if val not in ("geometric", "paper"):
                 v.fail(p, f"is {_kind(val)}", "'geometric' or 'paper'")
+            out[k] = val
+        elif k == "objective":
+            if val not in OBJECTIVES:
+                v.fail(p, f"is {_kind(val)}", "'mu' (maximise mu_M) or 'margin' (frictionless: maximise the margin)")
             out[k] = val
     return Options(**out)
 
