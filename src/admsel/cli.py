@@ -1,4 +1,4 @@
-"""Command line: ``admsel solve SPEC ...`` and ``admsel verify REPORT|SPEC ...``.
+"""Command line: ``admsel solve|verify|bound|sweep|simulate|show ...``.
 
 Exit codes: solve: 0 optimal; 1 solved but not optimal (the report is written with that status) or
 a solver failure; verify: 0 error-reducing everywhere on the grid, 1 not; both: 2 bad input (one
@@ -131,6 +131,15 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("--plot", metavar="PNG", help="draw the fixture, a few trajectories and the worst failure "
                    "(needs matplotlib: pip install 'admsel[plot]')")
     m.add_argument("--quiet", action="store_true", help="print nothing but errors")
+
+    sh = sub.add_parser("show", help="draw the problem: fixture, part, feature points, every state's boundary "
+                        "configurations", description="Draw the fixture (edges and vertices named), the part at "
+                        "its mated pose with its feature points and v0, and for every contact state the part at "
+                        "the corners of its (theta, delta) box (two-point states: at the ends of its theta box, "
+                        "both contacts held). Needs matplotlib: pip install 'admsel[plot]'.")
+    sh.add_argument("spec", help="problem spec (YAML)")
+    sh.add_argument("-o", "--output", metavar="PNG", help="picture path (default results/<name>.show.png)")
+    sh.add_argument("--quiet", action="store_true", help="print nothing but errors")
     return p
 
 
@@ -288,6 +297,35 @@ def _simulate(args) -> int:
     return EXIT_OK if rep["success_rate"] == 1.0 else EXIT_NOT_OPTIMAL
 
 
+def _show(args) -> int:
+    from admsel.spec import SpecError, load_spec
+
+    try:
+        spec = load_spec(args.spec)
+        from admsel.plot import PlotUnavailable, _pyplot
+
+        _pyplot()
+    except SpecError as err:
+        print(f"admsel: {err}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except PlotUnavailable as err:
+        print(f"admsel: show: {err}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    from admsel.plot import render_scene
+    from admsel.show import scene
+
+    out = Path(args.output) if args.output else Path("results") / f"{spec.name}.show.png"
+    sc = scene(spec)
+    render_scene(sc, out)
+    if not args.quiet:
+        n = sum(len(r) for r in sc.rows)
+        print(f"admsel show  {spec.name}  {len(sc.rows)} contact states, {n} boundary configurations")
+        for note in sc.notes:
+            print(f"note       {note}")
+        print(f"picture    {out}")
+    return EXIT_OK
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``admsel`` console script."""
     args = build_parser().parse_args(argv)
@@ -302,6 +340,8 @@ def main(argv: list[str] | None = None) -> int:
             return _sweep(args)
         if args.command == "simulate":
             return _simulate(args)
+        if args.command == "show":
+            return _show(args)
     except KeyboardInterrupt:
         print("admsel: interrupted", file=sys.stderr)
         return 130

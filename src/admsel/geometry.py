@@ -128,3 +128,31 @@ def body_pose(contact: Contact, theta, delta) -> np.ndarray:
     """World position of the body origin, ``p = c - R r``."""
     r, _, _, c = contact.frame(theta, delta)
     return c - rot(np.broadcast_to(np.asarray(theta, float), c.shape[:-1]), r)
+
+
+def contact_equations(contact: Contact, theta: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The contact as two linear equations in the body position ``p`` and its ``delta``, at ``theta``.
+
+    ``{v-e}``: ``p + R r = p0 + e delta``; ``{e-v}``: ``p + R (q0 + re delta) = v``. Returned as
+    ``(I, b, rhs)`` with ``p + b delta = rhs`` (world frame).
+    """
+    if contact.kind == "v-e":
+        return np.eye(2), -np.array(contact.e), np.array(contact.p0) - rot(theta, np.array(contact.r))
+    return np.eye(2), rot(theta, np.array(contact.re)), np.array(contact.v) - rot(theta, np.array(contact.q0))
+
+
+def two_point_pose(c1: Contact, c2: Contact, theta: float) -> tuple[np.ndarray, float, float] | None:
+    """The pose of a two-point state at ``theta``: ``(p, delta1, delta2)`` with both contacts held.
+
+    Two contacts fix the position and both deltas at a given orientation (four linear equations,
+    :func:`contact_equations`). ``None`` where they do not (the contact directions are parallel,
+    e.g. a vertex on each of two parallel walls: then the contacts hold only at isolated theta).
+    """
+    i1, b1, r1 = contact_equations(c1, theta)
+    i2, b2, r2 = contact_equations(c2, theta)
+    m = np.zeros((4, 4))
+    m[:2, :2], m[:2, 2], m[2:, :2], m[2:, 3] = i1, b1, i2, b2
+    if abs(np.linalg.det(m)) < 1e-12:
+        return None
+    x = np.linalg.solve(m, np.concatenate([r1, r2]))
+    return x[:2], float(x[2]), float(x[3])

@@ -1,13 +1,35 @@
-"""Pictures (optional: ``pip install 'admsel[plot]'``, which brings matplotlib)."""
+"""Pictures (optional: ``pip install 'admsel[plot]'``, which brings matplotlib).
+
+What is drawn where is decided elsewhere (e.g. :func:`admsel.show.scene`); this module only renders.
+"""
 
 from __future__ import annotations
 
+import io
 from pathlib import Path
 
 import numpy as np
 
 from admsel.geometry import rot
+from admsel.report import write_atomic
+from admsel.show import Panel, Scene
 from admsel.spec import Spec
+
+# how each role of admsel.show is drawn
+_LINE_STYLE = {
+    "fixture": {"color": "black", "lw": 1.6},
+    "contact_feature": {"color": "tab:red", "lw": 2.6},
+    "part": {"color": "tab:blue", "lw": 1.1},
+    "mated": {"color": "0.6", "lw": 0.6, "ls": "--"},
+}
+_MARKER_STYLE = {
+    "fixture_vertex": {"color": "black", "marker": "o", "s": 10},
+    "feature_point": {"color": "tab:green", "marker": "s", "s": 16},
+    "contact_vertex": {"color": "tab:red", "marker": "o", "s": 22},
+    "contact": {"color": "tab:orange", "marker": "x", "s": 22},
+}
+PAD = 0.06  # margin around a panel's geometry, as a fraction of its larger side
+OVERVIEW_PAD = 0.2  # the overview's labels need room
 
 
 class PlotUnavailable(RuntimeError):
@@ -57,6 +79,114 @@ def plot_simulation(spec: Spec, rep: dict, path: str | Path) -> tuple[float, flo
     ax.set_aspect("equal")
     ax.legend(loc="upper right", fontsize=7)
     ax.set_title(f"{spec.name}: mu = {rep['mu']:g}, success {rep['success_rate']:.3f} of {rep['trials']}")
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save_figure(fig, path, dpi=110)
     return float(min(xs)), float(max(xs)), float(min(ys)), float(max(ys))
+
+
+def save_figure(fig, path: str | Path, dpi: int) -> None:
+    """Render a figure to PNG in memory, write it atomically, close the figure."""
+    buf = io.BytesIO()
+    try:
+        fig.savefig(buf, format="png", dpi=dpi)
+    finally:
+        _pyplot().close(fig)
+    write_atomic(path, buf.getvalue())
+
+
+def _limits(box: tuple[float, float, float, float], pad: float = PAD) -> tuple[float, float, float, float]:
+    xmin, xmax, ymin, ymax = box
+    pad = pad * max(xmax - xmin, ymax - ymin, 1e-9)
+    return xmin - pad, xmax + pad, ymin - pad, ymax + pad
+
+
+def _offset(direction: np.ndarray, points: float = 7.0) -> tuple[float, float]:
+    n = float(np.linalg.norm(direction))
+    return (0.0, points) if n == 0 else (points * direction[0] / n, points * direction[1] / n)
+
+
+def _draw_panel(ax, panel: Panel, limits, fontsize: float, names: bool) -> None:
+    """Draw one panel; with ``names``, label edges and vertices away from the part (vertex labels
+    outside it, feature points inside, edge names on the fixture's solid side)."""
+    for pl in panel.polylines:
+        pts = np.vstack([pl.points, pl.points[:1]]) if pl.closed else pl.points
+        if pl.role == "v0":
+            ax.annotate("", xy=pts[1], xytext=pts[0], arrowprops={"arrowstyle": "->", "color": "tab:purple"})
+            ax.text(*pts[1], " v0", color="tab:purple", fontsize=fontsize, va="center")
+            continue
+        ax.plot(pts[:, 0], pts[:, 1], **_LINE_STYLE[pl.role])
+        if names and pl.label and pl.role in ("fixture", "contact_feature"):
+            e = pl.points[1] - pl.points[0]
+            solid = np.array([e[1], -e[0]])  # right of the edge: the fixture side
+            dx, dy = _offset(solid, 5.0)
+            ax.annotate(pl.label, pl.points.mean(axis=0), xytext=(dx, dy), textcoords="offset points",
+                        fontsize=fontsize, color="0.3", ha="left" if dx >= 0 else "right", va="center",
+                        rotation=0)
+    for m in panel.markers:
+        ax.scatter(*m.xy, zorder=3, **_MARKER_STYLE[m.role])
+        if names and m.label:
+            dx, dy = _offset(np.array(m.label_dir))
+            ax.annotate(m.label, m.xy, xytext=(dx, dy), textcoords="offset points", fontsize=fontsize,
+                        color=_MARKER_STYLE[m.role]["color"], ha="left" if dx >= 0 else "right",
+                        va="bottom" if dy >= 0 else "top")
+    ax.set_xlim(limits[0], limits[1])
+    ax.set_ylim(limits[2], limits[3])
+    ax.set_aspect("equal")
+    ax.set_xticks([])
+    ax.set_yticks([])
+    ax.set_title(panel.title, fontsize=fontsize)
+
+
+def _legend(ax, notes: tuple[str, ...]) -> None:
+    from matplotlib.lines import Line2D
+
+    handles = [Line2D([], [], **_LINE_STYLE["fixture"], label="fixture edge"),
+               Line2D([], [], **_LINE_STYLE["contact_feature"], label="fixture edge in contact"),
+               Line2D([], [], **_LINE_STYLE["part"], label="part at the configuration"),
+               Line2D([], [], **_LINE_STYLE["mated"], label="part at its mated pose")]
+    for role, text in (("contact_vertex", "fixture vertex in contact"), ("contact", "contact point"),
+                       ("feature_point", "feature point (mated)"), ("fixture_vertex", "fixture vertex")):
+        st = _MARKER_STYLE[role]
+        handles.append(Line2D([], [], color=st["color"], marker=st["marker"], ls="", label=text))
+    ax.legend(handles=handles, loc="upper left", fontsize=7, frameon=False)
+    if notes:
+        ax.text(0.0, 0.45, "\n".join(_wrap(n, 60) for n in notes), fontsize=6, va="top", transform=ax.transAxes)
+    ax.axis("off")
+
+
+def _wrap(text: str, width: int) -> str:
+    import textwrap
+
+    return "\n".join(textwrap.wrap(text, width))
+
+
+def render_scene(sc: Scene, path: str | Path, dpi: int = 100) -> list[tuple[float, float, float, float]]:
+    """Draw a :class:`admsel.show.Scene`: the overview on the left, one row of boundary configurations per state.
+
+    Each state's panels share the limits of that state's geometry. Returns the drawn limits
+    ``(xmin, xmax, ymin, ymax)`` of every panel, in the order of ``sc.panels()``.
+    """
+    plt = _pyplot()
+    n_rows = max(len(sc.rows), 2)
+    n_cols = max((len(r) for r in sc.rows), default=1)
+    top = max(1, min(n_rows - 1, round(0.55 * n_rows)))  # rows the overview spans; the legend below
+    height = 2.3 * n_rows + 0.5
+    fig = plt.figure(figsize=(4.2 + 1.25 * n_cols, height))
+    gs = fig.add_gridspec(n_rows, n_cols + 2, width_ratios=[3.0, 0.3] + [1.0] * n_cols, left=0.03, right=0.99,
+                          top=1 - 0.45 / height, bottom=0.01, wspace=0.12, hspace=0.3)
+    limits = [_limits(sc.overview.bbox(), OVERVIEW_PAD)]
+    _draw_panel(fig.add_subplot(gs[:top, 0]), sc.overview, limits[0], 7, names=True)
+    _legend(fig.add_subplot(gs[top:, 0]), sc.notes)
+    for i, row in enumerate(sc.rows):
+        boxes = np.array([p.bbox() for p in row])
+        lim = _limits((boxes[:, 0].min(), boxes[:, 1].max(), boxes[:, 2].min(), boxes[:, 3].max()))
+        for j, panel in enumerate(row):
+            ax = fig.add_subplot(gs[i, j + 2])
+            _draw_panel(ax, panel, lim, 5.5, names=False)
+            if j == 0:
+                ax.set_ylabel(f"{panel.state}\n({panel.state_type})", fontsize=7)
+            limits.append(lim)
+    fig.text(0.03, 1 - 0.12 / height, f"admsel show {sc.name}\nright: the boundary configurations of every "
+             "contact state\n(red: the fixture feature in contact; (!): a delta outside its box)",
+             fontsize=8, ha="left", va="top")
+    save_figure(fig, path, dpi)
+    return limits

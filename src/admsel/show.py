@@ -1,0 +1,206 @@
+"""``admsel show``: what a picture of a problem draws, and where (pure geometry, no matplotlib).
+
+:func:`scene` turns a spec into panels of world-frame polylines and markers: an overview (the
+fixture with its edges and vertices named, the part at its mated pose, its feature points, the
+nominal motion ``v0``) and, for every contact state, one small panel per boundary configuration:
+
+* one-point states: the four corners of the ``(theta, delta)`` box, the body placed by
+  ``p = c - R r`` (:func:`admsel.geometry.body_pose`), so the contact holds by construction;
+* two-point states: the two ends of the theta box, the body and both deltas solved from the two
+  contacts (:func:`admsel.geometry.two_point_pose`); a delta outside the state's box is noted
+  (the box then does not contain the state's configuration at that theta).
+
+:func:`admsel.plot.render_scene` draws a scene; tests check the scene itself (every drawn pose
+touches the features its state names) and the drawn limits, not pixels.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from itertools import product
+
+import numpy as np
+
+from admsel.geometry import body_pose, rot, two_point_pose
+from admsel.spec import Spec, StateSpec
+
+BOX_TOL = 1e-9  # a solved delta this far outside its box still counts as inside
+
+
+@dataclass(frozen=True)
+class Polyline:
+    """A polyline in the world frame. ``role``: fixture, contact_feature, part, mated or v0."""
+
+    role: str
+    points: np.ndarray  # (k, 2)
+    closed: bool = False
+    label: str = ""
+
+
+@dataclass(frozen=True)
+class Marker:
+    """A point in the world frame. ``role``: fixture_vertex, feature_point, contact_vertex or contact."""
+
+    role: str
+    xy: tuple[float, float]
+    label: str = ""
+    label_dir: tuple[float, float] = (0.0, 1.0)  # where the label goes, from the point (any length)
+
+
+@dataclass(frozen=True)
+class Configuration:
+    """A boundary configuration of a state: orientation, deltas, body position and where it touches."""
+
+    theta_deg: float
+    deltas: tuple[float, ...]
+    p: tuple[float, float]
+    in_box: bool  # every delta within its box (one-point corners: always)
+    enforced: tuple[bool, ...]  # per contact: does the pose hold it (False: a two-point state whose
+    # contacts do not fix the pose, drawn from its first contact)
+
+
+@dataclass(frozen=True)
+class Panel:
+    """One axes of the picture."""
+
+    title: str
+    polylines: tuple[Polyline, ...]
+    markers: tuple[Marker, ...]
+    state: str | None = None  # None: the overview
+    state_type: str | None = None
+    configuration: Configuration | None = None
+
+    def bbox(self) -> tuple[float, float, float, float]:
+        """``(xmin, xmax, ymin, ymax)`` of everything in the panel."""
+        pts = np.vstack([pl.points for pl in self.polylines] + [np.array([m.xy for m in self.markers])
+                                                                  if self.markers else np.zeros((0, 2))])
+        return float(pts[:, 0].min()), float(pts[:, 0].max()), float(pts[:, 1].min()), float(pts[:, 1].max())
+
+
+@dataclass(frozen=True)
+class Scene:
+    """The picture of a problem: the overview panel, then the state panels in state order."""
+
+    name: str
+    overview: Panel
+    rows: tuple[tuple[Panel, ...], ...]  # one row of boundary configurations per state
+    notes: tuple[str, ...] = field(default=())
+
+    def panels(self) -> list[Panel]:
+        return [self.overview] + [p for row in self.rows for p in row]
+
+
+def part_outline(spec: Spec, theta: float, p) -> np.ndarray:
+    """World outline of the part at orientation ``theta`` (rad) and body position ``p``, in vertex order."""
+    body = np.array([spec.part_vertices[k] for k in spec.part_order])
+    return np.asarray(p, float) + rot(theta, body)
+
+
+def fixture_polylines(spec: Spec, highlight: set[str] = frozenset()) -> list[Polyline]:
+    """One polyline per fixture edge, labelled; edges in ``highlight`` get the role contact_feature."""
+    out = []
+    for name, (a, b) in spec.fixture_edges.items():
+        pts = np.array([spec.fixture_vertices[a], spec.fixture_vertices[b]], float)
+        out.append(Polyline("contact_feature" if name in highlight else "fixture", pts, label=name))
+    return out
+
+
+def boundary_configurations(spec: Spec, state: StateSpec) -> list[Configuration]:
+    """The configurations at the corners of a state's box (one-point) or the ends of its theta box (two-point)."""
+    contacts = [spec.contact(state, c) for c in state.contacts]
+    out = []
+    if len(contacts) == 2:
+        for th in state.theta:
+            sol = two_point_pose(contacts[0], contacts[1], th)
+            if sol is not None:
+                p, d1, d2 = sol
+                inside = all(c.delta[0] - BOX_TOL <= d <= c.delta[1] + BOX_TOL
+                             for c, d in zip(state.contacts, (d1, d2)))
+                out.append(Configuration(math.degrees(th), (d1, d2), (float(p[0]), float(p[1])), inside,
+                                         (True, True)))
+                continue
+            for d1 in state.contacts[0].delta:  # the pose is not fixed: the first contact's corners
+                p = body_pose(contacts[0], th, d1)
+                out.append(Configuration(math.degrees(th), (d1, math.nan), (float(p[0]), float(p[1])), True,
+                                         (True, False)))
+        return out
+    for th, d in product(state.theta, state.contacts[0].delta):
+        p = body_pose(contacts[0], th, d)
+        out.append(Configuration(math.degrees(th), (d,), (float(p[0]), float(p[1])), True, (True,)))
+    return out
+
+
+def contact_points(spec: Spec, state: StateSpec, conf: Configuration) -> list[tuple[float, float]]:
+    """World contact points of a configuration (the part vertex, or the fixture vertex)."""
+    out = []
+    th = math.radians(conf.theta_deg)
+    for c, held in zip(state.contacts, conf.enforced):
+        if not held:
+            continue
+        if c.kind == "v-e":
+            xy = np.asarray(conf.p) + rot(th, np.array(spec.part_vertices[c.part]))
+        else:
+            xy = np.array(spec.fixture_vertices[c.fixture])
+        out.append((float(xy[0]), float(xy[1])))
+    return out
+
+
+def _label(conf: Configuration) -> str:
+    ds = ", ".join("-" if math.isnan(d) else f"{d:.3g}" for d in conf.deltas)
+    return f"\u03b8 {conf.theta_deg:.3g}\u00b0\n\u03b4 {ds}" + ("" if conf.in_box else " (!)")
+
+
+def state_panels(spec: Spec, state: StateSpec) -> tuple[list[Panel], list[str]]:
+    """The small multiples of one state and notes on configurations outside the state's box."""
+    edges = {c.fixture for c in state.contacts if c.kind == "v-e"}
+    verts = [c.fixture for c in state.contacts if c.kind == "e-v"]
+    mated = Polyline("mated", part_outline(spec, 0.0, (0.0, 0.0)), closed=True)
+    panels, notes = [], []
+    for conf in boundary_configurations(spec, state):
+        lines = fixture_polylines(spec, edges) + [mated, Polyline(
+            "part", part_outline(spec, math.radians(conf.theta_deg), conf.p), closed=True)]
+        marks = [Marker("contact_vertex", tuple(spec.fixture_vertices[v]), v) for v in verts]
+        marks += [Marker("contact", xy) for xy in contact_points(spec, state, conf)]
+        panels.append(Panel(_label(conf), tuple(lines), tuple(marks), state.name, state.type, conf))
+        for k, (c, d) in enumerate(zip(state.contacts, conf.deltas)):
+            if not c.delta[0] - BOX_TOL <= d <= c.delta[1] + BOX_TOL:
+                notes.append(f"state '{state.name}': at theta = {conf.theta_deg:.6g} deg contact {k} ({c.kind}, "
+                             f"{c.part} on {c.fixture}) is at delta = {d:.6g}, outside its box "
+                             f"[{c.delta[0]:g}, {c.delta[1]:g}]")
+        if not all(conf.enforced):
+            notes.append(f"state '{state.name}': at theta = {conf.theta_deg:.6g} deg the two contacts do not fix "
+                         "the pose; drawn at the first contact's box corners")
+    return panels, notes
+
+
+def overview_panel(spec: Spec) -> Panel:
+    """The fixture (edges and vertices named), the part at its mated pose, its feature points and v0."""
+    mated = part_outline(spec, 0.0, (0.0, 0.0))
+    lines = fixture_polylines(spec) + [Polyline("part", mated, closed=True, label="mated pose")]
+    centre = mated.mean(axis=0)
+    v = np.array(spec.v0[:2], float)
+    if np.linalg.norm(v) > 0:
+        size = 0.25 * float(np.ptp(mated, axis=0).max())
+        lines.append(Polyline("v0", np.array([centre, centre + size * v / np.linalg.norm(v)]), label="v0"))
+    solid = {name: np.zeros(2) for name in spec.fixture_vertices}  # label on the fixture's side
+    for a, b in spec.fixture_edges.values():
+        e = np.subtract(spec.fixture_vertices[b], spec.fixture_vertices[a])
+        n = np.array([e[1], -e[0]]) / np.linalg.norm(e)  # right of the edge: the fixture side
+        solid[a] += n
+        solid[b] += n
+    marks = [Marker("fixture_vertex", tuple(xy), name, tuple(solid[name]))
+             for name, xy in spec.fixture_vertices.items()]
+    marks += [Marker("feature_point", tuple(spec.part_vertices[k]), k,
+                     tuple(centre - np.array(spec.part_vertices[k]))) for k in spec.feature_points]
+    return Panel(f"{spec.name}: fixture, mated part, feature points", tuple(lines), tuple(marks))
+
+
+def scene(spec: Spec) -> Scene:
+    """The whole picture of a spec (pure: no drawing)."""
+    rows, notes = [], []
+    for st in spec.states:
+        panels, n = state_panels(spec, st)
+        rows.append(tuple(panels))
+        notes += n
+    return Scene(spec.name, overview_panel(spec), tuple(rows), tuple(notes))
