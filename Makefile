@@ -4,7 +4,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: solve test bench clean
+.PHONY: solve test bench results clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -20,6 +20,19 @@ test: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/solve.py
+
+# Regenerate every committed report in results/ (about 2 minutes; only timing fields change
+# unless the code or a spec did). The sweep and the simulation table have their own commands
+# in README (minutes each).
+results: $(STAMP)
+	$(BIN)/admsel solve problems/peg.yaml --quiet
+	$(BIN)/admsel solve problems/peg.yaml --no-jam -o results/peg-nojam.json --quiet
+	@# the sliding optimum jams above mu = 1.084, so the rigid check fails (exit 1) by design
+	$(BIN)/admsel verify results/peg.json --grid 25,25,9 --largest-mu --quiet; test $$? -eq 1
+	$(BIN)/admsel verify results/peg-nojam.json -o results/peg-nojam.verify.json --quiet
+	$(BIN)/admsel bound problems/peg.yaml --quiet
+	$(BIN)/admsel solve problems/peg-frictionless.yaml --quiet
+	$(BIN)/admsel verify results/peg-frictionless.json --quiet
 
 clean:
 	rm -rf $(VENV)

@@ -123,8 +123,8 @@ contact_states:
       - part_edge: [B3, B4]
         fixture_vertex: LC
         delta: {geometric: [0.31, 0.62], paper: [0.0, 1.0]}
-      # bottom-right vertex on the right wall; delta from RB.
-      - {part_vertex: B1, fixture_edge: right_wall, delta: [0.3, 0.63]}
+      # bottom-right vertex on the right wall; delta from RB (0.2947 at theta = 4.39 deg).
+      - {part_vertex: B1, fixture_edge: right_wall, delta: [0.29, 0.63]}
     theta_deg: [4.39, theta_max]   # R5: exists only for theta in [4.3987, 5] deg
     slide: [0.0, -1.0]
     rotation: cw                   # error-reducing: the tilt decreases
@@ -135,7 +135,7 @@ contact_states:
       - part_edge: [B1, B2]
         fixture_vertex: RC
         delta: {geometric: [2.38, 2.69], paper: [2.0, 3.0]}
-      - {part_vertex: B4, fixture_edge: left_wall, delta: [2.19, 2.5232233047]}
+      - {part_vertex: B4, fixture_edge: left_wall, delta: [2.19, 2.53]}    # 2.5285 at -4.39 deg
     theta_deg: [-theta_max, -4.39]
     slide: [0.0, -1.0]
     rotation: ccw

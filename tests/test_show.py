@@ -6,9 +6,10 @@ import sys
 
 import numpy as np
 import pytest
+import yaml
 
 from admsel.show import boundary_configurations, scene
-from admsel.spec import load_spec
+from admsel.spec import load_spec, parse_spec
 from problems import FAMILIES, PEG, ROOT, synthetic
 
 PROBLEMS = sorted((ROOT / "problems").glob("*.yaml"))
@@ -92,12 +93,15 @@ def test_one_point_corners_and_two_point_ends():
                        for c in confs)
 
 
-def test_hand_written_two_point_boxes_at_the_rounded_theta():
-    """The peg's two-point boxes start at 4.39 deg (rounded down from 4.3987): there the wall contact
-    lies a little below the cut-off, which the picture notes."""
-    sc = scene(load_spec(PEG))
-    assert len(sc.notes) == 2
-    assert all("4.39 deg" in n and "outside its box" in n for n in sc.notes)
+def test_hand_written_two_point_boxes_hold_their_poses():
+    """The peg's two-point boxes start at 4.39 deg (rounded down from 4.3987); their wall deltas
+    were widened to hold the wall contact there (0.2947, 2.5285). With the old box [0.3, 0.63]
+    the picture notes the pose outside it."""
+    assert not scene(load_spec(PEG)).notes
+    doc = yaml.safe_load(PEG.read_text())
+    doc["contact_states"][6]["contacts"][1]["delta"] = [0.3, 0.63]
+    notes = scene(parse_spec(doc, "<old box>")).notes
+    assert len(notes) == 1 and "4.39 deg" in notes[0] and "outside its box" in notes[0]
 
 
 @pytest.mark.parametrize("family", FAMILIES)
