@@ -89,14 +89,14 @@ def _state_poses(spec, state, n=9):
 def test_contact_detection_finds_each_state_with_its_certified_wrench():
     """Inside every state's box, the simulator sees exactly that state's contacts, and the first
     contact's normal wrench is the one the conditions were certified with."""
-    from admsel.simulate import _contacts, _fixture
+    from admsel.simulate import _contacts, _scene
 
     spec = peg()
-    edges, corners = _fixture(spec)
+    sc = _scene(spec)
     for st in spec.states:
         pose, (wn1,) = _state_poses(spec, st)
         assert len(pose) > 5, st.name
-        gaps, wn, _, _ = _contacts(spec, edges, corners, pose)
+        gaps, wn, _, _ = _contacts(sc, pose)
         active = np.isfinite(gaps)
         assert np.all(active.sum(axis=1) == len(st.contacts)), st.name
         assert np.all(np.abs(gaps[active]) < 1e-9), st.name
@@ -149,15 +149,15 @@ def test_a_vertex_at_a_fixture_corner_is_one_contact_along_the_separating_axis()
     and the left wall's interiors): one contact, whose normal is the separating axis of largest
     gap. Just below the corner, tilted counter-clockwise, that is the peg's left edge."""
     from admsel.mechanics import unit_wrench
-    from admsel.simulate import _contacts, _fixture
+    from admsel.simulate import _contacts, _scene
 
     spec = peg()
-    edges, corners = _fixture(spec)
+    sc = _scene(spec)
     b4, lc = np.array(spec.part_vertices["B4"]), np.array(spec.fixture_vertices["LC"])
     for th, drop, normal_body in ((np.radians(2.0), 0.001, np.array([1.0, 0.0])),
                                   (np.radians(-2.0), 0.0, None)):
         p = lc + np.array([0.0, -drop]) - rot(th, b4)
-        gaps, wn, _, push = _contacts(spec, edges, corners, np.array([[p[0], p[1], th]]))
+        gaps, wn, _, push = _contacts(sc, np.array([[p[0], p[1], th]]))
         active = np.flatnonzero(np.isfinite(gaps[0]))
         assert active.size == 1
         k = active[0]
@@ -191,3 +191,23 @@ def test_simulation_jams_exactly_where_the_exact_rigid_check_finds_a_jam():
     jam = two_point_modes(a, np.array(spec.v0), wn1, wt1, wn2, wt2, m, m)[-1][1]
     assert 0 < jam.sum() < len(pose)  # the case is not trivial: some poses jam, some do not
     assert [o == "jam" for o in r["outcomes"]] == jam.tolist()
+
+
+def test_vectorised_contact_search_equals_the_plain_loop():
+    """The vectorised search gives the same candidates, in the same order, with the same values as
+    a candidate-by-candidate loop (tests/contacts_reference.py), at poses of real trajectories
+    (many contacts, corners, penetrations) and of every state's box."""
+    from contacts_reference import contacts_reference
+
+    from admsel.simulate import _contacts, _scene
+
+    spec = peg()
+    r = simulate(spec, np.eye(3) / 3, 1.0, trials=12, seed=2, record=12)
+    poses = [np.array(t) for t in r["trajectories"]] + [_state_poses(spec, st)[0] for st in spec.states]
+    pose = np.concatenate(poses)
+    pose = np.concatenate([pose, pose + np.random.default_rng(0).normal(0, 2e-3, pose.shape)])
+    got, ref = _contacts(_scene(spec), pose), contacts_reference(spec, pose)
+    assert np.isfinite(ref[0]).sum() > 1000
+    for x, y in zip(got, ref):
+        assert x.shape == y.shape
+        np.testing.assert_allclose(x, y, rtol=0, atol=1e-12)

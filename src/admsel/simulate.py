@@ -19,6 +19,8 @@ numpy); a trial's own random numbers come from ``numpy.random.default_rng(seed)`
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from admsel.exact import one_point_modes, two_point_modes
@@ -66,100 +68,139 @@ def _fixture(spec: Spec):
     return edges, corners
 
 
+@dataclass(frozen=True)
+class _Scene:
+    """The part and the fixture as arrays, for the vectorised contact search.
+
+    Part (V vertices, edge j from vertex j to j+1): ``body``, ``q0``, ``re`` (unit direction),
+    ``m`` (inward unit normal), ``plen``. Fixture edges (E): ``p0``, ``e``, ``n`` (free-space
+    normal), ``flen``, ``lo``, ``hi`` (the interior window ``-lo < s < flen + hi``, see
+    :func:`_fixture`). Convex corners (C), padded to two edges and two neighbours each: ``c``,
+    ``cn``, ``ce`` (adjacent edges' normals and directions), ``cstart`` (the edge starts at the
+    corner), ``cmask``, ``cnb`` (neighbour vertices).
+    """
+
+    body: np.ndarray
+    q0: np.ndarray
+    re: np.ndarray
+    m: np.ndarray
+    plen: np.ndarray
+    p0: np.ndarray
+    e: np.ndarray
+    n: np.ndarray
+    flen: np.ndarray
+    lo: np.ndarray
+    hi: np.ndarray
+    c: np.ndarray
+    cn: np.ndarray
+    ce: np.ndarray
+    cstart: np.ndarray
+    cmask: np.ndarray
+    cnb: np.ndarray
+
+
+def _scene(spec: Spec) -> _Scene:
+    """Arrays of :class:`_Scene` from the spec (via :func:`_fixture`)."""
+    edges, corners = _fixture(spec)
+    body = np.array([spec.part_vertices[k] for k in spec.part_order], float)
+    q1 = np.roll(body, -1, axis=0)
+    plen = np.linalg.norm(q1 - body, axis=1)
+    re = (q1 - body) / plen[:, None]
+    m = np.stack([-re[:, 1], re[:, 0]], axis=1) * spec._orientation()
+    p0, e, n, flen, lo, hi = (np.array(x, float) for x in zip(*edges))
+    nc = len(corners)
+    cn, ce, cnb = np.zeros((nc, 2, 2)), np.zeros((nc, 2, 2)), np.zeros((nc, 2, 2))
+    cstart, cmask = np.zeros((nc, 2), bool), np.zeros((nc, 2), bool)
+    for i, (c, adj, nbrs) in enumerate(corners):
+        for k, (j, d) in enumerate(zip(adj, nbrs)):
+            cn[i, k], ce[i, k], cnb[i, k] = n[j], e[j], d
+            cstart[i, k], cmask[i, k] = np.array_equal(p0[j], c), True
+    c = np.array([x[0] for x in corners], float).reshape(nc, 2)
+    return _Scene(body, body.copy(), re, m, plen, p0, e, n, flen, lo, hi, c, cn, ce, cstart, cmask, cnb)
+
+
 def _vertex_vertex_axis(gaps, valid):
     """The separating axis of a vertex-vertex contact: the valid axis of largest gap.
 
     Two convex wedges touching tip to tip are apart iff one of their four edge lines separates
     them (separating axis theorem); an edge's axis is *valid* where the other wedge lies wholly on
     its free side near the tip. The gap of the contact is the largest valid gap and its normal that
-    axis's normal; returns ``(gap, axis index)`` per trial, gap ``-inf`` where no axis is valid.
-    Arrays ``gaps, valid``: ``(T, k)``.
+    axis's normal; returns ``(gap, axis index)`` over the last axis, gap ``-inf`` where no axis is
+    valid.
     """
     g = np.where(valid, gaps, -np.inf)
-    k = np.argmax(g, axis=1)
-    return g[np.arange(g.shape[0]), k], k
+    k = np.argmax(g, axis=-1)
+    return np.take_along_axis(g, k[..., None], axis=-1)[..., 0], k
 
 
-def _contacts(spec: Spec, edges, corners, pose):
-    """Active contacts per trial: arrays of (gap, wn, wt, push) for up to all candidates.
+def _dot(x, y):
+    return np.sum(x * y, axis=-1)
 
-    Three kinds: a part vertex on a fixture edge's interior ({v-e}), a fixture corner on a part
-    edge's interior ({e-v}), and a part vertex at a fixture corner (the limiting case of both),
-    whose normal is the separating axis of :func:`_vertex_vertex_axis`.
+
+def _contacts(sc: _Scene, pose):
+    """Active contacts per trial: arrays ``(gap, wn, wt, push)`` over all candidates, ``(T, n)``.
+
+    Three kinds, in this order: a part vertex on a fixture edge's interior ({v-e}; E x V), a fixture
+    corner on a part edge's interior ({e-v}; V x C), and a part vertex at a fixture corner (V x C;
+    the limiting case of both), whose normal is the separating axis of :func:`_vertex_vertex_axis`.
+    Inactive candidates have gap ``inf``. ``push`` is the force direction on the part (world).
     """
     p, th = pose[:, :2], pose[:, 2]
-    T = len(th)
-    body = np.array([spec.part_vertices[k] for k in spec.part_order])
-    nvert = body.shape[0]
-    world = p[:, None, :] + rot(th[:, None], body[None, :, :])  # (T, nv, 2)
-    cands = []
-    for p0, e, n, length, lo_end, hi_end in edges:  # part vertex on fixture edge
-        rel = world - p0
-        s = rel @ e
-        g = rel @ n
-        ok = (s > -lo_end) & (s < length + hi_end) & (g <= _GAP) & (g >= -_PEN)
-        nb = rot_t(th, np.broadcast_to(n, (T, 2)))
-        tb = rot_t(th, np.broadcast_to(e, (T, 2)))
-        for i in range(nvert):
-            r = np.broadcast_to(body[i], (T, 2))
-            cands.append((np.where(ok[:, i], g[:, i], np.inf), unit_wrench(r, nb), unit_wrench(r, tb),
-                          np.broadcast_to(n, (T, 2))))
-    orient = spec._orientation()
-    part_edges = []
-    for j in range(nvert):
-        q0, q1 = body[j], body[(j + 1) % nvert]
-        length = float(np.linalg.norm(q1 - q0))
-        re = (q1 - q0) / length
-        part_edges.append((q0, re, np.array([-re[1], re[0]]) * orient, length))  # inward normal m
-    for q0, re, m, length in part_edges:  # fixture corner on part edge
-        for c, _, _ in corners:
-            vb = rot_t(th, c - p)
-            s = (vb - q0) @ re
-            g = -((vb - q0) @ m)  # distance of the corner outside the edge
-            ok = (s > _GAP) & (s < length - _GAP) & (g <= _GAP) & (g >= -_PEN)
-            r = q0 + s[:, None] * re
-            push = rot(th, np.broadcast_to(m, (T, 2)))
-            cands.append((np.where(ok, g, np.inf), unit_wrench(r, np.broadcast_to(m, r.shape)),
-                          unit_wrench(r, np.broadcast_to(re, r.shape)), push))
-    for i in range(nvert):  # part vertex at fixture corner
-        P = world[:, i]
-        r = np.broadcast_to(body[i], (T, 2))
-        prev, nxt = world[:, (i - 1) % nvert], world[:, (i + 1) % nvert]
-        for c, adj, nbrs in corners:
-            near = np.linalg.norm(P - c, axis=1) <= _GAP + _PEN
-            normals, tangents, gaps, valid = [], [], [], []
-            for k in adj:  # fixture edges at the corner: the part wedge must lie on the free side
-                _, e, n, _, _, _ = edges[k]
-                normals.append(np.broadcast_to(n, (T, 2)))
-                tangents.append(np.broadcast_to(e, (T, 2)))
-                gaps.append((P - c) @ n)
-                valid.append((((prev - P) @ n) >= -1e-12) & (((nxt - P) @ n) >= -1e-12))
-                # beyond the edge's interior window (which ends _GAP short of the corner)
-                along = (P - c) @ e
-                near &= (along <= _GAP) if np.array_equal(edges[k][0], c) else (along >= -_GAP)
-            for j in ((i - 1) % nvert, i):  # part edges at the vertex: the fixture wedge outside
-                q0, re, m, length = part_edges[j]
-                o = -rot(th, np.broadcast_to(m, (T, 2)))  # outward normal, world
-                normals.append(o)
-                tangents.append(rot(th, np.broadcast_to(re, (T, 2))))
-                gaps.append(np.einsum("tj,tj->t", c - P, o))
-                valid.append(np.all([o @ (d - c) >= -1e-12 for d in nbrs], axis=0))
-                sc = np.einsum("tj,tj->t", rot_t(th, c - p) - q0, np.broadcast_to(re, (T, 2)))
-                near &= (sc <= _GAP) if j == i else (sc >= length - _GAP)
-            normals, tangents = np.stack(normals, 1), np.stack(tangents, 1)
-            gap, k = _vertex_vertex_axis(np.stack(gaps, 1), np.stack(valid, 1))
-            rows = np.arange(T)
-            # the force on the part: the fixture edge's normal, or minus the part edge's outward normal
-            sign = np.where(k < len(adj), 1.0, -1.0)[:, None]
-            fw = sign * normals[rows, k]
-            ok = near & (gap <= _GAP) & (gap >= -_PEN)
-            cands.append((np.where(ok, gap, np.inf), unit_wrench(r, rot_t(th, fw)),
-                          unit_wrench(r, rot_t(th, tangents[rows, k])), fw))
-    gaps = np.stack([c[0] for c in cands], axis=1)  # (T, nc)
-    wn = np.stack([c[1] for c in cands], axis=1)
-    wt = np.stack([c[2] for c in cands], axis=1)
-    push = np.stack([c[3] for c in cands], axis=1)
-    return gaps, wn, wt, push
+    T, V, C = len(th), len(sc.body), len(sc.c)
+    t1 = th[:, None]
+    world = p[:, None, :] + rot(t1, sc.body[None])  # (T, V, 2)
+    # part vertex on fixture edge: (T, E, V)
+    rel = world[:, None] - sc.p0[None, :, None]
+    s = _dot(rel, sc.e[None, :, None])
+    g = _dot(rel, sc.n[None, :, None])
+    ok = (s > -sc.lo[None, :, None]) & (s < (sc.flen + sc.hi)[None, :, None]) & (g <= _GAP) & (g >= -_PEN)
+    nb = rot_t(t1, sc.n[None])[:, :, None]  # (T, E, 1, 2)
+    tb = rot_t(t1, sc.e[None])[:, :, None]
+    r = sc.body[None, None]
+    ve = (np.where(ok, g, np.inf), unit_wrench(r, nb), unit_wrench(r, tb),
+          np.broadcast_to(sc.n[None, :, None], g.shape + (2,)))
+    # fixture corner on part edge: (T, V, C)
+    vb = rot_t(t1, sc.c[None] - p[:, None])  # corners in the body frame, (T, C, 2)
+    rel = vb[:, None] - sc.q0[None, :, None]
+    sev = _dot(rel, sc.re[None, :, None])
+    g = -_dot(rel, sc.m[None, :, None])  # distance of the corner outside the edge
+    ok = (sev > _GAP) & (sev < sc.plen[None, :, None] - _GAP) & (g <= _GAP) & (g >= -_PEN)
+    r = sc.q0[None, :, None] + sev[..., None] * sc.re[None, :, None]
+    mb = np.broadcast_to(sc.m[None, :, None], r.shape)
+    ev = (np.where(ok, g, np.inf), unit_wrench(r, mb), unit_wrench(r, np.broadcast_to(sc.re[None, :, None], r.shape)),
+          np.broadcast_to(rot(t1, sc.m[None])[:, :, None], r.shape))
+    # part vertex at fixture corner: (T, V, C), four candidate axes each
+    d = world[:, :, None] - sc.c[None, None]  # (T, V, C, 2)
+    near = np.linalg.norm(d, axis=-1) <= _GAP + _PEN
+    dk = d[..., None, :]  # (T, V, C, 1, 2) against the corner's two edges
+    gf = _dot(dk, sc.cn[None, None])  # (T, V, C, 2)
+    nbr = [np.roll(world, 1, axis=1), np.roll(world, -1, axis=1)]  # the vertex's neighbours
+    vf = sc.cmask[None, None] & np.all([_dot((q - world)[:, :, None, None], sc.cn[None, None]) >= -1e-12
+                                        for q in nbr], axis=0)
+    along = _dot(dk, sc.ce[None, None])
+    beyond = np.where(sc.cstart[None, None], along <= _GAP, along >= -_GAP) | ~sc.cmask[None, None]
+    near &= np.all(beyond, axis=-1)
+    mw = rot(t1, sc.m[None])  # (T, V, 2) inward normals of the part edges, world
+    o = -np.stack([np.roll(mw, 1, axis=1), mw], axis=2)[:, :, None]  # (T, V, 1, 2 edges, 2) outward
+    gp = -_dot(dk, o)  # (T, V, C, 2)
+    vp = np.all(np.where(sc.cmask[None, None, :, None], _dot((sc.cnb - sc.c[:, None])[None, None, :, None],
+                                                               o[..., None, :]) >= -1e-12, True), axis=-1)
+    near &= (np.roll(sev, 1, axis=1) >= (np.roll(sc.plen, 1) - _GAP)[None, :, None]) & (sev <= _GAP)
+    gap, k = _vertex_vertex_axis(np.concatenate([gf, gp], -1), np.concatenate([vf, vp], -1))
+    normals = np.concatenate([np.broadcast_to(sc.cn[None, None], o.shape[:2] + sc.cn.shape),
+                              np.broadcast_to(-o, d.shape[:3] + (2, 2))], axis=3)  # force directions
+    re_w = rot(t1, sc.re[None])
+    tangents = np.concatenate([np.broadcast_to(sc.ce[None, None], d.shape[:3] + (2, 2)),
+                               np.broadcast_to(np.stack([np.roll(re_w, 1, axis=1), re_w], axis=2)[:, :, None],
+                                               d.shape[:3] + (2, 2))], axis=3)
+    fw = np.take_along_axis(normals, k[..., None, None], axis=3)[..., 0, :]
+    tw = np.take_along_axis(tangents, k[..., None, None], axis=3)[..., 0, :]
+    ok = near & (gap <= _GAP) & (gap >= -_PEN)
+    r = np.broadcast_to(sc.body[None, :, None], fw.shape)
+    vv = (np.where(ok, gap, np.inf), unit_wrench(r, rot_t(t1[..., None], fw)),
+          unit_wrench(r, rot_t(t1[..., None], tw)), fw)
+    return tuple(np.concatenate([x[i].reshape(T, -1, *x[i].shape[3:]) for x in (ve, ev, vv)], axis=1)
+                 for i in range(4))
 
 
 def _pick(modes, prefer):
@@ -185,7 +226,7 @@ def simulate(spec: Spec, a: np.ndarray, mu: float, trials: int = 100, seed: int 
     The worst failure (the failed trial that tilted most) is replayed and its trajectory returned.
     """
     rng = np.random.default_rng(seed)
-    edges, corners = _fixture(spec)
+    sc = _scene(spec)
     body = np.array([spec.part_vertices[k] for k in spec.part_order])
     fv = np.array(list(spec.fixture_vertices.values()))
     top = float(fv[:, 1].max())
@@ -235,7 +276,7 @@ def simulate(spec: Spec, a: np.ndarray, mu: float, trials: int = 100, seed: int 
         max_tilt[live] = np.maximum(max_tilt[live], np.abs(pz[:, 2]))
         err_grew[live] |= err > err_max[live] + 1e-9
         err_max[live] = np.minimum(err_max[live], err)
-        gaps, wn, wt, push = _contacts(spec, edges, corners, pz)
+        gaps, wn, wt, push = _contacts(sc, pz)
         order = np.argsort(gaps, axis=1)
         n_act = np.sum(np.isfinite(gaps), axis=1)
         crowded[live] += n_act > 2
@@ -265,7 +306,7 @@ def simulate(spec: Spec, a: np.ndarray, mu: float, trials: int = 100, seed: int 
         vel = np.concatenate([rot(pz[:, 2], v[:, :2]), v[:, 2:3]], axis=1)
         pose[live[move]] += step * vel[move]
         # push out of penetration along the active contacts' normals
-        gaps2, _, _, push2 = _contacts(spec, edges, corners, pose[live])
+        gaps2, _, _, push2 = _contacts(sc, pose[live])
         pen = np.where(np.isfinite(gaps2) & (gaps2 < 0), -gaps2, 0.0)
         pose[live, :2] += np.einsum("tc,tcj->tj", pen, push2)
         y = pose[live, 1]
