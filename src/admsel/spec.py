@@ -62,6 +62,18 @@ class Options:
 
 
 @dataclass(frozen=True)
+class Enumeration:
+    """What the contact-state enumerator needs beyond the geometry (``enumeration:`` in the spec)."""
+
+    lateral: tuple[float, float]
+    """Range of the lateral displacement of every contact point from its mated location."""
+    cut_off: float
+    """How far short of seating (against the motion) the state's depth points must stay."""
+    round: float = 0.01
+    """Boxes are rounded outward to multiples of this (degrees for theta, lengths for delta)."""
+
+
+@dataclass(frozen=True)
 class ContactSpec:
     """One contact of a state: a part vertex on a fixture edge or a part edge on a fixture vertex."""
 
@@ -101,6 +113,9 @@ class Spec:
     theta_max: float
     states: tuple[StateSpec, ...]
     options: Options = field(default_factory=Options)
+    enumeration: Enumeration | None = None
+    auto_states: bool = False
+    """True if ``contact_states: auto``: the states were enumerated at load time."""
 
     def features(self) -> np.ndarray:
         """Feature points (body frame = their mated world locations), (n, 2)."""
@@ -271,7 +286,7 @@ def parse_spec(doc: Any, file: str, sha256: str = "", overrides: dict[str, str] 
     if isinstance(doc, dict) and "generator" in doc:
         doc = _expand_generator(v, doc)
     top = v.mapping(doc, "", {"schema_version", "name", "part", "fixture", "v0", "theta_max_deg",
-                              "contact_states"}, {"description", "options"})
+                              "contact_states"}, {"description", "options", "enumeration"})
     if top["schema_version"] not in SCHEMA_VERSIONS or isinstance(top["schema_version"], bool):
         v.fail("schema_version", f"is {top['schema_version']!r}",
                "one of " + ", ".join(map(str, SCHEMA_VERSIONS)))
@@ -314,26 +329,72 @@ def parse_spec(doc: Any, file: str, sha256: str = "", overrides: dict[str, str] 
         v.fail("theta_max_deg", f"is {theta_max}", "a number in (0, 90)")
 
     opts = _options(v, top.get("options", {}) or {}, overrides or {})
+    enum = _enumeration(v, top["enumeration"], v0) if "enumeration" in top else None
 
     states_raw = top["contact_states"]
+    where = "contact_states"
+    auto = states_raw == "auto"
+    if auto:
+        if enum is None:
+            v.fail("enumeration", "is missing", "lateral and cut_off, which contact_states: auto needs")
+        states_raw = auto_states(v, pverts, order, fverts, fedges, v0, theta_max, enum)
+        where = "contact_states (auto)"
+        if not states_raw:
+            v.fail(where, "the enumerator found no reachable state", "a fixture the part can touch within "
+                   "enumeration.lateral and short of enumeration.cut_off")
     if not isinstance(states_raw, list) or not states_raw:
-        v.fail("contact_states", f"is {_kind(states_raw)}", "a non-empty list of states")
+        v.fail("contact_states", f"is {_kind(states_raw)}", "a non-empty list of states or 'auto'")
     states = []
     seen: set[str] = set()
     for i, s in enumerate(states_raw):
-        st = _state(v, s, f"contact_states[{i}]", pverts, order, fverts, fedges, theta_max, opts)
+        st = _state(v, s, f"{where}[{i}]", pverts, order, fverts, fedges, theta_max, opts)
         if st.name in seen:
-            v.fail(f"contact_states[{i}].name", f"'{st.name}' is used twice", "unique state names")
+            v.fail(f"{where}[{i}].name", f"'{st.name}' is used twice", "unique state names")
         seen.add(st.name)
         states.append(st)
 
     spec = Spec(name=name, file=file, sha256=sha256, part_vertices=pverts, part_order=order,
                 feature_points=fps, fixture_vertices=fverts, fixture_edges=fedges,
-                v0=v0, theta_max=math.radians(theta_max), states=tuple(states), options=opts)
+                v0=v0, theta_max=math.radians(theta_max), states=tuple(states), options=opts,
+                enumeration=enum, auto_states=auto)
     for i, st in enumerate(spec.states):
         for j, c in enumerate(st.contacts):
-            _check_slide(v, spec, st, c, f"contact_states[{i}].contacts[{j}]")
+            _check_slide(v, spec, st, c, f"{where}[{i}].contacts[{j}]")
     return spec
+
+
+def _enumeration(v: _V, x: Any, v0: tuple[float, float, float]) -> Enumeration:
+    e = v.mapping(x, "enumeration", {"lateral", "cut_off"}, {"round"})
+    lateral = v.interval(e["lateral"], "enumeration.lateral")
+    cut = v.number(e["cut_off"], "enumeration.cut_off")
+    if cut < 0:
+        v.fail("enumeration.cut_off", f"is {cut}", "a distance >= 0 short of seating")
+    rnd = v.number(e.get("round", 0.01), "enumeration.round", positive=True)
+    if np.hypot(v0[0], v0[1]) == 0:
+        v.fail("v0", "has no translation, so there is no direction of insertion",
+               "a nominal twist with vx or vy non-zero (the enumerator's insertion axis)")
+    return Enumeration(lateral=lateral, cut_off=cut, round=rnd)
+
+
+def enumeration_problem(pverts, order, fverts, fedges, v0, theta_max_deg: float, enum: Enumeration):
+    """The :class:`admsel.enumerate.Problem` of a spec's geometry and enumeration settings."""
+    from admsel.enumerate import Problem
+
+    return Problem(part=dict(pverts), order=tuple(order), fixture_vertices=dict(fverts),
+                   fixture_edges=dict(fedges), v0=tuple(v0), theta_max=math.radians(theta_max_deg),
+                   lateral=enum.lateral, cut_off=enum.cut_off, round_to=enum.round)
+
+
+def auto_states(v: _V, pverts, order, fverts, fedges, v0, theta_max_deg: float, enum: Enumeration) -> list[dict]:
+    """``contact_states: auto``: the enumerator's states as spec entries (validated like hand-written ones)."""
+    from admsel.enumerate import enumerate_states, state_entries
+
+    pb = enumeration_problem(pverts, order, fverts, fedges, v0, theta_max_deg, enum)
+    try:
+        states, _ = enumerate_states(pb)
+    except ValueError as err:
+        v.fail("fixture.edges", str(err), "one chain of edges, walked with the free space on the left")
+    return state_entries(pb, states)
 
 
 GENERATOR_PARAMETERS = {"depth", "chamfer", "cut", "two_point_delta_box"}

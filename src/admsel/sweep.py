@@ -59,6 +59,8 @@ def point_document(base: dict, file: str, theta_deg: float) -> tuple[dict, list[
                         "a sweep within the spec's theta_max_deg (or a generator spec)")
     doc = copy.deepcopy(base)
     doc["theta_max_deg"] = theta_deg
+    if doc.get("contact_states") == "auto":  # enumerated again at load time, for this theta_M
+        return doc, []
     kept, dropped = [], []
     for st in doc.get("contact_states", []):
         th = st.get("theta_deg")
