@@ -8,6 +8,7 @@ line on stderr, nothing written).
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import sys
 from pathlib import Path
@@ -115,6 +116,15 @@ def build_parser() -> argparse.ArgumentParser:
                    help="worker processes (default: the number of cores)")
     _add_starts(w, 8, "starts per point")
     _add_output(w, "results/<name>.sweep.json")
+
+    e = sub.add_parser("enumerate", help="list every reachable contact state and its box (YAML spec out)",
+                       description="Enumerate the one- and two-point contact states a misaligned part can "
+                       "reach (|theta| <= theta_M, within enumeration.lateral, at least enumeration.cut_off "
+                       "short of seating, pressed by v0, not penetrating the fixture), with each state's "
+                       "box rounded outward, its sliding direction, error-reducing rotation and flags. "
+                       "Writes the spec with these states as its contact_states.")
+    e.add_argument("spec", help="problem spec (YAML) with an enumeration: block")
+    _add_output(e, "results/<name>.states.yaml")
 
     m = sub.add_parser("simulate", help="quasi-static insertions with rigid contact, many random trials",
                        description="Start each trial at a random misalignment above the fixture and move "
@@ -246,6 +256,46 @@ def _sweep(args) -> int:
     return EXIT_OK if all(p["status"] == "optimal" for p in res["points"]) else EXIT_NOT_OPTIMAL
 
 
+def _enumerate(args) -> int:
+    import time
+
+    from admsel.enumerate import dump_document, enumerate_states, state_entries, states_document
+    from admsel.report import write_atomic
+    from admsel.spec import SpecError, enumeration_problem, load_document, load_spec
+
+    try:
+        spec = load_spec(args.spec)
+        if spec.enumeration is None:
+            raise SpecError(spec.file, "enumeration", "is missing",
+                            "lateral and cut_off (docs/spec.md), which the enumerator needs")
+        doc, _, _ = load_document(args.spec)
+        if "generator" in doc:
+            raise SpecError(spec.file, "generator", "is given", "a spec with fixture and part, not a generator")
+    except SpecError as err:
+        print(f"admsel: {err}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    pb = enumeration_problem(spec.part_vertices, spec.part_order, spec.fixture_vertices, spec.fixture_edges,
+                             spec.v0, math.degrees(spec.theta_max), spec.enumeration)
+    t0 = time.perf_counter()
+    states, info = enumerate_states(pb)
+    elapsed = time.perf_counter() - t0
+    out = Path(args.output) if args.output else Path("results") / f"{spec.name}.states.yaml"
+    header = (f"Contact states of {spec.file} (sha256 {spec.sha256[:16]}), written by admsel enumerate "
+              f"{__version__}.\n{len(states)} states from {info['candidates']} candidate contacts; boxes "
+              f"rounded outward to {spec.enumeration.round}.\nVerification: {info['verify_samples']} reachable "
+              f"samples on an independent grid, {info['outside']} outside every box.\n"
+              "Each note gives the unrounded box and the state's flags; docs/spec.md describes the enumeration.")
+    write_atomic(out, dump_document(states_document(doc, state_entries(pb, states)), header))
+    if not args.quiet:
+        print(f"admsel enumerate  {spec.name}  ({spec.file})")
+        print(f"states     {len(states)}: " + ", ".join(f"{sum(s.type() == t for s in states)} {t}"
+                                                     for t in sorted({s.type() for s in states})))
+        print(f"verify     {info['verify_samples']} reachable samples, {info['outside']} outside every box")
+        print(f"time       {elapsed:.2f} s")
+        print(f"states     {out}")
+    return EXIT_OK if info["outside"] == 0 else EXIT_NOT_OPTIMAL
+
+
 def _simulate(args) -> int:
     from admsel.report import to_json, write_atomic
     from admsel.simulate import simulate
@@ -302,6 +352,8 @@ def main(argv: list[str] | None = None) -> int:
             return _sweep(args)
         if args.command == "simulate":
             return _simulate(args)
+        if args.command == "enumerate":
+            return _enumerate(args)
     except KeyboardInterrupt:
         print("admsel: interrupted", file=sys.stderr)
         return 130

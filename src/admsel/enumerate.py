@@ -47,11 +47,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import shapely
+import yaml
 
 from admsel.geometry import EdgeVertex, VertexEdge, body_pose, rot, rot_t
 
-N_THETA, N_DELTA, N_THETA_2, N_ALONG, N_VERIFY = 81, 161, 1601, 401, 40_000
-BISECT_STEPS = 40
+N_THETA, N_DELTA, N_THETA_2, N_ALONG, N_VERIFY = 81, 81, 1601, 401, 10_000
+BISECT_STEPS = 32
 FILL_MIN, MAX_SLABS = 0.9, 4
 SNAP = 1e-3  # rounding: a bound within SNAP * round of a multiple of round snaps to it
 PENETRATION_TOL = 1e-7  # shrink of the part polygon, relative to its diameter
@@ -762,7 +763,29 @@ def state_entries(pb: Problem, states: list[State]) -> list[dict]:
              "theta_deg": [_theta_entry(lo, tmd), _theta_entry(hi, tmd)], "slide": list(s.slide)}
         if len(s.features) == 2:
             e["rotation"] = "cw" if s.box.theta[0] >= 0 else "ccw"  # error-reducing: |theta| decreases
-        if s.flags:
-            e["note"] = "; ".join(s.flags)
+        e["note"] = "; ".join((raw_box_text(s),) + s.flags)
         out.append(e)
     return out
+
+
+def raw_box_text(s: State) -> str:
+    """The unrounded box a state's rounded box comes from, for its note."""
+    def fmt(x: float) -> str:
+        return f"{round(x, 5) + 0.0:.5f}"  # no "-0.00000"
+
+    th = ", ".join(fmt(math.degrees(t)) for t in s.raw.theta)
+    ds = "; ".join(f"[{fmt(a)}, {fmt(b)}]" for a, b in s.raw.deltas)
+    return f"enumerated box: theta [{th}] deg, delta {ds}"
+
+
+def states_document(doc: dict, entries: list[dict]) -> dict:
+    """The spec document ``doc`` with its ``contact_states`` replaced by the enumerated entries."""
+    out = {k: v for k, v in doc.items() if k != "contact_states"}
+    out["contact_states"] = entries
+    return out
+
+
+def dump_document(doc: dict, header: str) -> str:
+    """YAML text of a spec document: a comment header, then the document in the spec's key order."""
+    comment = "".join(f"# {line}\n" if line else "#\n" for line in header.splitlines())
+    return comment + yaml.safe_dump(doc, sort_keys=False, default_flow_style=None, width=110, allow_unicode=True)

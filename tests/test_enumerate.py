@@ -1,0 +1,248 @@
+"""The contact-state enumerator: its pure geometry, the peg against the hand-written states, the CLI."""
+
+import copy
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import shapely
+import yaml
+
+from admsel.enumerate import (Problem, bisect_changes, context, edge_chain, enumerate_states, features,
+                              fixture_solid, one_point_reachable, pressing, round_out, two_point_pose,
+                              two_point_state)
+from admsel.examples import _two_point
+from admsel.report import run_solve
+from admsel.spec import SpecError, enumeration_problem, load_spec, parse_spec
+from problems import ROOT, peg
+
+PEG_AUTO = ROOT / "problems" / "peg-auto.yaml"
+BOX_TOL = 0.011  # the hand-written boxes are the derived ones rounded outward to at most 2 decimals
+MU_REL = 1e-6
+
+
+def _auto_doc() -> dict:
+    return yaml.safe_load(PEG_AUTO.read_text())
+
+
+def _problem(doc: dict) -> Problem:
+    spec = parse_spec(doc, "<doc>")
+    return enumeration_problem(spec.part_vertices, spec.part_order, spec.fixture_vertices, spec.fixture_edges,
+                               spec.v0, math.degrees(spec.theta_max), spec.enumeration)
+
+
+def _key(st):
+    return (st.type, tuple((c.part, c.fixture) for c in st.contacts))
+
+
+@pytest.fixture(scope="module")
+def enumerated():
+    return enumerate_states(_problem(_auto_doc()))
+
+
+@pytest.fixture(scope="module")
+def auto():
+    return load_spec(PEG_AUTO)
+
+
+# ---------------------------------------------------------------------------------------------
+# Pure functions
+
+
+def test_round_out_is_outward_and_snaps():
+    assert round_out(0.3149, 0.6172, 0.01, 0.0, 3.0) == (0.31, 0.62)
+    assert round_out(0.3 - 1e-9, 2.5232, 0.01, 0.0, 2.53) == (0.3, 2.53)  # snapped, then clipped
+    assert round_out(-1e-9, 4.99, 0.01, -5.0, 5.0) == (0.0, 4.99)
+    assert round_out(-0.004, 0.5, 0.01, -5.0, 5.0) == (-0.01, 0.5)
+
+
+def test_bisect_changes_finds_interval_ends():
+    x = np.linspace(0.0, 1.0, 11)
+
+    def pred(t):
+        return (t >= 0.234) & (t <= 0.777)
+
+    (a, b), = bisect_changes(pred, x, pred(x))
+    assert a == pytest.approx(0.234, abs=1e-9) and b == pytest.approx(0.777, abs=1e-9)
+    assert pred(np.array([a, b])).all()
+
+
+def test_edge_chain_and_solid():
+    doc = _auto_doc()
+    chain, closed = edge_chain({k: tuple(v) for k, v in doc["fixture"]["edges"].items()})
+    assert chain == ["TL", "LC", "LB", "RB", "RC", "TR"] and not closed
+    solid = fixture_solid(_problem(doc))
+    assert solid.contains(shapely.Point(-1.2, 0.0)) and solid.contains(shapely.Point(0.0, -1.6))
+    assert not solid.contains(shapely.Point(0.0, 0.0)) and not solid.contains(shapely.Point(0.0, 2.0))
+    with pytest.raises(ValueError, match="branches"):
+        edge_chain({"a": ("P", "Q"), "b": ("P", "R")})
+    with pytest.raises(ValueError, match="several chains"):
+        edge_chain({"a": ("P", "Q"), "b": ("R", "S")})
+
+
+def test_two_point_pose_touches_both():
+    pb = _problem(_auto_doc())
+    fs = {(f.kind, f.part, f.fixture): f for f in features(pb)}
+    ev, ve = fs[("e-v", ("B3", "B4"), "LC")], fs[("v-e", ("B1",), "right_wall")]
+    th = np.radians(np.array([4.5, 5.0]))
+    p, ok = two_point_pose(ev, ve, th)
+    assert ok.all()
+    c, s = np.cos(th), np.sin(th)
+    b1 = p + np.stack([c * 1.0 - s * -1.5, s * 1.0 + c * -1.5], -1)
+    np.testing.assert_allclose(b1[:, 0], 1.1, atol=1e-12)  # B1 on the right wall
+    lc = np.array([-1.1, 1.3232233047]) - p  # LC on the left edge x_body = -1
+    np.testing.assert_allclose(c * lc[:, 0] + s * lc[:, 1], -1.0, atol=1e-12)
+
+
+def test_pressing_is_r6():
+    """A wall presses only when the peg tilts toward it (wn . v0 < 0); the side edges carry nothing."""
+    pb = _problem(_auto_doc())
+    fs = {(f.kind, f.part, f.fixture): f for f in features(pb)}
+    th = np.radians(np.array([-3.0, 3.0]))
+    left = pressing(pb, fs[("v-e", ("B4",), "left_wall")], th, np.array([1.0, 1.0]))
+    assert left[0] < 0 < left[1]
+    side = pressing(pb, fs[("e-v", ("B3", "B4"), "LC")], th, np.array([1.0, 1.0]))
+    np.testing.assert_allclose(side, 0.0, atol=1e-15)
+
+
+def test_penetration_excludes_the_other_vertex_hitting_first():
+    """B4 on the left wall tilted away from it (theta > 0) pushes its left edge into the wall."""
+    ctx = context(_problem(_auto_doc()))
+    f = next(f for f in features(ctx.pb) if f.kind == "v-e" and f.part == ("B4",) and f.fixture == "left_wall")
+    ok = one_point_reachable(ctx, f, np.radians(np.array([-2.0, 0.0, 2.0])), np.array([1.0, 1.0, 1.0]))
+    assert ok.tolist() == [True, True, False]
+
+
+def test_two_point_threshold_matches_the_generator():
+    """The ccw two-point state exists from theta = 4.3987 deg (R5, examples.peg_in_hole) with the cut-off."""
+    ctx = context(_problem(_auto_doc()))
+    fs = {(f.kind, f.part, f.fixture): f for f in features(ctx.pb)}
+    pair = (fs[("e-v", ("B3", "B4"), "LC")], fs[("v-e", ("B1",), "right_wall")])
+    th = np.radians(np.array([4.39, 4.40, 5.0]))
+    ok, d1, d2 = two_point_state(ctx, *pair, th)
+    assert ok.tolist() == [False, True, True]
+    for k in (1, 2):  # both contacts' deltas agree with the hand derivation of examples.py
+        d_ev, b1_y = _two_point(th[k], 1.3232233047)
+        assert d1[k] == pytest.approx(d_ev, abs=1e-9) and d2[k] == pytest.approx(b1_y + 1.5, abs=1e-9)
+
+
+# ---------------------------------------------------------------------------------------------
+# The peg: the same states as problems/peg.yaml, the same mu_M
+
+
+def test_peg_states_agree_with_the_hand_written_ones(auto):
+    hand = {_key(s): s for s in peg().states}
+    got = {_key(s): s for s in auto.states}
+    assert set(got) == set(hand)
+    for k, h in hand.items():
+        a = got[k]
+        assert a.rotation == h.rotation, k
+        assert np.max(np.abs(np.degrees(np.subtract(a.theta, h.theta)))) <= BOX_TOL, k
+        for ca, ch in zip(a.contacts, h.contacts):
+            assert np.max(np.abs(np.subtract(ca.delta, ch.delta))) <= BOX_TOL, (k, ca.delta, ch.delta)
+            assert np.sign(np.dot(ca.slide, [0, -1])) == np.sign(np.dot(ch.slide, [0, -1]))
+
+
+def test_peg_flags_the_forceless_side_contacts(tmp_path):
+    out = tmp_path / "s.yaml"
+    subprocess.run([sys.executable, "-m", "admsel.cli", "enumerate", str(PEG_AUTO), "-o", str(out), "--quiet"],
+                   check=True)
+    doc = yaml.safe_load(out.read_text())
+    notes = {s["name"]: s["note"] for s in doc["contact_states"]}
+    assert "carries no force" in notes["B3B4_on_LC"] and "carries no force" in notes["B1B2_on_RC"]
+    assert "carries no force" not in notes["B4_on_left_chamfer"]
+
+
+def test_peg_enumeration_verifies(enumerated):
+    states, info = enumerated
+    assert len(states) == 8 and info["outside"] == 0 and info["verify_samples"] > 30_000
+
+
+@pytest.mark.slow
+def test_peg_auto_gives_the_same_mu(auto):
+    ref = json.loads((ROOT / "results" / "peg.json").read_text())["mu_M"]
+    rep = run_solve(auto, n_starts=2)
+    assert rep["status"] == "optimal"
+    assert rep["mu_M"] == pytest.approx(ref, rel=MU_REL)
+    assert rep["mu_M"] == pytest.approx(1.843285, rel=MU_REL)
+
+
+# ---------------------------------------------------------------------------------------------
+# Properties
+
+
+def test_mirror_image_mirrors_the_states():
+    doc = _auto_doc()
+    mirrored = copy.deepcopy(doc)
+    fv = {k: [-x, y] for k, (x, y) in doc["fixture"]["vertices"].items()}
+    mirrored["fixture"]["vertices"] = fv
+    mirrored["fixture"]["edges"] = {k: [b, a] for k, (a, b) in doc["fixture"]["edges"].items()}
+    mirrored["part"]["vertices"] = {k: [-x, y] for k, (x, y) in reversed(doc["part"]["vertices"].items())}
+    mirrored["enumeration"]["lateral"] = [-0.2, 0.2767767]
+    doc["enumeration"]["lateral"] = [-0.2767767, 0.2]
+    a, _ = enumerate_states(_problem(doc))
+    b, _ = enumerate_states(_problem(mirrored))
+    assert len(a) == len(b)
+    ta = sorted((round(-s.raw.theta[1], 9), round(-s.raw.theta[0], 9)) for s in a)
+    tb = sorted((round(s.raw.theta[0], 9), round(s.raw.theta[1], 9)) for s in b)
+    np.testing.assert_allclose(ta, tb, atol=1e-7)
+
+
+def test_asymmetric_lateral_cuts_one_chamfer():
+    """lateral >= -0.2: B4 lands on the left chamfer only where x >= -1.2, i.e. delta >= 0.0768 sqrt 2."""
+    doc = _auto_doc()
+    doc["enumeration"]["lateral"] = [-0.2, 0.2767767]
+    states, _ = enumerate_states(_problem(doc))
+    left = next(s for s in states if s.features[0].fixture == "left_chamfer")
+    right = next(s for s in states if s.features[0].fixture == "right_chamfer")
+    assert left.raw.deltas[0][0] == pytest.approx((1.2767766953 - 1.2) * math.sqrt(2), abs=1e-7)
+    assert right.raw.deltas[0] == pytest.approx((0.0, 0.25), abs=1e-7)
+
+
+# ---------------------------------------------------------------------------------------------
+# Spec fields and CLI
+
+
+@pytest.mark.parametrize("edit, message", [
+    (lambda d: d.pop("enumeration"), "enumeration: is missing"),
+    (lambda d: d["enumeration"].update(lateral=[0.2, -0.2]), "enumeration.lateral: [0.2, -0.2] is empty"),
+    (lambda d: d["enumeration"].update(cut_off=-0.1), "enumeration.cut_off: is -0.1"),
+    (lambda d: d["enumeration"].update(round=0), "enumeration.round: is 0 "),
+    (lambda d: d["enumeration"].update(lateral_max=1), "enumeration.lateral_max: unknown key"),
+    (lambda d: d.update(v0=[0.0, 0.0, 1.0]), "v0: has no translation"),
+    (lambda d: d["fixture"]["edges"].update(extra=["LC", "TR"]), "fixture.edges: edge extra branches"),
+    (lambda d: d["enumeration"].update(lateral=[5.0, 6.0]), "the enumerator found no reachable state"),
+])
+def test_bad_enumeration_fields(edit, message):
+    doc = _auto_doc()
+    edit(doc)
+    with pytest.raises(SpecError) as err:
+        parse_spec(doc, "F.yaml")
+    assert message in str(err.value) and str(err.value).startswith("F.yaml: ") and "\n" not in str(err.value)
+
+
+def test_cli_enumerate_writes_a_spec_that_loads_to_the_same_states(tmp_path, auto):
+    out = tmp_path / "states.yaml"
+    res = subprocess.run([sys.executable, "-m", "admsel.cli", "enumerate", str(PEG_AUTO), "-o", str(out)],
+                         capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr
+    assert "0 outside every box" in res.stdout and str(out) in res.stdout
+    written = load_spec(out)
+    assert not written.auto_states and auto.auto_states
+    assert [(_key(s), s.theta, [c.delta for c in s.contacts]) for s in written.states] == \
+        [(_key(s), s.theta, [c.delta for c in s.contacts]) for s in auto.states]
+    again = tmp_path / "again.yaml"
+    subprocess.run([sys.executable, "-m", "admsel.cli", "enumerate", str(PEG_AUTO), "-o", str(again), "--quiet"],
+                   check=True)
+    assert again.read_bytes() == out.read_bytes()  # deterministic
+
+
+def test_cli_enumerate_bad_input(tmp_path):
+    out = tmp_path / "s.yaml"
+    res = subprocess.run([sys.executable, "-m", "admsel.cli", "enumerate", str(ROOT / "problems" / "peg.yaml"),
+                          "-o", str(out)], capture_output=True, text=True)
+    assert res.returncode == 2 and res.stderr.count("\n") == 1 and "enumeration: is missing" in res.stderr
+    assert not out.exists()
