@@ -246,3 +246,25 @@ def test_cli_enumerate_bad_input(tmp_path):
                           "-o", str(out)], capture_output=True, text=True)
     assert res.returncode == 2 and res.stderr.count("\n") == 1 and "enumeration: is missing" in res.stderr
     assert not out.exists()
+
+
+def test_hexagon_side_contacts_carry_force():
+    """v0 is parallel to no edge of the tapered hexagon: no {e-v} state is flagged forceless."""
+    spec = load_spec(ROOT / "problems" / "hexagon.yaml")
+    pb = enumeration_problem(spec.part_vertices, spec.part_order, spec.fixture_vertices, spec.fixture_edges,
+                             spec.v0, math.degrees(spec.theta_max), spec.enumeration)
+    states, info = enumerate_states(pb)
+    ev = [s for s in states if s.type() == "e-v"]
+    assert len(ev) == 4 and info["outside"] == 0
+    assert not any("carries no force" in f for s in states for f in s.flags)
+    for s in ev:
+        th, d = (np.linspace(*s.raw.theta, 5), np.full(5, np.mean(s.raw.deltas[0])))
+        assert np.all(pressing(pb, s.features[0], th, d) < -0.05)
+
+
+def test_sweep_re_enumerates_an_auto_spec_beyond_its_theta_max():
+    from admsel.sweep import point_document
+
+    doc, dropped = point_document(_auto_doc(), "F.yaml", 7.0)
+    assert doc["theta_max_deg"] == 7.0 and doc["contact_states"] == "auto" and dropped == []
+    assert parse_spec(doc, "F.yaml").theta_max == pytest.approx(math.radians(7.0))

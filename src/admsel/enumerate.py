@@ -465,6 +465,8 @@ def slab_boxes(rows: list[tuple[float, list[tuple[float, float]]]]) -> list[Box]
     """One box, or up to MAX_SLABS theta slabs where one box would be less than FILL_MIN full.
 
     ``rows`` are (theta, intervals) sorted by theta; slab boundaries are rows (shared by both).
+    The fewest equal slabs that are each FILL_MIN full; if no split achieves that, the fewest
+    whose total area is within 5% of the smallest.
     """
     def box(rs):
         th = [r[0] for r in rs]
@@ -475,13 +477,18 @@ def slab_boxes(rows: list[tuple[float, list[tuple[float, float]]]]) -> list[Box]
         full = (th[-1] - th[0]) * (hi - lo)
         return Box((th[0], th[-1]), ((lo, hi),), float(area / full) if full > 0 else 1.0)
 
-    best = [box(rows)]
+    splits = [[box(rows)]]
     for k in range(2, MAX_SLABS + 1):
-        if min(b.fill for b in best) >= FILL_MIN or len(rows) < 2 * k:
+        if len(rows) < 2 * k:
             break
         cuts = np.linspace(0, len(rows) - 1, k + 1).round().astype(int)
-        best = [box(rows[cuts[j]:cuts[j + 1] + 1]) for j in range(k)]
-    return best
+        splits.append([box(rows[cuts[j]:cuts[j + 1] + 1]) for j in range(k)])
+    areas = [sum((b.theta[1] - b.theta[0]) * (b.deltas[0][1] - b.deltas[0][0]) for b in bs) for bs in splits]
+    for bs in splits:  # the fewest slabs that are each FILL_MIN full
+        if min(b.fill for b in bs) >= FILL_MIN:
+            return bs
+    best = min(areas)  # else the fewest slabs within 5% of the smallest total area
+    return next(bs for bs, a in zip(splits, areas) if a <= 1.05 * best)
 
 
 def one_point_boxes(ctx: Context, f: Feature) -> list[Box]:

@@ -53,14 +53,16 @@ def point_document(base: dict, file: str, theta_deg: float) -> tuple[dict, list[
         params = dict(base.get("parameters") or {})
         doc = peg_in_hole(theta_max_deg=theta_deg, name=base.get("name", "peg"), **params)
         return doc, []
+    if base.get("contact_states") == "auto":  # enumerated again at load time, for this theta_M
+        doc = copy.deepcopy(base)
+        doc["theta_max_deg"] = theta_deg
+        return doc, []
     spec_max = base.get("theta_max_deg")
     if isinstance(spec_max, (int, float)) and theta_deg > spec_max + 1e-12:
         raise SpecError(file, "theta_max_deg", f"is {spec_max}, below the sweep's {theta_deg}",
                         "a sweep within the spec's theta_max_deg (or a generator spec)")
     doc = copy.deepcopy(base)
     doc["theta_max_deg"] = theta_deg
-    if doc.get("contact_states") == "auto":  # enumerated again at load time, for this theta_M
-        return doc, []
     kept, dropped = [], []
     for st in doc.get("contact_states", []):
         th = st.get("theta_deg")
