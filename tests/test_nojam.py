@@ -47,3 +47,13 @@ def test_solve_no_jam_passes_the_rigid_verification(tmp_path, capsys):
     assert rep["mu_M"] < sliding["mu_M"]
     vout = tmp_path / "v.json"
     assert main(["verify", str(out), "--model", "rigid", "--grid", "33,33,9", "-o", str(vout), "--quiet"]) == 0
+
+
+def test_no_jam_without_two_point_states_is_a_plain_solve():
+    """A spec without two-point states has nothing that can jam: no rows, no crash (issue 6's hexagon)."""
+    from admsel.report import run_solve
+    from problems import synthetic
+
+    rep = run_solve(synthetic("v-e"), n_starts=1, no_jam_grid=3)
+    assert rep["model"] == "rigid" and rep["constraints"]["no_jam_samples"] == 0
+    assert rep["constraints"]["no_jam_min_slack"] is None and rep["constraints"]["no_jam_binding"] == []

@@ -186,7 +186,10 @@ def run_solve(spec: Spec, *, n_starts: int = 8, seed: int = 0,
         report["no_jam"] = "sampled"
         report["no_jam_grid"] = no_jam_grid
         report["constraints"]["no_jam_samples"] = len(nojam)
-        if sol.x is not None:
+        if sol.x is not None and not nojam:  # no two-point state: nothing can jam, no rows
+            report["constraints"]["no_jam_min_slack"] = None
+            report["constraints"]["no_jam_binding"] = []
+        elif sol.x is not None:
             nj_rows = nojam_rows_numpy(nlp, sol.x)
             nj_labels = nlp.labels[nlp.n_rows:nlp.n_rows + len(nj_rows)]
             report["constraints"]["no_jam_min_slack"] = float(-nj_rows.max())
