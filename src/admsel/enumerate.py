@@ -286,6 +286,7 @@ class Context:
 
 
 def context(pb: Problem) -> Context:
+    """The problem with its fixture solid (prepared for repeated queries) and its shrunk part."""
     solid = fixture_solid(pb)
     shapely.prepare(solid)
     return Context(pb, solid, shrunk_part(pb))
@@ -305,9 +306,7 @@ def admissible(ctx: Context, fs: tuple[Feature, ...], theta: np.ndarray, deltas:
     ok = np.abs(theta) <= pb.theta_max + 1e-12
     for f, d, carries_cut in zip(fs, deltas, depth_features(fs)):
         ok &= (d >= -tol) & (d <= f.length + tol)
-        disp = contact_world_point(f, d) - contact_body_point(f, d)
-        if f.kind == "v-e":  # the contact point is the vertex; its world position follows from the pose
-            pass
+        disp = contact_world_point(f, d) - contact_body_point(f, d)  # from its mated location
         s = disp @ lat
         ok &= (s >= pb.lateral[0] - tol) & (s <= pb.lateral[1] + tol)
         if carries_cut:
@@ -495,7 +494,8 @@ def one_point_boxes(ctx: Context, f: Feature) -> list[Box]:
     """The boxes of every reachable component of a one-point candidate."""
     tm = ctx.pb.theta_max
     thetas = np.linspace(-tm, tm, N_THETA)
-    if not admissible(ctx, (f,), np.repeat(thetas, N_DELTA), [np.tile(np.linspace(0, f.length, N_DELTA), N_THETA)]).any():
+    ds = np.tile(np.linspace(0, f.length, N_DELTA), N_THETA)
+    if not admissible(ctx, (f,), np.repeat(thetas, N_DELTA), [ds]).any():
         return []  # the cheap tests already exclude every sample: no penetration tests needed
     rows = one_point_rows(ctx, f, thetas)
     out = []
