@@ -29,7 +29,7 @@ def _auto_doc() -> dict:
 
 
 def _problem(doc: dict) -> Problem:
-    spec = parse_spec(doc, "<doc>")
+    spec = parse_spec(doc, "<doc>", with_states=False)
     return enumeration_problem(spec.part_vertices, spec.part_order, spec.fixture_vertices, spec.fixture_edges,
                                spec.v0, math.degrees(spec.theta_max), spec.enumeration)
 
@@ -268,3 +268,43 @@ def test_sweep_re_enumerates_an_auto_spec_beyond_its_theta_max():
     doc, dropped = point_document(_auto_doc(), "F.yaml", 7.0)
     assert doc["theta_max_deg"] == 7.0 and doc["contact_states"] == "auto" and dropped == []
     assert parse_spec(doc, "F.yaml").theta_max == pytest.approx(math.radians(7.0))
+
+
+def _with_top_surfaces() -> dict:
+    """The peg with the top surfaces as fixture edges and a lateral bound that reaches them."""
+    doc = _auto_doc()
+    fx = doc["fixture"]
+    fx["vertices"] = {"OL": [-2.5, 1.5], **fx["vertices"], "OR": [2.5, 1.5]}
+    fx["edges"] = {"left_top": ["OL", "TL"], **fx["edges"], "right_top": ["TR", "OR"]}
+    doc["enumeration"]["lateral"] = [-0.45, 0.45]
+    return doc
+
+
+def test_a_horizontal_edge_is_split_where_the_sliding_turns():
+    """B4 on the top surface slides left for theta < 0 and right for theta > 0 (v0 across the edge)."""
+    states, info = enumerate_states(_problem(_with_top_surfaces()))
+    top = [s for s in states if s.features[0].fixture == "left_top"]
+    assert len(top) == 1 and top[0].raw.theta[0] >= -1e-9  # tilted cw, its bottom edge would hit TL
+    assert top[0].contact_slides == ((1.0, 0.0),)  # ccw tilt: the vertex moves right under v0
+    right = [s for s in states if s.features[0].fixture == "right_top"]
+    assert len(right) == 1 and right[0].contact_slides == ((-1.0, 0.0),) and right[0].raw.theta[1] <= 1e-9
+    stuck = [states[k] for k in info["needs_editing"]]
+    assert sorted(s.features[0].label() for s in stuck) == ["B4B1_on_TL", "B4B1_on_TR"]
+
+
+def test_auto_refuses_a_state_without_a_friction_sign_and_enumerate_writes_it(tmp_path):
+    doc = _with_top_surfaces()
+    with pytest.raises(SpecError) as err:
+        parse_spec(doc, "F.yaml")
+    msg = str(err.value)
+    assert msg.startswith("F.yaml: contact_states (auto): state B4B1_on_TL, contact B4B1_on_TL: v0 has no sliding")
+    assert "give this one its slide by hand" in msg and "\n" not in msg
+    spec = tmp_path / "top.yaml"
+    spec.write_text(yaml.safe_dump(doc, sort_keys=False))
+    out = tmp_path / "states.yaml"
+    res = subprocess.run([sys.executable, "-m", "admsel.cli", "enumerate", str(spec), "-o", str(out)],
+                         capture_output=True, text=True)
+    assert res.returncode == 1 and "to edit" in res.stdout and "B4B1_on_TL" in res.stdout
+    assert "TO EDIT" in out.read_text()
+    written = yaml.safe_load(out.read_text())
+    assert len(written["contact_states"]) == 12

@@ -261,39 +261,49 @@ def _enumerate(args) -> int:
 
     from admsel.enumerate import dump_document, enumerate_states, state_entries, states_document
     from admsel.report import write_atomic
-    from admsel.spec import SpecError, enumeration_problem, load_document, load_spec
+    from admsel.spec import SpecError, enumeration_problem, load_document, parse_spec
 
     try:
-        spec = load_spec(args.spec)
+        doc, file, sha = load_document(args.spec)
+        if isinstance(doc, dict) and "generator" in doc:
+            raise SpecError(file, "generator", "is given", "a spec with fixture and part, not a generator")
+        spec = parse_spec(doc, file, sha, with_states=False)
         if spec.enumeration is None:
             raise SpecError(spec.file, "enumeration", "is missing",
                             "lateral and cut_off (docs/spec.md), which the enumerator needs")
-        doc, _, _ = load_document(args.spec)
-        if "generator" in doc:
-            raise SpecError(spec.file, "generator", "is given", "a spec with fixture and part, not a generator")
     except SpecError as err:
         print(f"admsel: {err}", file=sys.stderr)
         return EXIT_BAD_INPUT
     pb = enumeration_problem(spec.part_vertices, spec.part_order, spec.fixture_vertices, spec.fixture_edges,
                              spec.v0, math.degrees(spec.theta_max), spec.enumeration)
     t0 = time.perf_counter()
-    states, info = enumerate_states(pb)
+    try:
+        states, info = enumerate_states(pb)
+    except ValueError as err:
+        print(f"admsel: {spec.file}: fixture.edges: {err} (expected one chain of edges)", file=sys.stderr)
+        return EXIT_BAD_INPUT
     elapsed = time.perf_counter() - t0
+    entries = state_entries(pb, states)
     out = Path(args.output) if args.output else Path("results") / f"{spec.name}.states.yaml"
     header = (f"Contact states of {spec.file} (sha256 {spec.sha256[:16]}), written by admsel enumerate "
               f"{__version__}.\n{len(states)} states from {info['candidates']} candidate contacts; boxes "
               f"rounded outward to {spec.enumeration.round}.\nVerification: {info['verify_samples']} reachable "
               f"samples on an independent grid, {info['outside']} outside every box.\n"
               "Each note gives the unrounded box and the state's flags; docs/spec.md describes the enumeration.")
-    write_atomic(out, dump_document(states_document(doc, state_entries(pb, states)), header))
+    edit = [entries[k]["name"] for k in info["needs_editing"]]
+    if edit:
+        header += ("\nTO EDIT: no fixed friction sign under v0 (give each a slide by hand): " + ", ".join(edit))
+    write_atomic(out, dump_document(states_document(doc, entries), header))
     if not args.quiet:
         print(f"admsel enumerate  {spec.name}  ({spec.file})")
         print(f"states     {len(states)}: " + ", ".join(f"{sum(s.type() == t for s in states)} {t}"
                                                      for t in sorted({s.type() for s in states})))
         print(f"verify     {info['verify_samples']} reachable samples, {info['outside']} outside every box")
+        if edit:
+            print(f"to edit    {len(edit)} state(s) without a fixed friction sign under v0: " + ", ".join(edit))
         print(f"time       {elapsed:.2f} s")
         print(f"states     {out}")
-    return EXIT_OK if info["outside"] == 0 else EXIT_NOT_OPTIMAL
+    return EXIT_OK if info["outside"] == 0 and not edit else EXIT_NOT_OPTIMAL
 
 
 def _simulate(args) -> int:

@@ -37,7 +37,9 @@ too. Two-point states on ``N_THETA_2`` thetas with every change bisected; their 
 the extremes over ``N_ALONG`` thetas of each interval. Each component's box (or, where one box
 would be less than ``FILL_MIN`` full, up to ``MAX_SLABS`` theta slabs) is rounded outward to
 ``enumeration.round`` and then checked against a second, offset sample of ``N_VERIFY`` points
-per candidate: a reachable sample outside every box is reported (``outside``).
+per candidate: a reachable sample outside every box is reported (``outside``). A component is
+split where a contact's sliding direction under v0 changes sign (the spec fixes one friction
+sign per state); a state without any sliding under v0 is reported (``needs_editing``).
 """
 
 from __future__ import annotations
@@ -55,10 +57,12 @@ N_THETA, N_DELTA, N_THETA_2, N_ALONG, N_VERIFY = 81, 81, 1601, 401, 10_000
 BISECT_STEPS = 32
 FILL_MIN, MAX_SLABS = 0.9, 4
 SNAP = 1e-3  # rounding: a bound within SNAP * round of a multiple of round snaps to it
-PENETRATION_TOL = 1e-7  # shrink of the part polygon, relative to its diameter
+PENETRATION_TOL = 1e-11  # shrink of the part polygon, relative to its diameter (see MIN_WIDTH)
 BOUND_TOL = 1e-9  # slack on the lateral, cut-off, delta and pressing tests, relative to the diameter
 MIN_EXTENT = 1e-6  # a state whose theta range (rad) or every delta range (relative) is shorter is dropped
-MIN_WIDTH = 1e-4  # a delta interval of a row narrower than this (relative to the length) is a tolerance artefact
+MIN_WIDTH = 1e-4  # a delta interval of a row narrower than this (relative to the length) is a tolerance artefact:
+# a vertex pinned at an edge's end shows as a sliver ~ PENETRATION_TOL / |theta - theta_aligned| wide, so
+# PENETRATION_TOL / MIN_WIDTH (1e-7 rad) must stay below the rounding's snap (SNAP * round degrees)
 
 
 @dataclass(frozen=True)
@@ -446,18 +450,20 @@ def components(rows: list[list[tuple[float, float]]]) -> list[list[tuple[int, fl
 def theta_end(ctx: Context, f: Feature, inside: float, outside: float, dlo: float, dhi: float):
     """Bisect the theta end of a one-point component between a reachable and an unreachable row.
 
-    Returns ``(theta, intervals)``: the last theta with a reachable delta in [dlo, dhi], and its
-    delta intervals.
+    Returns ``(theta, intervals)``: the last theta whose row (deltas in [dlo, dhi]) has an
+    interval that is not a MIN_WIDTH sliver, and those intervals. (A bare reachable sample is not
+    enough: a contact pinned at the feature's end is reachable far beyond the state.)
     """
     ds = np.linspace(dlo, dhi, N_DELTA)
-
-    def any_ok(th):
-        return one_point_reachable(ctx, f, np.full_like(ds, th), ds).any()
-
+    best = one_point_rows(ctx, f, np.array([inside]), ds)[0]
     for _ in range(BISECT_STEPS):
         mid = 0.5 * (inside + outside)
-        inside, outside = (mid, outside) if any_ok(mid) else (inside, mid)
-    return inside, one_point_rows(ctx, f, np.array([inside]), ds)[0]
+        row = one_point_rows(ctx, f, np.array([mid]), ds)[0]
+        if row:
+            inside, best = mid, row
+        else:
+            outside = mid
+    return inside, best
 
 
 def slab_boxes(rows: list[tuple[float, list[tuple[float, float]]]]) -> list[Box]:
@@ -490,8 +496,53 @@ def slab_boxes(rows: list[tuple[float, list[tuple[float, float]]]]) -> list[Box]
     return next(bs for bs, a in zip(splits, areas) if a <= 1.05 * best)
 
 
+def sign_changes(fun, x: np.ndarray, tol: float) -> list[float]:
+    """Where ``fun`` (array -> array) changes sign between the sorted samples x, bisected.
+
+    Samples with ``|fun| <= tol`` count as no sign; a change is between the two nearest samples
+    of opposite signs.
+    """
+    val = fun(x)
+    idx = np.nonzero(np.abs(val) > tol)[0]
+    out = []
+    for i, j in zip(idx[:-1], idx[1:]):
+        if np.sign(val[i]) != np.sign(val[j]):
+            lo, hi = float(x[i]), float(x[j])
+            for _ in range(BISECT_STEPS):
+                mid = 0.5 * (lo + hi)
+                lo, hi = (mid, hi) if np.sign(fun(np.array([mid]))[0]) == np.sign(val[i]) else (lo, mid)
+            out.append(0.5 * (lo + hi))
+    return out
+
+
+def split_rows_at_slide_changes(ctx: Context, f: Feature, rs: list, dlo: float, dhi: float) -> list[list]:
+    """Split a component's rows where the contact's sliding direction under v0 changes sign.
+
+    The spec fixes one friction sign per state, so such a component becomes one state per side.
+    The sliding direction is evaluated along the middle of each row's delta range.
+    """
+    th = np.array([t for t, _ in rs])
+    mid = np.array([0.5 * (iv[0][0] + iv[-1][1]) for _, iv in rs])
+    if th.size < 2:
+        return [rs]
+
+    def fun(t):
+        return slide_direction(ctx, f, t, np.interp(t, th, mid))
+
+    cuts = sign_changes(fun, th, BOUND_TOL * ctx.pb.scale)
+    parts, rest = [], rs
+    ds = np.linspace(dlo, dhi, N_DELTA)
+    for c in cuts:
+        row = one_point_rows(ctx, f, np.array([c]), ds)[0]
+        left = [r for r in rest if r[0] < c] + ([(c, row)] if row else [])
+        rest = ([(c, row)] if row else []) + [r for r in rest if r[0] > c]
+        parts.append(left)
+    parts.append(rest)
+    return [p for p in parts if len(p) >= 2]
+
+
 def one_point_boxes(ctx: Context, f: Feature) -> list[Box]:
-    """The boxes of every reachable component of a one-point candidate."""
+    """The boxes of every reachable component of a one-point candidate (split where sliding turns)."""
     tm = ctx.pb.theta_max
     thetas = np.linspace(-tm, tm, N_THETA)
     ds = np.tile(np.linspace(0, f.length, N_DELTA), N_THETA)
@@ -516,20 +567,34 @@ def one_point_boxes(ctx: Context, f: Feature) -> list[Box]:
             th, iv = theta_end(ctx, f, thetas[idx[-1]], thetas[idx[-1] + 1], dlo, dhi)
             if iv:
                 rs.append((th, iv))
-        out += slab_boxes(rs)
+        for part in split_rows_at_slide_changes(ctx, f, rs, dlo, dhi):
+            out += slab_boxes(part)
     return out
 
 
 def two_point_boxes(ctx: Context, f1: Feature, f2: Feature) -> list[Box]:
-    """The boxes of every reachable theta interval of a two-point candidate (split at theta = 0)."""
+    """The boxes of every reachable theta interval of a two-point candidate.
+
+    Intervals are split at theta = 0 (a two-point box may not contain it) and where a contact's
+    sliding direction under v0 changes sign.
+    """
     tm = ctx.pb.theta_max
     thetas = np.linspace(-tm, tm, N_THETA_2)
     ok, _, _ = two_point_state(ctx, f1, f2, thetas)
     if not ok.any():
         return []
     out = []
+    tol = BOUND_TOL * ctx.pb.scale
     for a, b in bisect_changes(lambda th: two_point_state(ctx, f1, f2, th)[0], thetas, ok):
-        for lo, hi in ((a, min(b, 0.0)), (max(a, 0.0), b)):
+        cuts = [0.0] if a < 0.0 < b else []
+        th = np.linspace(a, b, N_ALONG)
+        for k, f in enumerate((f1, f2)):
+            def fun(t, k=k, f=f):
+                return slide_direction(ctx, f, t, two_point_state(ctx, f1, f2, t)[1 + k])
+
+            cuts += [c for c in sign_changes(fun, th, tol) if a < c < b]
+        ends = [a] + sorted(cuts) + [b]
+        for lo, hi in zip(ends[:-1], ends[1:]):
             if hi - lo <= MIN_EXTENT:
                 continue
             th = np.linspace(lo, hi, N_ALONG)
@@ -645,13 +710,23 @@ def describe(ctx: Context, fs: tuple[Feature, ...], raw: Box) -> tuple[list[str]
         elif th.size and (np.any(st > tol) and np.any(st < -tol)):
             flags.append(f"{f.label()}: the sliding direction under v0 changes within the box")
             cslides.append(None)
-        elif th.size and abs(tan_s) > 1e-9 and np.sign(np.median(st)) != np.sign(tan_s):
-            k = int(np.argmax(np.abs(st)))
-            v = rot(th[k], point_velocity(ctx.pb.v0, contact_body_point(f, d[k])))
-            cslides.append(tuple(round(float(x), 6) + 0.0 for x in v / np.linalg.norm(v)))
+        elif th.size and (abs(tan_s) <= 1e-6 or np.sign(np.median(st)) != np.sign(tan_s)):
+            # v0's direction of motion is (nearly) across the contact, or slides it the other way:
+            # the contact gets its own slide, along its tangent in the sense v0 moves it
+            tan = np.array(f.contact.e) if f.kind == "v-e" else rot(0.5 * (raw.theta[0] + raw.theta[1]),
+                                                                      np.array(f.contact.re))
+            cslides.append(tuple(round(float(x), 9) + 0.0 for x in np.sign(np.median(st)) * tan))
         else:
             cslides.append(None)
     return flags, slide, tuple(cslides)
+
+
+NEEDS_EDITING = ("has no sliding component", "changes within the box")
+
+
+def needs_editing(s: "State") -> list[str]:
+    """The flags of a state that the schema cannot express: no fixed friction sign under v0."""
+    return [f for f in s.flags if any(k in f for k in NEEDS_EDITING)]
 
 
 def one_point_candidates(ctx: Context) -> list[tuple[Feature, list[Box]]]:
@@ -692,7 +767,8 @@ def enumerate_states(pb: Problem) -> tuple[list[State], dict]:
             states.append(State(fs, rounded(pb, fs, raw), raw, tuple(flags), slide, cslides))
     outside, n = verify_boxes(ctx, states, cands)
     return states, {"candidates": len(features(pb)), "one_point_features": len(singles),
-                    "verify_samples": n, "outside": outside}
+                    "verify_samples": n, "outside": outside,
+                    "needs_editing": [k for k, s in enumerate(states) if needs_editing(s)]}
 
 
 def verify_boxes(ctx: Context, states: list[State], cands) -> tuple[int, int]:

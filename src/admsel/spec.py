@@ -276,11 +276,14 @@ def _yaml_problem(err: yaml.YAMLError) -> str:
     return " ".join(str(problem).split()) + where
 
 
-def parse_spec(doc: Any, file: str, sha256: str = "", overrides: dict[str, str] | None = None) -> Spec:
+def parse_spec(doc: Any, file: str, sha256: str = "", overrides: dict[str, str] | None = None,
+               with_states: bool = True) -> Spec:
     """Validate a parsed YAML document into a :class:`Spec`.
 
     A document with a ``generator`` key describes a family of problems by its geometry (today
-    ``peg_in_hole``, :func:`admsel.examples.peg_in_hole`); it is expanded first.
+    ``peg_in_hole``, :func:`admsel.examples.peg_in_hole`); it is expanded first. With
+    ``with_states=False`` the contact states are neither enumerated nor validated (the Spec has
+    none): what ``admsel enumerate`` needs.
     """
     v = _V(file)
     if isinstance(doc, dict) and "generator" in doc:
@@ -331,10 +334,10 @@ def parse_spec(doc: Any, file: str, sha256: str = "", overrides: dict[str, str] 
     opts = _options(v, top.get("options", {}) or {}, overrides or {})
     enum = _enumeration(v, top["enumeration"], v0) if "enumeration" in top else None
 
-    states_raw = top["contact_states"]
+    states_raw = top["contact_states"] if with_states else []
     where = "contact_states"
-    auto = states_raw == "auto"
-    if auto:
+    auto = top["contact_states"] == "auto"
+    if auto and with_states:
         if enum is None:
             v.fail("enumeration", "is missing", "lateral and cut_off, which contact_states: auto needs")
         states_raw = auto_states(v, pverts, order, fverts, fedges, v0, theta_max, enum)
@@ -342,7 +345,7 @@ def parse_spec(doc: Any, file: str, sha256: str = "", overrides: dict[str, str] 
         if not states_raw:
             v.fail(where, "the enumerator found no reachable state", "a fixture the part can touch within "
                    "enumeration.lateral and short of enumeration.cut_off")
-    if not isinstance(states_raw, list) or not states_raw:
+    if with_states and (not isinstance(states_raw, list) or not states_raw):
         v.fail("contact_states", f"is {_kind(states_raw)}", "a non-empty list of states or 'auto'")
     states = []
     seen: set[str] = set()
@@ -387,14 +390,19 @@ def enumeration_problem(pverts, order, fverts, fedges, v0, theta_max_deg: float,
 
 def auto_states(v: _V, pverts, order, fverts, fedges, v0, theta_max_deg: float, enum: Enumeration) -> list[dict]:
     """``contact_states: auto``: the enumerator's states as spec entries (validated like hand-written ones)."""
-    from admsel.enumerate import enumerate_states, state_entries
+    from admsel.enumerate import enumerate_states, needs_editing, state_entries
 
     pb = enumeration_problem(pverts, order, fverts, fedges, v0, theta_max_deg, enum)
     try:
-        states, _ = enumerate_states(pb)
+        states, info = enumerate_states(pb)
     except ValueError as err:
         v.fail("fixture.edges", str(err), "one chain of edges, walked with the free space on the left")
-    return state_entries(pb, states)
+    entries = state_entries(pb, states)
+    for k in info["needs_editing"]:
+        v.fail("contact_states (auto)", f"state {entries[k]['name']}, contact {needs_editing(states[k])[0]}",
+               "a state with a fixed friction sign; write the states with admsel enumerate and give this "
+               "one its slide by hand")
+    return entries
 
 
 GENERATOR_PARAMETERS = {"depth", "chamfer", "cut", "two_point_delta_box"}
