@@ -308,3 +308,42 @@ def test_auto_refuses_a_state_without_a_friction_sign_and_enumerate_writes_it(tm
     assert "TO EDIT" in out.read_text()
     written = yaml.safe_load(out.read_text())
     assert len(written["contact_states"]) == 12
+
+
+@pytest.mark.parametrize("chamfer, cut, theta_max, exact", [(0.25, 0.3, 5.0, True), (0.35, 0.2, 7.0, True),
+                                                            (0.15, 0.5, 3.0, True), (0.3, 0.4, 8.0, False)])
+def test_enumeration_reproduces_the_generator(chamfer, cut, theta_max, exact):
+    """examples.peg_in_hole derives the peg's boxes by hand (R1-R8); the enumerator's unrounded boxes agree.
+
+    The {e-v} side states differ by design: the generator stops them when B4 is ``cut`` above the
+    bottom, the enumerator when the contact point is (docs/spec.md, cut_off). At theta_M = 8 deg
+    the generator's wall boxes also hold poses where the far edge would be in the opposite wall
+    (the peg tilted far needs its contact vertex higher); the enumerator splits them into theta
+    slabs that lie inside the generator's box.
+    """
+    from admsel.examples import peg_in_hole
+
+    gen = peg_in_hole(chamfer=chamfer, cut=cut, theta_max_deg=theta_max)
+    doc = copy.deepcopy(gen)
+    w = chamfer / math.sqrt(2)
+    doc["enumeration"] = {"lateral": [-0.1 - w, 0.1 + w], "cut_off": cut}
+    states, info = enumerate_states(_problem(doc))
+    assert info["outside"] == 0
+    want = {_key(s): s for s in parse_spec(gen, "<gen>").states}
+    got: dict = {}
+    for s in states:
+        got.setdefault((s.type(), tuple(("-".join(f.part), f.fixture) for f in s.features)), []).append(s)
+    assert set(got) == set(want)
+    for k, w_state in want.items():
+        theta = (min(g.raw.theta[0] for g in got[k]), max(g.raw.theta[1] for g in got[k]))
+        deltas = [(min(g.raw.deltas[j][0] for g in got[k]), max(g.raw.deltas[j][1] for g in got[k]))
+                  for j in range(len(w_state.contacts))]
+        expect = [c.delta for c in w_state.contacts]
+        if k[0] == "e-v":  # from the cut-off to the edge's end, measured at the contact point
+            expect = [(cut + w, 3.0)] if k[1][0][0] == "B3-B4" else [(0.0, 3.0 - w - cut)]
+        np.testing.assert_allclose(theta, w_state.theta, atol=1e-6, err_msg=str(k))  # slivers: docs/spec.md
+        for (a, b), (lo, hi) in zip(deltas, expect):
+            if exact or not k[1][0][1].endswith("_wall") or "," in k[0]:
+                assert (a, b) == pytest.approx((lo, hi), abs=1e-8), k
+            else:
+                assert lo - 1e-8 <= a and b <= hi + 1e-8 and len(got[k]) > 1, k
