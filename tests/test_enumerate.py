@@ -347,3 +347,31 @@ def test_enumeration_reproduces_the_generator(chamfer, cut, theta_max, exact):
                 assert (a, b) == pytest.approx((lo, hi), abs=1e-8), k
             else:
                 assert lo - 1e-8 <= a and b <= hi + 1e-8 and len(got[k]) > 1, k
+
+
+_SQUARE = {"vertices": {"P1": [1.0, -1.0], "P2": [1.0, 1.0], "P3": [-1.0, 1.0], "P4": [-1.0, -1.0]},
+           "feature_points": ["P1", "P2", "P3", "P4"]}
+_DIAMOND = {"vertices": {"D1": [0.0, -1.0], "D2": [1.0, 0.0], "D3": [0.0, 1.0], "D4": [-1.0, 0.0]},
+            "feature_points": ["D1", "D2", "D3", "D4"]}
+_V_GROOVE = {"vertices": {"A": [-3.0, 2.0], "V": [0.0, -1.0], "B": [3.0, 2.0]}, "edges": {"left": ["A", "V"],
+                                                                                        "right": ["V", "B"]}}
+_SLOT = {"vertices": {"A": [-2.0, 0.6], "L": [-0.6, 0.6], "LB": [-0.6, -3.0], "RB": [0.6, -3.0], "R": [0.6, 0.6],
+                      "B": [2.0, 0.6]},
+         "edges": {"top_l": ["A", "L"], "wall_l": ["L", "LB"], "bottom": ["LB", "RB"], "wall_r": ["RB", "R"],
+                   "top_r": ["R", "B"]}}
+
+
+@pytest.mark.parametrize("part, fixture, lateral, family, pair", [
+    (_SQUARE, _V_GROOVE, 0.5, "v-e,v-e", ("P1_on_right", "P4_on_left")),  # a square in a V-groove
+    (_DIAMOND, _SLOT, 0.3, "e-v,e-v", ("D1D2_on_R", "D4D1_on_L")),      # a diamond on a slot's corners
+])
+def test_the_other_two_point_families(part, fixture, lateral, family, pair):
+    """Both contacts held for every theta: one state each side of theta = 0, rotation toward 0."""
+    doc = {"schema_version": 1, "name": "t", "part": part, "fixture": fixture, "v0": [0.0, -1.0, 0.0],
+           "theta_max_deg": 10.0, "enumeration": {"lateral": [-lateral, lateral], "cut_off": 0.3},
+           "contact_states": "auto"}
+    spec = parse_spec(doc, "<t>")
+    two = [s for s in spec.states if s.type == family]
+    assert [s.name for s in two] == ["+".join(pair), "+".join(pair) + "_2"]
+    assert np.degrees(two[0].theta).tolist() == [-10.0, 0.0] and np.degrees(two[1].theta).tolist() == [0.0, 10.0]
+    assert [s.rotation for s in two] == [1, -1]  # ccw for theta < 0, cw for theta > 0
