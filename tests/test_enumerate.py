@@ -375,3 +375,14 @@ def test_the_other_two_point_families(part, fixture, lateral, family, pair):
     assert [s.name for s in two] == ["+".join(pair), "+".join(pair) + "_2"]
     assert np.degrees(two[0].theta).tolist() == [-10.0, 0.0] and np.degrees(two[1].theta).tolist() == [0.0, 10.0]
     assert [s.rotation for s in two] == [1, -1]  # ccw for theta < 0, cw for theta > 0
+
+
+@pytest.mark.parametrize("name", ["peg-auto", "peg-asymmetric", "hexagon"])
+def test_committed_enumerations_are_current(name, tmp_path, monkeypatch):
+    """results/NAME.states.yaml is what `admsel enumerate problems/NAME.yaml` writes today."""
+    from admsel.cli import main
+
+    monkeypatch.chdir(ROOT)  # the header names the spec as given
+    out = tmp_path / "s.yaml"
+    assert main(["enumerate", f"problems/{name}.yaml", "-o", str(out), "--quiet"]) == 0
+    assert out.read_bytes() == (ROOT / "results" / f"{name}.states.yaml").read_bytes()
