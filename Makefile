@@ -29,10 +29,21 @@ results: $(STAMP)
 	$(BIN)/admsel solve problems/peg.yaml --no-jam -o results/peg-nojam.json --quiet
 	@# the sliding optimum jams above mu = 1.084, so the rigid check fails (exit 1) by design
 	$(BIN)/admsel verify results/peg.json --grid 25,25,9 --largest-mu --quiet; test $$? -eq 1
+	$(BIN)/admsel verify results/peg.json --model sliding -o results/peg.verify-sliding.json --quiet
 	$(BIN)/admsel verify results/peg-nojam.json -o results/peg-nojam.verify.json --quiet
 	$(BIN)/admsel bound problems/peg.yaml --quiet
 	$(BIN)/admsel solve problems/peg-frictionless.yaml --quiet
 	$(BIN)/admsel verify results/peg-frictionless.json --quiet
+	@# the problems table of README (scripts/problems_table.py); a rigid check may fail (exit 1)
+	for p in peg-auto peg-asymmetric hexagon; do \
+	  $(BIN)/admsel enumerate problems/$$p.yaml --quiet && \
+	  $(BIN)/admsel solve problems/$$p.yaml --quiet && \
+	  $(BIN)/admsel solve problems/$$p.yaml --no-jam -o results/$$p-nojam.json --quiet && \
+	  for r in $$p $$p-nojam; do \
+	    $(BIN)/admsel verify results/$$r.json -o results/$$r.verify.json --quiet; test $$? -le 1 || exit 1; \
+	    $(BIN)/admsel verify results/$$r.json --model sliding -o results/$$r.verify-sliding.json --quiet || exit 1; \
+	  done || exit 1; \
+	done
 
 clean:
 	rm -rf $(VENV)
