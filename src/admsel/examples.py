@@ -5,6 +5,11 @@ written in ``problems/peg.yaml`` (which is this function's output at its default
 rounded outward). It exists so that a reading (hole depth, chamfer, cut-off, theta_M, the
 two-point delta box) can be changed consistently, e.g. for ``scripts/readings.py``; a test
 checks that it reproduces the hand-written spec.
+
+``lateral_max`` (the paper's delta_M) bounds the lateral offset of the peg from the hole axis when
+it first touches the fixture; it decides which part of each chamfer face a bottom vertex can
+reach (:func:`chamfer_landing_range`). Without it, reading R3 holds: the vertex lands anywhere on
+the face.
 """
 
 from __future__ import annotations
@@ -29,6 +34,67 @@ def _two_point(theta: float, yc: float) -> tuple[float, float]:
     return HALF_L - y_body, py + s * HALF_W - c * HALF_L
 
 
+class GeometryError(ValueError):
+    """A generator parameter describes a configuration the generated spec does not model.
+
+    ``path`` is the parameter (``parameters.lateral_max``), ``what`` and ``expected`` complete the
+    one-line message of :class:`admsel.spec.SpecError`.
+    """
+
+    def __init__(self, path: str, what: str, expected: str):
+        self.path, self.what, self.expected = path, what, expected
+        super().__init__(f"{path}: {what} (expected {expected})")
+
+
+def vertex_reach_x(theta_max: float) -> float:
+    """Largest horizontal distance of a bottom vertex beyond the peg centre, over |theta| <= theta_M.
+
+    The bottom-left vertex B4 = (-HALF_W, -HALF_L) is at world x = x_c - (cos(t) HALF_W - sin(t) HALF_L)
+    for a peg centred at x_c with tilt t (counter-clockwise); B1 mirrors it. The distance
+    ``g(t) = HALF_W cos t - HALF_L sin t`` is largest at ``t = -theta_M`` while ``theta_M`` stays below
+    ``atan(HALF_L / HALF_W)`` (56.3 deg), where ``g`` peaks at ``hypot(HALF_W, HALF_L)``.
+    """
+    t_peak = math.atan2(HALF_L, HALF_W)
+    if theta_max >= t_peak:
+        return math.hypot(HALF_W, HALF_L)
+    return HALF_W * math.cos(theta_max) + HALF_L * math.sin(theta_max)
+
+
+def chamfer_landing_range(theta_max: float, lateral_max: float | None, chamfer: float) -> tuple[float, float] | None:
+    """The part of a chamfer face (delta from its outer end, 0..chamfer) its bottom vertex can touch.
+
+    Reading (docs/reproduction.md, "Lateral misalignment"): the peg's centre is at most
+    ``lateral_max`` (delta_M) to either side of the hole axis when it first touches the fixture,
+    tilted by at most theta_M. Its bottom-left vertex then first touches the left chamfer at world
+    x >= -lateral_max - vertex_reach_x(theta_M) (the chamfer face is the lowest obstacle there, and
+    the vertex is the peg's point nearest to the 45-degree face for tilts below 45 deg), and the
+    certified motion carries it down the face to the wall-top corner (delta = chamfer). So the
+    reachable range is ``[delta_lo, chamfer]`` with the landing point of the outermost vertex as
+    ``delta_lo``; by symmetry the same holds on the right chamfer.
+
+    Returns None when no vertex can reach the face (the peg always enters the straight hole), the
+    whole face ``(0, chamfer)`` for ``lateral_max`` None (reading R3). Raises GeometryError when a
+    vertex could land beyond the face's outer end, on the fixture's top surface, which is not
+    modelled.
+    """
+    if lateral_max is None:
+        return 0.0, chamfer
+    w = chamfer / math.sqrt(2.0)
+    x_out = HOLE_HALF + w  # the face's outer end, from the hole axis
+    reach = lateral_max + vertex_reach_x(theta_max)  # the outermost landing x (absolute)
+    if reach > x_out + 1e-12:
+        limit = x_out - vertex_reach_x(theta_max)
+        expected = (f"at most {limit:.6g}: the offset at which a vertex still lands on the chamfer face at "
+                    f"theta_M = {math.degrees(theta_max):g} deg; the fixture's top surface is not modelled"
+                    if limit >= 0 else f"a smaller theta_M: at theta_M = {math.degrees(theta_max):g} deg even "
+                    "a centred peg can land on the fixture's top surface, which is not modelled")
+        raise GeometryError("parameters.lateral_max",
+                            f"is {lateral_max:g}, so a bottom vertex can land on the fixture's top surface", expected)
+    if reach <= HOLE_HALF:
+        return None
+    return min(chamfer, max(0.0, (x_out - reach) * math.sqrt(2.0))), chamfer
+
+
 def _bisect(pred, lo: float, hi: float) -> float:
     """Smallest x in [lo, hi] with pred(x) true, pred monotone (false then true)."""
     for _ in range(200):
@@ -39,7 +105,7 @@ def _bisect(pred, lo: float, hi: float) -> float:
 
 def peg_in_hole(depth: float = 3.0, chamfer: float = 0.25, cut: float = 0.3,
                 theta_max_deg: float = 5.0, two_point_delta_box: str = "geometric",
-                name: str = "peg") -> dict:
+                name: str = "peg", lateral_max: float | None = None) -> dict:
     """A spec document (plain dict) for the Section VI peg under the given readings.
 
     Args:
@@ -49,6 +115,8 @@ def peg_in_hole(depth: float = 3.0, chamfer: float = 0.25, cut: float = 0.3,
         cut: insertion cut-off, height of the contact vertex above the hole bottom (R4).
         theta_max_deg: theta_M.
         two_point_delta_box: option R7.
+        lateral_max: delta_M, the largest lateral offset of the peg centre from the hole axis at
+            first touch (:func:`chamfer_landing_range`); None: reading R3, the whole face.
     """
     tm = math.radians(theta_max_deg)
     w = chamfer / math.sqrt(2.0)
@@ -56,13 +124,15 @@ def peg_in_hole(depth: float = 3.0, chamfer: float = 0.25, cut: float = 0.3,
     yc = top - w
     wall = yc + HALF_L  # wall length
     reach = wall - cut  # how far a vertex runs down a wall
-    states = [
+    landing = chamfer_landing_range(tm, lateral_max, chamfer)
+    states = [] if landing is None else [
         {"name": "left_chamfer", "type": "v-e", "theta_deg": ["-theta_max", "theta_max"],
          "slide": [0.0, -1.0],
-         "contacts": [{"part_vertex": "B4", "fixture_edge": "left_chamfer", "delta": [0.0, chamfer]}]},
+         "contacts": [{"part_vertex": "B4", "fixture_edge": "left_chamfer", "delta": list(landing)}]},
         {"name": "right_chamfer", "type": "v-e", "theta_deg": ["-theta_max", "theta_max"],
          "slide": [0.0, -1.0],
-         "contacts": [{"part_vertex": "B1", "fixture_edge": "right_chamfer", "delta": [0.0, chamfer]}]},
+         "contacts": [{"part_vertex": "B1", "fixture_edge": "right_chamfer",
+                       "delta": [chamfer - landing[1], chamfer - landing[0]]}]},
     ]
     if reach > 0:
         side = min(2 * HALF_L, reach / math.cos(tm))

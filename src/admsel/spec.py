@@ -336,11 +336,11 @@ def parse_spec(doc: Any, file: str, sha256: str = "", overrides: dict[str, str] 
     return spec
 
 
-GENERATOR_PARAMETERS = {"depth", "chamfer", "cut", "two_point_delta_box"}
+GENERATOR_PARAMETERS = {"depth", "chamfer", "cut", "two_point_delta_box", "lateral_max"}
 
 
 def _expand_generator(v: _V, doc: dict) -> dict:
-    from admsel.examples import peg_in_hole
+    from admsel.examples import GeometryError, peg_in_hole
 
     top = v.mapping(doc, "", {"schema_version", "name", "generator", "theta_max_deg"},
                     {"description", "parameters", "options"})
@@ -353,13 +353,20 @@ def _expand_generator(v: _V, doc: dict) -> dict:
             if val not in ("geometric", "paper"):
                 v.fail(f"parameters.{k}", f"is {_kind(val)}", "'geometric' or 'paper'")
             kw[k] = val
+        elif k == "lateral_max":
+            kw[k] = v.number(val, f"parameters.{k}")
+            if kw[k] < 0:
+                v.fail(f"parameters.{k}", f"is {kw[k]}", "a number >= 0")
         else:
             kw[k] = v.number(val, f"parameters.{k}", positive=True)
     theta = v.number(top["theta_max_deg"], "theta_max_deg")
     if not 0 < theta < 90:
         v.fail("theta_max_deg", f"is {theta}", "a number in (0, 90)")
     name = top["name"] if isinstance(top["name"], str) else "peg"
-    out = peg_in_hole(theta_max_deg=theta, name=name, **kw)
+    try:
+        out = peg_in_hole(theta_max_deg=theta, name=name, **kw)
+    except GeometryError as err:
+        v.fail(err.path, err.what, err.expected)
     out["schema_version"] = top["schema_version"]
     if top.get("options"):
         out["options"] = {**out.get("options", {}), **top["options"]}
