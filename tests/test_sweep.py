@@ -11,11 +11,12 @@ import pytest
 
 from admsel.cli import main
 from admsel.spec import load_document
-from admsel.sweep import parse_range, point_document
+from admsel.sweep import chains, parse_range, point_document, run_sweep
 from problems import PEG, ROOT
 
 FAMILY = ROOT / "problems" / "peg-family.yaml"
 ARGS = ["--theta-max", "4.6:5.4:3", "--starts", "2", "--quiet"]
+GRID2 = ["--theta-max", "5:5.6:3", "--delta-max", "0.05:0.13:2", "--starts", "2", "--quiet"]
 
 
 def _strip(path):
@@ -53,24 +54,107 @@ def test_workers_do_not_change_the_result(tmp_path):
 
 
 def test_killed_sweep_resumes_to_the_same_result(tmp_path):
+    # 8 points in chains of 4: the kill lands inside a chain, whose next point must warm-start
+    # from the journal's copy of its predecessor to end byte-identical
+    args = ["--theta-max", "4.6:6:8", "--chain-length", "4", "--starts", "2", "--quiet", "--workers", "1"]
     ref = tmp_path / "ref" / "s.json"
-    assert main(["sweep", str(FAMILY), *ARGS, "--workers", "1", "-o", str(ref)]) == 0
+    assert main(["sweep", str(FAMILY), *args, "-o", str(ref)]) == 0
     out = tmp_path / "run" / "s.json"
-    cmd = [sys.executable, "-m", "admsel.cli", "sweep", str(FAMILY), *ARGS, "--workers", "1", "-o", str(out)]
+    cmd = [sys.executable, "-m", "admsel.cli", "sweep", str(FAMILY), *args, "-o", str(out)]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     journal = out.with_name(out.name + ".journal.jsonl")
     deadline = time.time() + 120
     while time.time() < deadline and proc.poll() is None:
-        if journal.exists() and journal.read_text().count("\n") >= 1:
+        if journal.exists() and journal.read_text().count("\n") >= 2:
             break
-        time.sleep(0.05)
-    if proc.poll() is None:
-        os.kill(proc.pid, signal.SIGKILL)
+        time.sleep(0.005)
+    assert proc.poll() is None, "the sweep ended before it could be killed"
+    os.kill(proc.pid, signal.SIGKILL)
     proc.wait()
-    assert journal.read_text().count("\n") >= 1
+    n_before = journal.read_text().count("\n")
+    assert 2 <= n_before < 8
     res = subprocess.run(cmd, capture_output=True, text=True)
     assert res.returncode == 0, res.stderr
+    assert out.read_bytes().replace(b" ", b"") != b""
     assert _strip(out) == _strip(ref)
+    strip_bytes = [json.dumps(p, sort_keys=True) for p in _strip(out)["points"]]
+    assert strip_bytes == [json.dumps(p, sort_keys=True) for p in _strip(ref)["points"]]
     lines = [ln for ln in journal.read_text().splitlines() if ln.strip()]
-    assert len({json.loads(ln)["point"]["index"] for ln in lines if ln.endswith("}")}) == 3
-    assert sum(ln.endswith("}") for ln in lines) == 3  # finished points were skipped, not redone
+    assert len({json.loads(ln)["point"]["index"] for ln in lines if ln.endswith("}")}) == 8
+    assert sum(ln.endswith("}") for ln in lines) == 8  # finished points were skipped, not redone
+    assert sum(p["warm_start"] for p in _strip(out)["points"]) >= 4  # the chains did warm-start
+
+
+def test_chains_are_fixed_runs_within_a_row():
+    assert chains(5, 2, 2) == [[0, 1], [2, 3], [4], [5, 6], [7, 8], [9]]
+    assert chains(3, 1, 1) == [[0], [1], [2]]
+
+
+def test_warm_start_gives_the_multistart_answer(tmp_path):
+    warm, cold = tmp_path / "w.json", tmp_path / "c.json"
+    grid = ["--theta-max", "4.6:8:5", "--starts", "4", "--quiet", "--workers", "1"]
+    assert main(["sweep", str(FAMILY), *grid, "-o", str(warm)]) == 0
+    assert main(["sweep", str(FAMILY), *grid, "--chain-length", "1", "-o", str(cold)]) == 0
+    pw, pc = json.loads(warm.read_text())["points"], json.loads(cold.read_text())["points"]
+    assert [p["warm_start"] for p in pw] == [False, True, True, True, True]
+    assert not any(p["warm_start"] for p in pc)
+    assert sum(p["ipopt_runs"] for p in pw) < sum(p["ipopt_runs"] for p in pc)
+    for a, b in zip(pw, pc):
+        assert a["mu_M"] >= b["mu_M"] - 1e-9 * b["mu_M"], (a["theta_M_deg"], a["mu_M"], b["mu_M"])
+
+
+def test_two_axis_grid_order_and_delta(tmp_path):
+    out = tmp_path / "g.json"
+    assert main(["sweep", str(FAMILY), *GRID2, "--workers", "2", "-o", str(out)]) == 0
+    res = json.loads(out.read_text())
+    got = [(p["delta_M"], p["theta_M_deg"]) for p in res["points"]]
+    assert got == [(d, t) for d in (0.05, 0.13) for t in (5.0, 5.3, 5.6)]  # delta_M outer, theta_M inner
+    assert res["axes"] == {"theta_M_deg": [5.0, 5.3, 5.6], "delta_M": [0.05, 0.13]}
+    mu = {(p["delta_M"], p["theta_M_deg"]): p["mu_M"] for p in res["points"]}
+    for t in (5.0, 5.3, 5.6):  # a smaller lateral bound is a smaller chamfer box: never a smaller mu_M
+        assert mu[(0.05, t)] >= mu[(0.13, t)] - 1e-9
+    csv = out.with_suffix(".csv").read_text().splitlines()
+    assert csv[1].split(",")[:2] == ["5.0", "0.05"]
+
+
+def test_delta_axis_alone_and_refusals(tmp_path, capsys):
+    out = tmp_path / "d.json"
+    assert main(["sweep", str(FAMILY), "--delta-max", "0:0.1:2", "--starts", "2", "--quiet", "-o", str(out)]) == 0
+    res = json.loads(out.read_text())
+    assert [(p["theta_M_deg"], p["delta_M"]) for p in res["points"]] == [(5.0, 0.0), (5.0, 0.1)]
+    # a lateral bound at which the peg could land on the fixture's top surface: one line, nothing written
+    bad = tmp_path / "bad.json"
+    assert main(["sweep", str(FAMILY), "--theta-max", "5:15:3", "--delta-max", "0:0.1:2", "-o", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "parameters.lateral_max" in err and "top surface" in err
+    assert not bad.exists()
+    assert main(["sweep", str(PEG), "--delta-max", "0:0.1:2", "-o", str(bad)]) == 2
+    assert "generator" in capsys.readouterr().err
+    assert main(["sweep", str(FAMILY), "-o", str(bad)]) == 2
+    assert not bad.exists()
+
+
+def test_plot_lines_and_heat_map(tmp_path):
+    pytest.importorskip("matplotlib")
+    from admsel.plot import plot_sweep
+
+    line, heat = tmp_path / "l.png", tmp_path / "h.png"
+    assert main(["sweep", str(FAMILY), *ARGS, "-o", str(tmp_path / "l.json"), "--plot", str(line)]) == 0
+    assert line.stat().st_size > 10_000 and line.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    res = json.loads((tmp_path / "l.json").read_text())
+    drawn = plot_sweep(res, tmp_path / "again.png")
+    assert drawn["kind"] == "lines" and drawn["mu_M"] == [p["mu_M"] for p in res["points"]]
+    assert main(["sweep", str(FAMILY), *GRID2, "-o", str(tmp_path / "h.json"), "--plot", str(heat)]) == 0
+    assert heat.stat().st_size > 10_000
+    assert plot_sweep(json.loads((tmp_path / "h.json").read_text()), tmp_path / "h2.png")["kind"] == "heatmap"
+
+
+def test_dask_gives_the_local_result(tmp_path):
+    distributed = pytest.importorskip("distributed")
+    local, remote = tmp_path / "l.json", tmp_path / "d.json"
+    grid = ["--theta-max", "4.6:5.4:3", "--chain-length", "2", "--starts", "2", "--quiet"]
+    assert main(["sweep", str(FAMILY), *grid, "--workers", "1", "-o", str(local)]) == 0
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False,
+                                  dashboard_address=None) as cluster:
+        assert main(["sweep", str(FAMILY), *grid, "--dask", cluster.scheduler_address, "-o", str(remote)]) == 0
+    assert _strip(local) == _strip(remote)

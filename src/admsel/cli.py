@@ -104,16 +104,29 @@ def build_parser() -> argparse.ArgumentParser:
                    help="override a spec option, repeatable")
     _add_output(b, "results/<name>.bound.json")
 
-    w = sub.add_parser("sweep", help="solve the max-mu_M problem over a grid of theta_M values (resumable)",
-                       description="Solve every point of a theta_M grid (each an independent "
-                       "deterministic multistart), in worker processes, appending each finished point "
-                       "to a journal; started again, a sweep skips the journaled points. Writes "
-                       "results/<name>.sweep.json and .csv.")
+    w = sub.add_parser("sweep", help="solve the max-mu_M problem over a grid of theta_M and delta_M (resumable)",
+                       description="Solve every point of a theta_M grid, a delta_M grid or both (delta_M "
+                       "outer, theta_M inner), in worker processes or on a Dask cluster, each point "
+                       "warm-started from its predecessor in a fixed chain (multistart where that fails), "
+                       "appending each finished point to a journal; started again, a sweep skips the "
+                       "journaled points. Writes results/<name>.sweep.json and .csv.")
     w.add_argument("spec", help="problem spec (YAML); a generator spec regenerates its boxes per point")
-    w.add_argument("--theta-max", required=True, metavar="START:STOP:N", help="theta_M grid in degrees")
+    w.add_argument("--theta-max", metavar="START:STOP:N", help="theta_M grid in degrees (default: the spec's)")
+    w.add_argument("--delta-max", metavar="START:STOP:N",
+                   help="delta_M grid: the lateral bound parameters.lateral_max of a generator spec "
+                   "(default: the spec's)")
     w.add_argument("--workers", type=_positive, default=os.cpu_count() or 1, metavar="K",
                    help="worker processes (default: the number of cores)")
-    _add_starts(w, 8, "starts per point")
+    w.add_argument("--dask", metavar="ADDRESS",
+                   help="run the points on a Dask distributed scheduler at ADDRESS (pip install 'admsel[dask]')")
+    w.add_argument("--chain-length", type=_positive, default=8, metavar="N",
+                   help="points per warm-start chain along theta_M; 1: every point an independent multistart "
+                   "(default 8)")
+    w.add_argument("--exact-grid", default="21,21,6", metavar="NT,ND,NMU",
+                   help="sampled eq. (7) check of each point (default 21,21,6)")
+    w.add_argument("--plot", metavar="PNG", help="also draw mu_M against theta_M (per delta_M), or a heat map "
+                   "for a 2-D grid (pip install 'admsel[plot]')")
+    _add_starts(w, 8, "starts per multistart")
     _add_output(w, "results/<name>.sweep.json")
 
     m = sub.add_parser("simulate", help="quasi-static insertions with rigid contact, many random trials",
@@ -217,32 +230,74 @@ def _sweep(args) -> int:
 
     try:
         from admsel.sweep import parse_range, point_document
+        from admsel.verify import parse_grid
 
-        thetas = parse_range(args.theta_max, "--theta-max")
+        if args.theta_max is None and args.delta_max is None:
+            raise ValueError("expected --theta-max START:STOP:N, --delta-max START:STOP:N or both")
+        thetas = parse_range(args.theta_max, "--theta-max") if args.theta_max else None
+        deltas = parse_range(args.delta_max, "--delta-max") if args.delta_max else None
+        if deltas is not None and min(deltas) < 0:
+            raise ValueError(f"--delta-max {args.delta_max!r}: expected values >= 0")
+        exact_grid = parse_grid(args.exact_grid, "--exact-grid")
         base, file, _ = load_document(args.spec)
         name = base.get("name") if isinstance(base, dict) and isinstance(base.get("name"), str) else "sweep"
         if isinstance(base, dict):
-            for th in thetas:  # refuse a theta_M the spec cannot be swept to, before any work
-                point_document(base, file, th)
+            for d in deltas or [None]:  # refuse a point the spec cannot be swept to, before any work
+                for th in thetas or [base.get("theta_max_deg")]:
+                    point_document(base, file, th, d)
+        if args.plot:
+            from admsel.plot import PlotUnavailable, _pyplot
+
+            try:
+                _pyplot()
+            except PlotUnavailable as err:
+                raise ValueError(f"--plot: {err}") from None
+        if args.dask:
+            try:
+                import distributed  # noqa: F401
+            except ImportError:
+                raise ValueError("--dask: dask.distributed is not installed (pip install 'admsel[dask]')") from None
     except (SpecError, ValueError) as err:
         print(f"admsel: {err}", file=sys.stderr)
         return EXIT_BAD_INPUT
     out = Path(args.output) if args.output else Path("results") / f"{name}.sweep.json"
+    bar = None
 
     def progress(point, n_done, n_all):
-        if not args.quiet:
-            mu = "-" if point["mu_M"] is None else f"{point['mu_M']:.6f}"
-            print(f"[{n_done}/{n_all}] theta_M = {point['theta_M_deg']:g} deg: {point['status']}, mu_M = {mu} "
-                  f"({point['time_s']:.1f} s)", flush=True)
+        nonlocal bar
+        if args.quiet:
+            return
+        mu = "-" if point["mu_M"] is None else f"{point['mu_M']:.6f}"
+        where = f"theta_M = {point['theta_M_deg']:g} deg" + (
+            "" if point["delta_M"] is None else f", delta_M = {point['delta_M']:g}")
+        if sys.stderr.isatty():  # a bar on a terminal; plain lines in a log
+            from tqdm import tqdm
+
+            if bar is None:
+                bar = tqdm(total=n_all, initial=n_done - 1, unit="point", file=sys.stderr)
+            bar.set_postfix_str(f"{where}: {point['status']}, mu_M = {mu}", refresh=False)
+            bar.update(n_done - bar.n)
+        else:
+            print(f"[{n_done}/{n_all}] {where}: {point['status']}, mu_M = {mu} ({point['time_s']:.1f} s)",
+                  flush=True)
 
     try:
-        res = run_sweep(args.spec, thetas, out, workers=args.workers, n_starts=args.starts, seed=args.seed,
+        res = run_sweep(args.spec, thetas, out, deltas=deltas, workers=args.workers, n_starts=args.starts,
+                        seed=args.seed, chain_length=args.chain_length, exact_grid=exact_grid, dask=args.dask,
                         progress=progress)
     except SpecError as err:
         print(f"admsel: {err}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    finally:
+        if bar is not None:
+            bar.close()
+    if args.plot:
+        from admsel.plot import plot_sweep
+
+        plot_sweep(res, args.plot)
     if not args.quiet:
-        print(f"sweep      {len(res['points'])} points -> {out} and {out.with_suffix('.csv')}")
+        extra = f" and {args.plot}" if args.plot else ""
+        print(f"sweep      {len(res['points'])} points -> {out} and {out.with_suffix('.csv')}{extra}")
     return EXIT_OK if all(p["status"] == "optimal" for p in res["points"]) else EXIT_NOT_OPTIMAL
 
 

@@ -139,10 +139,59 @@ def build_nlp(spec: Spec, blocks: list[RowBlock], nojam: list | None = None) -> 
             labels.append(f"nojam|{label}|separation")
             families.append("nojam")
     g = ca.vertcat(rows, *extra, ca.trace(a_sym))
-    lbx = np.array([opt.epsilon_diag if i == j else -1.0 for i, j in L_INDEX] + [0.0] + [-Z_MAX] * (x.shape[0] - N_X))
-    ubx = np.array([1.0] * len(L_INDEX) + [opt.mu_max] + [Z_MAX] * (x.shape[0] - N_X))
+    lbx, ubx = decision_bounds(spec, 3 * ns)
     lbg = np.concatenate([np.full(n, -np.inf), lb_extra, [1.0]])
     ubg = np.concatenate([np.full(n, -opt.margin), ub_extra, [1.0]])
     return NLP(x=x, f=-mu, g=g, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg, labels=tuple(labels),
                families=tuple(families), n_rows=n, kappa=kappa, n_nojam=ns, v0=spec.v0,
                nojam_gens=np.array([g for _, g in nojam]) if ns else None)
+
+
+def decision_bounds(spec: Spec, n_extra: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """Bounds of x: ``diag(L) >= epsilon_diag``, ``|L_ij| <= 1``, ``0 <= mu_M <= mu_max``, ``|z| <= Z_MAX``."""
+    opt = spec.options
+    lbx = np.array([opt.epsilon_diag if i == j else -1.0 for i, j in L_INDEX] + [0.0] + [-Z_MAX] * n_extra)
+    ubx = np.array([1.0] * len(L_INDEX) + [opt.mu_max] + [Z_MAX] * n_extra)
+    return lbx, ubx
+
+
+def build_parametric(n_rows: int) -> tuple[ca.MX, ca.MX, ca.MX, ca.MX]:
+    """The NLP of :func:`build_nlp` (without no-jam rows) with its data as a CasADi parameter.
+
+    Returns ``(x, p, f, g)``: the rows are ``C z(A(x), mu_M)`` with ``C`` (n_rows x 75) and
+    ``kappa`` read from ``p = [vec(C) column-major, kappa]`` (:func:`parametric_values`), so one
+    IPOPT object serves every problem with the same number of rows (a sweep builds it once per
+    worker instead of once per point). Same rows, same bounds, same objective as
+    :func:`build_nlp`; only the evaluation graph differs (MX, a dense product ``C z``).
+    """
+    xs = ca.SX.sym("x", N_X)
+    kap = ca.SX.sym("kappa")
+    lm = ca.SX.zeros(3, 3)
+    for k, (i, j) in enumerate(L_INDEX):
+        lm[i, j] = xs[k]
+    a_sym = ca.mtimes(lm, lm.T) + kap * ca.SX.eye(3)
+    zf = ca.Function("z", [xs, kap], [ca.vertcat(*monomials(sym_vec(a_sym), xs[MU])), ca.trace(a_sym)])
+    nk = len(monomials(list(range(6)), 0))
+    x = ca.MX.sym("x", N_X)
+    p = ca.MX.sym("p", n_rows * nk + 1)
+    z, tr = zf(x, p[n_rows * nk])
+    g = ca.vertcat(ca.mtimes(ca.reshape(p[: n_rows * nk], n_rows, nk), z), tr)
+    return x, p, -x[MU], g
+
+
+def parametric_values(blocks: list[RowBlock], kappa: float) -> np.ndarray:
+    """The parameter vector ``p`` of :func:`build_parametric` for a problem's rows."""
+    c = np.concatenate([b.coeffs for b in blocks])
+    return np.concatenate([c.ravel(order="F"), [kappa]])
+
+
+def parametric_nlp(spec: Spec, blocks: list[RowBlock], x: ca.MX, g: ca.MX) -> NLP:
+    """The :class:`NLP` record (bounds, labels) of a problem solved with :func:`build_parametric`'s graph."""
+    opt = spec.options
+    n = sum(len(b.labels) for b in blocks)
+    lbx, ubx = decision_bounds(spec)
+    return NLP(x=x, f=-x[MU], g=g, lbx=lbx, ubx=ubx, lbg=np.concatenate([np.full(n, -np.inf), [1.0]]),
+               ubg=np.concatenate([np.full(n, -opt.margin), [1.0]]),
+               labels=tuple(lab for b in blocks for lab in b.labels),
+               families=tuple(b.family for b in blocks for _ in b.labels), n_rows=n,
+               kappa=opt.min_eigenvalue, v0=spec.v0)

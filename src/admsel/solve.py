@@ -14,7 +14,7 @@ import casadi as ca
 import numpy as np
 
 from admsel.conditions import RowBlock, rows_numpy
-from admsel.nlp import MU, NLP, L_INDEX, Z_MAX, a_to_x, l_to_a, nojam_rows_numpy
+from admsel.nlp import MU, NLP, L_INDEX, Z_MAX, a_to_x, build_parametric, l_to_a, nojam_rows_numpy
 
 DEFAULT_IPOPT: dict[str, object] = {
     "tol": 1e-10,
@@ -87,7 +87,9 @@ def parse_ipopt_options(items: list[str]) -> dict[str, object]:
 
 
 def start_points(n: int, seed: int, mu0: float = 0.0, kappa: float = 0.0) -> list[tuple[str, np.ndarray]]:
-    """The deterministic start ``A = I/3`` then ``n - 1`` seeded random SPD starts (trace 1)."""
+    """The deterministic start ``A = I/3`` then ``n - 1`` seeded random SPD starts (trace 1); none for n = 0."""
+    if n <= 0:
+        return []
     pts = [("default", a_to_x(np.eye(3), mu0, kappa))]
     rng = np.random.default_rng(seed)
     for _ in range(max(n - 1, 0)):
@@ -101,6 +103,13 @@ def make_solver(nlp: NLP, ipopt: dict[str, object]) -> ca.Function:
     """The CasADi nlpsol object (IPOPT) for a built NLP."""
     opts = {"ipopt": dict(ipopt), "print_time": False, "error_on_fail": False}
     return ca.nlpsol("admsel", "ipopt", {"x": nlp.x, "f": nlp.f, "g": nlp.g}, opts)
+
+
+def make_parametric_solver(n_rows: int, ipopt: dict[str, object]) -> tuple[ca.Function, ca.MX, ca.MX]:
+    """IPOPT on :func:`admsel.nlp.build_parametric`'s graph: ``(solver, x, g)``, reusable for any rows."""
+    x, p, f, g = build_parametric(n_rows)
+    opts = {"ipopt": dict(ipopt), "print_time": False, "error_on_fail": False}
+    return ca.nlpsol("admsel_p", "ipopt", {"x": x, "p": p, "f": f, "g": g}, opts), x, g
 
 
 def _extend_start(nlp: NLP, x0: np.ndarray) -> np.ndarray:
@@ -132,11 +141,19 @@ def verify_point(blocks: list[RowBlock], x: np.ndarray, eps: float, kappa: float
 
 def solve(nlp: NLP, blocks: list[RowBlock], *, n_starts: int = 8, seed: int = 0,
           ipopt_options: dict[str, object] | None = None, eps: float = 1e-3,
-          extra_starts: list[np.ndarray] | None = None) -> Solution:
-    """Run every start (``extra_starts`` first, e.g. a warm start) and keep the best verified one."""
+          extra_starts: list[np.ndarray] | None = None, solver: ca.Function | None = None,
+          p: np.ndarray | None = None) -> Solution:
+    """Run every start (``extra_starts`` first, e.g. a warm start) and keep the best verified one.
+
+    ``solver`` and ``p``: a prebuilt parametric IPOPT object (:func:`admsel.nlp.build_parametric`,
+    built with the same options) and this problem's parameter vector; by default the solver is
+    built here from ``nlp``.
+    """
     ipopt = {**DEFAULT_IPOPT, **(ipopt_options or {})}
     t0 = time.perf_counter()
-    solver = make_solver(nlp, ipopt)
+    if solver is None:
+        solver = make_solver(nlp, ipopt)
+    call = {} if p is None else {"p": p}
     build = time.perf_counter() - t0
     starts: list[Start] = []
     t1 = time.perf_counter()
@@ -145,7 +162,7 @@ def solve(nlp: NLP, blocks: list[RowBlock], *, n_starts: int = 8, seed: int = 0,
         ts = time.perf_counter()
         x0 = _extend_start(nlp, x0)
         try:
-            res = solver(x0=x0, lbx=nlp.lbx, ubx=nlp.ubx, lbg=nlp.lbg, ubg=nlp.ubg)
+            res = solver(x0=x0, lbx=nlp.lbx, ubx=nlp.ubx, lbg=nlp.lbg, ubg=nlp.ubg, **call)
             stats = solver.stats()
             ipst = str(stats.get("return_status", "unknown"))
             x = np.array(res["x"]).ravel()
@@ -164,6 +181,8 @@ def solve(nlp: NLP, blocks: list[RowBlock], *, n_starts: int = 8, seed: int = 0,
                             time.perf_counter() - ts, worst, ok, x))
     solver_time = time.perf_counter() - t1
     verified = [s for s in starts if s.verified]
+    if not starts:
+        return Solution("error", None, starts, ipopt, build, solver_time)
     if not verified:
         worst_first = sorted(starts, key=lambda s: STATUSES.index(s.status))
         status = "infeasible" if any(s.status == "infeasible" for s in starts) else worst_first[-1].status

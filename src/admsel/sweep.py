@@ -1,38 +1,59 @@
-"""``admsel sweep``: the max-mu_M problem over a grid of theta_M values, resumable.
+"""``admsel sweep``: the max-mu_M problem over a grid of theta_M and delta_M values, resumable.
 
-Each point is an independent, deterministic solve (the default start plus a seeded multistart),
-so a sweep gives the same result whatever the number of workers and however often it was
-interrupted. Every finished point is appended to a journal (``<out>.journal.jsonl``, flushed and
-fsynced); a sweep started again with the same command skips the points already in the journal.
+Grid order: delta_M outer, theta_M inner (theta_M varies fastest); a one-axis sweep has one row.
 
-How a point's spec is made from the base spec at a new theta_M:
+Warm start, deterministically. Each row is cut into *chains* of ``chain_length`` consecutive
+theta_M points, a fixed partition of the grid that does not depend on the number of workers. The
+first point of a chain is solved by the full multistart (the default start plus seeded random
+ones). Every later point starts IPOPT from its predecessor's solution, as recorded in the journal;
+if that warm start does not end optimal and verified, the point runs the full multistart too
+(with the warm start kept as one more candidate) and the best verified start wins. A point's
+inputs are thus its spec, the options and its predecessor's journaled result, and nothing about
+scheduling: the result is the same for any number of workers, on Dask or locally, and after any
+interruption (a resumed chain warm-starts from the journal's copy of its predecessor, which JSON
+round-trips exactly). ``chain_length = 1`` makes every point an independent multistart.
+
+Every finished point is appended to a journal (``<out>.journal.jsonl``, flushed and fsynced); a
+sweep started again with the same command skips the points already in the journal.
+
+How a point's spec is made from the base spec:
 
 * a spec file with ``generator: peg_in_hole`` (see ``problems/peg-family.yaml``) is regenerated
-  from the geometry, so every box follows theta_M;
+  from the geometry at each theta_M and lateral bound delta_M (``parameters.lateral_max``), so
+  every box follows both;
 * any other spec keeps its boxes: ``theta_max`` tokens follow theta_M, numeric theta bounds are
   clipped to ``[-theta_M, theta_M]``, and a state whose theta range becomes empty is dropped (a
   two-point state that only exists above some tilt). Theta_M above the spec's own is refused for
   such specs, because boxes derived from the geometry at the spec's theta_M (delta ranges of
-  two-point states, say) would no longer cover the reachable configurations.
+  two-point states, say) would no longer cover the reachable configurations; a delta_M axis
+  needs a generator spec.
+
+Per point the answer is re-checked with numpy (every certificate row) and by sampling eq. (7)
+on ``exact_grid`` (coarser by default than ``admsel solve``'s: the sampled check guards a proven
+certificate against bugs, and at 41x41x11 it would cost more than the solve).
 """
 
 from __future__ import annotations
 
+import concurrent.futures as cf
 import copy
 import json
 import multiprocessing as mp
 import os
+import threading
 import time
 from pathlib import Path
 
 import numpy as np
 
-from admsel.examples import peg_in_hole
-from admsel.report import run_solve, to_json, write_atomic
+from admsel.report import to_json, write_atomic
 from admsel.spec import SpecError, load_document, parse_spec
 
 CSV_FIELDS = ("theta_M_deg", "delta_M", "status", "mu_M", "mu_M_at_bound", "A11", "A22", "A33", "A12", "A13",
-              "A23", "time_s")
+              "A23", "time_s", "warm_start", "ipopt_runs")
+CHAIN_LENGTH = 8
+SWEEP_EXACT_GRID = (21, 21, 6)
+ORDER = "delta_M outer, theta_M inner"
 
 
 def parse_range(text: str, flag: str) -> list[float]:
@@ -47,12 +68,32 @@ def parse_range(text: str, flag: str) -> list[float]:
     return [float(v) for v in np.linspace(start, stop, n)] if n > 1 else [start]
 
 
-def point_document(base: dict, file: str, theta_deg: float) -> tuple[dict, list[str]]:
+def grid_points(thetas: list[float], deltas: list[float | None]) -> list[tuple[float, float | None]]:
+    """The grid in sweep order: delta_M outer, theta_M inner."""
+    return [(th, d) for d in deltas for th in thetas]
+
+
+def chains(n_theta: int, n_delta: int, length: int) -> list[list[int]]:
+    """Point indices in warm-start chains: runs of ``length`` consecutive theta_M within one delta_M row."""
+    out = []
+    for r in range(n_delta):
+        row = list(range(r * n_theta, (r + 1) * n_theta))
+        out += [row[i:i + length] for i in range(0, n_theta, length)]
+    return out
+
+
+def point_document(base: dict, file: str, theta_deg: float, delta: float | None = None) -> tuple[dict, list[str]]:
     """The spec document of one sweep point and the names of the states it drops."""
     if "generator" in base:
-        params = dict(base.get("parameters") or {})
-        doc = peg_in_hole(theta_max_deg=theta_deg, name=base.get("name", "peg"), **params)
+        doc = copy.deepcopy(base)
+        doc["theta_max_deg"] = theta_deg
+        if delta is not None:
+            params = doc.get("parameters")
+            doc["parameters"] = {**(params if isinstance(params, dict) else {}), "lateral_max": delta}
         return doc, []
+    if delta is not None:
+        raise SpecError(file, "generator", "is missing: --delta-max sets parameters.lateral_max of a generator spec",
+                        "a spec with 'generator: peg_in_hole', e.g. problems/peg-family.yaml")
     spec_max = base.get("theta_max_deg")
     if isinstance(spec_max, (int, float)) and theta_deg > spec_max + 1e-12:
         raise SpecError(file, "theta_max_deg", f"is {spec_max}, below the sweep's {theta_deg}",
@@ -82,16 +123,137 @@ def point_document(base: dict, file: str, theta_deg: float) -> tuple[dict, list[
     return doc, dropped
 
 
-def _solve_point(args: tuple) -> dict:
-    index, doc, file, sha, theta, dropped, n_starts, seed = args
+def spec_delta(base: dict) -> float | None:
+    """The lateral bound a generator spec states itself (``parameters.lateral_max``), if any."""
+    params = base.get("parameters") if "generator" in base else None
+    val = params.get("lateral_max") if isinstance(params, dict) else None
+    return float(val) if isinstance(val, (int, float)) and not isinstance(val, bool) else None
+
+
+# ------------------------------------------------------------------------------------------------
+# One point (runs in a worker: a process of the local pool, a Dask worker, or inline)
+
+_CACHE = threading.local()  # per thread: Dask's in-process workers are threads, and an IPOPT object is not re-entrant
+
+
+def _parametric_solver(n_rows: int):
+    """This thread's IPOPT object for problems with ``n_rows`` rows, built on first use."""
+    from admsel.solve import DEFAULT_IPOPT, make_parametric_solver
+
+    cache = getattr(_CACHE, "solvers", None)
+    if cache is None:
+        cache = _CACHE.solvers = {}
+    if n_rows not in cache:
+        cache[n_rows] = make_parametric_solver(n_rows, DEFAULT_IPOPT)
+    return cache[n_rows]
+
+
+def solve_point(task: dict) -> dict:
+    """Solve one grid point: warm start (if the task has one), multistart where it fails.
+
+    Returns ``{"point": ..., "x": decision vector or None}``; ``x`` is what a successor warm-starts
+    from. Pure apart from ``time_s``.
+    """
+    from admsel.conditions import build_rows
+    from admsel.exact import check_all
+    from admsel.nlp import MU, l_to_a, parametric_nlp, parametric_values
+    from admsel.report import _active_bounds
+    from admsel.solve import solve
+
     t0 = time.perf_counter()
-    spec = parse_spec(doc, file, sha)
-    rep = run_solve(spec, n_starts=n_starts, seed=seed)
-    a = rep.get("A_normalized")
-    return {"index": index, "theta_M_deg": theta, "delta_M": None, "status": rep["status"],
-            "mu_M": rep.get("mu_M"), "A_normalized": a, "dropped_states": dropped,
-            "rows": rep["constraints"]["total"], "active_bounds": rep.get("active_bounds", []),
-            "time_s": time.perf_counter() - t0}
+    spec = parse_spec(task["doc"], task["file"], task["sha"])
+    blocks, checks = build_rows(spec)
+    geo_bad = any(g.kind == "no_force" and not g.ok for g in checks)
+    n_rows = sum(len(b.labels) for b in blocks)
+    solver, xs, gs = _parametric_solver(n_rows)
+    nlp = parametric_nlp(spec, blocks, xs, gs)
+    p = parametric_values(blocks, nlp.kappa)
+    eps = spec.options.epsilon_diag
+    warm = [np.array(task["warm"], float)] if task.get("warm") is not None else []
+    runs = 0
+    sol = None
+    if warm:
+        sol = solve(nlp, blocks, n_starts=0, extra_starts=warm, eps=eps, solver=solver, p=p)
+        runs += len(sol.starts)
+    warm_used = sol is not None and sol.status == "optimal"
+    if not warm_used:
+        sol = solve(nlp, blocks, n_starts=task["starts"], seed=task["seed"], extra_starts=warm, eps=eps,
+                    solver=solver, p=p)
+        runs += len(sol.starts)
+    status = "infeasible" if geo_bad else sol.status
+    a_norm, mu, active, x_out = None, None, [], None
+    if sol.x is not None:
+        a = l_to_a(sol.x, nlp.kappa)
+        mu = float(sol.x[MU])
+        nt, nd, nm = task["exact_grid"]
+        if not all(e.violations == 0 for e in check_all(spec, a, mu, nt, nd, nm, model="sliding")):
+            status = "error"  # a sound certificate cannot be violated: never report it as optimal
+        a_norm = (a / np.trace(a)).tolist()
+        active = _active_bounds(sol.x, eps, spec.options.mu_max)
+        x_out = [float(v) for v in sol.x]
+    point = {"index": task["index"], "theta_M_deg": task["theta"], "delta_M": task["delta"], "status": status,
+             "mu_M": mu, "A_normalized": a_norm, "dropped_states": task["dropped"], "rows": n_rows,
+             "active_bounds": active, "warm_start": warm_used, "ipopt_runs": runs,
+             "time_s": time.perf_counter() - t0}
+    return {"point": point, "x": x_out}
+
+
+# ------------------------------------------------------------------------------------------------
+# Executors: where the points run. Each has submit(fn, arg) -> future and wait(futures) -> done.
+
+
+class _Inline:
+    """Runs each point at once in this process (one worker)."""
+
+    def submit(self, fn, arg):
+        fut: cf.Future = cf.Future()
+        fut.set_result(fn(arg))
+        return fut
+
+    @staticmethod
+    def wait(futures):
+        return list(futures)
+
+    def close(self):
+        pass
+
+
+class _Pool:
+    """Worker processes (spawned: CasADi objects do not pickle, so each worker builds its own)."""
+
+    def __init__(self, workers: int):
+        self.ex = cf.ProcessPoolExecutor(workers, mp_context=mp.get_context("spawn"))
+        self.submit = self.ex.submit
+
+    @staticmethod
+    def wait(futures):
+        return list(cf.wait(futures, return_when=cf.FIRST_COMPLETED).done)
+
+    def close(self):
+        self.ex.shutdown(cancel_futures=True)
+
+
+class _Dask:
+    """A Dask distributed cluster (``pip install 'admsel[dask]'``); ``address`` or a Client."""
+
+    def __init__(self, address):
+        from distributed import Client
+
+        self.own = not isinstance(address, Client)
+        self.client = Client(address) if self.own else address
+
+    def submit(self, fn, arg):
+        return self.client.submit(fn, arg, pure=False)
+
+    @staticmethod
+    def wait(futures):
+        from distributed import wait
+
+        return list(wait(list(futures), return_when="FIRST_COMPLETED").done)
+
+    def close(self):
+        if self.own:
+            self.client.close()
 
 
 def _read_journal(path: Path, key: dict) -> dict[int, dict]:
@@ -104,46 +266,76 @@ def _read_journal(path: Path, key: dict) -> dict[int, dict]:
         except ValueError:
             continue  # a line cut by a kill
         if rec.get("key") == key and isinstance(rec.get("point"), dict):
-            done[rec["point"]["index"]] = rec["point"]
+            done[rec["point"]["index"]] = {"point": rec["point"], "x": rec.get("x")}
     return done
 
 
-def run_sweep(spec_path: str, thetas: list[float], out: Path, *, workers: int = 1, n_starts: int = 8,
-              seed: int = 0, progress=None) -> dict:
-    """Solve every point (skipping journaled ones) and write the sweep JSON and CSV."""
+def run_sweep(spec_path: str, thetas: list[float] | None, out: Path, *, deltas: list[float] | None = None,
+              workers: int = 1, n_starts: int = 8, seed: int = 0, chain_length: int = CHAIN_LENGTH,
+              exact_grid: tuple[int, int, int] = SWEEP_EXACT_GRID, dask=None, progress=None) -> dict:
+    """Solve every point (skipping journaled ones) and write the sweep JSON and CSV.
+
+    ``thetas`` None: the spec's own theta_max_deg; ``deltas`` None: the spec's own lateral bound
+    (``delta_M`` is then the spec's ``parameters.lateral_max``, or None for reading R3).
+    ``dask``: a scheduler address (or a ``distributed.Client``) to run the points on.
+    """
     base, file, sha = load_document(spec_path)
-    jobs = []
-    for i, th in enumerate(thetas):
-        doc, dropped = point_document(base, file, th)
+    if not isinstance(base, dict):
+        parse_spec(base, file, sha)  # raises the one-line error
+    th_axis = thetas if thetas is not None else [float(base.get("theta_max_deg", 0.0))]
+    d_axis: list[float | None] = list(deltas) if deltas is not None else [spec_delta(base)]
+    grid = grid_points(th_axis, d_axis)
+    tasks = []
+    for i, (th, d) in enumerate(grid):
+        doc, dropped = point_document(base, file, th, d if deltas is not None else None)
         parse_spec(doc, file, sha)  # every point's spec is valid before anything runs
-        jobs.append((i, doc, file, sha, th, dropped, n_starts, seed))
-    key = {"spec_sha256": sha, "thetas": thetas, "starts": n_starts, "seed": seed}
+        tasks.append({"index": i, "doc": doc, "file": file, "sha": sha, "theta": th, "delta": d,
+                      "dropped": dropped, "starts": n_starts, "seed": seed, "exact_grid": list(exact_grid),
+                      "warm": None})
+    key = {"spec_sha256": sha, "thetas": th_axis, "deltas": d_axis, "starts": n_starts, "seed": seed,
+           "chain_length": chain_length, "exact_grid": list(exact_grid), "warm_start": "chain"}
     journal = out.with_name(out.name + ".journal.jsonl")
     done = _read_journal(journal, key)
-    todo = [j for j in jobs if j[0] not in done]
     out.parent.mkdir(parents=True, exist_ok=True)
     if journal.exists() and journal.stat().st_size and not journal.read_bytes().endswith(b"\n"):
         with open(journal, "a", encoding="utf-8") as fh:
             fh.write("\n")  # end a line cut by a kill, so the next record starts on its own line
-    with open(journal, "a", encoding="utf-8") as fh:
-        def record(point: dict) -> None:
-            done[point["index"]] = point
-            fh.write(json.dumps({"key": key, "point": point}, sort_keys=True) + "\n")
-            fh.flush()
-            os.fsync(fh.fileno())
-            if progress:
-                progress(point, len(done), len(jobs))
+    all_chains = chains(len(th_axis), len(d_axis), chain_length)
+    ex = _Dask(dask) if dask is not None else (_Pool(workers) if workers > 1 and len(tasks) > 1 else _Inline())
+    try:
+        with open(journal, "a", encoding="utf-8") as fh:
+            def record(res: dict) -> None:
+                done[res["point"]["index"]] = res
+                fh.write(json.dumps({"key": key, **res}, sort_keys=True) + "\n")
+                fh.flush()
+                os.fsync(fh.fileno())
+                if progress:
+                    progress(res["point"], len(done), len(tasks))
 
-        if workers > 1 and len(todo) > 1:
-            with mp.get_context("spawn").Pool(min(workers, len(todo))) as pool:
-                for point in pool.imap_unordered(_solve_point, todo):
-                    record(point)
-        else:
-            for job in todo:
-                record(_solve_point(job))
-    points = [done[i] for i in range(len(jobs))]
+            pending = {}  # future -> (chain, position in it)
+
+            def advance(ch: list[int], pos: int) -> None:
+                """Submit the first unfinished point of a chain from ``pos`` on, warm from its predecessor."""
+                while pos < len(ch) and ch[pos] in done:
+                    pos += 1
+                if pos < len(ch):
+                    task = dict(tasks[ch[pos]])
+                    task["warm"] = done[ch[pos - 1]]["x"] if pos > 0 else None
+                    pending[ex.submit(solve_point, task)] = (ch, pos)
+
+            for ch in all_chains:
+                advance(ch, 0)
+            while pending:
+                for fut in ex.wait(list(pending)):
+                    ch, pos = pending.pop(fut)
+                    record(fut.result())
+                    advance(ch, pos + 1)
+    finally:
+        ex.close()
+    points = [done[i]["point"] for i in range(len(tasks))]
     result = {"schema": "admsel.sweep/1", "spec_file": file, "spec_sha256": sha, "axis": "theta_M_deg",
-              "starts": n_starts, "seed": seed, "points": points}
+              "axes": {"theta_M_deg": th_axis, "delta_M": d_axis}, "order": ORDER, "starts": n_starts,
+              "seed": seed, "chain_length": chain_length, "exact_grid": list(exact_grid), "points": points}
     write_atomic(out, to_json(result))
     write_atomic(out.with_suffix(".csv"), _csv(points))
     return result
@@ -154,7 +346,8 @@ def _csv(points: list[dict]) -> str:
     for p in points:
         a = p["A_normalized"]
         ent = ["" if a is None else repr(a[i][j]) for i, j in ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))]
-        vals = [repr(p["theta_M_deg"]), "", p["status"], "" if p["mu_M"] is None else repr(p["mu_M"]),
-                str("mu_M = mu_max" in p["active_bounds"]).lower(), *ent, f"{p['time_s']:.3f}"]
+        vals = [repr(p["theta_M_deg"]), "" if p["delta_M"] is None else repr(p["delta_M"]), p["status"],
+                "" if p["mu_M"] is None else repr(p["mu_M"]), str("mu_M = mu_max" in p["active_bounds"]).lower(),
+                *ent, f"{p['time_s']:.3f}", str(p["warm_start"]).lower(), str(p["ipopt_runs"])]
         lines.append(",".join(vals))
     return "\n".join(lines) + "\n"

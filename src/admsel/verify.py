@@ -21,7 +21,7 @@ from admsel.spec import Spec, SpecError, load_spec
 DEFAULT_GRID = (41, 41, 11)
 
 
-def parse_grid(text: str) -> tuple[int, int, int]:
+def parse_grid(text: str, flag: str = "--grid") -> tuple[int, int, int]:
     """``"NT,ND,NMU"`` -> three integers >= 2."""
     parts = text.split(",")
     try:
@@ -29,7 +29,7 @@ def parse_grid(text: str) -> tuple[int, int, int]:
     except ValueError:
         vals = ()
     if len(vals) != 3 or min(vals) < 2 or max(vals) > 2001:
-        raise ValueError(f"--grid {text!r}: expected N_THETA,N_DELTA,N_MU, integers in [2, 2001]")
+        raise ValueError(f"{flag} {text!r}: expected N_THETA,N_DELTA,N_MU, integers in [2, 2001]")
     return vals  # type: ignore[return-value]
 
 
