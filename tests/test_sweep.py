@@ -158,3 +158,27 @@ def test_dask_gives_the_local_result(tmp_path):
                                   dashboard_address=None) as cluster:
         assert main(["sweep", str(FAMILY), *grid, "--dask", cluster.scheduler_address, "-o", str(remote)]) == 0
     assert _strip(local) == _strip(remote)
+
+
+@pytest.mark.parametrize("theta, feasible", [(5.0, True), (9.0, False)])
+def test_phase_one_agrees_with_the_multistart(theta, feasible):
+    from admsel.conditions import build_rows
+    from admsel.nlp import parametric_nlp, parametric_values
+    from admsel.solve import DEFAULT_IPOPT, make_parametric_solver, phase_one, solve, start_points
+    from admsel.spec import parse_spec
+
+    base, file, sha = load_document(FAMILY)
+    spec = parse_spec(point_document(base, file, theta)[0], file, sha)
+    blocks, _ = build_rows(spec)
+    n = sum(len(b.labels) for b in blocks)
+    p1, x, g = make_parametric_solver(n, DEFAULT_IPOPT, slack=True)
+    nlp = parametric_nlp(spec, blocks, x, g)
+    p = parametric_values(blocks, nlp.kappa)
+    vals = phase_one(nlp, p1, p, start_points(2, 0, kappa=nlp.kappa))
+    main_solver = make_parametric_solver(n, DEFAULT_IPOPT)[0]
+    sol = solve(nlp, blocks, n_starts=2, solver=main_solver, p=p, eps=spec.options.epsilon_diag)
+    if feasible:
+        assert len(vals) == 1 and vals[0] < 0 and sol.status == "optimal"
+    else:  # every start: the smallest possible largest row is positive, and IPOPT finds nothing verified
+        assert len(vals) == 2 and min(vals) >= spec.options.margin
+        assert sol.x is None and sol.status == "infeasible"

@@ -155,7 +155,7 @@ def decision_bounds(spec: Spec, n_extra: int = 0) -> tuple[np.ndarray, np.ndarra
     return lbx, ubx
 
 
-def build_parametric(n_rows: int) -> tuple[ca.MX, ca.MX, ca.MX, ca.MX]:
+def build_parametric(n_rows: int, slack: bool = False) -> tuple[ca.MX, ca.MX, ca.MX, ca.MX]:
     """The NLP of :func:`build_nlp` (without no-jam rows) with its data as a CasADi parameter.
 
     Returns ``(x, p, f, g)``: the rows are ``C z(A(x), mu_M)`` with ``C`` (n_rows x 75) and
@@ -163,6 +163,9 @@ def build_parametric(n_rows: int) -> tuple[ca.MX, ca.MX, ca.MX, ca.MX]:
     IPOPT object serves every problem with the same number of rows (a sweep builds it once per
     worker instead of once per point). Same rows, same bounds, same objective as
     :func:`build_nlp`; only the evaluation graph differs (MX, a dense product ``C z``).
+
+    ``slack``: the phase-1 problem instead: one more variable ``s`` appended to x, every row
+    shifted to ``C z - s``, objective ``min s`` (:func:`admsel.solve.phase_one`).
     """
     xs = ca.SX.sym("x", N_X)
     kap = ca.SX.sym("kappa")
@@ -172,11 +175,13 @@ def build_parametric(n_rows: int) -> tuple[ca.MX, ca.MX, ca.MX, ca.MX]:
     a_sym = ca.mtimes(lm, lm.T) + kap * ca.SX.eye(3)
     zf = ca.Function("z", [xs, kap], [ca.vertcat(*monomials(sym_vec(a_sym), xs[MU])), ca.trace(a_sym)])
     nk = len(monomials(list(range(6)), 0))
-    x = ca.MX.sym("x", N_X)
+    x = ca.MX.sym("x", N_X + int(slack))
     p = ca.MX.sym("p", n_rows * nk + 1)
-    z, tr = zf(x, p[n_rows * nk])
-    g = ca.vertcat(ca.mtimes(ca.reshape(p[: n_rows * nk], n_rows, nk), z), tr)
-    return x, p, -x[MU], g
+    z, tr = zf(x[:N_X], p[n_rows * nk])
+    rows = ca.mtimes(ca.reshape(p[: n_rows * nk], n_rows, nk), z)
+    if slack:
+        return x, p, x[N_X], ca.vertcat(rows - x[N_X], tr)
+    return x, p, -x[MU], ca.vertcat(rows, tr)
 
 
 def parametric_values(blocks: list[RowBlock], kappa: float) -> np.ndarray:

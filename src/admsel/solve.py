@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
-from admsel.conditions import RowBlock, rows_numpy
+from admsel.conditions import RowBlock, monomials, rows_numpy, sym_vec
 from admsel.nlp import MU, NLP, L_INDEX, Z_MAX, a_to_x, build_parametric, l_to_a, nojam_rows_numpy
 
 DEFAULT_IPOPT: dict[str, object] = {
@@ -105,11 +105,45 @@ def make_solver(nlp: NLP, ipopt: dict[str, object]) -> ca.Function:
     return ca.nlpsol("admsel", "ipopt", {"x": nlp.x, "f": nlp.f, "g": nlp.g}, opts)
 
 
-def make_parametric_solver(n_rows: int, ipopt: dict[str, object]) -> tuple[ca.Function, ca.MX, ca.MX]:
+def make_parametric_solver(n_rows: int, ipopt: dict[str, object],
+                           slack: bool = False) -> tuple[ca.Function, ca.MX, ca.MX]:
     """IPOPT on :func:`admsel.nlp.build_parametric`'s graph: ``(solver, x, g)``, reusable for any rows."""
-    x, p, f, g = build_parametric(n_rows)
+    x, p, f, g = build_parametric(n_rows, slack)
     opts = {"ipopt": dict(ipopt), "print_time": False, "error_on_fail": False}
-    return ca.nlpsol("admsel_p", "ipopt", {"x": x, "p": p, "f": f, "g": g}, opts), x, g
+    return ca.nlpsol("admsel_p1" if slack else "admsel_p", "ipopt", {"x": x, "p": p, "f": f, "g": g}, opts), x, g
+
+
+def phase_one(nlp: NLP, solver: ca.Function, p: np.ndarray, starts: list[tuple[str, np.ndarray]]) -> list[float]:
+    """Phase 1: from each start, until one succeeds, the smallest ``s`` with every row ``<= -margin + s``.
+
+    Over the same variables and bounds as the max-mu_M problem (A = L L^T, trace 1, any mu_M in
+    ``[0, mu_max]``), with the slack ``s`` in ``[-1, 1e3]``, started at the start's A with ``s``
+    = its largest row + margin + 1 (a feasible start). A minimum ``s < margin`` is a point whose
+    rows are all negative: the max-mu_M problem has a verifiable point, and the caller runs the
+    usual multistart. If every start's minimum is ``>= margin``, none of them leads to a point
+    the numpy re-check could accept, and the caller reports the problem infeasible without
+    running the max-mu_M problem from each start (whose restoration phase costs 5-20x a
+    feasible solve). Local, like IPOPT's own infeasibility verdict. Returns the minima in start
+    order, up to and including the first success. ``solver``: :func:`make_parametric_solver`
+    with ``slack=True``; ``p``: :func:`admsel.nlp.parametric_values`.
+    """
+    margin = -float(nlp.ubg[0]) if nlp.n_rows else 0.0
+    lbx, ubx = np.concatenate([nlp.lbx, [-1.0]]), np.concatenate([nlp.ubx, [1e3]])
+    n = nlp.n_rows
+    c = p[:-1].reshape(-1, n).T if n else np.zeros((0, 0))  # p holds C column-major
+    out: list[float] = []
+    for _, x0 in starts:
+        z = np.array(monomials(sym_vec(l_to_a(x0, nlp.kappa)), float(x0[MU])))
+        s0 = min(float((c @ z).max()) + margin + 1.0, 1e3) if n else 1.0
+        try:
+            res = solver(x0=np.concatenate([x0, [s0]]), lbx=lbx, ubx=ubx, lbg=nlp.lbg, ubg=nlp.ubg, p=p)
+            val = float(np.array(res["x"]).ravel()[-1])
+        except RuntimeError:  # CasADi raises on evaluation failures
+            val = np.inf
+        out.append(val)
+        if val < margin:
+            break
+    return out
 
 
 def _extend_start(nlp: NLP, x0: np.ndarray) -> np.ndarray:

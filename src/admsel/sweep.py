@@ -53,6 +53,7 @@ CSV_FIELDS = ("theta_M_deg", "delta_M", "status", "mu_M", "mu_M_at_bound", "A11"
               "A23", "time_s", "warm_start", "ipopt_runs")
 CHAIN_LENGTH = 8
 SWEEP_EXACT_GRID = (21, 21, 6)
+WARM_MAX_ITER = 60
 ORDER = "delta_M outer, theta_M inner"
 
 
@@ -136,29 +137,52 @@ def spec_delta(base: dict) -> float | None:
 _CACHE = threading.local()  # per thread: Dask's in-process workers are threads, and an IPOPT object is not re-entrant
 
 
-def _parametric_solver(n_rows: int):
-    """This thread's IPOPT object for problems with ``n_rows`` rows, built on first use."""
+def _parametric_solver(n_rows: int, kind: str = "main"):
+    """This thread's IPOPT object for problems with ``n_rows`` rows, built on first use.
+
+    ``kind``: ``main`` (the solve's IPOPT options), ``warm`` (the same with ``max_iter =
+    WARM_MAX_ITER``: a warm start that needs more is not warm, and the multistart takes over) or
+    ``phase1`` (:func:`admsel.solve.phase_one`).
+    """
     from admsel.solve import DEFAULT_IPOPT, make_parametric_solver
 
     cache = getattr(_CACHE, "solvers", None)
     if cache is None:
         cache = _CACHE.solvers = {}
-    if n_rows not in cache:
-        cache[n_rows] = make_parametric_solver(n_rows, DEFAULT_IPOPT)
-    return cache[n_rows]
+    if (n_rows, kind) not in cache:
+        opts = {**DEFAULT_IPOPT, "max_iter": WARM_MAX_ITER} if kind == "warm" else DEFAULT_IPOPT
+        cache[n_rows, kind] = make_parametric_solver(n_rows, opts, slack=kind == "phase1")
+    return cache[n_rows, kind]
+
+
+def _better(first, second):
+    """The better of two solutions, by :func:`admsel.solve.solve`'s rule.
+
+    The larger verified mu_M; within ``1e-7`` relative of each other the optimal one, then ``first``.
+    """
+    if first is None or first.x is None:
+        return second
+    if second is None or second.x is None:
+        return first
+    m1, m2 = float(first.x[-1]), float(second.x[-1])
+    if abs(m1 - m2) <= 1e-7 * max(1.0, abs(m1), abs(m2)):
+        return second if first.status != "optimal" and second.status == "optimal" else first
+    return first if m1 > m2 else second
 
 
 def solve_point(task: dict) -> dict:
     """Solve one grid point: warm start (if the task has one), multistart where it fails.
 
-    Returns ``{"point": ..., "x": decision vector or None}``; ``x`` is what a successor warm-starts
+    Before a multistart with no verified point in hand, phase 1 (:func:`admsel.solve.phase_one`)
+    from the same starts: if no start can reach a point with every row negative, the point is
+    infeasible and the multistart is skipped. Returns ``{"point": ..., "x": decision vector or None}``; ``x`` is what a successor warm-starts
     from. Pure apart from ``time_s``.
     """
     from admsel.conditions import build_rows
     from admsel.exact import check_all
     from admsel.nlp import MU, l_to_a, parametric_nlp, parametric_values
     from admsel.report import _active_bounds
-    from admsel.solve import solve
+    from admsel.solve import phase_one, solve, start_points
 
     t0 = time.perf_counter()
     spec = parse_spec(task["doc"], task["file"], task["sha"])
@@ -173,16 +197,26 @@ def solve_point(task: dict) -> dict:
     runs = 0
     sol = None
     if warm:
-        sol = solve(nlp, blocks, n_starts=0, extra_starts=warm, eps=eps, solver=solver, p=p)
+        sol = solve(nlp, blocks, n_starts=0, extra_starts=warm, eps=eps, solver=_parametric_solver(n_rows, "warm")[0],
+                    p=p)
         runs += len(sol.starts)
     warm_used = sol is not None and sol.status == "optimal"
+    p1 = None
     if not warm_used:
-        sol = solve(nlp, blocks, n_starts=task["starts"], seed=task["seed"], extra_starts=warm, eps=eps,
-                    solver=solver, p=p)
-        runs += len(sol.starts)
-    status = "infeasible" if geo_bad else sol.status
+        if sol is None or sol.x is None:
+            vals = phase_one(nlp, _parametric_solver(n_rows, "phase1")[0], p,
+                             start_points(task["starts"], task["seed"], kappa=nlp.kappa))
+            runs += len(vals)
+            p1 = min(vals)
+        if p1 is None or p1 < spec.options.margin:
+            multi = solve(nlp, blocks, n_starts=task["starts"], seed=task["seed"], eps=eps, solver=solver, p=p)
+            runs += len(multi.starts)
+            sol = _better(sol, multi)  # a verified warm start stays a candidate
+        else:
+            sol = None
+    status = "infeasible" if geo_bad or sol is None else sol.status
     a_norm, mu, active, x_out = None, None, [], None
-    if sol.x is not None:
+    if sol is not None and sol.x is not None:
         a = l_to_a(sol.x, nlp.kappa)
         mu = float(sol.x[MU])
         nt, nd, nm = task["exact_grid"]
@@ -193,7 +227,7 @@ def solve_point(task: dict) -> dict:
         x_out = [float(v) for v in sol.x]
     point = {"index": task["index"], "theta_M_deg": task["theta"], "delta_M": task["delta"], "status": status,
              "mu_M": mu, "A_normalized": a_norm, "dropped_states": task["dropped"], "rows": n_rows,
-             "active_bounds": active, "warm_start": warm_used, "ipopt_runs": runs,
+             "active_bounds": active, "warm_start": warm_used, "ipopt_runs": runs, "phase_one_min": p1,
              "time_s": time.perf_counter() - t0}
     return {"point": point, "x": x_out}
 
