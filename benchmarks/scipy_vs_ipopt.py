@@ -1,12 +1,16 @@
 """The max-mu_M problem as a user without admsel would solve it: scipy.optimize on numpy constraints.
 
     .venv/bin/pip install scipy   (or: pip install -e '.[bench]')
-    .venv/bin/python benchmarks/scipy_vs_ipopt.py [--starts N]
+    .venv/bin/python benchmarks/scipy_vs_ipopt.py [--starts N] [--warm]
 
 Same rows (the certificate rows of problems/peg.yaml, evaluated with numpy), same variables
 (L, mu), same starts; SLSQP and trust-constr get the exact gradient of the objective and the
 exact constraint Jacobian (analytic, numpy), which is the fair comparison. Prints time and mu_M
 per start and the ratio per solve; asserts nothing.
+
+``--warm`` measures the solve a sweep makes most: the generator peg (problems/peg-family.yaml) at
+theta_M = 5 deg, every method started from IPOPT's optimum at 4.9 deg (the warm start of a sweep
+with a 0.1 deg step), instead of the cold starts.
 """
 
 from __future__ import annotations
@@ -66,8 +70,27 @@ def _numpy_problem(blocks, margin):
 def main() -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--starts", type=int, default=8)
+    ap.add_argument("--warm", action="store_true", help="warm starts from the 4.9 deg optimum, at 5 deg")
+    ap.add_argument("--methods", default="SLSQP,trust-constr", help="scipy methods (comma-separated)")
     args = ap.parse_args()
-    spec = load_spec(ROOT / "problems" / "peg.yaml")
+    if args.warm:
+        family = ROOT / "problems" / "peg-family.yaml"
+        from admsel.spec import load_document, parse_spec
+        from admsel.sweep import point_document
+
+        base, file, sha = load_document(family)
+        spec_prev = parse_spec(point_document(base, file, 4.9)[0], file, sha)
+        bl_prev, _ = build_rows(spec_prev)
+        nlp_prev = build_nlp(spec_prev, bl_prev)
+        r = make_solver(nlp_prev, DEFAULT_IPOPT)(x0=start_points(1, 0)[0][1], lbx=nlp_prev.lbx, ubx=nlp_prev.ubx,
+                                                  lbg=nlp_prev.lbg, ubg=nlp_prev.ubg)
+        warm = np.array(r["x"]).ravel()
+        spec = parse_spec(point_document(base, file, 5.0)[0], file, sha)
+        starts = [("warm", warm)] * args.starts
+        print(f"warm start: the IPOPT optimum at 4.9 deg (mu_M {warm[MU]:.6f}), solved at 5 deg, {args.starts} repeats")
+    else:
+        spec = load_spec(ROOT / "problems" / "peg.yaml")
+        starts = start_points(args.starts, 0)
     blocks, _ = build_rows(spec)
     nlp = build_nlp(spec, blocks)
     solver = make_solver(nlp, DEFAULT_IPOPT)
@@ -85,9 +108,10 @@ def main() -> int:
     def grad(x):
         return -np.eye(7)[MU]
 
-    totals = {"ipopt": [0.0, []], "SLSQP": [0.0, []], "trust-constr": [0.0, []]}
+    methods = [m for m in args.methods.split(",") if m]
+    totals = {"ipopt": [0.0, []], **{m: [0.0, []] for m in methods}}
     print(f"{'start':>5} {'method':<13} {'time':>8} {'mu_M':>10} {'feasible':>8}")
-    for i, (_, x0) in enumerate(start_points(args.starts, 0)):
+    for i, (_, x0) in enumerate(starts):
         t = time.perf_counter()
         r = solver(x0=x0, lbx=nlp.lbx, ubx=nlp.ubx, lbg=nlp.lbg, ubg=nlp.ubg)
         dt = time.perf_counter() - t
@@ -96,7 +120,7 @@ def main() -> int:
         totals["ipopt"][0] += dt
         totals["ipopt"][1].append(x[MU] if ok else np.nan)
         print(f"{i:>5} {'ipopt':<13} {dt:8.3f} {x[MU]:10.6f} {str(ok):>8}")
-        for method in ("SLSQP", "trust-constr"):
+        for method in methods:
             t = time.perf_counter()
             if method == "SLSQP":
                 res = minimize(obj, x0, jac=grad, method="SLSQP", bounds=Bounds(lb, ub), constraints=slsqp_cons,

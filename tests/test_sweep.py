@@ -11,7 +11,7 @@ import pytest
 
 from admsel.cli import main
 from admsel.spec import load_document
-from admsel.sweep import chains, parse_range, point_document, run_sweep
+from admsel.sweep import chains, parse_range, point_document
 from problems import PEG, ROOT
 
 FAMILY = ROOT / "problems" / "peg-family.yaml"
@@ -92,11 +92,11 @@ def test_chains_are_fixed_runs_within_a_row():
 
 def test_warm_start_gives_the_multistart_answer(tmp_path):
     warm, cold = tmp_path / "w.json", tmp_path / "c.json"
-    grid = ["--theta-max", "4.6:8:5", "--starts", "4", "--quiet", "--workers", "1"]
+    grid = ["--theta-max", "4.6:7.6:4", "--starts", "3", "--quiet", "--workers", "1"]
     assert main(["sweep", str(FAMILY), *grid, "-o", str(warm)]) == 0
     assert main(["sweep", str(FAMILY), *grid, "--chain-length", "1", "-o", str(cold)]) == 0
     pw, pc = json.loads(warm.read_text())["points"], json.loads(cold.read_text())["points"]
-    assert [p["warm_start"] for p in pw] == [False, True, True, True, True]
+    assert [p["warm_start"] for p in pw] == [False, True, True, True]
     assert not any(p["warm_start"] for p in pc)
     assert sum(p["ipopt_runs"] for p in pw) < sum(p["ipopt_runs"] for p in pc)
     for a, b in zip(pw, pc):

@@ -175,8 +175,8 @@ def solve_point(task: dict) -> dict:
 
     Before a multistart with no verified point in hand, phase 1 (:func:`admsel.solve.phase_one`)
     from the same starts: if no start can reach a point with every row negative, the point is
-    infeasible and the multistart is skipped. Returns ``{"point": ..., "x": decision vector or None}``; ``x`` is what a successor warm-starts
-    from. Pure apart from ``time_s``.
+    infeasible and the multistart is skipped. Returns ``{"point": ..., "x": decision vector or
+    None}``; ``x`` is what a successor warm-starts from. Pure apart from ``time_s``.
     """
     from admsel.conditions import build_rows
     from admsel.exact import check_all
