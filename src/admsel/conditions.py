@@ -48,7 +48,7 @@ _SL_A, _SL_MUA = slice(0, 6), slice(6, 12)
 _SL_AA, _SL_MUAA, _SL_MU2AA = slice(12, 33), slice(33, 54), slice(54, 75)
 E3 = np.array([0.0, 0.0, 1.0])
 
-FAMILIES = ("prop1", "prop2", "prop3", "prop4", "prop5", "cond8", "slide")
+FAMILIES = ("prop1", "prop2", "prop3", "prop4", "prop5", "cond8", "slide", "tilt")
 
 
 class ConditionError(ValueError):
@@ -140,6 +140,21 @@ def _one_point_forms(contact: Contact, theta, delta, mu_unit: float, v0, feats):
     # v . wt * D = (v0 . wt) (wn^T A w) - (wn . v0) (wt^T A w)   (Section II-A, friction opposes)
     slide = (wt @ v0)[..., None] * den - nv[..., None] * lin(wt, w)
     return f1, den, slide, nv, d @ v0
+
+
+def tilt_form(contact: Contact, theta, delta, mu_unit: float, v0) -> np.ndarray:
+    """Coefficients over ``a`` of ``omega * D`` for the sliding motion of a one-point state.
+
+    With ``v = v0 + phi A w`` and ``phi = -(wn . v0) / D``, ``D = wn^T A w`` (eqs. (6)-(9)),
+    ``omega D = v0_omega D - (wn . v0) (e3^T A w)``. Not a condition of the paper: at a box edge
+    ``theta = +-theta_M``, ``sign(theta) omega D < 0`` (with ``D > 0``, condition (8)) says the
+    contact turns the part back toward ``theta = 0``, so the motion does not leave the certified
+    range of tilt there (the certified set is then invariant in theta).
+    """
+    wn, wt, _ = wrenches(contact, theta, delta)
+    w = wn + mu_unit * wt
+    e3 = np.broadcast_to(E3, w.shape)
+    return v0[2] * lin(wn, w) - (wn @ v0)[..., None] * lin(e3, w)
 
 
 def _two_point_forms(c1: Contact, c2: Contact, theta, d1, d2, mu1: float, mu2: float, v0):
@@ -264,8 +279,38 @@ def _one_point(spec: Spec, state: StateSpec, family: str, deg_f1, deg_den, deg_s
                 rows, labs = _flatten(bz.certificate(z, ax_s), ax_s, f"slide|{state.name}|-|{tag}")
                 out["slide"][0].append(rows)
                 out["slide"][1] += [f"{x}|{mu_tag}" for x in labs]
+        if spec.options.tilt_invariance and not degenerate:
+            _tilt_rows(spec, state, contact, tb, dbs[0], deg_den[0], tag, out)
     blocks = [_block(fam, state.name, r, lab) for fam, (r, lab) in out.items() if r]
     return blocks, checks
+
+
+def _tilt_rows(spec: Spec, state: StateSpec, contact: Contact, tb, db, deg: int, tag: str, out: dict) -> None:
+    """Rows ``sign(theta) omega D < 0`` (:func:`tilt_form`) on a sub-box's edges at ``|theta| = theta_M``.
+
+    At a fixed theta the form is a polynomial in delta of the degree of D (2 for ``{e-v}``, 0
+    for ``{v-e}``) and affine in mu, so its delta-Bernstein coefficients at the friction
+    extremes 0 and mu_M certify it over the sub-box's delta range and every mu in [0, mu_M].
+    """
+    v0 = np.array(spec.v0)
+    ax = [bz.PolyAxis(*db, deg)]
+    nodes = ax[0].nodes()
+    for edge in (-spec.theta_max, spec.theta_max):
+        if not tb[0] - 1e-12 <= edge <= tb[1] + 1e-12:
+            continue
+        th = np.full_like(nodes, edge)
+        t0 = np.sign(edge) * tilt_form(contact, th, nodes, 0.0, v0)
+        t1 = np.sign(edge) * tilt_form(contact, th, nodes, 1.0, v0)
+        for mu_tag, lin_part in (("mu=0", None), ("mu=M", t1 - t0)):
+            z = np.zeros(t0.shape[:-1] + (K,))
+            z[..., _SL_A] = t0
+            if lin_part is not None:
+                z[..., _SL_MUA] = lin_part
+            side = "+" if edge > 0 else "-"
+            rows, labs = _flatten(bz.certificate(z, ax), ax, f"tilt|{state.name}|theta={side}M|{tag}")
+            out.setdefault("tilt", [[], []])
+            out["tilt"][0].append(rows)
+            out["tilt"][1] += [f"{x}|{mu_tag}" for x in labs]
 
 
 def prop1_edge_vertex(spec: Spec, state: StateSpec):

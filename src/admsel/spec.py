@@ -54,6 +54,8 @@ class Options:
     """Default number of sub-intervals of each state's delta range(s) (a state may override)."""
     sliding_consistency: bool = True
     """Also certify that each one-point contact slides in the spec's direction (Section II-A rule)."""
+    tilt_invariance: bool = False
+    """Also certify that a one-point contact at |theta| = theta_M turns the part back (not in the paper)."""
     two_point_delta_box: str = "geometric"
     """Which delta box a two-point state uses when it gives several (``geometric`` or ``paper``)."""
     objective: str = "mu"
@@ -494,7 +496,7 @@ def _options(v: _V, x: Any, overrides: dict[str, str]) -> Options:
                 v.fail(p, f"is {out[k]}", "a number in [0, 1/3) (eigenvalue bound of the trace-1 A)")
         elif k in ("theta_sub_boxes", "delta_sub_boxes"):
             out[k] = v.integer(val, p, 1, 64)
-        elif k == "sliding_consistency":
+        elif k in ("sliding_consistency", "tilt_invariance"):
             if not isinstance(val, bool):
                 v.fail(p, f"is {_kind(val)}", "true or false")
             out[k] = val
