@@ -211,3 +211,12 @@ def test_vectorised_contact_search_equals_the_plain_loop():
     for x, y in zip(got, ref):
         assert x.shape == y.shape
         np.testing.assert_allclose(x, y, rtol=0, atol=1e-12)
+
+
+def test_max_tilt_includes_the_pose_that_ends_a_tilted_trial():
+    spec = peg()
+    r = simulate(spec, np.eye(3) / 3, 1.0, trials=12, seed=2, record=12)
+    tilted = [i for i, o in enumerate(r["outcomes"]) if o == "tilted"]
+    assert tilted
+    assert r["max_tilt_deg"] > 30.0
+    assert r["max_tilt_deg"] == max(abs(np.degrees(p[2])) for t in r["trajectories"] for p in t)

@@ -260,6 +260,7 @@ def simulate(spec: Spec, a: np.ndarray, mu: float, trials: int = 100, seed: int 
         if live.size == 0:
             break
         pz = pose[live]
+        max_tilt[live] = np.maximum(max_tilt[live], np.abs(pz[:, 2]))  # also the pose that ends a trial
         world = pz[:, None, :2] + rot(pz[:, 2][:, None], body[None])
         low = world[..., 1].min(axis=1)
         done = low <= bottom + depth_cut
@@ -273,7 +274,6 @@ def simulate(spec: Spec, a: np.ndarray, mu: float, trials: int = 100, seed: int 
         # error measure: the largest distance of a feature point from its mated location
         wpts = pz[:, None, :2] + rot(pz[:, 2][:, None], feats[None])
         err = np.max(np.linalg.norm(wpts - feats[None], axis=-1), axis=1)
-        max_tilt[live] = np.maximum(max_tilt[live], np.abs(pz[:, 2]))
         err_grew[live] |= err > err_max[live] + 1e-9
         err_max[live] = np.minimum(err_max[live], err)
         gaps, wn, wt, push = _contacts(sc, pz)
