@@ -21,7 +21,7 @@ test: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python benchmarks/solve.py
 
-# Regenerate every committed report in results/ (about 2 minutes; only timing fields change
+# Regenerate the committed solve, verify and bound reports in results/ (about 3 minutes; only timing fields change
 # unless the code or a spec did). The sweep and the simulation table have their own commands
 # in README (minutes each).
 results: $(STAMP)
