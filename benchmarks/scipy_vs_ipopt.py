@@ -94,6 +94,7 @@ def main() -> int:
     blocks, _ = build_rows(spec)
     nlp = build_nlp(spec, blocks)
     solver = make_solver(nlp, DEFAULT_IPOPT)
+    sqp = make_solver(nlp, DEFAULT_IPOPT, "sqp")  # admsel solve --solver sqp
     cons, cons_jac = _numpy_problem(blocks, spec.options.margin)
     lb = np.array([spec.options.epsilon_diag if i == j else -1.0 for i, j in L_INDEX] + [0.0])
     ub = np.array([1.0] * 6 + [spec.options.mu_max])
@@ -109,7 +110,7 @@ def main() -> int:
         return -np.eye(7)[MU]
 
     methods = [m for m in args.methods.split(",") if m]
-    totals = {"ipopt": [0.0, []], **{m: [0.0, []] for m in methods}}
+    totals = {"ipopt": [0.0, []], "admsel sqp": [0.0, []], **{m: [0.0, []] for m in methods}}
     print(f"{'start':>5} {'method':<13} {'time':>8} {'mu_M':>10} {'feasible':>8}")
     for i, (_, x0) in enumerate(starts):
         t = time.perf_counter()
@@ -120,6 +121,14 @@ def main() -> int:
         totals["ipopt"][0] += dt
         totals["ipopt"][1].append(x[MU] if ok else np.nan)
         print(f"{i:>5} {'ipopt':<13} {dt:8.3f} {x[MU]:10.6f} {str(ok):>8}")
+        t = time.perf_counter()
+        r = sqp(x0=x0, lbx=nlp.lbx, ubx=nlp.ubx, lbg=nlp.lbg, ubg=nlp.ubg)
+        dt = time.perf_counter() - t
+        x = np.array(r["x"]).ravel()
+        ok, _ = verify_point(blocks, x, spec.options.epsilon_diag)
+        totals["admsel sqp"][0] += dt
+        totals["admsel sqp"][1].append(x[MU] if ok else np.nan)
+        print(f"{i:>5} {'admsel sqp':<13} {dt:8.3f} {x[MU]:10.6f} {str(ok):>8}")
         for method in methods:
             t = time.perf_counter()
             if method == "SLSQP":
@@ -134,12 +143,13 @@ def main() -> int:
             totals[method][1].append(res.x[MU] if ok else np.nan)
             print(f"{i:>5} {method:<13} {dt:8.3f} {res.x[MU]:10.6f} {str(ok):>8}")
     print()
-    t_ip, mus_ip = totals["ipopt"]
+    t_ip, t_sqp = totals["ipopt"][0], totals["admsel sqp"][0]
     for m, (tt, mus) in totals.items():
         best = np.nanmax(mus) if np.any(np.isfinite(mus)) else float("nan")
         print(f"{m:<13} total {tt:7.2f} s, {tt / args.starts:6.3f} s per solve, best verified mu_M {best:.6f}, "
               f"{int(np.sum(np.isfinite(mus)))}/{args.starts} verified"
-              + ("" if m == "ipopt" else f", {tt / t_ip:5.1f}x the IPOPT time"))
+              + ("" if m == "ipopt" else f", {tt / t_ip:5.1f}x the IPOPT time")
+              + ("" if m in ("ipopt", "admsel sqp") else f", {tt / t_sqp:5.1f}x the admsel sqp time"))
     return 0
 
 

@@ -8,7 +8,7 @@ import pytest
 
 from admsel import __version__
 from admsel.cli import main
-from problems import ROOT
+from problems import PEG, ROOT
 
 PROBLEMS = sorted((ROOT / "problems").glob("*.yaml"))
 
@@ -67,3 +67,18 @@ def test_not_optimal_exits_1_and_writes_the_report(tmp_path):
                "--ipopt-option", "max_iter=2", "--quiet")
     assert res.returncode == 1 and res.stdout == ""
     assert json.loads(out.read_text())["status"] in ("limit", "inaccurate", "error")
+
+
+def test_solve_with_the_sqp_backend_reaches_the_reference_optimum(tmp_path):
+    """--solver sqp (CasADi sqpmethod + qpOASES, BFGS) finds the committed optimum, and its answer
+    is re-checked exactly like IPOPT's (numpy rows and the sampled eq. (7))."""
+    ref = json.loads((ROOT / "results" / "peg.json").read_text())
+    out = tmp_path / "sqp.json"
+    assert main(["solve", str(PEG), "--solver", "sqp", "-o", str(out), "--quiet"]) == 0
+    rep = json.loads(out.read_text())
+    assert rep["solver"]["name"] == "sqp" and rep["status"] == "optimal"
+    assert abs(rep["mu_M"] / ref["mu_M"] - 1) < 1e-6
+    assert rep["exact_check"]["passed"]
+    with pytest.raises(SystemExit) as exc:  # argparse: one line and exit 2
+        main(["solve", str(PEG), "--solver", "knitro", "-o", str(out)])
+    assert exc.value.code == 2

@@ -64,6 +64,9 @@ def build_parser() -> argparse.ArgumentParser:
     _add_starts(s, 8)
     s.add_argument("--ipopt-option", type=_kv, action="append", default=[], metavar="KEY=VALUE",
                    help="IPOPT option, repeatable (e.g. max_iter=100)")
+    s.add_argument("--solver", choices=("ipopt", "sqp"), default="ipopt",
+                   help="NLP method: ipopt (default) or sqp (CasADi sqpmethod, qpOASES, BFGS; faster, "
+                        "re-checked the same way)")
     s.add_argument("--set", type=_kv, action="append", default=[], metavar="KEY=VALUE", dest="set_",
                    help="override a spec option, repeatable (e.g. two_point_delta_box=paper)")
     s.add_argument("--no-jam", action="store_true",
@@ -182,7 +185,7 @@ def _solve(args) -> int:
     out = Path(args.output) if args.output else Path("results") / f"{spec.name}.json"
     try:
         report = run_solve(spec, n_starts=args.starts, seed=args.seed, ipopt_options=ipopt,
-                           no_jam_grid=args.no_jam_grid if args.no_jam else None)
+                           no_jam_grid=args.no_jam_grid if args.no_jam else None, method=args.solver)
     except ConditionError as err:  # a state whose conditions can never hold: the spec's problem
         print(f"admsel: {spec.file}: {err}", file=sys.stderr)
         return EXIT_BAD_INPUT

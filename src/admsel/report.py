@@ -20,7 +20,7 @@ from admsel import __version__
 from admsel.conditions import RowBlock, census, nojam_samples, rows_numpy, solved_rows
 from admsel.exact import check_all
 from admsel.nlp import MU, build_nlp, l_to_a, nojam_rows_numpy
-from admsel.solve import diagnose_infeasible, solve
+from admsel.solve import SQP_OPTIONS, diagnose_infeasible, solve
 from admsel.spec import Spec, parse_spec
 
 PAPER_MU = 0.8314
@@ -105,7 +105,7 @@ def constraint_summary(blocks: list[RowBlock], checks, a: np.ndarray, mu: float,
 
 def run_solve(spec: Spec, *, n_starts: int = 8, seed: int = 0,
               ipopt_options: dict | None = None, exact_grid: dict | None = None,
-              no_jam_grid: int | None = None) -> dict:
+              no_jam_grid: int | None = None, method: str = "ipopt") -> dict:
     """Build, solve, re-check and report. Pure apart from timing; writes nothing.
 
     ``no_jam_grid``: if given, add the sampled no-jam certificate of every two-point state on
@@ -125,7 +125,7 @@ def run_solve(spec: Spec, *, n_starts: int = 8, seed: int = 0,
                  f"somewhere on the box (max {g.max_value:.3g}): no admittance can be certified"
                  for g in geo_bad]
     sol = solve(nlp, blocks, n_starts=n_starts, seed=seed, ipopt_options=ipopt_options,
-                eps=spec.options.epsilon_diag)
+                eps=spec.options.epsilon_diag, method=method)
     status = sol.status
     margin_obj = spec.options.objective == "margin"
     if geo_bad:
@@ -145,7 +145,8 @@ def run_solve(spec: Spec, *, n_starts: int = 8, seed: int = 0,
         "starts": [{"index": s.index, "kind": s.kind, "status": s.status, "ipopt_status": s.ipopt_status,
                     "mu_M": s.mu_M, "iterations": s.iterations, "verified": s.verified,
                     "max_row": s.max_row} for s in sol.starts],
-        "solver": {"name": "ipopt", "options": sol.options, "n_starts": n_starts, "seed": seed},
+        "solver": {"name": method, "options": sol.options if method == "ipopt" else json.loads(json.dumps(SQP_OPTIONS)),
+                   "n_starts": n_starts, "seed": seed},
         "warnings": warnings,
     }
     no_sub = parse_spec_nosub(spec)
@@ -345,7 +346,8 @@ def summary(report: dict, out_path: str) -> str:
                                 if unjudged and judged else ""))
     t = report["timing"]
     n_st = len(report["starts"])
-    lines.append(f"time       build {t['build_s']:.2f} s, IPOPT {t['ipopt_s']:.2f} s for {n_st} starts,"
+    method = "IPOPT" if report["solver"]["name"] == "ipopt" else "SQP"
+    lines.append(f"time       build {t['build_s']:.2f} s, {method} {t['ipopt_s']:.2f} s for {n_st} starts,"
                  f" exact check {t['exact_check_s']:.2f} s")
     if "diagnosis" in report:
         d = report["diagnosis"]

@@ -28,8 +28,26 @@ DEFAULT_IPOPT: dict[str, object] = {
     "sb": "yes",
 }
 
+# The alternative backend (``--solver sqp``): CasADi's SQP method with the active-set QP solver
+# qpOASES and a BFGS Hessian (the exact Hessian is indefinite here, which a convex QP cannot take).
+# On the peg it reaches the IPOPT optimum from every start at about a quarter of the time
+# (benchmarks/scipy_vs_ipopt.py); IPOPT stays the default.
+SQP_OPTIONS: dict[str, object] = {
+    "qpsol": "qpoases",
+    "qpsol_options": {"printLevel": "none", "error_on_fail": False},
+    "hessian_approximation": "limited-memory",
+    "max_iter": 300,
+    "tol_pr": 1e-10,
+    "tol_du": 1e-10,
+    "print_header": False,
+    "print_iteration": False,
+    "print_status": False,
+}
+SOLVERS = ("ipopt", "sqp")
+
 _STATUS = {
     "Solve_Succeeded": "optimal",
+    "Search_Direction_Becomes_Too_Small": "inaccurate",
     "Solved_To_Acceptable_Level": "inaccurate",
     "Infeasible_Problem_Detected": "infeasible",
     "Maximum_Iterations_Exceeded": "limit",
@@ -109,10 +127,13 @@ def start_points(n: int, seed: int, mu0: float = 0.0, kappa: float = 0.0) -> lis
     return pts
 
 
-def make_solver(nlp: NLP, ipopt: dict[str, object]) -> ca.Function:
-    """The CasADi nlpsol object (IPOPT) for a built NLP."""
+def make_solver(nlp: NLP, ipopt: dict[str, object], method: str = "ipopt") -> ca.Function:
+    """The CasADi nlpsol object for a built NLP: IPOPT (``ipopt``: its options) or ``sqp`` (:data:`SQP_OPTIONS`)."""
+    prob = {"x": nlp.x, "f": nlp.f, "g": nlp.g}
+    if method == "sqp":
+        return ca.nlpsol("admsel_sqp", "sqpmethod", prob, {**SQP_OPTIONS, "print_time": False, "error_on_fail": False})
     opts = {"ipopt": dict(ipopt), "print_time": False, "error_on_fail": False}
-    return ca.nlpsol("admsel", "ipopt", {"x": nlp.x, "f": nlp.f, "g": nlp.g}, opts)
+    return ca.nlpsol("admsel", "ipopt", prob, opts)
 
 
 def make_parametric_solver(n_rows: int, ipopt: dict[str, object],
@@ -191,17 +212,17 @@ def verify_point(blocks: list[RowBlock], x: np.ndarray, eps: float, kappa: float
 def solve(nlp: NLP, blocks: list[RowBlock], *, n_starts: int = 8, seed: int = 0,
           ipopt_options: dict[str, object] | None = None, eps: float = 1e-3,
           extra_starts: list[np.ndarray] | None = None, solver: ca.Function | None = None,
-          p: np.ndarray | None = None) -> Solution:
+          p: np.ndarray | None = None, method: str = "ipopt") -> Solution:
     """Run every start (``extra_starts`` first, e.g. a warm start) and keep the best verified one.
 
     ``solver`` and ``p``: a prebuilt parametric IPOPT object (:func:`admsel.nlp.build_parametric`,
     built with the same options) and this problem's parameter vector; by default the solver is
-    built here from ``nlp``.
+    built here from ``nlp`` with ``method`` (``ipopt`` or ``sqp``, :func:`make_solver`).
     """
     ipopt = {**DEFAULT_IPOPT, **(ipopt_options or {})}
     t0 = time.perf_counter()
     if solver is None:
-        solver = make_solver(nlp, ipopt)
+        solver = make_solver(nlp, ipopt, method)
     call = {} if p is None else {"p": p}
     build = time.perf_counter() - t0
     starts: list[Start] = []
