@@ -113,22 +113,15 @@ def main() -> int:
     totals = {"ipopt": [0.0, []], "admsel sqp": [0.0, []], **{m: [0.0, []] for m in methods}}
     print(f"{'start':>5} {'method':<13} {'time':>8} {'mu_M':>10} {'feasible':>8}")
     for i, (_, x0) in enumerate(starts):
-        t = time.perf_counter()
-        r = solver(x0=x0, lbx=nlp.lbx, ubx=nlp.ubx, lbg=nlp.lbg, ubg=nlp.ubg)
-        dt = time.perf_counter() - t
-        x = np.array(r["x"]).ravel()
-        ok, _ = verify_point(blocks, x, spec.options.epsilon_diag)
-        totals["ipopt"][0] += dt
-        totals["ipopt"][1].append(x[MU] if ok else np.nan)
-        print(f"{i:>5} {'ipopt':<13} {dt:8.3f} {x[MU]:10.6f} {str(ok):>8}")
-        t = time.perf_counter()
-        r = sqp(x0=x0, lbx=nlp.lbx, ubx=nlp.ubx, lbg=nlp.lbg, ubg=nlp.ubg)
-        dt = time.perf_counter() - t
-        x = np.array(r["x"]).ravel()
-        ok, _ = verify_point(blocks, x, spec.options.epsilon_diag)
-        totals["admsel sqp"][0] += dt
-        totals["admsel sqp"][1].append(x[MU] if ok else np.nan)
-        print(f"{i:>5} {'admsel sqp':<13} {dt:8.3f} {x[MU]:10.6f} {str(ok):>8}")
+        for name, fn in (("ipopt", solver), ("admsel sqp", sqp)):
+            t = time.perf_counter()
+            r = fn(x0=x0, lbx=nlp.lbx, ubx=nlp.ubx, lbg=nlp.lbg, ubg=nlp.ubg)
+            dt = time.perf_counter() - t
+            x = np.array(r["x"]).ravel()
+            ok, _ = verify_point(blocks, x, spec.options.epsilon_diag)
+            totals[name][0] += dt
+            totals[name][1].append(x[MU] if ok else np.nan)
+            print(f"{i:>5} {name:<13} {dt:8.3f} {x[MU]:10.6f} {str(ok):>8}")
         for method in methods:
             t = time.perf_counter()
             if method == "SLSQP":
