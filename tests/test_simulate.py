@@ -63,38 +63,32 @@ def test_plot_draws_the_fixture_and_the_trajectories(tmp_path):
 
 def _state_poses(spec, state, n=9):
     """Poses (x, y, theta) inside a state's box, away from the box's ends (there a vertex meets a
-    corner, which is the vertex-vertex case), with the wrenches the certified geometry gives."""
-    from admsel.geometry import body_pose, wrenches
+    corner, which is the vertex-vertex case), and each contact's delta there, (N, n_contacts)."""
+    from admsel.geometry import body_pose, two_point_pose
 
-    c1 = spec.contact(state, state.contacts[0])
+    cons = [spec.contact(state, c) for c in state.contacts]
     th = np.linspace(*state.theta, n)[1:-1]
     lo, hi = state.contacts[0].delta
-    d = np.linspace(lo, hi, n)[1:-1]
-    if len(state.contacts) == 1:
-        th, d = (x.ravel() for x in np.meshgrid(th, d))
-    else:
-        # the pose of a two-point state is fixed by theta: put contact 2's vertex on its edge
-        c2 = spec.contact(state, state.contacts[1])
-        r2 = np.array(c2.r)
-        gap = [(body_pose(c1, th, np.full_like(th, x)) + rot(th, np.broadcast_to(r2, (th.size, 2))) - c2.p0) @ np.array(c2.n)
-               for x in (0.0, 1.0)]
-        d = -gap[0] / (gap[1] - gap[0])
-        keep = (d > lo) & (d < hi)
-        th, d = th[keep], d[keep]
-    p = body_pose(c1, th, d)
-    wn = [wrenches(spec.contact(state, c), th, d)[0] for c in state.contacts[:1]]
-    return np.column_stack([p, th]), wn
+    if len(cons) == 1:
+        th, d = (x.ravel() for x in np.meshgrid(th, np.linspace(lo, hi, n)[1:-1]))
+        return np.column_stack([body_pose(cons[0], th, d), th]), d[:, None]
+    # the pose of a two-point state is fixed by theta (geometry.two_point_pose)
+    sols = [(t, two_point_pose(*cons, t)) for t in th]
+    rows = [(t, p, d1, d2) for t, (p, d1, d2) in sols if lo < d1 < hi]
+    return (np.array([[*p, t] for t, p, _, _ in rows]), np.array([[d1, d2] for _, _, d1, d2 in rows]))
 
 
 def test_contact_detection_finds_each_state_with_its_certified_wrench():
     """Inside every state's box, the simulator sees exactly that state's contacts, and the first
     contact's normal wrench is the one the conditions were certified with."""
+    from admsel.geometry import wrenches
     from admsel.simulate import _contacts, _scene
 
     spec = peg()
     sc = _scene(spec)
     for st in spec.states:
-        pose, (wn1,) = _state_poses(spec, st)
+        pose, deltas = _state_poses(spec, st)
+        wn1 = wrenches(spec.contact(st, st.contacts[0]), pose[:, 2], deltas[:, 0])[0]
         assert len(pose) > 5, st.name
         gaps, wn, _, _ = _contacts(sc, pose)
         active = np.isfinite(gaps)
@@ -171,22 +165,17 @@ def test_simulation_jams_exactly_where_the_exact_rigid_check_finds_a_jam():
     """Started inside a two-point state's box, the first step ends in a jam exactly at the poses
     where the exact rigid model (verify's) says a jam is consistent, with mu1 = mu2 = mu."""
     from admsel.exact import two_point_modes
-    from admsel.geometry import body_pose, wrenches
+    from admsel.geometry import wrenches
 
     spec = peg()
     a = np.array(json.loads((ROOT / "results" / "peg.json").read_text())["A"])
     mu = 1.15  # the sliding optimum jams somewhere above 1.084 (README)
     st = next(s for s in spec.states if len(s.contacts) == 2)
-    pose, _ = _state_poses(spec, st, n=81)
+    pose, deltas = _state_poses(spec, st, n=81)
     c1, c2 = (spec.contact(st, c) for c in st.contacts)
     r = simulate(spec, a, mu, init=pose, max_steps=1)
-    # contact 1's delta at each pose: solve p = v - R(q0 + d re) for d
-    d1 = np.array([np.linalg.lstsq(-rot(t, np.array(c1.re))[:, None],
-                                   p[:2] - np.array(c1.v) + rot(t, np.array(c1.q0)), rcond=None)[0][0]
-                   for *p, t in pose])
-    np.testing.assert_allclose(body_pose(c1, pose[:, 2], d1), pose[:, :2], atol=1e-12)
-    wn1, wt1, _ = wrenches(c1, pose[:, 2], d1)
-    wn2, wt2, _ = wrenches(c2, pose[:, 2], np.zeros(len(pose)))
+    wn1, wt1, _ = wrenches(c1, pose[:, 2], deltas[:, 0])
+    wn2, wt2, _ = wrenches(c2, pose[:, 2], deltas[:, 1])
     m = np.full(len(pose), mu)
     jam = two_point_modes(a, np.array(spec.v0), wn1, wt1, wn2, wt2, m, m)[-1][1]
     assert 0 < jam.sum() < len(pose)  # the case is not trivial: some poses jam, some do not
