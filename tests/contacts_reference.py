@@ -77,4 +77,20 @@ def contacts_reference(spec, pose):
             ok = near & (gap <= _GAP) & (gap >= -_PEN)
             cands.append((np.where(ok, gap, np.inf), unit_wrench(r, rot_t(th, fw)),
                           unit_wrench(r, rot_t(th, tangents[rows, k])), fw))
-    return tuple(np.stack([c[i] for c in cands], axis=1) for i in range(4))
+    out = [np.stack([c[i] for c in cands], axis=1) for i in range(4)]
+    # a fixture corner on a part edge and an end vertex of that edge on an edge at that corner are one
+    # vertex-vertex approach: keep the closer of the two (trial by trial)
+    n_ve, n_c = len(edges) * nvert, len(corners)
+    gap = out[0]
+    drop = np.zeros(gap.shape, bool)  # judged on the gaps found, dropped together
+    for j in range(nvert):
+        for ci, (_, adj, _) in enumerate(corners):
+            i_ev = n_ve + j * n_c + ci
+            for vert in (j, (j + 1) % nvert):
+                for f in adj:
+                    i_ve = f * nvert + vert
+                    for t in range(T):
+                        if np.isfinite(gap[t, i_ev]) and np.isfinite(gap[t, i_ve]):
+                            drop[t, i_ev if gap[t, i_ev] > gap[t, i_ve] else i_ve] = True
+    out[0] = np.where(drop, np.inf, gap)
+    return tuple(out)

@@ -48,7 +48,7 @@ _SL_A, _SL_MUA = slice(0, 6), slice(6, 12)
 _SL_AA, _SL_MUAA, _SL_MU2AA = slice(12, 33), slice(33, 54), slice(54, 75)
 E3 = np.array([0.0, 0.0, 1.0])
 
-FAMILIES = ("prop1", "prop2", "prop3", "prop4", "prop5", "cond8", "slide", "tilt")
+FAMILIES = ("prop1", "prop2", "prop3", "prop4", "prop5", "cond8", "slide", "tilt", "descent", "measure", "phi")
 
 
 class ConditionError(ValueError):

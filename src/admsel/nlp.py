@@ -48,7 +48,7 @@ class NLP:
     kappa: float = 0.0  # A = L L^T + kappa I
     n_nojam: int = 0  # number of no-jam samples (a certificate z, 3 variables, per sample after mu)
     v0: tuple[float, float, float] = (0.0, -1.0, 0.0)
-    nojam_gens: np.ndarray | None = None  # (n_nojam, 4, 3, 2): cone generators (base, slope)
+    nojam_gens: tuple[np.ndarray, ...] | None = None  # per certificate (n_gen, 3, 2): cone generators (base, slope)
     objective: str = "mu"  # "mu": maximise mu_M; "margin": mu_M = 0, maximise the row margin t
     i_obj: int = MU  # index in x of the maximised variable (mu_M, or t: the last variable)
 
@@ -80,10 +80,12 @@ def nojam_rows_numpy(nlp: NLP, x: np.ndarray) -> np.ndarray:
     a = l_to_a(x, nlp.kappa)
     mu = x[MU]
     z = x[N_X:N_X + 3 * nlp.n_nojam].reshape(-1, 3)
-    g = nlp.nojam_gens[..., 0] + mu * nlp.nojam_gens[..., 1]  # (n, 4, 3)
-    cone = -np.einsum("nj,nkj->nk", z @ a.T, g)
-    sep = 1.0 - z @ np.array(nlp.v0)
-    return np.concatenate([cone.ravel(), sep])
+    out = []
+    for zi, gens in zip(z, nlp.nojam_gens):
+        g = gens[..., 0] + mu * gens[..., 1]  # (n_gen, 3)
+        out.append(-(g @ (a @ zi)))
+        out.append([1.0 - zi @ np.array(nlp.v0)])
+    return np.concatenate(out)
 
 
 def rows_sx(blocks: list[RowBlock], a_sym: ca.SX, mu: ca.SX) -> ca.SX:
@@ -97,10 +99,11 @@ def build_nlp(spec: Spec, blocks: list[RowBlock], nojam: list | None = None) -> 
     """Assemble the NLP of the module docstring from a spec's certificate rows.
 
     Args:
-        nojam: optional no-jam samples ``(label, g)`` with ``g`` of shape (4, 3, 2): at one
-            two-point configuration, the friction-cone generators ``wn_i + s mu wt_i`` as
-            ``g[k] = (base, slope)`` pairs (``wn_i``, ``s wt_i``). For each sample a Farkas
-            certificate ``y`` is added: ``y . (base + mu_M slope) >= 0`` for the four generators and
+        nojam: optional no-jam samples ``(label, g)`` with ``g`` of shape (n_gen, 3, 2): at one
+            two-point configuration (n_gen = 4), or at the corners of a piece of a two-point state
+            (:class:`admsel.insertion.NoJamPiece`), the friction-cone generators ``wn_i + s mu wt_i``
+            as ``g[k] = (base, slope)`` pairs (``wn_i``, ``s wt_i``), contact 1's first and contact
+            2's last. For each sample a Farkas certificate ``y`` is added: ``y . (base + mu_M slope) >= 0`` for the four generators and
             ``y . u <= -1`` with ``A u = -v0``: then ``u = -A^-1 v0`` is outside the composite
             friction cone at ``(mu_M, mu_M)``, hence at every ``mu1, mu2 <= mu_M`` (the cone grows
             with mu), i.e. the configuration cannot jam. Written without ``A^-1``: by Farkas'
@@ -157,7 +160,7 @@ def build_nlp(spec: Spec, blocks: list[RowBlock], nojam: list | None = None) -> 
         i_obj = x.shape[0] - 1
     return NLP(x=x, f=-x[i_obj], g=g, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg, labels=tuple(labels),
                families=tuple(families), n_rows=n, kappa=kappa, n_nojam=ns, v0=spec.v0,
-               nojam_gens=np.array([g for _, g in nojam]) if ns else None,
+               nojam_gens=tuple(np.asarray(g) for _, g in nojam) if ns else None,
                objective=opt.objective, i_obj=i_obj)
 
 

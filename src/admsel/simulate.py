@@ -97,6 +97,7 @@ class _Scene:
     cstart: np.ndarray
     cmask: np.ndarray
     cnb: np.ndarray
+    conflicts: np.ndarray  # (n, 2) candidate indices that cannot both be contacts (:func:`_conflicts`)
 
 
 def _scene(spec: Spec) -> _Scene:
@@ -116,7 +117,29 @@ def _scene(spec: Spec) -> _Scene:
             cn[i, k], ce[i, k], cnb[i, k] = n[j], e[j], d
             cstart[i, k], cmask[i, k] = np.array_equal(p0[j], c), True
     c = np.array([x[0] for x in corners], float).reshape(nc, 2)
-    return _Scene(body, body.copy(), re, m, plen, p0, e, n, flen, lo, hi, c, cn, ce, cstart, cmask, cnb)
+    conflicts = _conflicts(len(body), len(p0), [adj for _, adj, _ in corners])
+    return _Scene(body, body.copy(), re, m, plen, p0, e, n, flen, lo, hi, c, cn, ce, cstart, cmask, cnb, conflicts)
+
+
+def _conflicts(n_vertices: int, n_edges: int, corner_edges: list[list[int]]) -> np.ndarray:
+    """Pairs of candidates (flat indices of :func:`_contacts`) that are one vertex-vertex approach.
+
+    A fixture corner C on a part edge E ({e-v}) and a part vertex P on a fixture edge F ({v-e})
+    with P an end of E and C an end of F: both can hold only where P is at C (or E lies along F,
+    a line contact), so away from that instant one of the two is the contact tolerance seeing the
+    other's geometry (the edge E passes within the tolerance of C while P slides along F toward
+    C). Holding both at their gaps forced the part to turn about the corner (a part corner
+    "perching" at a hole corner); only the closer one is kept.
+    """
+    out = []
+    v_ = n_vertices
+    for c, adj in enumerate(corner_edges):
+        for j in range(v_):  # part edge j runs from vertex j to vertex j + 1
+            i_ev = n_edges * v_ + j * len(corner_edges) + c
+            for vert in (j, (j + 1) % v_):
+                for f in adj:
+                    out.append((i_ev, f * v_ + vert))
+    return np.array(out, int).reshape(-1, 2)
 
 
 def _vertex_vertex_axis(gaps, valid):
@@ -199,8 +222,16 @@ def _contacts(sc: _Scene, pose):
     r = np.broadcast_to(sc.body[None, :, None], fw.shape)
     vv = (np.where(ok, gap, np.inf), unit_wrench(r, rot_t(t1[..., None], fw)),
           unit_wrench(r, rot_t(t1[..., None], tw)), fw)
-    return tuple(np.concatenate([x[i].reshape(T, -1, *x[i].shape[3:]) for x in (ve, ev, vv)], axis=1)
-                 for i in range(4))
+    out = [np.concatenate([x[i].reshape(T, -1, *x[i].shape[3:]) for x in (ve, ev, vv)], axis=1) for i in range(4)]
+    gap = out[0]
+    if sc.conflicts.size:  # all pairs judged on the gaps found, then the losers dropped together
+        gi, gj = gap[:, sc.conflicts[:, 0]], gap[:, sc.conflicts[:, 1]]
+        both = np.isfinite(gi) & np.isfinite(gj)
+        drop = np.zeros(gap.shape, bool)
+        np.logical_or.at(drop, (slice(None), sc.conflicts[:, 0]), both & (gi > gj))
+        np.logical_or.at(drop, (slice(None), sc.conflicts[:, 1]), both & (gi <= gj))
+        out[0] = np.where(drop, np.inf, gap)
+    return tuple(out)
 
 
 def _pick(modes, prefer):

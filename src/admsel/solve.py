@@ -189,7 +189,7 @@ def _extend_start(nlp: NLP, x0: np.ndarray) -> np.ndarray:
         return x0
     a = l_to_a(x0, nlp.kappa)
     v0 = np.array(nlp.v0)
-    q = np.cross(nlp.nojam_gens[:, 0, :, 0], nlp.nojam_gens[:, 2, :, 0])
+    q = np.cross([g[0, :, 0] for g in nlp.nojam_gens], [g[-1, :, 0] for g in nlp.nojam_gens])
     z = np.linalg.solve(a, q.T).T
     s = z @ v0
     z = z / np.where(np.abs(s) > 1e-12, s, 1.0)[:, None]

@@ -79,6 +79,30 @@ class Enumeration:
 
 
 @dataclass(frozen=True)
+class InitialSpec:
+    """The ``initial:`` block as written: ``None`` where the default applies (:mod:`admsel.initial`)."""
+
+    theta_deg: tuple[float, float] | None = None
+    """Range of the initial tilt; default ``[-theta_max_deg, theta_max_deg]``."""
+    lateral: tuple[float, float] | None = None
+    """Range of the lateral offset of the body origin from its mated position; default: the largest that lands inside."""
+    height: float | None = None
+    """Gap between the part's lowest point and the fixture's highest point at the start; default 0.02."""
+
+
+@dataclass(frozen=True)
+class InsertionSpec:
+    """The ``insertion:`` block: parameters of ``--guarantee insertion`` (:mod:`admsel.insertion`)."""
+
+    tilt_max_deg: float | None = None
+    """Theta: the largest tilt of the certified set, degrees; default :data:`admsel.insertion.DEFAULT_TILT_MARGIN_DEG` above the initial tilts."""
+    descent: float = 0.05
+    """Certified lower bound on the descent speed of the body origin, as a fraction of ``|v0|``."""
+    nojam_pieces: int = 8
+    """Pieces of each two-point state's theta range, each with its own no-jam certificate."""
+
+
+@dataclass(frozen=True)
 class ContactSpec:
     """One contact of a state: a part vertex on a fixture edge or a part edge on a fixture vertex."""
 
@@ -119,6 +143,8 @@ class Spec:
     states: tuple[StateSpec, ...]
     options: Options = field(default_factory=Options)
     enumeration: Enumeration | None = None
+    initial: InitialSpec = field(default_factory=InitialSpec)
+    insertion: InsertionSpec = field(default_factory=InsertionSpec)
     auto_states: bool = False
     """True if ``contact_states: auto``: the states were enumerated at load time."""
 
@@ -294,7 +320,8 @@ def parse_spec(doc: Any, file: str, sha256: str = "", overrides: dict[str, str] 
     if isinstance(doc, dict) and "generator" in doc:
         doc = _expand_generator(v, doc)
     top = v.mapping(doc, "", {"schema_version", "name", "part", "fixture", "v0", "theta_max_deg",
-                              "contact_states"}, {"description", "options", "enumeration"})
+                              "contact_states"}, {"description", "options", "enumeration", "initial",
+                                                               "insertion"})
     if top["schema_version"] not in SCHEMA_VERSIONS or isinstance(top["schema_version"], bool):
         v.fail("schema_version", f"is {top['schema_version']!r}",
                "one of " + ", ".join(map(str, SCHEMA_VERSIONS)))
@@ -338,6 +365,8 @@ def parse_spec(doc: Any, file: str, sha256: str = "", overrides: dict[str, str] 
 
     opts = _options(v, top.get("options", {}) or {}, overrides or {})
     enum = _enumeration(v, top["enumeration"], v0) if "enumeration" in top else None
+    initial = _initial(v, top["initial"], theta_max) if "initial" in top else InitialSpec()
+    insertion = _insertion(v, top["insertion"]) if "insertion" in top else InsertionSpec()
 
     states_raw = top["contact_states"] if with_states else []
     where = "contact_states"
@@ -364,7 +393,7 @@ def parse_spec(doc: Any, file: str, sha256: str = "", overrides: dict[str, str] 
     spec = Spec(name=name, file=file, sha256=sha256, part_vertices=pverts, part_order=order,
                 feature_points=fps, fixture_vertices=fverts, fixture_edges=fedges,
                 v0=v0, theta_max=math.radians(theta_max), states=tuple(states), options=opts,
-                enumeration=enum, auto_states=auto)
+                enumeration=enum, initial=initial, insertion=insertion, auto_states=auto)
     for i, st in enumerate(spec.states):
         for j, c in enumerate(st.contacts):
             _check_slide(v, spec, st, c, f"{where}[{i}].contacts[{j}]")
@@ -382,6 +411,37 @@ def _enumeration(v: _V, x: Any, v0: tuple[float, float, float]) -> Enumeration:
         v.fail("v0", "has no translation, so there is no direction of insertion",
                "a nominal twist with vx or vy non-zero (the enumerator's insertion axis)")
     return Enumeration(lateral=lateral, cut_off=cut, round=rnd)
+
+
+def _initial(v: _V, x: Any, theta_max_deg: float) -> InitialSpec:
+    e = v.mapping(x or {}, "initial", set(), {"theta_deg", "lateral", "height"})
+    th = lat = h = None
+    if "theta_deg" in e:
+        th = v.interval(e["theta_deg"], "initial.theta_deg")
+        if th[0] < -theta_max_deg - 1e-9 or th[1] > theta_max_deg + 1e-9:
+            v.fail("initial.theta_deg", f"{list(th)} leaves [-theta_max_deg, theta_max_deg]",
+                   f"an interval within [{-theta_max_deg}, {theta_max_deg}]")
+    if "lateral" in e:
+        lat = v.interval(e["lateral"], "initial.lateral")
+    if "height" in e:
+        h = v.number(e["height"], "initial.height", positive=True)
+    return InitialSpec(th, lat, h)
+
+
+def _insertion(v: _V, x: Any) -> InsertionSpec:
+    e = v.mapping(x or {}, "insertion", set(), {"tilt_max_deg", "descent", "nojam_pieces"})
+    out: dict[str, Any] = {}
+    if "tilt_max_deg" in e:
+        out["tilt_max_deg"] = v.number(e["tilt_max_deg"], "insertion.tilt_max_deg", positive=True)
+        if out["tilt_max_deg"] >= 90:
+            v.fail("insertion.tilt_max_deg", f"is {out['tilt_max_deg']}", "a number in (0, 90)")
+    if "descent" in e:
+        out["descent"] = v.number(e["descent"], "insertion.descent", positive=True)
+        if out["descent"] >= 1:
+            v.fail("insertion.descent", f"is {out['descent']}", "a fraction of |v0| in (0, 1)")
+    if "nojam_pieces" in e:
+        out["nojam_pieces"] = v.integer(e["nojam_pieces"], "insertion.nojam_pieces", 1, 256)
+    return InsertionSpec(**out)
 
 
 def enumeration_problem(pverts, order, fverts, fedges, v0, theta_max_deg: float, enum: Enumeration):

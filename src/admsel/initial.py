@@ -1,0 +1,230 @@
+"""The initial set of an insertion: where the part starts, and where its free fall first touches.
+
+An insertion starts above the fixture at a pose of the *initial set* (the spec's ``initial:``
+block, docs/spec.md): a tilt ``theta0`` in ``theta_deg``, a lateral offset ``x0`` of the body
+origin from its mated position (along the lateral axis: the direction of insertion turned +90
+degrees) in ``lateral``, and the part's lowest point ``height`` above the fixture's highest
+point. From there the part falls freely along ``R(theta0) v0`` (no contact: ``v = v0``) until it
+first touches the fixture.
+
+What the whole-insertion guarantee needs of the initial set (:func:`landing_problems`): that
+first touch is a contact the certified set covers, i.e. a part vertex on a *listed* fixture edge
+or a listed fixture vertex on a part edge, with the contact point inside the enumeration's
+lateral bound and at least ``LANDING_MARGIN`` away from the ends of the fixture's edge chain
+(beyond them lies the fixture's top surface, which no state covers: a part landing there sits on
+the fixture). The first touch is computed exactly (:func:`first_contact`: ray casting of every
+part vertex against the fixture solid's boundary and of every solid vertex against the part's
+edges), on a grid of the initial set that includes its corners; the landing point moves
+continuously with ``x0`` at fixed ``theta0``, so the grid's spacing bounds what it can miss.
+
+The default initial set is what ``admsel simulate`` drew before it had one: ``|theta0| <=
+theta_M``, the lowest point 0.02 above the fixture, and the largest lateral interval whose every
+pose lands at least ``LANDING_MARGIN`` inside the chain's ends (the old draw allowed offsets whose
+fall drifted a vertex beyond the chamfer's outer end, onto the top surface).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from admsel.geometry import rot
+from admsel.spec import Spec
+
+LANDING_MARGIN = 0.01  # distance of a first touch from the ends of the fixture's edge chain (length units)
+DEFAULT_HEIGHT = 0.02
+N_THETA, N_LATERAL = 41, 41  # landing check grid (the corners included)
+_LAT_STEP = 1e-3  # resolution of the default lateral interval
+
+
+@dataclass(frozen=True)
+class InitialSet:
+    """Tilt range (rad), lateral range of the body origin (length), start height of the lowest point."""
+
+    theta: tuple[float, float]
+    lateral: tuple[float, float]
+    height: float
+
+    def as_dict(self) -> dict:
+        return {"theta_deg": [math.degrees(t) for t in self.theta], "lateral": list(self.lateral),
+                "height": self.height}
+
+
+def motion_axes(spec: Spec) -> tuple[np.ndarray, np.ndarray]:
+    """``(m, lat)``: the unit direction of insertion (v0's translation, world at theta = 0) and the lateral axis."""
+    m = np.array(spec.v0[:2], float)
+    m = m / np.linalg.norm(m)
+    return m, np.array([-m[1], m[0]])
+
+
+def height(spec: Spec, p: np.ndarray) -> np.ndarray:
+    """Height of world points against the direction of insertion, ``-m . p``."""
+    m, _ = motion_axes(spec)
+    return -(np.asarray(p) @ m)
+
+
+def top_height(spec: Spec) -> float:
+    """The fixture's highest point (against the direction of insertion)."""
+    return float(np.max(height(spec, np.array(list(spec.fixture_vertices.values()), float))))
+
+
+def start_poses(spec: Spec, init: InitialSet, theta0: np.ndarray, x0: np.ndarray) -> np.ndarray:
+    """Poses ``[x, y, theta]`` (world, body origin) at tilt theta0 and lateral offset x0, ``height`` up."""
+    m, lat = motion_axes(spec)
+    theta0, x0 = np.broadcast_arrays(np.asarray(theta0, float), np.asarray(x0, float))
+    body = np.array([spec.part_vertices[k] for k in spec.part_order], float)
+    low = np.min(height(spec, rot(theta0[..., None], body)), axis=-1)  # lowest vertex, relative to the origin
+    h = top_height(spec) + init.height - low
+    p = x0[..., None] * lat - h[..., None] * m
+    return np.concatenate([p, theta0[..., None]], axis=-1)
+
+
+def _solid_boundary(spec: Spec):
+    """The fixture solid's boundary as segments, with what each is: ``(a, b, edge_or_None)``, and its vertices."""
+    from admsel.enumerate import edge_chain, fixture_solid
+    from admsel.spec import enumeration_problem
+
+    enum = spec.enumeration
+    pb = enumeration_problem(spec.part_vertices, spec.part_order, spec.fixture_vertices, spec.fixture_edges,
+                             spec.v0, math.degrees(spec.theta_max), enum)
+    solid = fixture_solid(pb)
+    ring = np.array(solid.exterior.coords)[:-1]
+    chain, closed = edge_chain(spec.fixture_edges)
+    edge_of = {(tuple(spec.fixture_vertices[a]), tuple(spec.fixture_vertices[b])): nm
+               for nm, (a, b) in spec.fixture_edges.items()}
+    segs = []
+    for i in range(len(ring)):
+        a, b = ring[i], ring[(i + 1) % len(ring)]
+        nm = edge_of.get((tuple(a), tuple(b))) or edge_of.get((tuple(b), tuple(a)))
+        segs.append((a, b, nm))
+    ends = [] if closed else [np.array(spec.fixture_vertices[chain[0]]), np.array(spec.fixture_vertices[chain[-1]])]
+    return segs, ring, ends
+
+
+def _ray_segment(o: np.ndarray, d: np.ndarray, a: np.ndarray, b: np.ndarray):
+    """Hit time ``tau >= 0`` of rays ``o + tau d`` on segment ab (inf where none) and the segment parameter."""
+    e = b - a
+    den = d[..., 0] * e[..., 1] - d[..., 1] * e[..., 0]
+    w = a - o
+    with np.errstate(divide="ignore", invalid="ignore"):
+        tau = (w[..., 0] * e[..., 1] - w[..., 1] * e[..., 0]) / den
+        s = (w[..., 0] * d[..., 1] - w[..., 1] * d[..., 0]) / den
+    ok = (np.abs(den) > 1e-14) & (tau >= -1e-12) & (s >= -1e-12) & (s <= 1 + 1e-12)
+    return np.where(ok, tau, np.inf), s
+
+
+def first_contact(spec: Spec, poses: np.ndarray) -> dict:
+    """The first touch of the free fall from each pose: time, contact point and what it touches.
+
+    Returns arrays over the poses: ``tau`` (fall distance in units of ``|v0|`` time), ``point``
+    (world contact point), ``edge`` (the fixture edge hit by a part vertex, or ``None``: the
+    extension of the chain, i.e. the top surface), ``kind`` (``"v-e"`` or ``"e-v"``), ``vertex``
+    (the fixture vertex that hit a part edge, for ``e-v``).
+    """
+    segs, ring, _ = _solid_boundary(spec)
+    body = np.array([spec.part_vertices[k] for k in spec.part_order], float)
+    th = poses[:, 2]
+    d = rot(th, np.array(spec.v0[:2], float))  # world velocity of free fall (v0 has no rotation)
+    world = poses[:, None, :2] + rot(th[:, None], body[None])  # (P, V, 2)
+    n = len(poses)
+    best = np.full(n, np.inf)
+    point = np.zeros((n, 2))
+    what = np.full(n, -1)  # segment index for v-e, -(1 + vertex index) for e-v
+    for k, (a, b, _) in enumerate(segs):
+        tau, _ = _ray_segment(world, d[:, None, :], a, b)
+        j = np.argmin(tau, axis=1)
+        t = tau[np.arange(n), j]
+        take = t < best
+        best = np.where(take, t, best)
+        hit = world[np.arange(n), j] + np.where(take, t, 0.0)[:, None] * d
+        point = np.where(take[:, None], hit, point)
+        what = np.where(take, k, what)
+    nxt = np.roll(world, -1, axis=1)
+    for q, c in enumerate(ring):
+        tau, _ = _ray_segment(np.broadcast_to(c, world.shape), -d[:, None, :], world, nxt)
+        t = tau.min(axis=1)
+        take = t < best - 1e-12
+        best = np.where(take, t, best)
+        point = np.where(take[:, None], np.broadcast_to(c, point.shape), point)
+        what = np.where(take, -(1 + q), what)
+    names = {tuple(v): nm for nm, v in spec.fixture_vertices.items()}
+    edge = [segs[w][2] if w >= 0 else None for w in what]
+    vertex = [names.get(tuple(ring[-w - 1])) if w < 0 else None for w in what]
+    kind = ["v-e" if w >= 0 else "e-v" for w in what]
+    return {"tau": best, "point": point, "edge": edge, "kind": kind, "vertex": vertex}
+
+
+def covered(spec: Spec, poses: np.ndarray, margin: float = LANDING_MARGIN) -> list[str]:
+    """Per start pose, why its first touch is not covered by any state (``""``: it is covered).
+
+    A touch is covered if it is a part vertex on a listed fixture edge or a listed fixture vertex
+    on a part edge, its point at least ``margin`` from the ends of the edge chain and the lateral
+    displacement of the part's contact point from its mated location inside
+    ``enumeration.lateral``.
+    """
+    fc = first_contact(spec, poses)
+    _, _, ends = _solid_boundary(spec)
+    _, lat = motion_axes(spec)
+    v0 = np.array(spec.v0[:2], float)
+    out = []
+    for i in range(len(poses)):
+        c = fc["point"][i]
+        if not np.isfinite(fc["tau"][i]):
+            out.append("the part falls past the fixture without touching it")
+        elif fc["kind"][i] == "v-e" and fc["edge"][i] is None:
+            out.append(f"a vertex lands beyond the fixture's edge chain (on its top surface) at ({c[0]:.4f}, {c[1]:.4f})")
+        elif fc["kind"][i] == "e-v" and fc["vertex"][i] is None:
+            out.append("the part lands on a corner of the solid that is not a fixture vertex")
+        elif ends and min(float(np.linalg.norm(c - e)) for e in ends) < margin:
+            d = min(float(np.linalg.norm(c - e)) for e in ends)
+            out.append(f"the first touch ({c[0]:.4f}, {c[1]:.4f}) is {d:.4f} from an end of the fixture's "
+                       f"edge chain (expected at least {margin})")
+        else:
+            p = poses[i, :2] + fc["tau"][i] * rot(poses[i, 2], v0)
+            s = float((c - rot(-poses[i, 2], c - p)) @ lat)  # contact point minus its mated location
+            lo, hi = spec.enumeration.lateral if spec.enumeration is not None else (-np.inf, np.inf)
+            out.append("" if lo - 1e-9 <= s <= hi + 1e-9 else
+                       f"the first touch is {s:.4f} off its mated location laterally, outside "
+                       f"enumeration.lateral [{lo}, {hi}]")
+    return out
+
+
+def landing_problems(spec: Spec, init: InitialSet, n_theta: int = N_THETA, n_lat: int = N_LATERAL,
+                     margin: float = LANDING_MARGIN) -> list[str]:
+    """Where the free fall from the initial set first touches something no state covers (empty: none).
+
+    Checked by :func:`covered` on an ``n_theta x n_lat`` grid of the set, its corners included.
+    """
+    if spec.v0[2] != 0.0:
+        return ["v0 has a rotation: the free fall is not a translation (expected v0 = [vx, vy, 0])"]
+    th, x = np.meshgrid(np.linspace(*init.theta, n_theta), np.linspace(*init.lateral, n_lat), indexing="ij")
+    poses = start_poses(spec, init, th.ravel(), x.ravel())
+    return [f"theta0 = {math.degrees(t):.3f} deg, lateral {xx:.4f}: {why}"
+            for t, xx, why in zip(th.ravel(), x.ravel(), covered(spec, poses, margin)) if why]
+
+
+def default_lateral(spec: Spec, theta: tuple[float, float], height_: float,
+                    margin: float = LANDING_MARGIN) -> tuple[float, float]:
+    """The largest lateral interval around 0 from which every tilt in ``theta`` lands covered.
+
+    Offsets on a ``_LAT_STEP`` grid at ``N_THETA`` tilts (:func:`covered`); the interval of
+    offsets around 0 that land covered at every tilt. ``(0, 0)`` if even 0 does not.
+    """
+    _, lat = motion_axes(spec)
+    fv = np.array(list(spec.fixture_vertices.values()), float) @ lat
+    xs = np.arange(np.floor(fv.min() / _LAT_STEP), np.ceil(fv.max() / _LAT_STEP) + 1) * _LAT_STEP
+    th, x = np.meshgrid(np.linspace(*theta, N_THETA), xs, indexing="ij")
+    init = InitialSet(theta, (float(xs[0]), float(xs[-1])), height_)
+    why = covered(spec, start_poses(spec, init, th.ravel(), x.ravel()), margin)
+    ok = np.all(np.array([w == "" for w in why]).reshape(th.shape), axis=0)
+    i0 = int(np.argmin(np.abs(xs)))
+    if not ok[i0]:
+        return (0.0, 0.0)
+    lo = hi = i0
+    while lo > 0 and ok[lo - 1]:
+        lo -= 1
+    while hi < xs.size - 1 and ok[hi + 1]:
+        hi += 1
+    return (round(float(xs[lo]), 9), round(float(xs[hi]), 9))
