@@ -53,7 +53,7 @@ from admsel.geometry import Contact, rot, two_point_pose, wrenches
 from admsel.initial import InitialSet, height, motion_axes, start_poses
 from admsel.spec import Spec, SpecError, StateSpec
 
-DEFAULT_TILT_MARGIN_DEG = 3.0  # default Theta: this much above the largest initial tilt
+DEFAULT_TILT_MARGIN_DEG = 1.5  # default Theta: this much above the largest initial tilt
 _H_PAD = 1e-4  # safety on sampled heights (length units; makes k smaller, never larger)
 
 
@@ -121,6 +121,7 @@ class Measure:
     h0_max: float
     descent: float
     v0_norm: float
+    v_max: float = 0.0  # the largest V over the initial set (with the safety pads)
 
     def as_dict(self) -> dict:
         return {"V": "|theta| + k h", "h": "height of the body origin against the direction of insertion",
@@ -172,7 +173,66 @@ def measure_for(spec_c: Spec, init: InitialSet, descent: float) -> Measure:
         mid = 0.5 * (lo + hi)
         lo, hi = (mid, hi) if np.max(np.abs(th0) + mid * (h0 - h_min)) <= big else (lo, mid)
     return Measure(tilt_max=big, k=lo, h_min=h_min, h0_max=float(h0.max()), descent=descent,
-                   v0_norm=float(np.linalg.norm(spec_c.v0[:2])))
+                   v0_norm=float(np.linalg.norm(spec_c.v0[:2])), v_max=float(np.max(np.abs(th0) + lo * h0)))
+
+
+def state_tilt_bound(spec_c: Spec, st: StateSpec, meas: Measure) -> float:
+    """The largest tilt a part can have in state ``st``: ``V_max - k h_min(st)`` (radians, <= Theta).
+
+    Along any certified motion ``V`` does not grow, so a pose at origin height ``h`` has ``|theta| <=
+    V_max - k h``; over the state's box ``h >= h_min(st)`` (sampled, padded by ``_H_PAD``).
+    """
+    one = dataclasses.replace(spec_c, states=(st,))
+    return float(meas.v_max - meas.k * (box_heights(one).min() - _H_PAD))
+
+
+def funnel_spec(spec_c: Spec, meas: Measure) -> Spec:
+    """The certified set cut to the funnel: each state's theta box within ``+-state_tilt_bound``.
+
+    The poses cut away are ones no certified motion reaches (:func:`state_tilt_bound`); a state
+    left with no theta range is dropped. The conditions are then imposed on less, and the
+    argument of docs/insertion.md still covers every pose a motion can reach.
+    """
+    out = []
+    for st in spec_c.states:
+        b = min(state_tilt_bound(spec_c, st, meas), spec_c.theta_max)
+        lo, hi = max(st.theta[0], -b), min(st.theta[1], b)
+        if len(st.contacts) == 2 and hi - lo > 1e-9:
+            lo, hi = _two_point_funnel(spec_c, st, meas, lo, hi)
+        if hi - lo > 1e-9:
+            out.append(dataclasses.replace(st, theta=(lo, hi)))
+    return dataclasses.replace(spec_c, states=tuple(out))
+
+
+def _two_point_funnel(spec_c: Spec, st: StateSpec, meas: Measure, lo: float, hi: float,
+                      n: int = 401) -> tuple[float, float]:
+    """The part of a two-point state's theta range inside the funnel ``|theta| <= V_max - k h(theta)``.
+
+    Both contacts fix the pose at each theta (:func:`admsel.geometry.two_point_pose`), so the
+    funnel test is one inequality along the state's curve. The range is cut at the outermost
+    crossing (sampled at ``n`` thetas, bisected to 1e-12 rad), rounded outward by ``_H_PAD * k``
+    for the sampling of the heights. Returns ``(lo, hi)``; ``lo >= hi`` if nothing is inside.
+    """
+    c1, c2 = (spec_c.contact(st, c) for c in st.contacts)
+
+    def slack(t: float) -> float:  # > 0 inside the funnel
+        p = two_point_pose(c1, c2, t)
+        return np.inf if p is None else float(meas.v_max - meas.k * (height(spec_c, p[0]) - _H_PAD) - abs(t))
+
+    ts = np.linspace(lo, hi, n)
+    ok = np.array([slack(float(t)) >= 0 for t in ts])
+    if not ok.any():
+        return lo, lo
+    far = hi if lo >= 0 else lo  # the large-tilt end
+    i = (np.flatnonzero(ok)[-1] if lo >= 0 else np.flatnonzero(ok)[0])
+    if ts[i] == far:
+        return lo, hi
+    a, b = float(ts[i]), float(ts[i + 1] if lo >= 0 else ts[i - 1])
+    for _ in range(60):
+        mid = 0.5 * (a + b)
+        a, b = (mid, b) if slack(mid) >= 0 else (a, mid)
+    pad = 1e-9 + _H_PAD * meas.k
+    return (lo, min(hi, b + pad)) if lo >= 0 else (max(lo, b - pad), hi)
 
 
 # --------------------------------------------------------------------------------------------
@@ -296,9 +356,12 @@ def one_point_rows(spec: Spec, state: StateSpec, meas: Measure) -> tuple[list[Ro
         d1, n1, h1, w1 = one_point_forms(con, tg, dg, 1.0, v0, m)
         nv = wrenches(con, tg, dg)[0] @ v0
         checks.append(GeometricCheck(state.name, "0", float(np.max(bz.certificate(nv, axes))), "presses"))
-        for mu_tag, z in _affine_rows(-d0, -d1, (1.0, -1.0)):
+        forceless = float(np.max(np.abs(nv))) <= 1e-12
+        # (8) for the sliding mode (lam in [0, mu_M]); a contact without force needs it for
+        # lam in [-mu_M, mu_M] too, where it is what excludes sticking (docs/insertion.md)
+        for mu_tag, z in _affine_rows(-d0, -d1, (1.0, -1.0) if forceless else (1.0,)):
             acc.add("cond8", state.name, f"-|{tag}", z, axes, mu_tag)
-        if float(np.max(np.abs(nv))) <= 1e-12:  # no force: v = v0
+        if forceless:  # v = v0
             hv = _height_rate(m, tg, np.full(tg.shape + (1,), v0[0]), np.full(tg.shape + (1,), v0[1]))[..., 0]
             for nm, val in (("free_descent", hv + cvel), ("free_measure", sgn * v0[2] + meas.k * hv)):
                 checks.append(GeometricCheck(state.name, nm, float(np.max(bz.certificate(val, axes)))))
@@ -389,7 +452,8 @@ def _corner_z(g: dict, corners, sign: float, extra: dict | None = None, c_extra:
     return out
 
 
-SYMMETRIC = ((1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0))
+FORWARD = ((0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0))  # friction of the descending motion
+BACKWARD = ((-1.0, 0.0), (0.0, -1.0), (-1.0, -1.0))  # both frictions reversed: the rising motion's
 
 
 def two_point_rows(spec: Spec, state: StateSpec, meas: Measure) -> tuple[list[RowBlock], list[GeometricCheck]]:
@@ -415,9 +479,9 @@ def two_point_rows(spec: Spec, state: StateSpec, meas: Measure) -> tuple[list[Ro
         det = {k: v[1] for k, v in f.items()}
         if not np.isfinite(c_om):
             c_om = 0.0
-        for mu_tag, z in _corner_z(f2, SYMMETRIC, -sigma, det, c_om):
+        for mu_tag, z in _corner_z(f2, FORWARD, -sigma, det, c_om) + _corner_z(f2, BACKWARD, -sigma):
             acc.add(fam, state.name, f"-|{tag}", z, axes, mu_tag)
-        for mu_tag, z in _corner_z(det, SYMMETRIC, -1.0):
+        for mu_tag, z in _corner_z(det, FORWARD[1:] + BACKWARD, -1.0):
             acc.add("cond8", state.name, f"-|{tag}", z, axes, mu_tag)
         p0 = two_point_phi_forms(c1, c2, theta, dv[0], dv[1], 0.0, 0.0, v0)
         p1 = two_point_phi_forms(c1, c2, theta, dv[0], dv[1], 1.0, 1.0, v0)
