@@ -60,6 +60,15 @@ fixture:
 v0: [0.0, -1.0, 0.0]     # nominal twist, body frame (Section VI)
 theta_max_deg: 5.0
 
+# Used only by --guarantee insertion, which enumerates the states up to its certified tilt (the
+# hand-written states below are the instant guarantee's): R3 and R4, as in problems/peg-auto.yaml.
+# The initial set (initial:, not given) is the default: |theta0| <= 5 deg, the lateral offsets
+# that land inside the chamfers ([-0.125, 0.125]), 0.02 above the fixture.
+enumeration:
+  lateral: [-0.2767767, 0.2767767]
+  cut_off: 0.3
+  round: 0.01
+
 options:
   margin: 1.0e-6
   theta_sub_boxes: 1

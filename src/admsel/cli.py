@@ -73,6 +73,13 @@ def build_parser() -> argparse.ArgumentParser:
                    help="also exclude jamming in two-point states (rigid model; sampled condition)")
     s.add_argument("--no-jam-grid", type=_positive, default=5, metavar="N",
                    help="values per variable of the no-jam samples of each two-point state (default 5)")
+    s.add_argument("--guarantee", choices=("instant", "insertion"), default="instant",
+                   help="instant (default, the paper's): every feature point approaches its mated location at "
+                   "every configuration of the states' boxes; insertion: every insertion from the spec's initial "
+                   "set reaches the inserted depth under the rigid model, jams counted (docs/insertion.md)")
+    s.add_argument("--tilt-max", type=float, default=None, metavar="DEG",
+                   help="--guarantee insertion: Theta, the largest tilt of the certified set (default: "
+                   "insertion.tilt_max_deg of the spec, else the initial tilts + 1.5 deg)")
     _add_output(s, "results/<name>.json")
 
     v = sub.add_parser("verify", help="check an admittance against the exact conditions on a dense grid",
@@ -170,6 +177,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _solve(args) -> int:
+    from dataclasses import replace
+
     from admsel.conditions import ConditionError
     from admsel.report import error_report, run_solve, summary, to_json, write_atomic
     from admsel.solve import parse_ipopt_options
@@ -183,11 +192,28 @@ def _solve(args) -> int:
         print(f"admsel: {err}", file=sys.stderr)
         return EXIT_BAD_INPUT
     out = Path(args.output) if args.output else Path("results") / f"{spec.name}.json"
+    if args.guarantee == "insertion":
+        if args.no_jam:
+            print("admsel solve: error: --no-jam: the insertion guarantee certifies no jam itself, over every "
+                  "two-point state (drop --no-jam)", file=sys.stderr)
+            return EXIT_BAD_INPUT
+        if args.tilt_max is not None:
+            if not 0 < args.tilt_max < 90:
+                print(f"admsel solve: error: --tilt-max {args.tilt_max}: expected degrees in (0, 90)", file=sys.stderr)
+                return EXIT_BAD_INPUT
+            spec = replace(spec, insertion=replace(spec.insertion, tilt_max_deg=args.tilt_max))
+    elif args.tilt_max is not None:
+        print("admsel solve: error: --tilt-max: only with --guarantee insertion", file=sys.stderr)
+        return EXIT_BAD_INPUT
     try:
         report = run_solve(spec, n_starts=args.starts, seed=args.seed, ipopt_options=ipopt,
-                           no_jam_grid=args.no_jam_grid if args.no_jam else None, method=args.solver)
+                           no_jam_grid=args.no_jam_grid if args.no_jam else None, method=args.solver,
+                           guarantee=args.guarantee)
     except ConditionError as err:  # a state whose conditions can never hold: the spec's problem
         print(f"admsel: {spec.file}: {err}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except SpecError as err:  # the insertion guarantee's own checks of the spec (initial set, enumeration)
+        print(f"admsel: {err}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except Exception as err:  # a CasADi/IPOPT failure: say so, write a report that says so
         msg = str(err).splitlines()[0] if str(err) else type(err).__name__

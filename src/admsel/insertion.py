@@ -677,12 +677,22 @@ def check_insertion(spec_c: Spec, meas: Measure, a: np.ndarray, mu_m: float, n_t
     return out
 
 
-def certified_set_dict(spec_c: Spec) -> dict:
-    """The certified set for the report: Theta, and every state with its box (degrees, lengths)."""
-    states = []
-    for st in spec_c.states:
-        states.append({"name": st.name, "type": st.type, "theta_deg": [math.degrees(t) for t in st.theta],
-                       "contacts": [{"part": c.part, "fixture": c.fixture, "delta": list(c.delta)}
-                                    for c in st.contacts]})
-    return {"tilt_max_deg": math.degrees(spec_c.theta_max), "states": states,
+def certified_set_dict(spec_c: Spec, spec_e: Spec) -> dict:
+    """The certified set for the report: Theta, every state with its box, what the funnel cut away.
+
+    ``spec_e``: the states as enumerated up to Theta; ``spec_c``: the same cut to the funnel
+    (:func:`funnel_spec`), the boxes the rows certify.
+    """
+    cut = {st.name: st for st in spec_c.states}
+    states, dropped = [], []
+    for st in spec_e.states:
+        if st.name not in cut:
+            dropped.append(st.name)
+            continue
+        c = cut[st.name]
+        states.append({"name": st.name, "type": st.type, "theta_deg": [math.degrees(t) for t in c.theta],
+                       "enumerated_theta_deg": [math.degrees(t) for t in st.theta],
+                       "contacts": [{"part": x.part, "fixture": x.fixture, "delta": list(x.delta)}
+                                    for x in c.contacts]})
+    return {"tilt_max_deg": math.degrees(spec_c.theta_max), "states": states, "dropped_by_funnel": dropped,
             "free": f"every pose with |theta| <= {math.degrees(spec_c.theta_max):.6g} deg out of contact"}

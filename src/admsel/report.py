@@ -21,7 +21,7 @@ from admsel.conditions import RowBlock, census, nojam_samples, rows_numpy, solve
 from admsel.exact import check_all
 from admsel.nlp import MU, build_nlp, l_to_a, nojam_rows_numpy
 from admsel.solve import SQP_OPTIONS, diagnose_infeasible, solve
-from admsel.spec import Spec, parse_spec
+from admsel.spec import Spec, SpecError, parse_spec
 
 PAPER_MU = 0.8314
 PAPER_A = [[24.2029, -1.6472, -2.6031], [-1.6472, 35.7328, 0.0004], [-2.6031, 0.0004, 0.5331]]
@@ -103,15 +103,62 @@ def constraint_summary(blocks: list[RowBlock], checks, a: np.ndarray, mu: float,
     }
 
 
+def _solver_keys(sol, method: str, n_starts: int, seed: int) -> dict:
+    """``starts`` and ``solver`` of a report: every start's outcome and the options used."""
+    return {"starts": [{"index": s.index, "kind": s.kind, "status": s.status, "ipopt_status": s.ipopt_status,
+                        "mu_M": s.mu_M, "iterations": s.iterations, "verified": s.verified,
+                        "max_row": s.max_row} for s in sol.starts],
+            "solver": {"name": method,
+                       "options": sol.options if method == "ipopt" else json.loads(json.dumps(SQP_OPTIONS)),
+                       "n_starts": n_starts, "seed": seed}}
+
+
+def _optimum_keys(spec: Spec, sol, nlp) -> dict:
+    """``mu_M``, ``A``, ``A_normalized``, ``eigenvalues``, ``active_bounds`` of a solution."""
+    a = l_to_a(sol.x, nlp.kappa)
+    return {"mu_M": float(sol.x[MU]), "A": a.tolist(), "A_normalized": (a / np.trace(a)).tolist(),
+            "eigenvalues": np.linalg.eigvalsh(a).tolist(),
+            "active_bounds": _active_bounds(sol.x, spec.options.epsilon_diag, spec.options.mu_max)}
+
+
+def _nojam_keys(report: dict, nlp, sol, margin: float, n_certificates: int) -> None:
+    """The no-jam entries of ``constraints``: count, smallest slack, binding rows."""
+    c = report["constraints"]
+    c["no_jam_samples"] = n_certificates
+    if sol.x is not None and not n_certificates:  # no two-point state: nothing can jam, no rows
+        c["no_jam_min_slack"] = None
+        c["no_jam_binding"] = []
+    elif sol.x is not None:
+        nj_rows = nojam_rows_numpy(nlp, sol.x)
+        nj_labels = nlp.labels[nlp.n_rows:nlp.n_rows + len(nj_rows)]
+        c["no_jam_min_slack"] = float(-nj_rows.max())
+        c["no_jam_binding"] = [lab for lab, r in zip(nj_labels, nj_rows)
+                               if -r <= margin + BINDING_TOL and not lab.endswith("separation")]
+
+
+def _finish(report: dict, status: str, t_build: float, sol, t_exact: float) -> dict:
+    report["status"] = status
+    report["timing"] = {"build_s": t_build, "solver_build_s": sol.build_time_s, "ipopt_s": sol.solver_time_s,
+                        "per_start_s": [s.time_s for s in sol.starts], "exact_check_s": t_exact}
+    report["versions"] = {"admsel": __version__, "casadi": ca.__version__, "numpy": np.__version__,
+                          "python": platform.python_version()}
+    return report
+
+
 def run_solve(spec: Spec, *, n_starts: int = 8, seed: int = 0,
               ipopt_options: dict | None = None, exact_grid: dict | None = None,
-              no_jam_grid: int | None = None, method: str = "ipopt") -> dict:
+              no_jam_grid: int | None = None, method: str = "ipopt", guarantee: str = "instant") -> dict:
     """Build, solve, re-check and report. Pure apart from timing; writes nothing.
 
-    ``no_jam_grid``: if given, add the sampled no-jam certificate of every two-point state on
-    that many values per variable; the guarantee is then for the rigid model (jams count) and
-    the exact check uses the rigid model on its (finer) grid.
+    ``guarantee``: ``instant`` (the paper's: every feature point approaches its mated location at
+    every configuration of the states' boxes) or ``insertion`` (:func:`run_insertion_solve`).
+    ``no_jam_grid`` (instant only): if given, add the sampled no-jam certificate of every two-point
+    state on that many values per variable; the guarantee is then for the rigid model (jams count)
+    and the exact check uses the rigid model on its (finer) grid.
     """
+    if guarantee == "insertion":
+        return run_insertion_solve(spec, n_starts=n_starts, seed=seed, ipopt_options=ipopt_options,
+                                   exact_grid=exact_grid, method=method)
     t0 = time.perf_counter()
     all_blocks, blocks, checks = solved_rows(spec)  # blocks: the rows imposed (objective margin: mu = 0)
     nojam = nojam_samples(spec, no_jam_grid) if no_jam_grid else None
@@ -138,15 +185,12 @@ def run_solve(spec: Spec, *, n_starts: int = 8, seed: int = 0,
         "name": spec.name,
         "spec_file": spec.file,
         "spec_sha256": spec.sha256,
+        "guarantee": "instant",
         "model": "rigid" if no_jam_grid else "sliding",
         "objective": spec.options.objective,
         "options": {k: getattr(spec.options, k) for k in spec.options.field_names()},
         "paper": paper_comparison(all_blocks),
-        "starts": [{"index": s.index, "kind": s.kind, "status": s.status, "ipopt_status": s.ipopt_status,
-                    "mu_M": s.mu_M, "iterations": s.iterations, "verified": s.verified,
-                    "max_row": s.max_row} for s in sol.starts],
-        "solver": {"name": method, "options": sol.options if method == "ipopt" else json.loads(json.dumps(SQP_OPTIONS)),
-                   "n_starts": n_starts, "seed": seed},
+        **_solver_keys(sol, method, n_starts, seed),
         "warnings": warnings,
     }
     no_sub = parse_spec_nosub(spec)
@@ -168,11 +212,7 @@ def run_solve(spec: Spec, *, n_starts: int = 8, seed: int = 0,
             status = "error"  # a sound certificate cannot be violated: never report it as optimal
         best = next(s for s in sol.starts if s.x is sol.x)
         report.update({
-            "mu_M": mu,
-            "A": a.tolist(),
-            "A_normalized": (a / np.trace(a)).tolist(),
-            "eigenvalues": np.linalg.eigvalsh(a).tolist(),
-            "active_bounds": _active_bounds(sol.x, spec.options.epsilon_diag, spec.options.mu_max),
+            **_optimum_keys(spec, sol, nlp),
             "constraints": constraint_summary(blocks, checks, a, mu, spec.options.margin,
                                               best.value if margin_obj else None),
             "exact_check": {"model": model, "grid": grid, "passed": passed,
@@ -201,24 +241,128 @@ def run_solve(spec: Spec, *, n_starts: int = 8, seed: int = 0,
     if no_jam_grid:
         report["no_jam"] = "sampled"
         report["no_jam_grid"] = no_jam_grid
-        report["constraints"]["no_jam_samples"] = len(nojam)
-        if sol.x is not None and not nojam:  # no two-point state: nothing can jam, no rows
-            report["constraints"]["no_jam_min_slack"] = None
-            report["constraints"]["no_jam_binding"] = []
-        elif sol.x is not None:
-            nj_rows = nojam_rows_numpy(nlp, sol.x)
-            nj_labels = nlp.labels[nlp.n_rows:nlp.n_rows + len(nj_rows)]
-            report["constraints"]["no_jam_min_slack"] = float(-nj_rows.max())
-            report["constraints"]["no_jam_binding"] = [
-                lab for lab, r in zip(nj_labels, nj_rows) if -r <= spec.options.margin + BINDING_TOL
-                and not lab.endswith("separation")]
-    report["status"] = status
-    report["timing"] = {"build_s": t_build, "solver_build_s": sol.build_time_s,
-                        "ipopt_s": sol.solver_time_s,
-                        "per_start_s": [s.time_s for s in sol.starts], "exact_check_s": t_exact}
-    report["versions"] = {"admsel": __version__, "casadi": ca.__version__, "numpy": np.__version__,
-                          "python": platform.python_version()}
-    return report
+        _nojam_keys(report, nlp, sol, spec.options.margin, len(nojam))
+    return _finish(report, status, t_build, sol, t_exact)
+
+
+INSERTION_CHECKS = {
+    "free_descent": "the free motion v = v0 of a contact without force does not descend fast enough",
+    "free_measure": "the free motion v = v0 of a contact without force lets the measure grow",
+    "descends": "the one-degree-of-freedom motion neither rises nor descends consistently over the box",
+    "turns": "the descending motion does not turn one way over the box",
+    "friction_0": "the descending motion slides contact 1 against its friction direction",
+    "friction_1": "the descending motion slides contact 2 against its friction direction",
+    "measure": "the descending motion lets the measure grow (tilts more than k per unit of descent)",
+}
+
+
+def run_insertion_solve(spec: Spec, *, n_starts: int = 8, seed: int = 0, ipopt_options: dict | None = None,
+                        exact_grid: dict | None = None, method: str = "ipopt") -> dict:
+    """``--guarantee insertion``: build the certified set and its rows, solve, re-check, report.
+
+    Pipeline (:mod:`admsel.insertion`): the initial set (its free fall must land on a state, else
+    :class:`SpecError`), the states enumerated up to Theta, the measure, the funnel cut, the rows
+    and no-jam pieces, the NLP, the multistart (every start re-checked with numpy, no-jam rows
+    included), then the sampled rigid-model check of :func:`admsel.insertion.check_insertion`.
+    Report keys beyond the instant ones: ``guarantee``, ``initial_set``, ``certified_set``,
+    ``measure``, ``no_jam`` (``certified``); ``model`` is ``rigid``.
+
+    Raises:
+        SpecError: no ``enumeration`` block, an initial set that lands outside every state, or an
+            initial tilt beyond Theta.
+    """
+    from admsel.initial import landing_problems
+    from admsel.insertion import (certified_set_dict, certified_spec, check_insertion, funnel_spec,
+                                  initial_set, insertion_rows, measure_for, tilt_max)
+
+    if spec.options.objective != "mu":
+        raise SpecError(spec.file, "options.objective", f"is {spec.options.objective!r}",
+                        "'mu' with --guarantee insertion (the margin objective is the frictionless instant case)")
+    t0 = time.perf_counter()
+    if spec.enumeration is None:
+        raise SpecError(spec.file, "enumeration", "is missing",
+                        "lateral and cut_off, which --guarantee insertion needs to enumerate the states "
+                        "up to the certified tilt")
+    init = initial_set(spec)
+    landing = landing_problems(spec, init)
+    if landing:
+        raise SpecError(spec.file, "initial", f"{landing[0]} ({len(landing)} of the checked start poses)",
+                        "an initial set whose free fall first touches a listed fixture edge inside "
+                        "enumeration.lateral, away from the ends of the edge chain")
+    big = tilt_max(spec, init)
+    try:
+        spec_e = certified_spec(spec, np.degrees(big))
+        meas = measure_for(spec_e, init, spec.insertion.descent)
+    except ValueError as err:
+        if isinstance(err, SpecError):
+            raise
+        raise SpecError(spec.file, "insertion.tilt_max_deg", str(err), "a certified tilt at least the "
+                        "largest initial tilt") from None
+    spec_c = funnel_spec(spec_e, meas)
+    blocks, checks, pieces = insertion_rows(spec_c, meas)
+    nlp = build_nlp(spec_c, blocks, [(p.label, p.gens) for p in pieces])
+    t_build = time.perf_counter() - t0
+    geo_bad = [g for g in checks if g.kind == "no_force" and not g.ok]
+    warnings = [f"state '{g.state}': contact {g.feature}: the nominal motion does not press it "
+                f"everywhere on the box (max wn.v0 = {g.max_value:.3g}); the box is wider than the state"
+                for g in checks if g.kind == "presses" and not g.ok]
+    warnings += [f"state '{g.state}': {INSERTION_CHECKS.get(g.feature, g.feature)} (largest Bernstein "
+                 f"coefficient {g.max_value:.3g}): no admittance can be certified with this Theta"
+                 for g in geo_bad]
+    sol = solve(nlp, blocks, n_starts=n_starts, seed=seed, ipopt_options=ipopt_options,
+                eps=spec.options.epsilon_diag, method=method)
+    status = "infeasible" if geo_bad else sol.status
+    grid = {**EXACT_GRID, **(exact_grid or {})}
+    report: dict = {
+        "schema": "admsel.report/1", "name": spec.name, "spec_file": spec.file, "spec_sha256": spec.sha256,
+        "guarantee": "insertion", "model": "rigid", "objective": "mu",
+        "options": {k: getattr(spec.options, k) for k in spec.options.field_names()},
+        "insertion": {"tilt_max_deg": float(np.degrees(big)), "descent": spec.insertion.descent,
+                      "nojam_pieces": spec.insertion.nojam_pieces},
+        "initial_set": {**init.as_dict(), "landing_checked": "first touch of the free fall on a 41 x 41 grid "
+                        "of the set, corners included: every one on a state"},
+        "certified_set": certified_set_dict(spec_c, spec_e),
+        "measure": meas.as_dict(),
+        "paper": paper_comparison(blocks),
+        **_solver_keys(sol, method, n_starts, seed),
+        "warnings": warnings,
+        "no_jam": "certified",
+    }
+    t_exact = 0.0
+    if sol.x is not None:
+        a = l_to_a(sol.x, nlp.kappa)
+        mu = float(sol.x[MU])
+        t1 = time.perf_counter()
+        exact = check_insertion(spec_c, meas, a, mu, **grid)
+        t_exact = time.perf_counter() - t1
+        passed = all(e.violations == 0 for e in exact)
+        if not passed:
+            status = "error"  # a sound certificate cannot be violated: never report it as optimal
+        best = next(s for s in sol.starts if s.x is sol.x)
+        report.update({
+            **_optimum_keys(spec, sol, nlp),
+            "constraints": constraint_summary(blocks, checks, a, mu, spec.options.margin),
+            "exact_check": {"model": "rigid", "guarantee": "insertion", "grid": grid, "passed": passed,
+                            "samples": int(sum(e.samples for e in exact)),
+                            "states": [e.as_dict() for e in exact]},
+        })
+        if "mu_M = mu_max" in report["active_bounds"]:
+            report["warnings"].append(f"mu_M reached options.mu_max = {spec.options.mu_max}: these "
+                                      "conditions do not bound mu_M; the true optimum is larger")
+        report["solver"]["iterations"] = best.iterations
+        report["solver"]["best_start"] = best.index
+    else:
+        c = census(blocks, checks)
+        report.update({"mu_M": None, "A": None, "A_normalized": None, "eigenvalues": None,
+                       "constraints": {"total": c["total"], "by_family": c["by_family"]}})
+        if status == "infeasible" and not geo_bad:
+            report["diagnosis"] = diagnose_infeasible(nlp, blocks, ipopt_options, spec.options.margin)
+    if geo_bad:
+        report["diagnosis"] = {"geometric": [f"{g.state}|{g.feature}" for g in geo_bad],
+                               "families": ["geometric"]}
+    report["constraints"]["census"] = {"as_solved": census(blocks, checks)}
+    _nojam_keys(report, nlp, sol, spec.options.margin, len(pieces))
+    return _finish(report, status, t_build, sol, t_exact)
 
 
 def frictionless_summary(blocks: list[RowBlock], a: np.ndarray, margin_m: float) -> dict:
@@ -322,20 +466,39 @@ def summary(report: dict, out_path: str) -> str:
     c = report["constraints"]
     fam = " + ".join(f"{k} {v}" for k, v in c["by_family"].items())
     cen = c["census"]
+    nosub = f" {cen['without_sub_boxes']['total']} without sub-boxes;" if "without_sub_boxes" in cen else ""
     lines.append(f"rows       {c['total']} = {fam}  (+{cen['as_solved']['geometric_checks']} geometric checks;"
-                 f" {cen['without_sub_boxes']['total']} without sub-boxes; paper: {p['rows']})")
+                 f"{nosub} paper: {p['rows']})")
     if "binding" in c:
         b = c["binding"] + c.get("no_jam_binding", [])
         lines.append(f"binding    {len(b)} row(s)" + (f": {b[0]}" + (" ..." if len(b) > 1 else "") if b else ""))
-    if "no_jam" in report:
+    if report.get("no_jam") == "certified":
+        lines.append(f"no-jam     certified: a Farkas certificate on each of {c['no_jam_samples']} pieces of the "
+                     "two-point states (every configuration of each piece)")
+    elif "no_jam" in report:
         lines.append(f"no-jam     {report['no_jam']}: a Farkas certificate at {c['no_jam_samples']} two-point "
                      f"configurations ({report['no_jam_grid']} per variable); checked on the finer exact grid")
+    if report.get("guarantee") == "insertion":
+        ini, cs, me = report["initial_set"], report["certified_set"], report["measure"]
+        lines.append(f"initial    tilt [{ini['theta_deg'][0]:.4g}, {ini['theta_deg'][1]:.4g}] deg, lateral "
+                     f"[{ini['lateral'][0]:.4g}, {ini['lateral'][1]:.4g}], {ini['height']:.4g} above the fixture")
+        lines.append(f"certified  {len(cs['states'])} states up to |theta| <= {cs['tilt_max_deg']:.4g} deg"
+                     + (f" ({len(cs['dropped_by_funnel'])} cut away by the funnel)" if cs["dropped_by_funnel"] else ""))
+        lines.append(f"measure    V = |theta| + k h decreases, k = {me['k_rad_per_length']:.4g} rad per length; "
+                     f"descent >= {me['descent_min']:.3g} |v0|, inserted within {me['time_bound']:.4g} time units")
     at = p["at_paper_mu"]
     held = ("fails even at mu = 0" if p["largest_mu_satisfied"] is None
             else f"holds up to mu = {p['largest_mu_satisfied']:.4f}")
     lines.append(f"paper's A  at mu = {p['mu_M']}: {at['rows_failing']} row(s) fail (worst {at['worst_row']:+.2e});"
                  f" {held} (limited by {p['limited_by']})")
-    if "exact_check" in report:
+    if "exact_check" in report and report["exact_check"].get("guarantee") == "insertion":
+        e = report["exact_check"]
+        wm = max((s["worst_measure_rate"] for s in e["states"] if s["worst_measure_rate"] is not None),
+                 default=None)
+        lines.append(f"exact      {'passed' if e['passed'] else 'FAILED'}: every contact mode (rigid model) sampled at "
+                     f"{e['samples']} points: one motion, no jam, dV/dt <= "
+                     + ("-" if wm is None else f"{wm:+.2e}") + " |v0|")
+    elif "exact_check" in report:
         e = report["exact_check"]
         judged = [s for s in e["states"] if s["worst_margin"] is not None]  # None: no sample judged
         worst = (f"worst margin {max(judged, key=lambda s: s['worst_margin'])['worst_margin']:+.2e} "
