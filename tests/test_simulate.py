@@ -185,7 +185,8 @@ def test_simulation_jams_exactly_where_the_exact_rigid_check_finds_a_jam():
 def test_vectorised_contact_search_equals_the_plain_loop():
     """The vectorised search gives the same candidates, in the same order, with the same values as
     a candidate-by-candidate loop (tests/contacts_reference.py), at poses of real trajectories
-    (many contacts, corners, penetrations) and of every state's box."""
+    (many contacts, corners, penetrations) and of every state's box: every gap, and the wrenches
+    of the active candidates (the search computes no others)."""
     from contacts_reference import contacts_reference
 
     from admsel.simulate import _contacts, _scene
@@ -196,10 +197,12 @@ def test_vectorised_contact_search_equals_the_plain_loop():
     pose = np.concatenate(poses)
     pose = np.concatenate([pose, pose + np.random.default_rng(0).normal(0, 2e-3, pose.shape)])
     got, ref = _contacts(_scene(spec), pose), contacts_reference(spec, pose)
-    assert np.isfinite(ref[0]).sum() > 1000
-    for x, y in zip(got, ref):
+    active = np.isfinite(ref[0])
+    assert active.sum() > 1000
+    np.testing.assert_allclose(got[0], ref[0], rtol=0, atol=1e-12)  # every gap (inf where inactive)
+    for x, y in zip(got[1:], ref[1:]):  # the same wrenches and push directions of the active ones
         assert x.shape == y.shape
-        np.testing.assert_allclose(x, y, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(x[active], y[active], rtol=0, atol=1e-12)
 
 
 def test_max_tilt_includes_the_pose_that_ends_a_tilted_trial():
@@ -209,3 +212,59 @@ def test_max_tilt_includes_the_pose_that_ends_a_tilted_trial():
     assert tilted
     assert r["max_tilt_deg"] > 30.0
     assert r["max_tilt_deg"] == max(abs(np.degrees(p[2])) for t in r["trajectories"] for p in t)
+
+
+# Outcomes of two seeded runs (peg.yaml, the committed sliding optimum, 60 trials each): one letter
+# per trial, s success, j jam, n no solution, p no progress, t tilted, o timeout. A change to the
+# simulator that moves any of them must say why; a speed-up must move none.
+PINNED = {(0.5, False): "sjjjssjsjsssssssjjssjssjssssssssjsssjjsjsjsssssssjssjsjsjsjs",
+          (1.0, True): "sjssssjsjssjsssstjsjjssjssssssjsjjsssjsjsjsjssssssssjsjssjss"}
+
+
+def test_seeded_outcomes_are_pinned():
+    code = {"success": "s", "jam": "j", "no_solution": "n", "no_progress": "p", "tilted": "t", "timeout": "o"}
+    spec = peg()
+    a = np.array(json.loads((ROOT / "results" / "peg.json").read_text())["A"])
+    for (mu, spread), want in PINNED.items():
+        r = simulate(spec, a, mu, trials=60, seed=7, mu_spread=spread)
+        assert "".join(code[o] for o in r["outcomes"]) == want
+
+
+def test_mu_spread_draws_each_feature_its_own_friction_and_keeps_the_poses():
+    spec = peg()
+    a = np.eye(3) / 3
+    same = simulate(spec, a, 0.8, trials=30, seed=5)
+    spread = simulate(spec, a, 0.8, trials=30, seed=5, mu_spread=True)
+    assert same["mu_spread"] is False and spread["mu_spread"] is True
+    assert same["trajectories"][0][0] == spread["trajectories"][0][0]  # the same initial poses
+    assert same["outcomes"] != spread["outcomes"]  # the frictions differ, so some trials end otherwise
+    zero = simulate(spec, a, 0.0, trials=30, seed=5, mu_spread=True)
+    assert zero["outcomes"] == simulate(spec, a, 0.0, trials=30, seed=5)["outcomes"]  # [0, 0]: no spread
+
+
+def test_initial_poses_come_from_the_initial_set():
+    from admsel.initial import InitialSet
+
+    spec = peg()
+    init = InitialSet((0.01, 0.02), (-0.05, -0.04), 0.1)
+    r = simulate(spec, np.eye(3) / 3, 0.2, trials=20, seed=1, initial=init, record=20)
+    p0 = np.array([t[0] for t in r["trajectories"]])
+    assert np.all((p0[:, 2] >= 0.01) & (p0[:, 2] <= 0.02)) and np.all((p0[:, 0] >= -0.05) & (p0[:, 0] <= -0.04))
+    body = np.array([spec.part_vertices[k] for k in spec.part_order])
+    low = np.min(p0[:, None, 1] + (np.sin(p0[:, 2])[:, None] * body[None, :, 0]
+                                   + np.cos(p0[:, 2])[:, None] * body[None, :, 1]), axis=1)
+    np.testing.assert_allclose(low, 1.5 + 0.1, atol=1e-12)  # the lowest vertex 0.1 above the fixture
+    assert r["initial_set"] == init.as_dict()
+
+
+def test_a_corner_sliding_off_a_chamfer_does_not_perch_on_the_wall_top_corner():
+    """B4 slides down the left chamfer onto its lower corner LC. Within the contact tolerance the
+    simulator also saw LC under the peg's bottom edge (an edge that can only reach LC at B4) and held
+    both contacts at their gaps, which turned the peg from 4.1 to 8.2 deg about the corner. Only the
+    closer of the two is a contact; the tilt then stays at its initial 4.09 deg."""
+    spec = peg()
+    a = np.array([[0.99517, 0.0, 0.01582], [0.0, 1e-6, 0.0], [0.01582, 0.0, 0.00483]])  # stiff but laterally
+    r = simulate(spec, a, 0.5, init=np.array([[-0.00585289, 3.08754161, -0.07142707]]), record=1)
+    tilt = np.degrees(np.abs(np.array(r["trajectories"][0])[:, 2]))
+    assert r["outcomes"] == ["success"]
+    assert tilt.max() < 4.1

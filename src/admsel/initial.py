@@ -84,9 +84,9 @@ def start_poses(spec: Spec, init: InitialSet, theta0: np.ndarray, x0: np.ndarray
 def _solid_boundary(spec: Spec):
     """The fixture solid's boundary as segments, with what each is: ``(a, b, edge_or_None)``, and its vertices."""
     from admsel.enumerate import edge_chain, fixture_solid
-    from admsel.spec import enumeration_problem
+    from admsel.spec import Enumeration, enumeration_problem
 
-    enum = spec.enumeration
+    enum = spec.enumeration or Enumeration(lateral=(-1e9, 1e9), cut_off=0.0)  # only the solid is used
     pb = enumeration_problem(spec.part_vertices, spec.part_order, spec.fixture_vertices, spec.fixture_edges,
                              spec.v0, math.degrees(spec.theta_max), enum)
     solid = fixture_solid(pb)
@@ -167,27 +167,32 @@ def covered(spec: Spec, poses: np.ndarray, margin: float = LANDING_MARGIN) -> li
     fc = first_contact(spec, poses)
     _, _, ends = _solid_boundary(spec)
     _, lat = motion_axes(spec)
-    v0 = np.array(spec.v0[:2], float)
+    c, tau = fc["point"], fc["tau"]
+    finite = np.isfinite(tau)
+    off_chain = np.array([k == "v-e" and e is None for k, e in zip(fc["kind"], fc["edge"])])
+    odd_corner = np.array([k == "e-v" and v is None for k, v in zip(fc["kind"], fc["vertex"])])
+    d_end = (np.min(np.stack([np.linalg.norm(c - e, axis=1) for e in ends]), axis=0) if ends
+             else np.full(len(poses), np.inf))
+    p = poses[:, :2] + np.where(finite, tau, 0.0)[:, None] * rot(poses[:, 2], np.array(spec.v0[:2], float))
+    s = np.sum((c - rot(-poses[:, 2], c - p)) * lat, axis=1)  # contact point minus its mated location
+    lo, hi = spec.enumeration.lateral if spec.enumeration is not None else (-np.inf, np.inf)
     out = []
     for i in range(len(poses)):
-        c = fc["point"][i]
-        if not np.isfinite(fc["tau"][i]):
+        if not finite[i]:
             out.append("the part falls past the fixture without touching it")
-        elif fc["kind"][i] == "v-e" and fc["edge"][i] is None:
-            out.append(f"a vertex lands beyond the fixture's edge chain (on its top surface) at ({c[0]:.4f}, {c[1]:.4f})")
-        elif fc["kind"][i] == "e-v" and fc["vertex"][i] is None:
+        elif off_chain[i]:
+            out.append(f"a vertex lands beyond the fixture's edge chain (on its top surface) at "
+                       f"({c[i, 0]:.4f}, {c[i, 1]:.4f})")
+        elif odd_corner[i]:
             out.append("the part lands on a corner of the solid that is not a fixture vertex")
-        elif ends and min(float(np.linalg.norm(c - e)) for e in ends) < margin:
-            d = min(float(np.linalg.norm(c - e)) for e in ends)
-            out.append(f"the first touch ({c[0]:.4f}, {c[1]:.4f}) is {d:.4f} from an end of the fixture's "
-                       f"edge chain (expected at least {margin})")
-        else:
-            p = poses[i, :2] + fc["tau"][i] * rot(poses[i, 2], v0)
-            s = float((c - rot(-poses[i, 2], c - p)) @ lat)  # contact point minus its mated location
-            lo, hi = spec.enumeration.lateral if spec.enumeration is not None else (-np.inf, np.inf)
-            out.append("" if lo - 1e-9 <= s <= hi + 1e-9 else
-                       f"the first touch is {s:.4f} off its mated location laterally, outside "
+        elif d_end[i] < margin:
+            out.append(f"the first touch ({c[i, 0]:.4f}, {c[i, 1]:.4f}) is {d_end[i]:.4f} from an end of the "
+                       f"fixture's edge chain (expected at least {margin})")
+        elif not lo - 1e-9 <= s[i] <= hi + 1e-9:
+            out.append(f"the first touch is {s[i]:.4f} off its mated location laterally, outside "
                        f"enumeration.lateral [{lo}, {hi}]")
+        else:
+            out.append("")
     return out
 
 
@@ -210,21 +215,43 @@ def default_lateral(spec: Spec, theta: tuple[float, float], height_: float,
     """The largest lateral interval around 0 from which every tilt in ``theta`` lands covered.
 
     Offsets on a ``_LAT_STEP`` grid at ``N_THETA`` tilts (:func:`covered`); the interval of
-    offsets around 0 that land covered at every tilt. ``(0, 0)`` if even 0 does not.
+    offsets around 0 that land covered at every tilt. ``(0, 0)`` if even 0 does not. The grid is
+    scanned coarsely (10 steps) first and finely only within a coarse step of the interval's ends,
+    which finds the same interval unless a gap narrower than a coarse step lies inside it.
     """
     _, lat = motion_axes(spec)
     fv = np.array(list(spec.fixture_vertices.values()), float) @ lat
-    xs = np.arange(np.floor(fv.min() / _LAT_STEP), np.ceil(fv.max() / _LAT_STEP) + 1) * _LAT_STEP
-    th, x = np.meshgrid(np.linspace(*theta, N_THETA), xs, indexing="ij")
-    init = InitialSet(theta, (float(xs[0]), float(xs[-1])), height_)
-    why = covered(spec, start_poses(spec, init, th.ravel(), x.ravel()), margin)
-    ok = np.all(np.array([w == "" for w in why]).reshape(th.shape), axis=0)
-    i0 = int(np.argmin(np.abs(xs)))
-    if not ok[i0]:
+    k_lo, k_hi = int(np.floor(fv.min() / _LAT_STEP)), int(np.ceil(fv.max() / _LAT_STEP))
+    ths = np.linspace(*theta, N_THETA)
+
+    def ok_at(ks: np.ndarray) -> np.ndarray:
+        xs = ks * _LAT_STEP
+        th, x = np.meshgrid(ths, xs, indexing="ij")
+        init = InitialSet(theta, (float(xs.min()), float(xs.max())), height_)
+        why = covered(spec, start_poses(spec, init, th.ravel(), x.ravel()), margin)
+        return np.all(np.array([w == "" for w in why]).reshape(th.shape), axis=0)
+
+    def run_from_zero(ks: np.ndarray, ok: np.ndarray) -> tuple[int, int] | None:
+        i0 = int(np.argmin(np.abs(ks)))
+        if not ok[i0]:
+            return None
+        lo = hi = i0
+        while lo > 0 and ok[lo - 1]:
+            lo -= 1
+        while hi < ks.size - 1 and ok[hi + 1]:
+            hi += 1
+        return lo, hi
+
+    coarse = np.arange(k_lo - k_lo % 10, k_hi + 10, 10)
+    r = run_from_zero(coarse, ok_at(coarse))
+    if r is None:
+        r = (0, 0)
+        fine_lo, fine_hi = -10, 10
+    else:
+        fine_lo, fine_hi = int(coarse[r[0]]) - 10, int(coarse[r[1]]) + 10
+    fine = np.arange(fine_lo, fine_hi + 1)
+    ok = ok_at(fine)
+    rr = run_from_zero(fine, ok)
+    if rr is None:
         return (0.0, 0.0)
-    lo = hi = i0
-    while lo > 0 and ok[lo - 1]:
-        lo -= 1
-    while hi < xs.size - 1 and ok[hi + 1]:
-        hi += 1
-    return (round(float(xs[lo]), 9), round(float(xs[hi]), 9))
+    return (round(float(fine[rr[0]] * _LAT_STEP), 9), round(float(fine[rr[1]] * _LAT_STEP), 9))

@@ -630,7 +630,9 @@ def check_insertion(spec_c: Spec, meas: Measure, a: np.ndarray, mu_m: float, n_t
     """Sample every certified state's box and friction box under the rigid model (all contact modes).
 
     One-point states: the only consistent mode may be the state's sliding direction (``slide+``;
-    ``free`` where the contact carries no force). Two-point states (mu1, mu2 independent): both
+    ``free`` where the contact carries no force). Two-point states, at ``n_theta * n_delta``
+    configurations along the state (both contacts held; the rows certify the wider box in (theta,
+    delta1, delta2), the no-jam pieces the curve itself) and (mu1, mu2) independent: both
     contacts sliding the spec's way, or one contact separating (the part leaves for a one-point
     state); a jam, a sticking contact or any other sliding combination fails. Every consistent
     motion must have ``dV/dt < 0`` and ``dh/dt <= -descent |v0|``.
@@ -651,12 +653,14 @@ def check_insertion(spec_c: Spec, meas: Measure, a: np.ndarray, mu_m: float, n_t
             grid = (th, de, mu)
         else:
             c1, c2 = (spec_c.contact(st, c) for c in st.contacts)
-            kinds = [c.kind for c in st.contacts]
-            axes = [np.linspace(*st.theta, n_theta if "v-e" in kinds else 1)]
-            axes += [np.linspace(*c.delta, n_delta if c.kind == "e-v" else 1) for c in st.contacts]
-            th, g1, g2, m1, m2 = np.meshgrid(*axes, mus, mus, indexing="ij")
-            if "v-e" not in kinds:
-                th = np.full_like(th, 0.5 * (st.theta[0] + st.theta[1]))
+            # the state's configurations: both contacts held, so theta fixes both deltas
+            ths = np.linspace(*st.theta, n_theta * n_delta)
+            poses = [two_point_pose(c1, c2, float(t)) for t in ths]
+            keep = [i for i, p in enumerate(poses) if p is not None]
+            d = np.array([[poses[i][1], poses[i][2]] for i in keep]).reshape(-1, 2)
+            th, m1, m2 = np.meshgrid(ths[keep], mus, mus, indexing="ij")
+            g1 = np.broadcast_to(d[:, 0, None, None], th.shape)
+            g2 = np.broadcast_to(d[:, 1, None, None], th.shape)
             wn1, wt1, _ = wrenches(c1, th, g1)
             wn2, wt2, _ = wrenches(c2, th, g2)
             modes = two_point_modes(a, v0, wn1, wt1, wn2, wt2, m1, m2)
@@ -668,7 +672,7 @@ def check_insertion(spec_c: Spec, meas: Measure, a: np.ndarray, mu_m: float, n_t
                              float(np.max(wh)) if np.isfinite(wh).any() else float("nan"))
         if bad.any():
             k = np.unravel_index(np.argmax(bad), th.shape)
-            n_d = len(grid) - 2 if len(grid) == 5 else 1
+            n_d = 2 if len(grid) == 5 else 1
             res.first_violation = {"theta_deg": float(np.degrees(grid[0][k])),
                                    "delta": [float(g[k]) for g in grid[1:1 + n_d]],
                                    "mu": [float(g[k]) for g in grid[1 + n_d:]],

@@ -25,6 +25,7 @@ import numpy as np
 
 from admsel.exact import one_point_modes, two_point_modes
 from admsel.geometry import rot, rot_t
+from admsel.initial import InitialSet, start_poses
 from admsel.mechanics import unit_wrench
 from admsel.spec import Spec
 
@@ -98,6 +99,7 @@ class _Scene:
     cmask: np.ndarray
     cnb: np.ndarray
     conflicts: np.ndarray  # (n, 2) candidate indices that cannot both be contacts (:func:`_conflicts`)
+    feature: np.ndarray  # (n_candidates,) the fixture feature of each candidate: edge e, or E + corner c
 
 
 def _scene(spec: Spec) -> _Scene:
@@ -118,7 +120,11 @@ def _scene(spec: Spec) -> _Scene:
             cstart[i, k], cmask[i, k] = np.array_equal(p0[j], c), True
     c = np.array([x[0] for x in corners], float).reshape(nc, 2)
     conflicts = _conflicts(len(body), len(p0), [adj for _, adj, _ in corners])
-    return _Scene(body, body.copy(), re, m, plen, p0, e, n, flen, lo, hi, c, cn, ce, cstart, cmask, cnb, conflicts)
+    nv, ne = len(body), len(p0)
+    feature = np.concatenate([np.repeat(np.arange(ne), nv), np.tile(ne + np.arange(nc), nv),
+                              np.tile(ne + np.arange(nc), nv)])
+    return _Scene(body, body.copy(), re, m, plen, p0, e, n, flen, lo, hi, c, cn, ce, cstart, cmask, cnb, conflicts,
+                  feature)
 
 
 def _conflicts(n_vertices: int, n_edges: int, corner_edges: list[list[int]]) -> np.ndarray:
@@ -157,7 +163,8 @@ def _vertex_vertex_axis(gaps, valid):
 
 
 def _dot(x, y):
-    return np.sum(x * y, axis=-1)
+    """``sum(x * y, axis=-1)`` of 2-vectors, as two products and a sum (the same bits, without a reduction)."""
+    return x[..., 0] * y[..., 0] + x[..., 1] * y[..., 1]
 
 
 def _contacts(sc: _Scene, pose):
@@ -166,72 +173,103 @@ def _contacts(sc: _Scene, pose):
     Three kinds, in this order: a part vertex on a fixture edge's interior ({v-e}; E x V), a fixture
     corner on a part edge's interior ({e-v}; V x C), and a part vertex at a fixture corner (V x C;
     the limiting case of both), whose normal is the separating axis of :func:`_vertex_vertex_axis`.
-    Inactive candidates have gap ``inf``. ``push`` is the force direction on the part (world).
+    Inactive candidates have gap ``inf`` and zero ``wn, wt, push``. ``push`` is the force direction
+    on the part (world). The gaps of every candidate are computed for all trials; the axis test of
+    a vertex at a corner only where the vertex is within reach of the corner, and the wrenches only
+    for the active candidates (a few per trial among dozens).
     """
     p, th = pose[:, :2], pose[:, 2]
-    T, V, C = len(th), len(sc.body), len(sc.c)
+    T, V, C, E = len(th), len(sc.body), len(sc.c), len(sc.p0)
     t1 = th[:, None]
+    cth, sth = np.cos(th), np.sin(th)
     world = p[:, None, :] + rot(t1, sc.body[None])  # (T, V, 2)
     # part vertex on fixture edge: (T, E, V)
     rel = world[:, None] - sc.p0[None, :, None]
-    s = _dot(rel, sc.e[None, :, None])
+    s_ve = _dot(rel, sc.e[None, :, None])
     g = _dot(rel, sc.n[None, :, None])
-    ok = (s > -sc.lo[None, :, None]) & (s < (sc.flen + sc.hi)[None, :, None]) & (g <= _GAP) & (g >= -_PEN)
-    nb = rot_t(t1, sc.n[None])[:, :, None]  # (T, E, 1, 2)
-    tb = rot_t(t1, sc.e[None])[:, :, None]
-    r = sc.body[None, None]
-    ve = (np.where(ok, g, np.inf), unit_wrench(r, nb), unit_wrench(r, tb),
-          np.broadcast_to(sc.n[None, :, None], g.shape + (2,)))
+    ok = (s_ve > -sc.lo[None, :, None]) & (s_ve < (sc.flen + sc.hi)[None, :, None]) & (g <= _GAP) & (g >= -_PEN)
+    g_ve = np.where(ok, g, np.inf)
     # fixture corner on part edge: (T, V, C)
     vb = rot_t(t1, sc.c[None] - p[:, None])  # corners in the body frame, (T, C, 2)
     rel = vb[:, None] - sc.q0[None, :, None]
     sev = _dot(rel, sc.re[None, :, None])
     g = -_dot(rel, sc.m[None, :, None])  # distance of the corner outside the edge
     ok = (sev > _GAP) & (sev < sc.plen[None, :, None] - _GAP) & (g <= _GAP) & (g >= -_PEN)
-    r = sc.q0[None, :, None] + sev[..., None] * sc.re[None, :, None]
-    mb = np.broadcast_to(sc.m[None, :, None], r.shape)
-    ev = (np.where(ok, g, np.inf), unit_wrench(r, mb), unit_wrench(r, np.broadcast_to(sc.re[None, :, None], r.shape)),
-          np.broadcast_to(rot(t1, sc.m[None])[:, :, None], r.shape))
-    # part vertex at fixture corner: (T, V, C), four candidate axes each
+    g_ev = np.where(ok, g, np.inf)
+    # part vertex at fixture corner: (T, V, C), four candidate axes each, where within reach
     d = world[:, :, None] - sc.c[None, None]  # (T, V, C, 2)
-    near = np.linalg.norm(d, axis=-1) <= _GAP + _PEN
-    dk = d[..., None, :]  # (T, V, C, 1, 2) against the corner's two edges
-    gf = _dot(dk, sc.cn[None, None])  # (T, V, C, 2)
-    nbr = [np.roll(world, 1, axis=1), np.roll(world, -1, axis=1)]  # the vertex's neighbours
-    vf = sc.cmask[None, None] & np.all([_dot((q - world)[:, :, None, None], sc.cn[None, None]) >= -1e-12
-                                        for q in nbr], axis=0)
-    along = _dot(dk, sc.ce[None, None])
-    beyond = np.where(sc.cstart[None, None], along <= _GAP, along >= -_GAP) | ~sc.cmask[None, None]
-    near &= np.all(beyond, axis=-1)
-    mw = rot(t1, sc.m[None])  # (T, V, 2) inward normals of the part edges, world
-    o = -np.stack([np.roll(mw, 1, axis=1), mw], axis=2)[:, :, None]  # (T, V, 1, 2 edges, 2) outward
-    gp = -_dot(dk, o)  # (T, V, C, 2)
-    vp = np.all(np.where(sc.cmask[None, None, :, None], _dot((sc.cnb - sc.c[:, None])[None, None, :, None],
-                                                               o[..., None, :]) >= -1e-12, True), axis=-1)
+    near = np.sqrt(_dot(d, d)) <= _GAP + _PEN
     near &= (np.roll(sev, 1, axis=1) >= (np.roll(sc.plen, 1) - _GAP)[None, :, None]) & (sev <= _GAP)
-    gap, k = _vertex_vertex_axis(np.concatenate([gf, gp], -1), np.concatenate([vf, vp], -1))
-    normals = np.concatenate([np.broadcast_to(sc.cn[None, None], o.shape[:2] + sc.cn.shape),
-                              np.broadcast_to(-o, d.shape[:3] + (2, 2))], axis=3)  # force directions
-    re_w = rot(t1, sc.re[None])
-    tangents = np.concatenate([np.broadcast_to(sc.ce[None, None], d.shape[:3] + (2, 2)),
-                               np.broadcast_to(np.stack([np.roll(re_w, 1, axis=1), re_w], axis=2)[:, :, None],
-                                               d.shape[:3] + (2, 2))], axis=3)
-    fw = np.take_along_axis(normals, k[..., None, None], axis=3)[..., 0, :]
-    tw = np.take_along_axis(tangents, k[..., None, None], axis=3)[..., 0, :]
-    ok = near & (gap <= _GAP) & (gap >= -_PEN)
-    r = np.broadcast_to(sc.body[None, :, None], fw.shape)
-    vv = (np.where(ok, gap, np.inf), unit_wrench(r, rot_t(t1[..., None], fw)),
-          unit_wrench(r, rot_t(t1[..., None], tw)), fw)
-    out = [np.concatenate([x[i].reshape(T, -1, *x[i].shape[3:]) for x in (ve, ev, vv)], axis=1) for i in range(4)]
-    gap = out[0]
+    g_vv = np.full((T, V, C), np.inf)
+    vv_t, vv_v, vv_c = np.nonzero(near)
+    vv_fw = np.zeros((vv_t.size, 2))
+    vv_tw = np.zeros((vv_t.size, 2))
+    if vv_t.size:
+        dk = d[vv_t, vv_v, vv_c][:, None, :]  # (n, 1, 2) against the corner's two edges
+        cn, ce, cmask = sc.cn[vv_c], sc.ce[vv_c], sc.cmask[vv_c]  # (n, 2, 2), (n, 2, 2), (n, 2)
+        gf = _dot(dk, cn)  # (n, 2)
+        wv = world[vv_t, vv_v]
+        nbr = [world[vv_t, (vv_v - 1) % V], world[vv_t, (vv_v + 1) % V]]  # the vertex's neighbours
+        vf = cmask & np.all([_dot((q - wv)[:, None], cn) >= -1e-12 for q in nbr], axis=0)
+        along = _dot(dk, ce)
+        beyond = np.where(sc.cstart[vv_c], along <= _GAP, along >= -_GAP) | ~cmask
+        inside = np.all(beyond, axis=-1)
+        ct, st_ = cth[vv_t][:, None], sth[vv_t][:, None]
+
+        def world_dir(x):  # body directions of the part to world, per near triple
+            return np.stack([ct * x[..., 0] - st_ * x[..., 1], st_ * x[..., 0] + ct * x[..., 1]], axis=-1)
+
+        m_edges = np.stack([sc.m[(vv_v - 1) % V], sc.m[vv_v]], axis=1)  # (n, 2 edges, 2)
+        o = -world_dir(m_edges)  # outward normals of the vertex's two edges, world
+        gp = -_dot(dk, o)  # (n, 2)
+        cnb = sc.cnb[vv_c] - sc.c[vv_c][:, None]  # (n, 2 nbrs, 2)
+        vp = np.all(np.where(cmask[:, None, :], _dot(cnb[:, None, :, :], o[:, :, None, :]) >= -1e-12, True), axis=-1)
+        gap, k = _vertex_vertex_axis(np.concatenate([gf, gp], -1), np.concatenate([vf, vp], -1))
+        normals = np.concatenate([cn, -o], axis=1)  # force directions, (n, 4, 2)
+        tangents = np.concatenate([ce, world_dir(np.stack([sc.re[(vv_v - 1) % V], sc.re[vv_v]], axis=1))], axis=1)
+        rows = np.arange(vv_t.size)
+        vv_fw, vv_tw = normals[rows, k], tangents[rows, k]
+        ok = inside & (gap <= _GAP) & (gap >= -_PEN)
+        g_vv[vv_t, vv_v, vv_c] = np.where(ok, gap, np.inf)
+    gap = np.concatenate([g_ve.reshape(T, -1), g_ev.reshape(T, -1), g_vv.reshape(T, -1)], axis=1)
     if sc.conflicts.size:  # all pairs judged on the gaps found, then the losers dropped together
         gi, gj = gap[:, sc.conflicts[:, 0]], gap[:, sc.conflicts[:, 1]]
         both = np.isfinite(gi) & np.isfinite(gj)
-        drop = np.zeros(gap.shape, bool)
-        np.logical_or.at(drop, (slice(None), sc.conflicts[:, 0]), both & (gi > gj))
-        np.logical_or.at(drop, (slice(None), sc.conflicts[:, 1]), both & (gi <= gj))
-        out[0] = np.where(drop, np.inf, gap)
-    return tuple(out)
+        if both.any():
+            drop = np.zeros(gap.shape, bool)
+            np.logical_or.at(drop, (slice(None), sc.conflicts[:, 0]), both & (gi > gj))
+            np.logical_or.at(drop, (slice(None), sc.conflicts[:, 1]), both & (gi <= gj))
+            gap = np.where(drop, np.inf, gap)
+    # wrenches of the active candidates only
+    n_all = gap.shape[1]
+    wn, wt, push = np.zeros((T, n_all, 3)), np.zeros((T, n_all, 3)), np.zeros((T, n_all, 2))
+    at, ak = np.nonzero(np.isfinite(gap))
+
+    def to_body(rows, x):  # world directions to the body frame of trials ``rows`` (as geometry.rot_t)
+        c, s_ = cth[rows], sth[rows]
+        return np.stack([c * x[:, 0] + s_ * x[:, 1], -s_ * x[:, 0] + c * x[:, 1]], axis=-1)
+
+    def to_world(rows, x):  # body directions to the world (as geometry.rot)
+        c, s_ = cth[rows], sth[rows]
+        return np.stack([c * x[:, 0] - s_ * x[:, 1], s_ * x[:, 0] + c * x[:, 1]], axis=-1)
+
+    r, fn, ft, pw = (np.zeros((at.size, 2)) for _ in range(4))
+    sel = ak < E * V  # vertex iv on fixture edge ie
+    ie, iv = np.divmod(ak[sel], V)
+    r[sel], fn[sel], ft[sel], pw[sel] = sc.body[iv], to_body(at[sel], sc.n[ie]), to_body(at[sel], sc.e[ie]), sc.n[ie]
+    sel = (ak >= E * V) & (ak < E * V + V * C)  # fixture corner c on part edge j
+    j, c = np.divmod(ak[sel] - E * V, C)
+    r[sel] = sc.q0[j] + sev[at[sel], j, c][:, None] * sc.re[j]
+    fn[sel], ft[sel], pw[sel] = sc.m[j], sc.re[j], to_world(at[sel], sc.m[j])
+    sel = ak >= E * V + V * C  # vertex vi at fixture corner c
+    if sel.any():
+        vi, c = np.divmod(ak[sel] - E * V - V * C, C)
+        lookup = {key: i for i, key in enumerate(zip(vv_t.tolist(), vv_v.tolist(), vv_c.tolist()))}
+        k = np.array([lookup[key] for key in zip(at[sel].tolist(), vi.tolist(), c.tolist())], int)
+        r[sel], fn[sel], ft[sel], pw[sel] = (sc.body[vi], to_body(at[sel], vv_fw[k]), to_body(at[sel], vv_tw[k]),
+                                             vv_fw[k])
+    wn[at, ak], wt[at, ak], push[at, ak] = unit_wrench(r, fn), unit_wrench(r, ft), pw
+    return gap, wn, wt, push
 
 
 def _pick(modes, prefer):
@@ -249,30 +287,45 @@ def _pick(modes, prefer):
     return chosen, v
 
 
-def simulate(spec: Spec, a: np.ndarray, mu: float, trials: int = 100, seed: int = 0, depth_cut: float = 0.3,
-             step: float = 0.004, max_steps: int = 4000, record: int = 3, init: np.ndarray | None = None) -> dict:
+def simulate(spec: Spec, a: np.ndarray, mu: float, trials: int = 100, seed: int = 0, depth_cut: float | None = None,
+             step: float = 0.004, max_steps: int = 4000, record: int = 3, init: np.ndarray | None = None,
+             initial: InitialSet | None = None, mu_spread: bool = False,
+             feature_mu: np.ndarray | None = None) -> dict:
     """Run ``trials`` insertions at friction ``mu``; returns outcome counts and a few trajectories.
 
-    ``init`` (trials x 3: x, y, theta) replaces the random initial poses (used to replay a trial).
+    The initial poses are drawn from ``initial`` (default: the spec's initial set,
+    :func:`admsel.insertion.initial_set`): tilt and lateral offset uniform in their ranges, the
+    lowest point ``height`` above the fixture. ``init`` (trials x 3: x, y, theta) replaces them (used
+    to replay a trial). ``mu_spread``: every fixture edge and corner has its own friction
+    coefficient in each trial, uniform in ``[0, mu]`` (drawn from a second stream of the seed, so
+    the poses are the same). A trial succeeds when the part's lowest point is ``depth_cut``
+    (default: the spec's ``enumeration.cut_off``, else 0.3) above the fixture's lowest point.
     The worst failure (the failed trial that tilted most) is replayed and its trajectory returned.
+    ``feature_mu`` (trials x features): the frictions of each trial's fixture edges then corners
+    (used to replay a trial of a ``mu_spread`` run).
     """
+    from admsel.insertion import initial_set
+
     rng = np.random.default_rng(seed)
     sc = _scene(spec)
+    if depth_cut is None:
+        depth_cut = spec.enumeration.cut_off if spec.enumeration is not None else 0.3
     body = np.array([spec.part_vertices[k] for k in spec.part_order])
     fv = np.array(list(spec.fixture_vertices.values()))
-    top = float(fv[:, 1].max())
-    opening = float(fv[np.isclose(fv[:, 1], top), 0].max())
     bottom = float(fv[:, 1].min())
-    theta0 = rng.uniform(-spec.theta_max, spec.theta_max, trials)
-    # lateral misalignment: every vertex of the tilted part within the top opening, so that the
-    # part meets the fixture in the spec's states (on a chamfer, not on the top surface)
-    extent = np.max(np.abs(rot(theta0[:, None], body[None])[..., 0]), axis=1)
-    lateral = np.maximum(opening - extent - 0.01, 0.0)
-    x0 = rng.uniform(-1.0, 1.0, trials) * lateral
-    low0 = np.min(rot(theta0[:, None], body[None])[..., 1], axis=1)
-    pose = np.stack([x0, top + 0.02 - low0, theta0], axis=1) if init is None else np.array(init, float)
+    if init is None:
+        initial = initial or initial_set(spec)
+        theta0 = rng.uniform(*initial.theta, trials)
+        x0 = rng.uniform(*initial.lateral, trials)
+        pose = start_poses(spec, initial, theta0, x0)
+    else:
+        pose = np.array(init, float)
     trials = pose.shape[0]
     pose0 = pose.copy()
+    n_feat = len(sc.p0) + len(sc.c)
+    if feature_mu is None:
+        feature_mu = (np.random.default_rng([seed, 1]).uniform(0.0, mu, (trials, n_feat)) if mu_spread
+                      else np.full((trials, n_feat), float(mu)))
     v0 = np.array(spec.v0)
     outcome = np.full(trials, "", dtype=object)
     best_y = pose[:, 1].copy()
@@ -317,15 +370,15 @@ def simulate(spec: Spec, a: np.ndarray, mu: float, trials: int = 100, seed: int 
         idx1 = np.flatnonzero(n_act == 1)
         if idx1.size:
             k = order[idx1, 0]
-            modes = one_point_modes(a, v0, wn[idx1, k], wt[idx1, k], np.full(idx1.size, mu))
+            modes = one_point_modes(a, v0, wn[idx1, k], wt[idx1, k], feature_mu[live[idx1], sc.feature[k]])
             ch, vv = _pick(modes, pref1)
             v[idx1] = vv
             nosol[idx1] = ch < 0
         idx2 = np.flatnonzero(n_act >= 2)
         if idx2.size:
             k1, k2 = order[idx2, 0], order[idx2, 1]
-            m_all = np.full(idx2.size, mu)
-            modes = two_point_modes(a, v0, wn[idx2, k1], wt[idx2, k1], wn[idx2, k2], wt[idx2, k2], m_all, m_all)
+            m1, m2 = feature_mu[live[idx2], sc.feature[k1]], feature_mu[live[idx2], sc.feature[k2]]
+            modes = two_point_modes(a, v0, wn[idx2, k1], wt[idx2, k1], wn[idx2, k2], wt[idx2, k2], m1, m2)
             ch, vv = _pick(modes, pref2)
             jam_ok = modes[-1][1]
             v[idx2] = vv
@@ -352,24 +405,29 @@ def simulate(spec: Spec, a: np.ndarray, mu: float, trials: int = 100, seed: int 
     counts = {o: int(np.sum(outcome == o)) for o in OUTCOMES}
     left = max_tilt > spec.theta_max + 1e-9
     fail = np.flatnonzero(outcome != "success")
-    return {"trials": trials, "seed": seed, "mu": mu, "success_rate": counts["success"] / trials,
-            "failures": {k: v for k, v in counts.items() if k != "success" and v},
-            "error_grew": int(np.sum(err_grew)),
-            "left_theta_box": int(np.sum(left)),
-            "failures_after_leaving_theta_box": int(np.sum(left & (outcome != "success"))),
-            "max_tilt_deg": float(np.degrees(max_tilt.max())),
-            "trials_with_more_than_two_contacts": int(np.sum(crowded > 0)),
-            "outcomes": outcome.tolist(),
-            "worst": _worst(spec, a, mu, pose0, fail, max_tilt, outcome, depth_cut, step, max_steps, init),
-            "trajectories": traj}
+    out = {"trials": trials, "seed": seed, "mu": mu, "mu_spread": bool(mu_spread),
+           "success_rate": counts["success"] / trials,
+           "failures": {k: v for k, v in counts.items() if k != "success" and v},
+           "error_grew": int(np.sum(err_grew)),
+           "left_theta_box": int(np.sum(left)),
+           "failures_after_leaving_theta_box": int(np.sum(left & (outcome != "success"))),
+           "max_tilt_deg": float(np.degrees(max_tilt.max())),
+           "trials_with_more_than_two_contacts": int(np.sum(crowded > 0)),
+           "outcomes": outcome.tolist(),
+           "worst": _worst(spec, a, mu, pose0, fail, max_tilt, outcome, depth_cut, step, max_steps, init,
+                           feature_mu),
+           "trajectories": traj}
+    if init is None:
+        out["initial_set"] = initial.as_dict()
+    return out
 
 
-def _worst(spec, a, mu, pose0, fail, max_tilt, outcome, depth_cut, step, max_steps, init):
+def _worst(spec, a, mu, pose0, fail, max_tilt, outcome, depth_cut, step, max_steps, init, feature_mu):
     """Replay the failed trial with the largest tilt and return its trajectory."""
     if not fail.size or init is not None:
         return None
     k = int(fail[np.argmax(max_tilt[fail])])
     rep = simulate(spec, a, mu, depth_cut=depth_cut, step=step, max_steps=max_steps, record=1,
-                   init=pose0[k:k + 1])
+                   init=pose0[k:k + 1], feature_mu=feature_mu[k:k + 1])
     return {"trial": k, "outcome": str(outcome[k]), "max_tilt_deg": float(np.degrees(max_tilt[k])),
             "initial_pose": pose0[k].tolist(), "trajectory": rep["trajectories"][0]}
