@@ -97,6 +97,12 @@ def build_parser() -> argparse.ArgumentParser:
                    help="grid points per theta, delta and mu axis (default 41,41,11)")
     v.add_argument("--largest-mu", action="store_true",
                    help="also find by bisection the largest mu error-reducing on the grid (both models)")
+    v.add_argument("--guarantee", choices=("instant", "insertion"), default=None,
+                   help="what to check: instant (error reduction over the spec's states, --model) or insertion "
+                   "(the whole-insertion conditions over the certified set, rigid model); default: the report's "
+                   "guarantee, instant for a spec")
+    v.add_argument("--tilt-max", type=float, default=None, metavar="DEG",
+                   help="insertion: Theta of the certified set (default: the report's, else the spec's)")
     _add_output(v, "results/<name>.verify.json")
 
     b = sub.add_parser("bound", help="the largest mu any admittance can guarantee on a grid (exact conditions)",
@@ -158,6 +164,9 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("--A", dest="a_file", required=True, metavar="FILE|REPORT",
                    help="admittance: a solve report, or JSON/YAML 3x3 list or mapping with 'A'")
     m.add_argument("--mu", type=float, required=True, metavar="MU", help="friction coefficient at every contact")
+    m.add_argument("--mu-spread", action="store_true",
+                   help="unequal frictions: every fixture edge and corner gets its own coefficient in each trial, "
+                   "uniform in [0, MU]")
     m.add_argument("--trials", type=_positive, default=100, metavar="N", help="number of trials (default 100)")
     m.add_argument("--seed", type=int, default=0, metavar="S", help="seed of the initial poses (default 0)")
     m.add_argument("-o", "--output", metavar="PATH", help="report path (default results/<name>.simulate.json)")
@@ -229,7 +238,7 @@ def _solve(args) -> int:
 def _verify(args) -> int:
     from admsel.report import to_json, write_atomic
     from admsel.spec import SpecError
-    from admsel.verify import load_target, parse_grid, run_verify, summary
+    from admsel.verify import load_target, parse_grid, run_verify, run_verify_insertion, summary, summary_insertion
 
     try:
         grid = parse_grid(args.grid)
@@ -239,7 +248,29 @@ def _verify(args) -> int:
     except (SpecError, ValueError) as err:
         print(f"admsel: {err}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    guarantee, tilt = args.guarantee, args.tilt_max
+    if args.target.endswith(".json"):
+        import json
+
+        meta = json.loads(Path(args.target).read_text())
+        guarantee = guarantee or meta.get("guarantee", "instant")
+        if tilt is None and guarantee == "insertion" and isinstance(meta.get("insertion"), dict):
+            tilt = meta["insertion"].get("tilt_max_deg")
+    guarantee = guarantee or "instant"
     out = Path(args.output) if args.output else Path("results") / f"{spec.name}.verify.json"
+    if guarantee == "insertion":
+        if tilt is not None and not 0 < tilt < 90:
+            print(f"admsel verify: error: --tilt-max {tilt}: expected degrees in (0, 90)", file=sys.stderr)
+            return EXIT_BAD_INPUT
+        try:
+            rep = run_verify_insertion(spec, a, mu, grid, tilt, args.largest_mu)
+        except SpecError as err:
+            print(f"admsel: {err}", file=sys.stderr)
+            return EXIT_BAD_INPUT
+        write_atomic(out, to_json(rep))
+        if not args.quiet:
+            print(summary_insertion(rep, str(out)))
+        return EXIT_OK if rep["passed"] else EXIT_NOT_OPTIMAL
     rep = run_verify(spec, a, mu, args.model, grid, args.largest_mu)
     write_atomic(out, to_json(rep))
     if not args.quiet:
@@ -400,6 +431,7 @@ def _enumerate(args) -> int:
 
 
 def _simulate(args) -> int:
+    from admsel.insertion import initial_set, report_initial_set
     from admsel.report import to_json, write_atomic
     from admsel.simulate import simulate
     from admsel.spec import SpecError, load_spec
@@ -410,6 +442,9 @@ def _simulate(args) -> int:
             raise ValueError(f"--mu {args.mu}: expected a number in [0, 1e6)")
         spec = load_spec(args.spec)
         a = load_matrix(args.a_file)
+        initial = report_initial_set(args.a_file)
+        if initial is None:
+            initial = initial_set(spec)
     except (SpecError, ValueError) as err:
         print(f"admsel: {err}", file=sys.stderr)
         return EXIT_BAD_INPUT
@@ -422,7 +457,7 @@ def _simulate(args) -> int:
         except PlotUnavailable as err:
             print(f"admsel: --plot: {err}", file=sys.stderr)
             return EXIT_BAD_INPUT
-    rep = simulate(spec, a, args.mu, trials=args.trials, seed=args.seed)
+    rep = simulate(spec, a, args.mu, trials=args.trials, seed=args.seed, initial=initial, mu_spread=args.mu_spread)
     rep = {"schema": "admsel.simulate/1", "name": spec.name, "spec_file": spec.file, "spec_sha256": spec.sha256,
            "A": a.tolist(), **rep}
     write_atomic(out, to_json(rep))
@@ -432,7 +467,11 @@ def _simulate(args) -> int:
         plot_simulation(spec, rep, args.plot)
     if not args.quiet:
         fails = ", ".join(f"{k} {v}" for k, v in rep["failures"].items()) or "none"
-        print(f"admsel simulate  {spec.name}  mu = {args.mu:g}  {args.trials} trials (seed {args.seed})")
+        ini = rep["initial_set"]
+        print(f"admsel simulate  {spec.name}  mu = {args.mu:g}{' (spread: each feature uniform in [0, mu])' if args.mu_spread else ''}"
+              f"  {args.trials} trials (seed {args.seed})")
+        print(f"initial    tilt [{ini['theta_deg'][0]:.4g}, {ini['theta_deg'][1]:.4g}] deg, lateral "
+              f"[{ini['lateral'][0]:.4g}, {ini['lateral'][1]:.4g}], {ini['height']:.4g} above the fixture")
         print(f"success    {rep['success_rate']:.3f}; failures: {fails}")
         print(f"tilt       {rep['left_theta_box']} trial(s) tilted beyond theta_M "
               f"(max {rep['max_tilt_deg']:.1f} deg); {rep['failures_after_leaving_theta_box']} of the failures "

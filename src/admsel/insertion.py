@@ -99,6 +99,35 @@ def initial_set(spec: Spec) -> InitialSet:
     return InitialSet(th, lat, h)
 
 
+def report_initial_set(path: str) -> InitialSet | None:
+    """The ``initial_set`` of a solve report (JSON), or ``None`` (a plain matrix file, or no such key).
+
+    Raises:
+        SpecError: the key is there but malformed.
+    """
+    import json
+    from pathlib import Path
+
+    if not str(path).endswith(".json"):
+        return None
+    try:
+        doc = json.loads(Path(path).read_text())
+    except (OSError, ValueError):
+        return None
+    ini = doc.get("initial_set") if isinstance(doc, dict) else None
+    if ini is None:
+        return None
+    try:
+        th = tuple(math.radians(float(t)) for t in ini["theta_deg"])
+        lat = tuple(float(x) for x in ini["lateral"])
+        h = float(ini["height"])
+        assert len(th) == 2 and len(lat) == 2 and th[0] <= th[1] and lat[0] <= lat[1] and h > 0
+    except (KeyError, TypeError, ValueError, AssertionError):
+        raise SpecError(str(path), "initial_set", "is malformed",
+                        "theta_deg [lo, hi], lateral [lo, hi] and height > 0") from None
+    return InitialSet(th, lat, h)
+
+
 def tilt_max(spec: Spec, init: InitialSet) -> float:
     """Theta in radians: ``insertion.tilt_max_deg``, or DEFAULT_TILT_MARGIN_DEG above the initial tilts."""
     if spec.insertion.tilt_max_deg is not None:
@@ -233,6 +262,55 @@ def _two_point_funnel(spec_c: Spec, st: StateSpec, meas: Measure, lo: float, hi:
         a, b = (mid, b) if slack(mid) >= 0 else (a, mid)
     pad = 1e-9 + _H_PAD * meas.k
     return (lo, min(hi, b + pad)) if lo >= 0 else (max(lo, b - pad), hi)
+
+
+@dataclass(frozen=True)
+class Certified:
+    """Everything the insertion guarantee certifies over: initial set, enumerated and funnel-cut states, measure."""
+
+    initial: InitialSet
+    enumerated: Spec  # the states enumerated up to Theta
+    measure: Measure
+    spec: Spec  # the states cut to the funnel: what the rows certify
+
+    def as_dict(self) -> dict:
+        """``initial_set``, ``certified_set`` and ``measure`` of a report."""
+        return {"initial_set": {**self.initial.as_dict(),
+                                "landing_checked": "first touch of the free fall on a 41 x 41 grid of the set, "
+                                "corners included: every one on a state"},
+                "certified_set": certified_set_dict(self.spec, self.enumerated),
+                "measure": self.measure.as_dict()}
+
+
+def prepare(spec: Spec, tilt_max_deg: float | None = None) -> Certified:
+    """The certified set of a spec: initial set (landing checked), states up to Theta, measure, funnel.
+
+    ``tilt_max_deg`` overrides ``insertion.tilt_max_deg`` (and its default).
+
+    Raises:
+        SpecError: no ``enumeration`` block; an initial set whose free fall lands outside every
+            state; an initial tilt beyond Theta; v0 with a rotation.
+    """
+    from admsel.initial import landing_problems
+
+    if spec.enumeration is None:
+        raise SpecError(spec.file, "enumeration", "is missing",
+                        "lateral and cut_off, which --guarantee insertion needs to enumerate the states "
+                        "up to the certified tilt")
+    init = initial_set(spec)
+    landing = landing_problems(spec, init)
+    if landing:
+        raise SpecError(spec.file, "initial", f"{landing[0]} ({len(landing)} of the checked start poses)",
+                        "an initial set whose free fall first touches a listed fixture edge inside "
+                        "enumeration.lateral, away from the ends of the edge chain")
+    big = math.radians(tilt_max_deg) if tilt_max_deg is not None else tilt_max(spec, init)
+    spec_e = certified_spec(spec, math.degrees(big))
+    try:
+        meas = measure_for(spec_e, init, spec.insertion.descent)
+    except ValueError as err:
+        raise SpecError(spec.file, "insertion.tilt_max_deg", str(err),
+                        "a certified tilt at least the largest initial tilt") from None
+    return Certified(init, spec_e, meas, funnel_spec(spec_e, meas))
 
 
 # --------------------------------------------------------------------------------------------

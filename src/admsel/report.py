@@ -271,34 +271,14 @@ def run_insertion_solve(spec: Spec, *, n_starts: int = 8, seed: int = 0, ipopt_o
         SpecError: no ``enumeration`` block, an initial set that lands outside every state, or an
             initial tilt beyond Theta.
     """
-    from admsel.initial import landing_problems
-    from admsel.insertion import (certified_set_dict, certified_spec, check_insertion, funnel_spec,
-                                  initial_set, insertion_rows, measure_for, tilt_max)
+    from admsel.insertion import check_insertion, insertion_rows, prepare
 
     if spec.options.objective != "mu":
         raise SpecError(spec.file, "options.objective", f"is {spec.options.objective!r}",
                         "'mu' with --guarantee insertion (the margin objective is the frictionless instant case)")
     t0 = time.perf_counter()
-    if spec.enumeration is None:
-        raise SpecError(spec.file, "enumeration", "is missing",
-                        "lateral and cut_off, which --guarantee insertion needs to enumerate the states "
-                        "up to the certified tilt")
-    init = initial_set(spec)
-    landing = landing_problems(spec, init)
-    if landing:
-        raise SpecError(spec.file, "initial", f"{landing[0]} ({len(landing)} of the checked start poses)",
-                        "an initial set whose free fall first touches a listed fixture edge inside "
-                        "enumeration.lateral, away from the ends of the edge chain")
-    big = tilt_max(spec, init)
-    try:
-        spec_e = certified_spec(spec, np.degrees(big))
-        meas = measure_for(spec_e, init, spec.insertion.descent)
-    except ValueError as err:
-        if isinstance(err, SpecError):
-            raise
-        raise SpecError(spec.file, "insertion.tilt_max_deg", str(err), "a certified tilt at least the "
-                        "largest initial tilt") from None
-    spec_c = funnel_spec(spec_e, meas)
+    cert = prepare(spec)
+    spec_c, meas = cert.spec, cert.measure
     blocks, checks, pieces = insertion_rows(spec_c, meas)
     nlp = build_nlp(spec_c, blocks, [(p.label, p.gens) for p in pieces])
     t_build = time.perf_counter() - t0
@@ -317,12 +297,9 @@ def run_insertion_solve(spec: Spec, *, n_starts: int = 8, seed: int = 0, ipopt_o
         "schema": "admsel.report/1", "name": spec.name, "spec_file": spec.file, "spec_sha256": spec.sha256,
         "guarantee": "insertion", "model": "rigid", "objective": "mu",
         "options": {k: getattr(spec.options, k) for k in spec.options.field_names()},
-        "insertion": {"tilt_max_deg": float(np.degrees(big)), "descent": spec.insertion.descent,
+        "insertion": {"tilt_max_deg": float(np.degrees(meas.tilt_max)), "descent": spec.insertion.descent,
                       "nojam_pieces": spec.insertion.nojam_pieces},
-        "initial_set": {**init.as_dict(), "landing_checked": "first touch of the free fall on a 41 x 41 grid "
-                        "of the set, corners included: every one on a state"},
-        "certified_set": certified_set_dict(spec_c, spec_e),
-        "measure": meas.as_dict(),
+        **cert.as_dict(),
         "paper": paper_comparison(blocks),
         **_solver_keys(sol, method, n_starts, seed),
         "warnings": warnings,

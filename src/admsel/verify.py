@@ -153,6 +153,73 @@ def run_verify(spec: Spec, a: np.ndarray, mu: float, model: str, grid: tuple[int
     return out
 
 
+def run_verify_insertion(spec: Spec, a: np.ndarray, mu: float, grid: tuple[int, int, int],
+                         tilt_max_deg: float | None = None, find_largest: bool = False) -> dict:
+    """The insertion check (:func:`admsel.insertion.check_insertion`) of A at mu over the certified set.
+
+    The certified set is rebuilt from the spec (:func:`admsel.insertion.prepare`) with the given
+    Theta (a report's ``insertion.tilt_max_deg``). ``passed``: at every sample of every state,
+    under the rigid model, the motion is unique (or a separation), nothing jams or sticks, and the
+    measure decreases while the part descends at least as fast as certified.
+    """
+    from admsel.insertion import check_insertion, prepare
+
+    t0 = time.perf_counter()
+    cert = prepare(spec, tilt_max_deg)
+    states = check_insertion(cert.spec, cert.measure, a, mu, *grid)
+    t1 = time.perf_counter()
+    out = {"schema": "admsel.verify/1", "name": spec.name, "spec_file": spec.file, "spec_sha256": spec.sha256,
+           "guarantee": "insertion", "model": "rigid", "mu_M": mu, "A": np.asarray(a).tolist(),
+           "grid": {"n_theta": grid[0], "n_delta": grid[1], "n_mu": grid[2]},
+           "samples": int(sum(st.samples for st in states)), "passed": all(st.violations == 0 for st in states),
+           "states": [st.as_dict() for st in states], **cert.as_dict(), "versions": {"admsel": __version__}}
+    timing = {"check_s": t1 - t0}
+    if find_largest:
+        def ok(m: float) -> bool:
+            return all(st.violations == 0 for st in check_insertion(cert.spec, cert.measure, a, m, *grid))
+
+        lo, hi = 0.0, 4.0
+        if not ok(0.0):
+            best = None
+        elif ok(hi):
+            best = hi
+        else:
+            while hi - lo > 1e-3:
+                mid = 0.5 * (lo + hi)
+                lo, hi = (mid, hi) if ok(mid) else (lo, mid)
+            best = lo
+        out["largest_mu"] = {"insertion": best}
+        out["largest_mu_note"] = "bisection on [0, 4] to 1e-3 on the same grid; 4 means no failure up to 4"
+        timing["largest_mu_s"] = time.perf_counter() - t1
+    out["timing"] = timing
+    return out
+
+
+def summary_insertion(rep: dict, out_path: str) -> str:
+    """The terminal table of an insertion check."""
+    g = rep["grid"]
+    lines = [f"admsel verify  {rep['name']}  guarantee insertion (rigid model)  mu_M = {rep['mu_M']:.6g}  "
+             f"grid {g['n_theta']}x{g['n_delta']}x{g['n_mu']}  Theta = {rep['certified_set']['tilt_max_deg']:.4g} deg"]
+    lines.append(f"{'state':<30} {'samples':>8} {'violations':>10} {'dV/dt max':>11} {'dh/dt max':>11}"
+                 "  failures / first violation")
+    for st in rep["states"]:
+        fails = ", ".join(f"{k} {v}" for k, v in st["failures"].items())
+        fv = st["first_violation"]
+        where = (f"  at theta={fv['theta_deg']:.4g} delta={_g(fv['delta'])} mu={_g(fv['mu'])} "
+                 f"({', '.join(fv['modes'])})") if fv else ""
+        wv = "n/a" if st["worst_measure_rate"] is None else f"{st['worst_measure_rate']:+.3e}"
+        wh = "n/a" if st["worst_descent_rate"] is None else f"{st['worst_descent_rate']:+.3e}"
+        lines.append(f"{st['state']:<30} {st['samples']:>8} {st['violations']:>10} {wv:>11} {wh:>11}  {fails}{where}")
+    lines.append(f"result     {'PASSED' if rep['passed'] else 'FAILED'}: {rep['samples']} samples, "
+                 f"{sum(st['violations'] for st in rep['states'])} violating (rates per unit |v0|; certified: "
+                 f"dV/dt < 0, dh/dt <= -{rep['measure']['descent_min']:g})")
+    if "largest_mu" in rep:
+        v = rep["largest_mu"]["insertion"]
+        lines.append(f"largest mu for the insertion guarantee on the grid: {'fails at 0' if v is None else f'{v:.4f}'}")
+    lines.append(f"report     {out_path}")
+    return "\n".join(lines)
+
+
 def _g(x) -> str:
     return "[" + ", ".join(f"{v:.4g}" for v in x) + "]" if isinstance(x, list) else f"{x:.4g}"
 
