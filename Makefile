@@ -34,6 +34,11 @@ results: $(STAMP)
 	$(BIN)/admsel bound problems/peg.yaml --quiet
 	$(BIN)/admsel solve problems/peg-frictionless.yaml --quiet
 	$(BIN)/admsel verify results/peg-frictionless.json --quiet
+	@# the whole-insertion guarantee (docs/insertion.md) of the three problems, and its sampled check
+	for p in peg peg-asymmetric hexagon; do \
+	  $(BIN)/admsel solve problems/$$p.yaml --guarantee insertion -o results/$$p-insertion.json --quiet && \
+	  $(BIN)/admsel verify results/$$p-insertion.json -o results/$$p-insertion.verify.json --quiet || exit 1; \
+	done
 	@# the problems table of README (scripts/problems_table.py); a rigid check may fail (exit 1)
 	for p in peg-auto peg-asymmetric hexagon; do \
 	  $(BIN)/admsel enumerate problems/$$p.yaml --quiet && \

@@ -242,7 +242,11 @@ def test_cli_enumerate_writes_a_spec_that_loads_to_the_same_states(tmp_path, aut
 
 def test_cli_enumerate_bad_input(tmp_path):
     out = tmp_path / "s.yaml"
-    res = subprocess.run([sys.executable, "-m", "admsel.cli", "enumerate", str(ROOT / "problems" / "peg.yaml"),
+    doc = yaml.safe_load((ROOT / "problems" / "peg.yaml").read_text())
+    del doc["enumeration"]
+    spec = tmp_path / "noenum.yaml"
+    spec.write_text(yaml.safe_dump(doc))
+    res = subprocess.run([sys.executable, "-m", "admsel.cli", "enumerate", str(spec),
                           "-o", str(out)], capture_output=True, text=True)
     assert res.returncode == 2 and res.stderr.count("\n") == 1 and "enumeration: is missing" in res.stderr
     assert not out.exists()

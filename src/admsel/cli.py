@@ -181,6 +181,11 @@ def build_parser() -> argparse.ArgumentParser:
                         "both contacts held). Needs matplotlib: pip install 'admsel[plot]'.")
     sh.add_argument("spec", help="problem spec (YAML)")
     sh.add_argument("-o", "--output", metavar="PNG", help="picture path (default results/<name>.show.png)")
+    sh.add_argument("--guarantee", choices=("instant", "insertion"), default="instant",
+                    help="insertion: draw the certified set of --guarantee insertion (its states up to Theta, cut "
+                    "to the funnel) and the initial set, instead of the spec's states")
+    sh.add_argument("--tilt-max", type=float, default=None, metavar="DEG",
+                    help="insertion: Theta (default: the spec's insertion.tilt_max_deg, else initial tilts + 1.5)")
     sh.add_argument("--quiet", action="store_true", help="print nothing but errors")
     return p
 
@@ -495,10 +500,22 @@ def _show(args) -> int:
         print(f"admsel: show: {err}", file=sys.stderr)
         return EXIT_BAD_INPUT
     from admsel.plot import render_scene
-    from admsel.show import scene
+    from admsel.show import certified_scene, scene
 
     out = Path(args.output) if args.output else Path("results") / f"{spec.name}.show.png"
-    sc = scene(spec)
+    if args.guarantee == "insertion":
+        from admsel.insertion import prepare
+
+        if args.tilt_max is not None and not 0 < args.tilt_max < 90:
+            print(f"admsel show: error: --tilt-max {args.tilt_max}: expected degrees in (0, 90)", file=sys.stderr)
+            return EXIT_BAD_INPUT
+        try:
+            sc = certified_scene(prepare(spec, args.tilt_max))
+        except SpecError as err:
+            print(f"admsel: {err}", file=sys.stderr)
+            return EXIT_BAD_INPUT
+    else:
+        sc = scene(spec)
     render_scene(sc, out)
     if not args.quiet:
         n = sum(len(r) for r in sc.rows)

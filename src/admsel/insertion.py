@@ -675,8 +675,12 @@ def _rates(spec: Spec, meas: Measure, theta, v):
     return (tilt + meas.k * hd) / meas.v0_norm, hd / meas.v0_norm
 
 
-def _judge(spec, meas, theta, modes, good: set[str], tol: float = 1e-9):
-    """Per sample: failing consistent modes (by name), and the worst rates of the good ones."""
+def _judge(spec, meas, theta, modes, good: set[str], tol: float = 1e-12):
+    """Per sample: failing consistent modes (by name), and the worst rates of the good ones.
+
+    A good mode fails where ``dV/dt > tol`` (the measure grows: the proof needs it not to) or
+    ``dh/dt > -descent + tol`` (slower than certified); ``tol`` is floating-point slack only.
+    """
     shape = theta.shape
     bad = np.zeros(shape, bool)
     fails: dict[str, int] = {}
@@ -694,7 +698,7 @@ def _judge(spec, meas, theta, modes, good: set[str], tol: float = 1e-9):
         dv, dh = _rates(spec, meas, theta, v)
         worst_v = np.maximum(worst_v, np.where(ok, dv, -np.inf))
         worst_h = np.maximum(worst_h, np.where(ok, dh, -np.inf))
-    grow = any_ok & (worst_v >= -tol)
+    grow = any_ok & (worst_v > tol)
     slow = any_ok & (worst_h > -meas.descent + tol)
     none = ~any_ok & ~bad
     for key, arr in (("measure_grows", grow), ("too_slow", slow), ("no_solution", none)):
@@ -713,7 +717,7 @@ def check_insertion(spec_c: Spec, meas: Measure, a: np.ndarray, mu_m: float, n_t
     delta1, delta2), the no-jam pieces the curve itself) and (mu1, mu2) independent: both
     contacts sliding the spec's way, or one contact separating (the part leaves for a one-point
     state); a jam, a sticking contact or any other sliding combination fails. Every consistent
-    motion must have ``dV/dt < 0`` and ``dh/dt <= -descent |v0|``.
+    motion must have ``dV/dt <= 0`` and ``dh/dt <= -descent |v0|`` (the rows certify both strictly).
     """
     v0 = np.array(spec_c.v0)
     out = []

@@ -21,6 +21,7 @@ _LINE_STYLE = {
     "contact_feature": {"color": "tab:red", "lw": 2.6},
     "part": {"color": "tab:blue", "lw": 1.1},
     "mated": {"color": "0.6", "lw": 0.6, "ls": "--"},
+    "initial": {"color": "tab:purple", "lw": 0.8, "ls": ":"},
 }
 _MARKER_STYLE = {
     "fixture_vertex": {"color": "black", "marker": "o", "s": 10},
@@ -136,13 +137,15 @@ def _draw_panel(ax, panel: Panel, limits, fontsize: float, names: bool) -> None:
     ax.set_title(panel.title, fontsize=fontsize)
 
 
-def _legend(ax, notes: tuple[str, ...]) -> None:
+def _legend(ax, notes: tuple[str, ...], ax_panel: Panel) -> None:
     from matplotlib.lines import Line2D
 
     handles = [Line2D([], [], **_LINE_STYLE["fixture"], label="fixture edge"),
                Line2D([], [], **_LINE_STYLE["contact_feature"], label="fixture edge in contact"),
                Line2D([], [], **_LINE_STYLE["part"], label="part at the configuration"),
                Line2D([], [], **_LINE_STYLE["mated"], label="part at its mated pose")]
+    if any(pl.role == "initial" for pl in ax_panel.polylines):
+        handles.append(Line2D([], [], **_LINE_STYLE["initial"], label="part at a corner of the initial set"))
     for role, text in (("contact_vertex", "fixture vertex in contact"), ("contact", "contact point"),
                        ("feature_point", "feature point (mated)"), ("fixture_vertex", "fixture vertex")):
         st = _MARKER_STYLE[role]
@@ -175,7 +178,7 @@ def render_scene(sc: Scene, path: str | Path, dpi: int = 100) -> list[tuple[floa
                           top=1 - 0.45 / height, bottom=0.01, wspace=0.12, hspace=0.3)
     limits = [_limits(sc.overview.bbox(), OVERVIEW_PAD)]
     _draw_panel(fig.add_subplot(gs[:top, 0]), sc.overview, limits[0], 7, names=True)
-    _legend(fig.add_subplot(gs[top:, 0]), sc.notes)
+    _legend(fig.add_subplot(gs[top:, 0]), sc.notes, sc.overview)
     for i, row in enumerate(sc.rows):
         boxes = np.array([p.bbox() for p in row])
         lim = _limits((boxes[:, 0].min(), boxes[:, 1].max(), boxes[:, 2].min(), boxes[:, 3].max()))
@@ -185,9 +188,7 @@ def render_scene(sc: Scene, path: str | Path, dpi: int = 100) -> list[tuple[floa
             if j == 0:
                 ax.set_ylabel(f"{panel.state}\n({panel.state_type})", fontsize=7)
             limits.append(lim)
-    fig.text(0.03, 1 - 0.12 / height, f"admsel show {sc.name}\nright: the boundary configurations of every "
-             "contact state\n(red: the fixture feature in contact; (!): a delta outside its box)",
-             fontsize=8, ha="left", va="top")
+    fig.text(0.03, 1 - 0.12 / height, f"admsel show {sc.name}\n{sc.heading}", fontsize=8, ha="left", va="top")
     save_figure(fig, path, dpi)
     return limits
 def plot_sweep(result: dict, path: str | Path) -> dict:

@@ -86,6 +86,8 @@ class Scene:
     overview: Panel
     rows: tuple[tuple[Panel, ...], ...]  # one row of boundary configurations per state
     notes: tuple[str, ...] = field(default=())
+    heading: str = ("right: the boundary configurations of every contact state\n(red: the fixture feature in "
+                    "contact; (!): a delta outside its box)")
 
     def panels(self) -> list[Panel]:
         return [self.overview] + [p for row in self.rows for p in row]
@@ -204,3 +206,25 @@ def scene(spec: Spec) -> Scene:
         rows.append(tuple(panels))
         notes += n
     return Scene(spec.name, overview_panel(spec), tuple(rows), tuple(notes))
+
+
+def certified_scene(cert) -> Scene:
+    """The picture of an insertion guarantee's certified set (:class:`admsel.insertion.Certified`).
+
+    The overview adds the part at the four corners of the initial set (tilt and lateral extremes, at
+    the start height; role ``initial``); the rows are the certified states cut to the funnel, each
+    at the corners of its box, as :func:`scene` draws a spec's states.
+    """
+    from admsel.initial import start_poses
+
+    base = scene(cert.spec)
+    ov = base.overview
+    init = cert.initial
+    corners = start_poses(cert.spec, init, np.repeat(init.theta, 2), np.tile(init.lateral, 2))
+    lines = ov.polylines + tuple(Polyline("initial", part_outline(cert.spec, float(c[2]), c[:2]), closed=True,
+                                          label="initial set corner") for c in corners)
+    tilt = math.degrees(cert.measure.tilt_max)
+    title = f"certified set: |\u03b8| \u2264 {tilt:.3g}\u00b0, V = |\u03b8| + {cert.measure.k:.3g} h decreasing"
+    heading = ("right: every certified state at the corners of its box\n(cut to the funnel |\u03b8| \u2264 "
+               "V_max \u2212 k h); dotted: the part\nat the corners of the initial set")
+    return Scene(base.name, Panel(title, lines, ov.markers), base.rows, base.notes, heading)
