@@ -1,46 +1,137 @@
-"""The simulation table of README: five admittances, four frictions, 1000 trials each.
+"""The simulation tables of README and docs/insertion.md, 1000 trials per cell (seed 0).
 
-    .venv/bin/python scripts/simulate_table.py [--trials N]
+    .venv/bin/python scripts/simulate_table.py [--trials N] [--only compare|insertion] [--print]
+
+1. *compare*: the peg, seven admittances, mu in {0.2, 0.5, 0.8314, 1.0} at every contact: the
+   insertion optimum, the instant optima (--no-jam and sliding), the paper's A, a remote-centre
+   compliance after Whitney (centre at the tip, the best of a small grid at mu = 0.5 on 300 trials
+   of another seed), the identity and diag(1, 1, 0.1);
+2. *insertion*: each problem's insertion optimum at mu in {0.2, 0.5, mu_M}, equal frictions and
+   spread frictions (every fixture edge and corner its own, uniform in [0, mu]).
+
+Every trial starts in the spec's initial set (the insertion report's). Writes
+results/simulate_table.json (every cell: success rate, failures, largest tilt) and prints the
+tables as markdown.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import time
+from itertools import product
 from pathlib import Path
 
 import numpy as np
 
+from admsel.insertion import report_initial_set
+from admsel.report import to_json, write_atomic
 from admsel.simulate import simulate
 from admsel.spec import load_spec
 
 ROOT = Path(__file__).resolve().parents[1]
 PAPER_A = [[24.2029, -1.6472, -2.6031], [-1.6472, 35.7328, 0.0004], [-2.6031, 0.0004, 0.5331]]
+MUS = (0.2, 0.5, 0.8314, 1.0)
+L_TIP = 1.5  # the peg's tip is 1.5 below its body origin
+
+
+def rcc(ax: float, ay: float, at: float, length: float = L_TIP) -> np.ndarray:
+    """A remote-centre compliance with its centre on the body's y axis, ``length`` below the origin (Whitney)."""
+    return np.array([[ax + length**2 * at, 0.0, -length * at], [0.0, ay, 0.0], [-length * at, 0.0, at]])
+
+
+def best_rcc(spec, initial) -> tuple[np.ndarray, dict]:
+    """The best of a small grid of tip-centred compliances: success at mu = 0.5, 300 trials, seed 1."""
+    best = None
+    for ay, at in product((0.01, 0.1, 1.0), (0.01, 0.1, 1.0)):
+        a = rcc(1.0, ay, at)
+        r = simulate(spec, a / np.trace(a), 0.5, trials=300, seed=1, initial=initial, record=0)
+        if best is None or r["success_rate"] > best[0]:
+            best = (r["success_rate"], a, {"a_x": 1.0, "a_y": ay, "a_t": at, "L": L_TIP,
+                                           "success_at_0.5_300_trials_seed_1": r["success_rate"]})
+    return best[1], best[2]
+
+
+def cell(spec, a, mu, trials, initial, spread=False) -> dict:
+    t0 = time.perf_counter()
+    r = simulate(spec, a / np.trace(a), mu, trials=trials, seed=0, initial=initial, mu_spread=spread, record=0)
+    return {"success_rate": r["success_rate"], "failures": r["failures"], "max_tilt_deg": r["max_tilt_deg"],
+            "time_s": time.perf_counter() - t0}
+
+
+def fmt(c: dict) -> str:
+    fails = ", ".join(f"{k} {v}" for k, v in c["failures"].items())
+    return f"{c['success_rate']:.3f}" + (f" ({fails})" if fails else "")
+
+
+def print_tables(out: dict) -> None:
+    """The two markdown tables of a results/simulate_table.json."""
+    if "compare" in out:
+        print("| A | " + " | ".join(f"mu = {m}" for m in MUS) + " |")
+        print("|---|" + "---|" * len(MUS))
+        for name, row in out["compare"]["rows"].items():
+            print(f"| {name} | " + " | ".join(fmt(row[str(m)]) for m in MUS) + " |")
+    if "insertion" in out:
+        keys = ("0.2", "0.5", "mu_M", "0.2 spread", "0.5 spread", "mu_M spread")
+        print("\n| problem | mu_M | " + " | ".join(keys) + " |")
+        print("|---|---|" + "---|" * len(keys))
+        for name, t in out["insertion"].items():
+            print(f"| {name} | {t['mu_M']:.4f} | " + " | ".join(fmt(t["cells"][k]) for k in keys) + " |")
 
 
 def main() -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--trials", type=int, default=1000)
+    ap.add_argument("--only", choices=("compare", "insertion"))
+    ap.add_argument("--print", dest="print_only", action="store_true",
+                    help="print the tables from the committed results/simulate_table.json, run nothing")
     args = ap.parse_args()
-    spec = load_spec(ROOT / "problems" / "peg.yaml")
-    admittances = {
-        "ours (sliding, mu_M 1.843)": np.array(json.loads((ROOT / "results" / "peg.json").read_text())["A"]),
-        "ours (--no-jam, mu_M 1.085)": np.array(json.loads((ROOT / "results" / "peg-nojam.json").read_text())["A"]),
-        "paper": np.array(PAPER_A),
-        "identity": np.eye(3),
-        "diagonal diag(1, 1, 0.1)": np.diag([1.0, 1.0, 0.1]),
-    }
-    mus = (0.2, 0.5, 0.8314, 1.0)
-    print("| A | " + " | ".join(f"mu = {m}" for m in mus) + " |")
-    print("|---|" + "---|" * len(mus))
-    for name, a in admittances.items():
-        cells = []
-        for mu in mus:
-            r = simulate(spec, a / np.trace(a), mu, trials=args.trials, seed=0)
-            fails = ", ".join(f"{k} {v}" for k, v in r["failures"].items())
-            cells.append(f"{r['success_rate']:.3f}" + (f" ({fails})" if fails else "")
-                         + f"; tilt > theta_M: {r['left_theta_box']}")
-        print(f"| {name} | " + " | ".join(cells) + " |", flush=True)
+    out_path = ROOT / "results" / "simulate_table.json"
+    out = json.loads(out_path.read_text()) if out_path.exists() else {}
+    if args.print_only:
+        print_tables(out)
+        return 0
+    out["trials"], out["seed"] = args.trials, 0
+    if args.only in (None, "compare"):
+        spec = load_spec(ROOT / "problems" / "peg.yaml")
+        rep = ROOT / "results" / "peg-insertion.json"
+        initial = report_initial_set(str(rep))
+        a_rcc, rcc_info = best_rcc(spec, initial)
+        admittances = {
+            "insertion (mu_M 0.826)": np.array(json.loads(rep.read_text())["A"]),
+            "instant, --no-jam (mu_M 1.085)": np.array(json.loads((ROOT / "results" / "peg-nojam.json").read_text())["A"]),
+            "instant, sliding (mu_M 1.843)": np.array(json.loads((ROOT / "results" / "peg.json").read_text())["A"]),
+            "paper (mu_M 0.8314)": np.array(PAPER_A),
+            f"RCC at the tip (a_y {rcc_info['a_y']}, a_t {rcc_info['a_t']})": a_rcc,
+            "identity": np.eye(3),
+            "diag(1, 1, 0.1)": np.diag([1.0, 1.0, 0.1]),
+        }
+        rows = {}
+        print("| A | " + " | ".join(f"mu = {m}" for m in MUS) + " |")
+        print("|---|" + "---|" * len(MUS))
+        for name, a in admittances.items():
+            rows[name] = {str(m): cell(spec, a, m, args.trials, initial) for m in MUS}
+            print(f"| {name} | " + " | ".join(fmt(rows[name][str(m)]) for m in MUS) + " |", flush=True)
+        out["compare"] = {"problem": "peg", "initial_set": initial.as_dict(), "rcc": rcc_info, "rows": rows}
+    if args.only in (None, "insertion"):
+        table = {}
+        print("\n| problem | mu_M | " + " | ".join(f"{x}" for x in ("0.2", "0.5", "mu_M", "0.2 spread", "0.5 spread",
+                                                                     "mu_M spread")) + " |")
+        print("|---|---|" + "---|" * 6)
+        for name in ("peg", "peg-asymmetric", "hexagon"):
+            spec = load_spec(ROOT / "problems" / f"{name}.yaml")
+            rep_path = ROOT / "results" / f"{name}-insertion.json"
+            rep = json.loads(rep_path.read_text())
+            a, mu_m, initial = np.array(rep["A"]), rep["mu_M"], report_initial_set(str(rep_path))
+            cells = {}
+            for spread in (False, True):
+                for m in (0.2, 0.5, mu_m):
+                    key = ("mu_M" if m == mu_m else str(m)) + (" spread" if spread else "")
+                    cells[key] = cell(spec, a, m, args.trials, initial, spread)
+            table[name] = {"mu_M": mu_m, "cells": cells}
+            print(f"| {name} | {mu_m:.4f} | " + " | ".join(fmt(c) for c in cells.values()) + " |", flush=True)
+        out["insertion"] = table
+    write_atomic(out_path, to_json(out))
     return 0
 
 
