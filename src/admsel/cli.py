@@ -167,6 +167,9 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("--mu-spread", action="store_true",
                    help="unequal frictions: every fixture edge and corner gets its own coefficient in each trial, "
                    "uniform in [0, MU]")
+    m.add_argument("--jam-policy", choices=("any", "if_no_slide"), default="any",
+                   help="any (default): a consistent jam ends the trial, also where sliding is consistent too; "
+                   "if_no_slide: only where no sliding or free motion is consistent")
     m.add_argument("--trials", type=_positive, default=100, metavar="N", help="number of trials (default 100)")
     m.add_argument("--seed", type=int, default=0, metavar="S", help="seed of the initial poses (default 0)")
     m.add_argument("-o", "--output", metavar="PATH", help="report path (default results/<name>.simulate.json)")
@@ -462,7 +465,8 @@ def _simulate(args) -> int:
         except PlotUnavailable as err:
             print(f"admsel: --plot: {err}", file=sys.stderr)
             return EXIT_BAD_INPUT
-    rep = simulate(spec, a, args.mu, trials=args.trials, seed=args.seed, initial=initial, mu_spread=args.mu_spread)
+    rep = simulate(spec, a, args.mu, trials=args.trials, seed=args.seed, initial=initial, mu_spread=args.mu_spread,
+                   jam_policy=args.jam_policy)
     rep = {"schema": "admsel.simulate/1", "name": spec.name, "spec_file": spec.file, "spec_sha256": spec.sha256,
            "A": a.tolist(), **rep}
     write_atomic(out, to_json(rep))
@@ -478,6 +482,9 @@ def _simulate(args) -> int:
         print(f"initial    tilt [{ini['theta_deg'][0]:.4g}, {ini['theta_deg'][1]:.4g}] deg, lateral "
               f"[{ini['lateral'][0]:.4g}, {ini['lateral'][1]:.4g}], {ini['height']:.4g} above the fixture")
         print(f"success    {rep['success_rate']:.3f}; failures: {fails}")
+        pk = rep["peak_force"]
+        print(f"force      peak contact force per trial: median {pk['p50']:.4g}, p90 {pk['p90']:.4g}, "
+              f"p99 {pk['p99']:.4g}, max {pk['max']:.4g} (this A at the spec's v0)")
         print(f"tilt       {rep['left_theta_box']} trial(s) tilted beyond theta_M "
               f"(max {rep['max_tilt_deg']:.1f} deg); {rep['failures_after_leaving_theta_box']} of the failures "
               f"came after leaving it; error measure grew in {rep['error_grew']} trial(s)")

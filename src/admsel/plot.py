@@ -54,7 +54,7 @@ def plot_simulation(spec: Spec, rep: dict, path: str | Path) -> tuple[float, flo
     Returns the data bounding box ``(xmin, xmax, ymin, ymax)`` of what was drawn.
     """
     plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(6, 7))
+    fig, (ax, axf) = plt.subplots(2, 1, figsize=(6, 9), gridspec_kw={"height_ratios": [3.2, 1]})
     xs, ys = [], []
     for a, b in spec.fixture_edges.values():
         p, q = np.array(spec.fixture_vertices[a]), np.array(spec.fixture_vertices[b])
@@ -80,6 +80,16 @@ def plot_simulation(spec: Spec, rep: dict, path: str | Path) -> tuple[float, flo
     ax.set_aspect("equal")
     ax.legend(loc="upper right", fontsize=7)
     ax.set_title(f"{spec.name}: mu = {rep['mu']:g}, success {rep['success_rate']:.3f} of {rep['trials']}")
+    for i, f in enumerate(rep.get("force_trajectories", [])):
+        axf.plot(np.arange(len(f)), f, lw=1, label=f"trial {i}")
+    pk = rep.get("peak_force")
+    if pk:
+        axf.set_title(f"contact force |f| per step (peak over trials: median {pk['p50']:.3g}, "
+                      f"p99 {pk['p99']:.3g}, max {pk['max']:.3g})", fontsize=8)
+    axf.set_xlabel("step", fontsize=8)
+    axf.set_ylabel("|f|", fontsize=8)
+    axf.tick_params(labelsize=7)
+    fig.tight_layout()
     save_figure(fig, path, dpi=110)
     return float(min(xs)), float(max(xs)), float(min(ys)), float(max(ys))
 

@@ -18,6 +18,7 @@ import numpy as np
 
 from admsel import __version__
 from admsel.conditions import RowBlock, census, nojam_samples, rows_numpy, solved_rows
+from admsel.device import centre_dict, force_scale, rigid_axes
 from admsel.exact import check_all
 from admsel.nlp import MU, build_nlp, l_to_a, nojam_rows_numpy
 from admsel.solve import SQP_OPTIONS, diagnose_infeasible, solve
@@ -118,7 +119,8 @@ def _optimum_keys(spec: Spec, sol, nlp) -> dict:
     a = l_to_a(sol.x, nlp.kappa)
     return {"mu_M": float(sol.x[MU]), "A": a.tolist(), "A_normalized": (a / np.trace(a)).tolist(),
             "eigenvalues": np.linalg.eigvalsh(a).tolist(),
-            "active_bounds": _active_bounds(sol.x, spec.options.epsilon_diag, spec.options.mu_max)}
+            "active_bounds": _active_bounds(sol.x, spec.options.epsilon_diag, spec.options.mu_max),
+            "compliance_center": centre_dict(spec, a / np.trace(a))}
 
 
 def _nojam_keys(report: dict, nlp, sol, margin: float, n_certificates: int) -> None:
@@ -221,6 +223,8 @@ def run_solve(spec: Spec, *, n_starts: int = 8, seed: int = 0,
         })
         if margin_obj:
             report.update(frictionless_summary(all_blocks, a, best.value))
+        report["force_scale"] = force_scale(spec, a, mu, model)
+        report["warnings"] += rigid_axes(a, spec.options.epsilon_diag, spec.options.min_eigenvalue)
         if "mu_M = mu_max" in report["active_bounds"]:
             report["warnings"].append(f"mu_M reached options.mu_max = {spec.options.mu_max}: these "
                                       "conditions do not bound mu_M; the true optimum is larger")
@@ -316,6 +320,8 @@ def run_insertion_solve(spec: Spec, *, n_starts: int = 8, seed: int = 0, ipopt_o
         if not passed:
             status = "error"  # a sound certificate cannot be violated: never report it as optimal
         best = next(s for s in sol.starts if s.x is sol.x)
+        report["force_scale"] = force_scale(spec_c, a, mu, "rigid")
+        report["warnings"] += rigid_axes(a, spec.options.epsilon_diag, spec.options.min_eigenvalue)
         report.update({
             **_optimum_keys(spec, sol, nlp),
             "constraints": constraint_summary(blocks, checks, a, mu, spec.options.margin),
@@ -419,6 +425,12 @@ def strip_timing(report: dict) -> dict:
     return {k: v for k, v in report.items() if k not in TIMING_KEYS}
 
 
+def _centre_text(cc: dict, c) -> str:
+    from admsel.device import summary_line_from
+
+    return summary_line_from(cc["below_tip"], cc["lateral"], c)
+
+
 def summary(report: dict, out_path: str) -> str:
     """A short human summary of a report."""
     lines = [f"admsel {__version__}  {report['name']}  ({report['spec_file']})"]
@@ -440,6 +452,17 @@ def summary(report: dict, out_path: str) -> str:
         ev = report["eigenvalues"]
         lines.append("eigenvalues " + "  ".join(f"{v:.3e}" for v in ev)
                      + ("   active: " + ", ".join(report["active_bounds"]) if report["active_bounds"] else ""))
+        if "force_scale" in report:
+            fs = report["force_scale"]
+            lines.append(f"forces     at most {fs['max_force']:.4g} (force), {fs['max_moment']:.4g} (moment) per unit "
+                         "speed for A_normalized: choose A = c A_normalized with c >= |v0| * "
+                         f"{fs['max_force']:.4g} / F_max")
+        if "compliance_center" in report:
+            from admsel.device import ComplianceCentre
+
+            cc = report["compliance_center"]
+            c = ComplianceCentre(tuple(cc["point"]), cc["axes_deg"], tuple(cc["compliances"]))
+            lines.append("device     " + _centre_text(cc, c))
     c = report["constraints"]
     fam = " + ".join(f"{k} {v}" for k, v in c["by_family"].items())
     cen = c["census"]

@@ -30,6 +30,7 @@ from admsel.mechanics import unit_wrench
 from admsel.spec import Spec
 
 OUTCOMES = ("success", "jam", "no_solution", "no_progress", "tilted", "timeout")
+JAM_POLICIES = ("any", "if_no_slide")
 _GAP = 2e-3  # contact tolerance (length units)
 _PEN = 0.05  # deepest penetration that still counts as the same contact (a few steps' motion)
 
@@ -290,7 +291,7 @@ def _pick(modes, prefer):
 def simulate(spec: Spec, a: np.ndarray, mu: float, trials: int = 100, seed: int = 0, depth_cut: float | None = None,
              step: float = 0.004, max_steps: int = 4000, record: int = 3, init: np.ndarray | None = None,
              initial: InitialSet | None = None, mu_spread: bool = False,
-             feature_mu: np.ndarray | None = None) -> dict:
+             feature_mu: np.ndarray | None = None, jam_policy: str = "any") -> dict:
     """Run ``trials`` insertions at friction ``mu``; returns outcome counts and a few trajectories.
 
     The initial poses are drawn from ``initial`` (default: the spec's initial set,
@@ -302,8 +303,14 @@ def simulate(spec: Spec, a: np.ndarray, mu: float, trials: int = 100, seed: int 
     (default: the spec's ``enumeration.cut_off``, else 0.3) above the fixture's lowest point.
     The worst failure (the failed trial that tilted most) is replayed and its trajectory returned.
     ``feature_mu`` (trials x features): the frictions of each trial's fixture edges then corners
-    (used to replay a trial of a ``mu_spread`` run).
+    (used to replay a trial of a ``mu_spread`` run). ``jam_policy``: ``any`` (a consistent jam ends
+    the trial, also where a sliding or free motion is consistent too: the rigid model is ambiguous
+    there and a guarantee must count the jam) or ``if_no_slide`` (a jam ends it only where no other
+    motion is consistent). Every step's contact wrench ``w = A^-1 (v - v0)`` (a jam: ``-A^-1 v0``) is
+    recorded: ``peak_force`` gives percentiles over the trials of each trial's largest force.
     """
+    if jam_policy not in JAM_POLICIES:
+        raise ValueError(f"jam_policy {jam_policy!r}: expected one of {', '.join(JAM_POLICIES)}")
     from admsel.insertion import initial_set
 
     rng = np.random.default_rng(seed)
@@ -336,6 +343,8 @@ def simulate(spec: Spec, a: np.ndarray, mu: float, trials: int = 100, seed: int 
     err_grew = np.zeros(trials, bool)
     crowded = np.zeros(trials, int)  # steps with more than two active contacts (two are used)
     traj = [[pose[i].tolist()] for i in range(min(record, trials))]
+    force_traj = [[0.0] for _ in range(min(record, trials))]
+    peak = np.zeros(trials)
     pref1 = ("free", "slide+", "slide-", "stick")
     pref2 = ("free/free", "free/slide+", "free/slide-", "free/stick", "slide+/free", "slide-/free", "stick/free",
              "slide+/slide+", "slide+/slide-", "slide-/slide+", "slide-/slide-")
@@ -381,9 +390,18 @@ def simulate(spec: Spec, a: np.ndarray, mu: float, trials: int = 100, seed: int 
             modes = two_point_modes(a, v0, wn[idx2, k1], wt[idx2, k1], wn[idx2, k2], wt[idx2, k2], m1, m2)
             ch, vv = _pick(modes, pref2)
             jam_ok = modes[-1][1]
+            if jam_policy == "if_no_slide":
+                jam_ok = jam_ok & (ch < 0)
             v[idx2] = vv
             jam[idx2] = jam_ok
             nosol[idx2] = (ch < 0) & ~jam_ok
+        w = np.linalg.solve(a, (np.where(jam[:, None], 0.0, v) - v0).T).T  # the contact wrench
+        force = np.where(nosol & ~jam, 0.0, np.hypot(w[:, 0], w[:, 1]))
+        peak[live] = np.maximum(peak[live], force)
+        for i in range(len(force_traj)):
+            hit = np.flatnonzero(live == i)
+            if hit.size:
+                force_traj[i].append(float(force[hit[0]]))
         outcome[live[jam]] = "jam"
         outcome[live[nosol & ~jam]] = "no_solution"
         move = ~jam & ~nosol
@@ -415,19 +433,23 @@ def simulate(spec: Spec, a: np.ndarray, mu: float, trials: int = 100, seed: int 
            "trials_with_more_than_two_contacts": int(np.sum(crowded > 0)),
            "outcomes": outcome.tolist(),
            "worst": _worst(spec, a, mu, pose0, fail, max_tilt, outcome, depth_cut, step, max_steps, init,
-                           feature_mu),
-           "trajectories": traj}
+                           feature_mu, jam_policy),
+           "trajectories": traj, "jam_policy": jam_policy,
+           "peak_force": {"per": "w = A^-1 (v - v0) for the A simulated and the spec's v0 (scale A by c: forces / c)",
+                          **{f"p{q}": float(np.percentile(peak, q)) for q in (50, 90, 99)},
+                          "max": float(peak.max())},
+           "force_trajectories": force_traj}
     if init is None:
         out["initial_set"] = initial.as_dict()
     return out
 
 
-def _worst(spec, a, mu, pose0, fail, max_tilt, outcome, depth_cut, step, max_steps, init, feature_mu):
+def _worst(spec, a, mu, pose0, fail, max_tilt, outcome, depth_cut, step, max_steps, init, feature_mu, jam_policy):
     """Replay the failed trial with the largest tilt and return its trajectory."""
     if not fail.size or init is not None:
         return None
     k = int(fail[np.argmax(max_tilt[fail])])
     rep = simulate(spec, a, mu, depth_cut=depth_cut, step=step, max_steps=max_steps, record=1,
-                   init=pose0[k:k + 1], feature_mu=feature_mu[k:k + 1])
+                   init=pose0[k:k + 1], feature_mu=feature_mu[k:k + 1], jam_policy=jam_policy)
     return {"trial": k, "outcome": str(outcome[k]), "max_tilt_deg": float(np.degrees(max_tilt[k])),
             "initial_pose": pose0[k].tolist(), "trajectory": rep["trajectories"][0]}

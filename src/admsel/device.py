@@ -1,0 +1,218 @@
+"""From a matrix to a device: the compliance centre of an admittance and the contact forces it causes.
+
+**Every planar admittance is a remote-centre compliance** (Whitney 1982). ``A`` maps a wrench
+about the body origin to the twist of the body origin. Moving the reference point to ``p`` (body
+frame) maps twists by ``v_p = T v`` with ``T = [[1, 0, -p_y], [0, 1, p_x], [0, 0, 1]]`` (the
+velocity of the point p) and wrenches by ``w = T^T w_p`` (the power ``w . v`` is the same), so
+``v_p = A_p w_p`` with ``A_p = T A T^T`` (:func:`transfer`). Its coupling entries are
+``A_p[0, 2] = A13 - p_y A33`` and ``A_p[1, 2] = A23 + p_x A33``; both vanish exactly at the
+compliance centre ``p = (-A23 / A33, A13 / A33)``. There a force through p only translates the
+part and a moment only turns it about p. The remaining 2 x 2 translational block diagonalises by
+a rotation: so every A is a centre, the angle of its principal axes, two translational compliances
+and one rotational compliance (:class:`ComplianceCentre`, :func:`rcc`, which builds A back).
+
+**Forces.** The conditions fix only the shape of A; its scale sets the forces: with ``A = c A_n``
+the motion is the same and every contact wrench is ``w = A^-1 (v - v0) = (|v0| / c) w_n`` with
+``w_n`` that of ``A_n`` at unit nominal speed. So a force limit ``F_max`` at speed ``|v0|`` asks for
+``c >= |v0| max|f_n| / F_max`` (:func:`force_scale`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+
+def transfer_matrix(p) -> np.ndarray:
+    """``T`` with ``v_p = T v``: the twist of the body origin to the twist of the body point ``p``."""
+    px, py = float(p[0]), float(p[1])
+    return np.array([[1.0, 0.0, -py], [0.0, 1.0, px], [0.0, 0.0, 1.0]])
+
+
+def transfer(a: np.ndarray, p) -> np.ndarray:
+    """``A_p = T A T^T``: the admittance with wrench and twist about the body point ``p``."""
+    t = transfer_matrix(p)
+    return t @ np.asarray(a, float) @ t.T
+
+
+@dataclass(frozen=True)
+class ComplianceCentre:
+    """An admittance read as a remote-centre compliance.
+
+    ``point``: the compliance centre (body frame). ``axes_deg``: the angle of the first principal
+    translational axis from the body x axis, in (-90, 90]. ``compliances``: the translational
+    compliances along the first and second axis (first >= second) and the rotational one, all
+    about the centre (``A_p`` is ``diag`` of them in those axes).
+    """
+
+    point: tuple[float, float]
+    axes_deg: float
+    compliances: tuple[float, float, float]
+
+    def as_dict(self) -> dict:
+        return {"point": list(self.point), "axes_deg": self.axes_deg, "compliances": list(self.compliances)}
+
+
+def compliance_centre(a: np.ndarray) -> ComplianceCentre:
+    """The compliance centre, principal axes and compliances of a planar SPD admittance."""
+    a = np.asarray(a, float)
+    p = (-a[1, 2] / a[2, 2], a[0, 2] / a[2, 2])
+    ap = transfer(a, p)
+    lam, vec = np.linalg.eigh(ap[:2, :2])
+    first = vec[:, 1]  # the larger compliance's axis
+    ang = math.degrees(math.atan2(first[1], first[0]))
+    ang = ang - 180.0 if ang > 90.0 else (ang + 180.0 if ang <= -90.0 else ang)
+    return ComplianceCentre((float(p[0]), float(p[1])), float(ang), (float(lam[1]), float(lam[0]), float(ap[2, 2])))
+
+
+def rcc(centre: ComplianceCentre) -> np.ndarray:
+    """The admittance about the body origin of a remote-centre compliance (the inverse of :func:`compliance_centre`)."""
+    c, s = math.cos(math.radians(centre.axes_deg)), math.sin(math.radians(centre.axes_deg))
+    r = np.array([[c, -s], [s, c]])
+    ap = np.zeros((3, 3))
+    ap[:2, :2] = r @ np.diag(centre.compliances[:2]) @ r.T
+    ap[2, 2] = centre.compliances[2]
+    t_inv = np.linalg.inv(transfer_matrix(centre.point))
+    return t_inv @ ap @ t_inv.T
+
+
+def centre_reading(spec, centre: ComplianceCentre) -> dict:
+    """Where the centre lies relative to the part: ``below_tip`` (height of the part's lowest point
+    at the mated pose minus the centre's, against the direction of insertion) and ``lateral`` (offset
+    from the body origin along the lateral axis), both in the part's length unit."""
+    from admsel.initial import motion_axes
+
+    m, lat = motion_axes(spec)
+    body = np.array([spec.part_vertices[k] for k in spec.part_order], float)
+    tip = float(np.min(-(body @ m)))
+    p = np.array(centre.point)
+    return {"below_tip": tip - float(-(p @ m)), "lateral": float(p @ lat)}
+
+
+def summary_line(spec, centre: ComplianceCentre) -> str:
+    """``remote-centre compliance 0.40 below the tip, on the axis; axes 0.0 deg; compliances ...``."""
+    rd = centre_reading(spec, centre)
+    return summary_line_from(rd["below_tip"], rd["lateral"], centre)
+
+
+def summary_line_from(below_tip: float, lateral: float, centre: ComplianceCentre) -> str:
+    """:func:`summary_line` from a report's ``below_tip`` and ``lateral``."""
+    where = f"{below_tip:.3g} below the tip" if below_tip >= 0 else f"{-below_tip:.3g} above the tip"
+    side = "on the axis" if abs(lateral) < 5e-4 else f"{lateral:+.3g} off the axis"
+    c = centre.compliances
+
+    def r(x: float) -> float:  # no "8.53e-14 deg"
+        return 0.0 if abs(x) < 1e-9 else x
+
+    return (f"remote-centre compliance {where}, {side} (point ({r(centre.point[0]):.4g}, {r(centre.point[1]):.4g}));"
+            f" axes {r(centre.axes_deg):.3g} deg; compliances {c[0]:.3g}, {c[1]:.3g} (translation), {c[2]:.3g} "
+            "(rotation)")
+
+
+def centre_dict(spec, a: np.ndarray) -> dict:
+    """The report's ``compliance_center``: point, axes_deg, compliances, below_tip, lateral."""
+    c = compliance_centre(a)
+    return {**c.as_dict(), **centre_reading(spec, c)}
+
+
+def _wrench(a: np.ndarray, v0: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """The contact wrench ``w = A^-1 (v - v0)`` of motions ``v`` (``v = 0``: a jam, ``w = -A^-1 v0``)."""
+    return np.linalg.solve(a, (v - v0).reshape(-1, 3).T).T.reshape(v.shape)
+
+
+def state_forces(spec, a: np.ndarray, mu: float, model: str = "rigid", n_theta: int = 21, n_delta: int = 21,
+                 n_mu: int = 6) -> list[dict]:
+    """Per state, the largest contact force and moment (about the body origin) over its box and mu in [0, mu].
+
+    The admittance is taken as given (pass the trace-1 ``A_normalized`` and ``|v0| = 1`` for the
+    report's per-unit figures). Every consistent motion of the model counts (:mod:`admsel.exact`:
+    ``rigid``: sliding, sticking, jams; ``sliding``: the sliding motions); a jam's wrench is
+    ``-A^-1 v0``. Two-point states are sampled along their curve where both contacts fix the pose,
+    else over their box.
+    """
+    from admsel.exact import _grid, one_point_modes, two_point_modes
+    from admsel.geometry import two_point_pose, wrenches
+
+    v0 = np.array(spec.v0, float)
+    mus = _grid(0.0, mu, n_mu)
+    out = []
+    for st in spec.states:
+        if len(st.contacts) == 1:
+            con = spec.contact(st, st.contacts[0])
+            th, de, m = np.meshgrid(_grid(*st.theta, n_theta), _grid(*st.contacts[0].delta, n_delta), mus,
+                                    indexing="ij")
+            wn, wt, _ = wrenches(con, th, de)
+            modes = one_point_modes(a, v0, wn, wt, m, stick=model == "rigid")
+            where = (th, [de], [m])
+        else:
+            c1, c2 = (spec.contact(st, c) for c in st.contacts)
+            ths = _grid(*st.theta, n_theta * n_delta)
+            poses = [two_point_pose(c1, c2, float(t)) for t in ths]
+            keep = [i for i, p in enumerate(poses) if p is not None]
+            d = np.array([[poses[i][1], poses[i][2]] for i in keep]).reshape(-1, 2)
+            th, m1, m2 = np.meshgrid(ths[keep], mus, mus, indexing="ij")
+            g1 = np.broadcast_to(d[:, 0, None, None], th.shape)
+            g2 = np.broadcast_to(d[:, 1, None, None], th.shape)
+            wn1, wt1, _ = wrenches(c1, th, g1)
+            wn2, wt2, _ = wrenches(c2, th, g2)
+            modes = two_point_modes(a, v0, wn1, wt1, wn2, wt2, m1, m2, sliding_only=model != "rigid")
+            where = (th, [g1, g2], [m1, m2])
+        f_max = np.zeros(th.shape)
+        m_max = np.zeros(th.shape)
+        for _, ok, v in modes:
+            if not ok.any():
+                continue
+            w = _wrench(a, v0, np.broadcast_to(v, th.shape + (3,)))
+            f_max = np.where(ok, np.maximum(f_max, np.hypot(w[..., 0], w[..., 1])), f_max)
+            m_max = np.where(ok, np.maximum(m_max, np.abs(w[..., 2])), m_max)
+        k = np.unravel_index(int(np.argmax(f_max)), th.shape)
+        out.append({"state": st.name, "max_force": float(f_max.max()), "max_moment": float(m_max.max()),
+                    "at": {"theta_deg": float(np.degrees(where[0][k])), "delta": [float(x[k]) for x in where[1]],
+                           "mu": [float(x[k]) for x in where[2]]}})
+    return out
+
+
+def force_scale(spec, a: np.ndarray, mu: float, model: str = "rigid") -> dict:
+    """The report's ``force_scale``: per-state and overall largest forces of ``A_normalized`` at unit speed.
+
+    With ``A = c A_normalized`` and nominal speed ``|v0|`` every wrench is ``|v0| / c`` times these
+    (the motion does not depend on c), so ``c >= |v0| max_force / F_max`` keeps every contact force
+    at or below ``F_max``.
+    """
+    an = np.asarray(a, float) / np.trace(a)
+    v0n = np.array(spec.v0, float) / np.linalg.norm(spec.v0[:2])
+    unit = dataclasses_replace_v0(spec, tuple(v0n))
+    per = state_forces(unit, an, mu, model)
+    return {"per": "A_normalized (trace 1) at unit nominal speed |v0| = 1; forces about the body origin",
+            "model": model, "states": per, "max_force": max((s["max_force"] for s in per), default=0.0),
+            "max_moment": max((s["max_moment"] for s in per), default=0.0),
+            "formula": "A = c A_normalized keeps every contact force at or below F_max at speed |v0| "
+                       "if c >= |v0| * max_force / F_max"}
+
+
+def dataclasses_replace_v0(spec, v0: tuple):
+    import dataclasses
+
+    return dataclasses.replace(spec, v0=v0)
+
+
+def rigid_axes(a: np.ndarray, epsilon_diag: float, min_eigenvalue: float = 0.0) -> list[str]:
+    """Warnings for eigenvalues of A_normalized at their lower bound: the axis is rigid.
+
+    ``A = L L^T`` with ``diag(L) >= epsilon_diag`` lets an eigenvalue fall to about
+    ``epsilon_diag^2``; one within 10 times that (and no ``min_eigenvalue`` floor set) is taken to
+    sit at the bound: the optimum wants that axis as stiff as the parametrisation allows.
+    """
+    if min_eigenvalue > 0:
+        return []
+    an = np.asarray(a, float) / np.trace(a)
+    lam, vec = np.linalg.eigh(an)
+    out = []
+    for i in np.flatnonzero(lam <= 10 * epsilon_diag**2):
+        ax = [round(float(x), 3) + 0.0 for x in vec[:, i] * np.sign(vec[np.argmax(np.abs(vec[:, i])), i])]
+        out.append(f"A_normalized has an eigenvalue at its lower bound ({lam[i]:.2e}, axis [vx, vy, omega] = "
+                   f"[{ax[0]:+.3f}, {ax[1]:+.3f}, {ax[2]:+.3f}]): that axis is rigid, and the contact forces "
+                   "along it are limited only by the part")
+    return out
