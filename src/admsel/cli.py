@@ -146,6 +146,17 @@ def build_parser() -> argparse.ArgumentParser:
     _add_starts(w, 8, "starts per multistart")
     _add_output(w, "results/<name>.sweep.json")
 
+    x = sub.add_parser("export", help="write the MuJoCo scene (MJCF) of a spec: fixture, part, damper actuators",
+                       description="Write the scene admsel simulate --engine mujoco uses, for one part at its mated "
+                       "pose: the fixture as convex prisms, the part on slide-slide-hinge joints, and the admittance "
+                       "law as a damper B = (cA)^-1 on three velocity actuators (docs/device.md has the ten-line "
+                       "control loop that keeps them in the body frame).")
+    x.add_argument("spec", help="problem spec (YAML)")
+    x.add_argument("--mjcf", required=True, metavar="FILE", help="the MJCF file to write")
+    x.add_argument("--A", dest="a_file", metavar="FILE|REPORT", help="admittance (default: the identity)")
+    x.add_argument("--mu", type=float, default=0.5, metavar="MU", help="friction coefficient (default 0.5)")
+    x.add_argument("--quiet", action="store_true", help="print nothing but errors")
+
     e = sub.add_parser("enumerate", help="list every reachable contact state and its box (YAML spec out)",
                        description="Enumerate the one- and two-point contact states a misaligned part can "
                        "reach (|theta| <= theta_M, within enumeration.lateral, at least enumeration.cut_off "
@@ -167,6 +178,9 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("--mu-spread", action="store_true",
                    help="unequal frictions: every fixture edge and corner gets its own coefficient in each trial, "
                    "uniform in [0, MU]")
+    m.add_argument("--engine", choices=("quasi-static", "mujoco"), default="quasi-static",
+                   help="quasi-static (default): rigid contacts, every contact mode solved; mujoco: the same starts "
+                   "in MuJoCo, the law realised as a damper (pip install 'admsel[mujoco]'; docs/device.md)")
     m.add_argument("--jam-policy", choices=("any", "if_no_slide"), default="any",
                    help="any (default): a consistent jam ends the trial, also where sliding is consistent too; "
                    "if_no_slide: only where no sliding or free motion is consistent")
@@ -465,8 +479,24 @@ def _simulate(args) -> int:
         except PlotUnavailable as err:
             print(f"admsel: --plot: {err}", file=sys.stderr)
             return EXIT_BAD_INPUT
-    rep = simulate(spec, a, args.mu, trials=args.trials, seed=args.seed, initial=initial, mu_spread=args.mu_spread,
-                   jam_policy=args.jam_policy)
+    if args.engine == "mujoco":
+        from admsel.mujoco_engine import MujocoUnavailable, simulate_mujoco
+        from admsel.simulate import initial_poses
+
+        if args.mu_spread or args.jam_policy != "any":
+            print("admsel simulate: error: --mu-spread and --jam-policy are options of the quasi-static engine "
+                  "(MuJoCo has one friction per run, and its soft contacts creep where a rigid jam would hold)",
+                  file=sys.stderr)
+            return EXIT_BAD_INPUT
+        try:
+            rep = simulate_mujoco(spec, a, args.mu, initial_poses(spec, initial, args.trials, args.seed))
+        except MujocoUnavailable as err:
+            print(f"admsel: simulate --engine mujoco: {err}", file=sys.stderr)
+            return EXIT_BAD_INPUT
+        rep.update({"seed": args.seed, "initial_set": initial.as_dict()})
+    else:
+        rep = simulate(spec, a, args.mu, trials=args.trials, seed=args.seed, initial=initial,
+                       mu_spread=args.mu_spread, jam_policy=args.jam_policy)
     rep = {"schema": "admsel.simulate/1", "name": spec.name, "spec_file": spec.file, "spec_sha256": spec.sha256,
            "A": a.tolist(), **rep}
     write_atomic(out, to_json(rep))
@@ -482,14 +512,51 @@ def _simulate(args) -> int:
         print(f"initial    tilt [{ini['theta_deg'][0]:.4g}, {ini['theta_deg'][1]:.4g}] deg, lateral "
               f"[{ini['lateral'][0]:.4g}, {ini['lateral'][1]:.4g}], {ini['height']:.4g} above the fixture")
         print(f"success    {rep['success_rate']:.3f}; failures: {fails}")
-        pk = rep["peak_force"]
-        print(f"force      peak contact force per trial: median {pk['p50']:.4g}, p90 {pk['p90']:.4g}, "
-              f"p99 {pk['p99']:.4g}, max {pk['max']:.4g} (this A at the spec's v0)")
-        print(f"tilt       {rep['left_theta_box']} trial(s) tilted beyond theta_M "
-              f"(max {rep['max_tilt_deg']:.1f} deg); {rep['failures_after_leaving_theta_box']} of the failures "
-              f"came after leaving it; error measure grew in {rep['error_grew']} trial(s)")
+        if args.engine == "mujoco":
+            lr = rep["law_residual"]
+            print(f"law        |v - v0 - c A' w| / |v0| in contact: median {lr['p50']:.3g}, p90 {lr['p90']:.3g} "
+                  f"({lr['samples']} samples; max tilt {rep['max_tilt_deg']:.1f} deg)")
+        else:
+            pk = rep["peak_force"]
+            print(f"force      peak contact force per trial: median {pk['p50']:.4g}, p90 {pk['p90']:.4g}, "
+                  f"p99 {pk['p99']:.4g}, max {pk['max']:.4g} (this A at the spec's v0)")
+            print(f"tilt       {rep['left_theta_box']} trial(s) tilted beyond theta_M "
+                  f"(max {rep['max_tilt_deg']:.1f} deg); {rep['failures_after_leaving_theta_box']} of the failures "
+                  f"came after leaving it; error measure grew in {rep['error_grew']} trial(s)")
         print(f"report     {out}")
     return EXIT_OK if rep["success_rate"] == 1.0 else EXIT_NOT_OPTIMAL
+
+
+def _export(args) -> int:
+    import numpy as np
+
+    from admsel.mujoco_engine import MujocoSettings, mjcf
+    from admsel.report import write_atomic
+    from admsel.spec import SpecError, load_spec
+    from admsel.verify import load_matrix
+
+    try:
+        if not (args.mu >= 0 and args.mu < 1e6):
+            raise ValueError(f"--mu {args.mu}: expected a number in [0, 1e6)")
+        spec = load_spec(args.spec)
+        a = load_matrix(args.a_file) if args.a_file else np.eye(3)
+    except (SpecError, ValueError) as err:
+        print(f"admsel: {err}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    from admsel.initial import start_poses
+    from admsel.insertion import initial_set
+
+    st = MujocoSettings()
+    init = initial_set(spec)
+    start = start_poses(spec, init, 0.5 * (init.theta[0] + init.theta[1]), 0.5 * (init.lateral[0] + init.lateral[1]))
+    head = (f"<!-- admsel export {spec.name}: the scene of admsel simulate --engine mujoco (docs/device.md). The "
+            f"joints j0_k follow the eigen-twists of the damper B = (cA)^-1 of "
+            f"{'the identity' if not args.a_file else args.a_file}; after every mj_step move the body to its new "
+            "pose and set qpos to 0 (the ten-line loop). Start from the keyframe 'start'. -->\n")
+    write_atomic(args.mjcf, head + mjcf(spec, a, args.mu, st, 1, start=start))
+    if not args.quiet:
+        print(f"admsel export  {spec.name}  mu = {args.mu:g}  MJCF: {args.mjcf}")
+    return EXIT_OK
 
 
 def _show(args) -> int:
@@ -551,6 +618,8 @@ def main(argv: list[str] | None = None) -> int:
             return _show(args)
         if args.command == "enumerate":
             return _enumerate(args)
+        if args.command == "export":
+            return _export(args)
     except KeyboardInterrupt:
         print("admsel: interrupted", file=sys.stderr)
         return 130

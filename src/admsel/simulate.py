@@ -273,6 +273,17 @@ def _contacts(sc: _Scene, pose):
     return gap, wn, wt, push
 
 
+def initial_poses(spec: Spec, initial: InitialSet, trials: int, seed: int) -> np.ndarray:
+    """The start poses of a seeded run: tilt then lateral offset, uniform in the initial set's ranges.
+
+    Both engines (this one and :mod:`admsel.mujoco_engine`) start from these.
+    """
+    rng = np.random.default_rng(seed)
+    theta0 = rng.uniform(*initial.theta, trials)
+    x0 = rng.uniform(*initial.lateral, trials)
+    return start_poses(spec, initial, theta0, x0)
+
+
 def _pick(modes, prefer):
     """First consistent mode in preference order: (index of mode or -1, v)."""
     shape = modes[0][1].shape
@@ -313,7 +324,6 @@ def simulate(spec: Spec, a: np.ndarray, mu: float, trials: int = 100, seed: int 
         raise ValueError(f"jam_policy {jam_policy!r}: expected one of {', '.join(JAM_POLICIES)}")
     from admsel.insertion import initial_set
 
-    rng = np.random.default_rng(seed)
     sc = _scene(spec)
     if depth_cut is None:
         depth_cut = spec.enumeration.cut_off if spec.enumeration is not None else 0.3
@@ -322,9 +332,7 @@ def simulate(spec: Spec, a: np.ndarray, mu: float, trials: int = 100, seed: int 
     bottom = float(fv[:, 1].min())
     if init is None:
         initial = initial or initial_set(spec)
-        theta0 = rng.uniform(*initial.theta, trials)
-        x0 = rng.uniform(*initial.lateral, trials)
-        pose = start_poses(spec, initial, theta0, x0)
+        pose = initial_poses(spec, initial, trials, seed)
     else:
         pose = np.array(init, float)
     trials = pose.shape[0]
