@@ -98,3 +98,15 @@ def test_rigid_axes_are_flagged():
     w = rigid_axes(np.array(r["A"]), 1e-3)
     assert len(w) == 1 and "[+0.000, +1.000, +0.000]" in w[0]  # the insertion axis
     assert not rigid_axes(np.eye(3), 1e-3) and not rigid_axes(np.array(r["A"]), 1e-3, min_eigenvalue=0.01)
+
+
+def test_show_marks_the_centre_or_says_where_it_is():
+    from admsel.show import scene, with_centre
+
+    spec = peg()
+    near = with_centre(scene(spec), spec, np.array(json.loads((ROOT / "results" / "peg.json").read_text())["A"]))
+    mark = [m for m in near.overview.markers if m.role == "centre"]
+    assert len(mark) == 1 and mark[0].xy == pytest.approx((0.0, -1.9013), abs=1e-4)
+    far = with_centre(scene(spec), spec,
+                      np.array(json.loads((ROOT / "results" / "peg-insertion.json").read_text())["A"]))
+    assert not [m for m in far.overview.markers if m.role == "centre"] and "off the picture" in far.notes[-1]

@@ -71,3 +71,18 @@ def test_the_exported_scene_loads(tmp_path):
                  str(ROOT / "results" / "peg-insertion.json"), "--quiet"]) == 0
     m = mujoco.MjModel.from_xml_path(str(out))
     assert m.nv == 3 and m.nu == 3 and m.ngeom == 1 + len(fixture_pieces(peg()))
+
+
+def test_a_twist_that_barely_rotates_is_a_slide_not_a_far_hinge():
+    """The --no-jam optimum's insertion-axis eigen-twist rotates by 1e-11: as a hinge it sat 1e11 away
+    and every MuJoCo trial tilted; as a slide the trials at mu = 0.2 succeed, as in the quasi-static engine."""
+    from admsel.insertion import report_initial_set
+    from admsel.mujoco_engine import simulate_mujoco
+    from admsel.simulate import initial_poses
+
+    a = np.array(json.loads((ROOT / "results" / "peg-nojam.json").read_text())["A"])
+    e, _, _ = joint_twists(a, MujocoSettings())
+    assert np.sum(e[2] == 0.0) == 1  # one slide, two hinges
+    spec = peg()
+    poses = initial_poses(spec, report_initial_set(str(ROOT / "results" / "peg-insertion.json")), 8, 0)
+    assert simulate_mujoco(spec, a, 0.2, poses, MujocoSettings(batch=8))["success_rate"] == 1.0

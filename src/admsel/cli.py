@@ -203,6 +203,8 @@ def build_parser() -> argparse.ArgumentParser:
                     "to the funnel) and the initial set, instead of the spec's states")
     sh.add_argument("--tilt-max", type=float, default=None, metavar="DEG",
                     help="insertion: Theta (default: the spec's insertion.tilt_max_deg, else initial tilts + 1.5)")
+    sh.add_argument("--A", dest="a_file", metavar="FILE|REPORT",
+                    help="also mark this admittance's compliance centre on the overview (docs/device.md)")
     sh.add_argument("--quiet", action="store_true", help="print nothing but errors")
     return p
 
@@ -590,6 +592,15 @@ def _show(args) -> int:
             return EXIT_BAD_INPUT
     else:
         sc = scene(spec)
+    if args.a_file:
+        from admsel.show import with_centre
+        from admsel.verify import load_matrix
+
+        try:
+            sc = with_centre(sc, spec, load_matrix(args.a_file))
+        except SpecError as err:
+            print(f"admsel: {err}", file=sys.stderr)
+            return EXIT_BAD_INPUT
     render_scene(sc, out)
     if not args.quiet:
         n = sum(len(r) for r in sc.rows)

@@ -40,6 +40,7 @@ from admsel.spec import Spec
 
 OUTCOMES = ("success", "no_progress", "tilted", "timeout")
 AVG = 20  # steps over which the law's residual is taken (5 ms at the default step)
+SLIDE_TOL = 1e-6  # an eigen-twist whose rotation is below this (unit twist) is a slide, not a far hinge
 
 
 class MujocoUnavailable(RuntimeError):
@@ -161,13 +162,18 @@ def joint_twists(a: np.ndarray, settings: MujocoSettings) -> tuple[np.ndarray, n
 
     Joint k moves the part by the body twist ``e_k = s_k u_k`` per unit joint velocity: a hinge
     about the point ``(-u_y / u_w, u_x / u_w)`` (``s_k = 1 / u_w``) where the eigen-twist ``u_k``
-    rotates, a slide along it where it does not. Then ``B (v0 - v)`` is, per joint, the damping
+    rotates, a slide along it where it does not (``|u_w| <= SLIDE_TOL``; the rotation, below 1e-6
+    of the twist, is then dropped rather than put on a hinge a million part lengths away). Then ``B (v0 - v)`` is, per joint, the damping
     ``d_k = s_k^2 b_k`` and the constant force ``g_k = s_k b_k (u_k . v0)``: diagonal, so the joints'
     inertia ``armature * d_k`` gives every direction the same time constant and MuJoCo's constraint
     solver sees the mass the damper acts on.
     """
     b, u = damper(a, settings)
-    s = np.array([1.0 / u[2, k] if abs(u[2, k]) > 1e-9 else 1.0 for k in range(3)])
+    u = u.copy()
+    hinge = np.abs(u[2]) > SLIDE_TOL
+    u[2, ~hinge] = 0.0  # a twist that (almost) does not rotate is a slide: its rotation is dropped
+    u[:2, ~hinge] /= np.linalg.norm(u[:2, ~hinge], axis=0)
+    s = np.where(hinge, 1.0 / np.where(hinge, u[2], 1.0), 1.0)
     return u * s, s**2 * b, s * b * (u.T @ np.array(settings_v0(settings)))
 
 
@@ -217,7 +223,7 @@ def mjcf(spec: Spec, a: np.ndarray, mu: float, settings: MujocoSettings = Mujoco
             lines.append(f"    <body name=\"part{i}\">")
         for k in range(3):
             common = f"name=\"j{i}_{k}\" damping=\"{d[k]:.12g}\" armature=\"{settings.armature * d[k]:.12g}\""
-            if abs(e[2, k]) > 1e-12:  # a hinge about the point where the eigen-twist rotates
+            if e[2, k] != 0.0:  # a hinge about the point where the eigen-twist rotates (joint_twists decides)
                 px, py = -e[1, k] / e[2, k], e[0, k] / e[2, k]
                 lines.append(f"      <joint {common} type=\"hinge\" axis=\"0 0 1\" pos=\"{px:.12g} {py:.12g} 0\"/>")
             else:

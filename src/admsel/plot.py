@@ -28,6 +28,7 @@ _MARKER_STYLE = {
     "feature_point": {"color": "tab:green", "marker": "s", "s": 16},
     "contact_vertex": {"color": "tab:red", "marker": "o", "s": 22},
     "contact": {"color": "tab:orange", "marker": "x", "s": 22},
+    "centre": {"color": "tab:purple", "marker": "P", "s": 40},
 }
 PAD = 0.06  # margin around a panel's geometry, as a fraction of its larger side
 OVERVIEW_PAD = 0.2  # the overview's labels need room
@@ -156,8 +157,11 @@ def _legend(ax, notes: tuple[str, ...], ax_panel: Panel) -> None:
                Line2D([], [], **_LINE_STYLE["mated"], label="part at its mated pose")]
     if any(pl.role == "initial" for pl in ax_panel.polylines):
         handles.append(Line2D([], [], **_LINE_STYLE["initial"], label="part at a corner of the initial set"))
-    for role, text in (("contact_vertex", "fixture vertex in contact"), ("contact", "contact point"),
-                       ("feature_point", "feature point (mated)"), ("fixture_vertex", "fixture vertex")):
+    roles = [("contact_vertex", "fixture vertex in contact"), ("contact", "contact point"),
+             ("feature_point", "feature point (mated)"), ("fixture_vertex", "fixture vertex")]
+    if any(m.role == "centre" for m in ax_panel.markers):
+        roles.append(("centre", "compliance centre (mated pose)"))
+    for role, text in roles:
         st = _MARKER_STYLE[role]
         handles.append(Line2D([], [], color=st["color"], marker=st["marker"], ls="", label=text))
     ax.legend(handles=handles, loc="upper left", fontsize=7, frameon=False)

@@ -208,6 +208,26 @@ def scene(spec: Spec) -> Scene:
     return Scene(spec.name, overview_panel(spec), tuple(rows), tuple(notes))
 
 
+def with_centre(sc: Scene, spec: Spec, a) -> Scene:
+    """The scene with the compliance centre of ``a`` marked on the overview (at the mated pose).
+
+    A centre farther from the part than the part's own size is not drawn (it would shrink the
+    picture to nothing); a note says where it is instead.
+    """
+    from admsel.device import centre_reading, compliance_centre
+
+    c = compliance_centre(a)
+    rd = centre_reading(spec, c)
+    body = np.array([spec.part_vertices[k] for k in spec.part_order], float)
+    size = float(np.ptp(body, axis=0).max())
+    far = float(np.min(np.linalg.norm(body - np.array(c.point), axis=1))) > size
+    note = (f"compliance centre at ({c.point[0]:.3g}, {c.point[1]:.3g}), {rd['below_tip']:.3g} below the tip"
+            + (" (off the picture)" if far else ""))
+    ov = sc.overview
+    marks = ov.markers if far else ov.markers + (Marker("centre", c.point, "compliance centre", (1.0, 0.0)),)
+    return Scene(sc.name, Panel(ov.title, ov.polylines, marks), sc.rows, sc.notes + (note,), sc.heading)
+
+
 def certified_scene(cert) -> Scene:
     """The picture of an insertion guarantee's certified set (:class:`admsel.insertion.Certified`).
 
