@@ -15,8 +15,9 @@ from admsel.enumerate import (Problem, bisect_changes, context, edge_chain, enum
                               fixture_solid, one_point_reachable, pressing, round_out, two_point_pose,
                               two_point_state)
 from admsel.examples import _two_point
-from admsel.report import run_solve
-from admsel.spec import SpecError, enumeration_problem, load_spec, parse_spec
+from admsel.pipeline import run_solve
+from admsel.enumerate import enumeration_problem, expand
+from admsel.spec import SpecError, load_spec, parse_spec
 from problems import ROOT, peg
 
 PEG_AUTO = ROOT / "problems" / "peg-auto.yaml"
@@ -45,7 +46,7 @@ def enumerated():
 
 @pytest.fixture(scope="module")
 def auto():
-    return load_spec(PEG_AUTO)
+    return expand(load_spec(PEG_AUTO))
 
 
 # ---------------------------------------------------------------------------------------------
@@ -220,7 +221,7 @@ def test_bad_enumeration_fields(edit, message):
     doc = _auto_doc()
     edit(doc)
     with pytest.raises(SpecError) as err:
-        parse_spec(doc, "F.yaml")
+        expand(parse_spec(doc, "F.yaml"))
     assert message in str(err.value) and str(err.value).startswith("F.yaml: ") and "\n" not in str(err.value)
 
 
@@ -254,7 +255,7 @@ def test_cli_enumerate_bad_input(tmp_path):
 
 def test_hexagon_side_contacts_carry_force():
     """v0 is parallel to no edge of the tapered hexagon: no {e-v} state is flagged forceless."""
-    spec = load_spec(ROOT / "problems" / "hexagon.yaml")
+    spec = expand(load_spec(ROOT / "problems" / "hexagon.yaml"))
     pb = enumeration_problem(spec.part_vertices, spec.part_order, spec.fixture_vertices, spec.fixture_edges,
                              spec.v0, math.degrees(spec.theta_max), spec.enumeration)
     states, info = enumerate_states(pb)
@@ -299,7 +300,7 @@ def test_a_horizontal_edge_is_split_where_the_sliding_turns():
 def test_auto_refuses_a_state_without_a_friction_sign_and_enumerate_writes_it(tmp_path):
     doc = _with_top_surfaces()
     with pytest.raises(SpecError) as err:
-        parse_spec(doc, "F.yaml")
+        expand(parse_spec(doc, "F.yaml"))
     msg = str(err.value)
     assert msg.startswith("F.yaml: contact_states (auto): state B4B1_on_TL, contact B4B1_on_TL: v0 has no sliding")
     assert "give this one its slide by hand" in msg and "\n" not in msg
@@ -374,7 +375,7 @@ def test_the_other_two_point_families(part, fixture, lateral, family, pair):
     doc = {"schema_version": 1, "name": "t", "part": part, "fixture": fixture, "v0": [0.0, -1.0, 0.0],
            "theta_max_deg": 10.0, "enumeration": {"lateral": [-lateral, lateral], "cut_off": 0.3},
            "contact_states": "auto"}
-    spec = parse_spec(doc, "<t>")
+    spec = expand(parse_spec(doc, "<t>"))
     two = [s for s in spec.states if s.type == family]
     assert [s.name for s in two] == ["+".join(pair), "+".join(pair) + "_2"]
     assert np.degrees(two[0].theta).tolist() == [-10.0, 0.0] and np.degrees(two[1].theta).tolist() == [0.0, 10.0]

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from admsel.conditions import build_rows, frictionless_rows, rows_numpy
-from admsel.report import run_solve
+from admsel.pipeline import run_solve
 from admsel.spec import load_spec
 from problems import ROOT, peg, random_spd
 

@@ -6,15 +6,13 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import math
 
 import casadi as ca
 import numpy as np
 import pytest
 
 from admsel import insertion as ins
-from admsel.conditions import rows_numpy
-from admsel.exact import _jam, one_point_modes, two_point_modes
+from admsel.exact import _jam
 from admsel.geometry import rot, two_point_pose, wrenches
 from admsel.initial import InitialSet, first_contact, landing_problems, start_poses
 from admsel.nlp import MU, build_nlp, l_to_a
@@ -294,7 +292,7 @@ def test_first_contact_is_the_first_touch(cert):
     import shapely
 
     from admsel.enumerate import fixture_solid
-    from admsel.spec import enumeration_problem
+    from admsel.enumerate import enumeration_problem
 
     spec = cert.spec
     pb = enumeration_problem(spec.part_vertices, spec.part_order, spec.fixture_vertices, spec.fixture_edges,

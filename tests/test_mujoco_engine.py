@@ -17,7 +17,7 @@ def test_fixture_pieces_are_convex_and_cover_the_solid_near_the_fixture():
     import shapely
 
     from admsel.enumerate import fixture_solid
-    from admsel.spec import enumeration_problem
+    from admsel.enumerate import enumeration_problem
 
     spec = peg()
     pieces = [shapely.Polygon(p) for p in fixture_pieces(spec)]

@@ -51,7 +51,7 @@ def test_solve_no_jam_passes_the_rigid_verification(tmp_path, capsys):
 
 def test_no_jam_without_two_point_states_is_a_plain_solve():
     """A spec without two-point states has nothing that can jam: no rows, no crash (issue 6's hexagon)."""
-    from admsel.report import run_solve
+    from admsel.pipeline import run_solve
     from problems import synthetic
 
     rep = run_solve(synthetic("v-e"), n_starts=1, no_jam_grid=3)

@@ -7,7 +7,7 @@ import numpy as np
 from admsel import bernstein as bz
 from admsel import mechanics as mc
 from admsel import printed
-from admsel.report import run_solve
+from admsel.pipeline import run_solve
 from problems import synthetic
 
 

@@ -6,7 +6,8 @@ import sys
 
 import pytest
 
-from admsel.report import run_solve, strip_timing, to_json
+from admsel.pipeline import run_solve
+from admsel.report import strip_timing, to_json
 from problems import ROOT, peg
 
 REL_MU = 1e-6

@@ -9,6 +9,7 @@ import pytest
 import yaml
 
 from admsel.show import boundary_configurations, scene
+from admsel.enumerate import expand
 from admsel.spec import load_spec, parse_spec
 from problems import FAMILIES, PEG, ROOT, synthetic
 
@@ -56,7 +57,7 @@ def _check_touching(spec, sc, segment: bool = True):
 def test_every_problem_is_drawn_touching_and_unclipped(path, tmp_path):
     from admsel.plot import render_scene
 
-    spec = load_spec(path)
+    spec = expand(load_spec(path))
     sc = scene(spec)
     assert len(sc.rows) == len(spec.states)
     _check_touching(spec, sc)

@@ -185,15 +185,16 @@ def test_phase_one_agrees_with_the_multistart(theta, feasible):
 
 
 def test_delta_max_sets_the_lateral_bound_of_an_enumerated_spec():
+    from admsel.enumerate import expand
     from admsel.spec import parse_spec
 
     base, file, sha = load_document(ROOT / "problems" / "peg-auto.yaml")
     doc, dropped = point_document(base, file, 5.0, 0.2)
     assert doc["enumeration"]["lateral"] == [-0.2, 0.2] and not dropped
     assert base["enumeration"]["lateral"] != [-0.2, 0.2]  # the base document is not changed
-    narrow = parse_spec(doc, file, sha)
+    narrow = expand(parse_spec(doc, file, sha))
     chamfer = next(s for s in narrow.states if "chamfer" in s.contacts[0].fixture)
-    wide = parse_spec(point_document(base, file, 5.0)[0], file, sha)
+    wide = expand(parse_spec(point_document(base, file, 5.0)[0], file, sha))
     same = next(s for s in wide.states if s.name == chamfer.name)
     width = [s.contacts[0].delta[1] - s.contacts[0].delta[0] for s in (chamfer, same)]
     assert width[0] < width[1]  # a smaller lateral bound reaches less of the chamfer face

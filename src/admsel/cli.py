@@ -8,7 +8,6 @@ line on stderr, nothing written).
 from __future__ import annotations
 
 import argparse
-import math
 import os
 import sys
 from pathlib import Path
@@ -209,113 +208,91 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+def _fail(err: Exception) -> int:
+    print(f"admsel: {err}", file=sys.stderr)
+    return EXIT_BAD_INPUT
+
+
+def _tilt(args, command: str) -> float | None:
+    """``--tilt-max`` checked: degrees in (0, 90); ``ValueError`` otherwise."""
+    if args.tilt_max is not None and not 0 < args.tilt_max < 90:
+        raise ValueError(f"admsel {command}: error: --tilt-max {args.tilt_max}: expected degrees in (0, 90)")
+    return args.tilt_max
+
+
 def _solve(args) -> int:
-    from dataclasses import replace
-
-    from admsel.conditions import ConditionError
-    from admsel.report import error_report, run_solve, summary, to_json, write_atomic
+    import admsel
     from admsel.solve import parse_ipopt_options
-    from admsel.spec import SpecError, load_spec
 
-    overrides = dict(kv.split("=", 1) for kv in args.set_)
     try:
-        spec = load_spec(args.spec, overrides)
+        p = admsel.load(args.spec, dict(kv.split("=", 1) for kv in args.set_))
         ipopt = parse_ipopt_options(args.ipopt_option)
-    except (SpecError, ValueError) as err:
-        print(f"admsel: {err}", file=sys.stderr)
+    except (admsel.SpecError, ValueError) as err:
+        return _fail(err)
+    out = Path(args.output) if args.output else Path("results") / f"{p.name}.json"
+    if args.guarantee == "insertion" and args.no_jam:
+        print("admsel solve: error: --no-jam: the insertion guarantee certifies no jam itself, over every "
+              "two-point state (drop --no-jam)", file=sys.stderr)
         return EXIT_BAD_INPUT
-    out = Path(args.output) if args.output else Path("results") / f"{spec.name}.json"
-    if args.guarantee == "insertion":
-        if args.no_jam:
-            print("admsel solve: error: --no-jam: the insertion guarantee certifies no jam itself, over every "
-                  "two-point state (drop --no-jam)", file=sys.stderr)
-            return EXIT_BAD_INPUT
-        if args.tilt_max is not None:
-            if not 0 < args.tilt_max < 90:
-                print(f"admsel solve: error: --tilt-max {args.tilt_max}: expected degrees in (0, 90)", file=sys.stderr)
-                return EXIT_BAD_INPUT
-            spec = replace(spec, insertion=replace(spec.insertion, tilt_max_deg=args.tilt_max))
-    elif args.tilt_max is not None:
+    if args.guarantee != "insertion" and args.tilt_max is not None:
         print("admsel solve: error: --tilt-max: only with --guarantee insertion", file=sys.stderr)
         return EXIT_BAD_INPUT
     try:
-        report = run_solve(spec, n_starts=args.starts, seed=args.seed, ipopt_options=ipopt,
-                           no_jam_grid=args.no_jam_grid if args.no_jam else None, method=args.solver,
-                           guarantee=args.guarantee)
-    except ConditionError as err:  # a state whose conditions can never hold: the spec's problem
-        print(f"admsel: {spec.file}: {err}", file=sys.stderr)
+        r = p.solve(args.starts, args.seed, guarantee=args.guarantee, no_jam=args.no_jam,
+                    no_jam_grid=args.no_jam_grid, solver=args.solver, ipopt_options=ipopt,
+                    tilt_max=_tilt(args, "solve"))
+    except admsel.ConditionError as err:  # a state whose conditions can never hold: the spec's problem
+        print(f"admsel: {p.file}: {err}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    except SpecError as err:  # the insertion guarantee's own checks of the spec (initial set, enumeration)
-        print(f"admsel: {err}", file=sys.stderr)
+    except ValueError as err:
+        print(str(err), file=sys.stderr)
         return EXIT_BAD_INPUT
-    except Exception as err:  # a CasADi/IPOPT failure: say so, write a report that says so
-        msg = str(err).splitlines()[0] if str(err) else type(err).__name__
-        write_atomic(out, to_json(error_report(spec, f"{type(err).__name__}: {msg}")))
-        print(f"admsel: solver failure: {type(err).__name__}: {msg} (report: {out})", file=sys.stderr)
+    except admsel.SpecError as err:  # the insertion guarantee's own checks of the spec (initial set, enumeration)
+        return _fail(err)
+    except admsel.SolveError as err:  # the solver failed: a report that says so
+        admsel.write_json(out, err.report)
+        print(f"admsel: solver failure: {err} (report: {out})", file=sys.stderr)
         return EXIT_NOT_OPTIMAL
-    write_atomic(out, to_json(report))
+    r.write(out)
     if not args.quiet:
-        print(summary(report, str(out)))
-    return EXIT_OK if report["status"] == "optimal" else EXIT_NOT_OPTIMAL
+        print(r.summary(str(out)))
+    return EXIT_OK if r.status == "optimal" else EXIT_NOT_OPTIMAL
 
 
 def _verify(args) -> int:
-    from admsel.report import to_json, write_atomic
-    from admsel.spec import SpecError
-    from admsel.verify import load_target, parse_grid, run_verify, run_verify_insertion, summary, summary_insertion
+    import admsel
+    from admsel.api import Problem
+    from admsel.verify import load_target, parse_grid, report_guarantee
 
     try:
         grid = parse_grid(args.grid)
         if args.mu is not None and not (args.mu >= 0 and args.mu < 1e6):
             raise ValueError(f"--mu {args.mu}: expected a number in [0, 1e6)")
         spec, a, mu = load_target(args.target, args.spec, args.a_file, args.mu)
-    except (SpecError, ValueError) as err:
-        print(f"admsel: {err}", file=sys.stderr)
-        return EXIT_BAD_INPUT
-    guarantee, tilt = args.guarantee, args.tilt_max
-    if args.target.endswith(".json"):
-        import json
-
-        meta = json.loads(Path(args.target).read_text())
-        guarantee = guarantee or meta.get("guarantee", "instant")
-        if tilt is None and guarantee == "insertion" and isinstance(meta.get("insertion"), dict):
-            tilt = meta["insertion"].get("tilt_max_deg")
-    guarantee = guarantee or "instant"
-    out = Path(args.output) if args.output else Path("results") / f"{spec.name}.verify.json"
-    if guarantee == "insertion":
-        if tilt is not None and not 0 < tilt < 90:
-            print(f"admsel verify: error: --tilt-max {tilt}: expected degrees in (0, 90)", file=sys.stderr)
-            return EXIT_BAD_INPUT
-        try:
-            rep = run_verify_insertion(spec, a, mu, grid, tilt, args.largest_mu)
-        except SpecError as err:
-            print(f"admsel: {err}", file=sys.stderr)
-            return EXIT_BAD_INPUT
-        write_atomic(out, to_json(rep))
-        if not args.quiet:
-            print(summary_insertion(rep, str(out)))
-        return EXIT_OK if rep["passed"] else EXIT_NOT_OPTIMAL
-    rep = run_verify(spec, a, mu, args.model, grid, args.largest_mu)
-    write_atomic(out, to_json(rep))
+        guarantee, tilt = report_guarantee(args.target)
+        guarantee = args.guarantee or guarantee or "instant"
+        tilt = _tilt(args, "verify") if args.tilt_max is not None else tilt
+        out = Path(args.output) if args.output else Path("results") / f"{spec.name}.verify.json"
+        v = Problem(spec).verify(a, mu, model=args.model, grid=grid, largest_mu=args.largest_mu,
+                                 guarantee=guarantee, tilt_max=tilt)
+    except (admsel.SpecError, ValueError) as err:
+        return _fail(err) if not str(err).startswith("admsel verify:") else (print(err, file=sys.stderr) or 2)
+    v.write(out)
     if not args.quiet:
-        print(summary(rep, str(out)))
-    return EXIT_OK if rep["passed"] else EXIT_NOT_OPTIMAL
+        print(v.summary(str(out)))
+    return EXIT_OK if v.passed else EXIT_NOT_OPTIMAL
 
 
 def _bound(args) -> int:
-    from admsel.bound import run_bound
-    from admsel.report import to_json, write_atomic
-    from admsel.spec import SpecError, load_spec
+    import admsel
 
     try:
-        spec = load_spec(args.spec, dict(kv.split("=", 1) for kv in args.set_))
-    except SpecError as err:
-        print(f"admsel: {err}", file=sys.stderr)
-        return EXIT_BAD_INPUT
-    out = Path(args.output) if args.output else Path("results") / f"{spec.name}.bound.json"
-    rep = run_bound(spec, grid=args.grid, policy=args.policy, no_jam_grid=args.no_jam_grid,
-                    n_starts=args.starts, seed=args.seed)
-    write_atomic(out, to_json(rep))
+        p = admsel.load(args.spec, dict(kv.split("=", 1) for kv in args.set_))
+    except admsel.SpecError as err:
+        return _fail(err)
+    out = Path(args.output) if args.output else Path("results") / f"{p.name}.bound.json"
+    rep = p.bound(args.grid, policy=args.policy, no_jam_grid=args.no_jam_grid, starts=args.starts, seed=args.seed)
+    rep.write(out)
     if not args.quiet:
         mb = "none" if rep["mu_bound"] is None else f"{rep['mu_bound']:.6f}"
         ms = "none" if rep["mu_bound_sliding"] is None else f"{rep['mu_bound_sliding']:.6f}"
@@ -328,41 +305,17 @@ def _bound(args) -> int:
 
 
 def _sweep(args) -> int:
-    from admsel.spec import SpecError, load_document
-    from admsel.sweep import run_sweep
+    import admsel
+    from admsel.sweep import check_sweep, parse_range
+    from admsel.verify import parse_grid
 
     try:
-        from admsel.sweep import parse_range, point_document
-        from admsel.verify import parse_grid
-
-        if args.theta_max is None and args.delta_max is None:
-            raise ValueError("expected --theta-max START:STOP:N, --delta-max START:STOP:N or both")
         thetas = parse_range(args.theta_max, "--theta-max") if args.theta_max else None
         deltas = parse_range(args.delta_max, "--delta-max") if args.delta_max else None
-        if deltas is not None and min(deltas) < 0:
-            raise ValueError(f"--delta-max {args.delta_max!r}: expected values >= 0")
         exact_grid = parse_grid(args.exact_grid, "--exact-grid")
-        base, file, _ = load_document(args.spec)
-        name = base.get("name") if isinstance(base, dict) and isinstance(base.get("name"), str) else "sweep"
-        if isinstance(base, dict):
-            for d in deltas or [None]:  # refuse a point the spec cannot be swept to, before any work
-                for th in thetas or [base.get("theta_max_deg")]:
-                    point_document(base, file, th, d)
-        if args.plot:
-            from admsel.plot import PlotUnavailable, _pyplot
-
-            try:
-                _pyplot()
-            except PlotUnavailable as err:
-                raise ValueError(f"--plot: {err}") from None
-        if args.dask:
-            try:
-                import distributed  # noqa: F401
-            except ImportError:
-                raise ValueError("--dask: dask.distributed is not installed (pip install 'admsel[dask]')") from None
-    except (SpecError, ValueError) as err:
-        print(f"admsel: {err}", file=sys.stderr)
-        return EXIT_BAD_INPUT
+        name = check_sweep(args.spec, thetas, deltas, bool(args.plot), args.dask)
+    except (admsel.SpecError, ValueError) as err:
+        return _fail(err)
     out = Path(args.output) if args.output else Path("results") / f"{name}.sweep.json"
     bar = None
 
@@ -385,94 +338,61 @@ def _sweep(args) -> int:
                   flush=True)
 
     try:
-        res = run_sweep(args.spec, thetas, out, deltas=deltas, workers=args.workers, n_starts=args.starts,
-                        seed=args.seed, chain_length=args.chain_length, exact_grid=exact_grid, dask=args.dask,
-                        progress=progress)
-    except SpecError as err:
-        print(f"admsel: {err}", file=sys.stderr)
-        return EXIT_BAD_INPUT
+        p = admsel.load(args.spec)
+        res = p.sweep(thetas, deltas, output=out, workers=args.workers, starts=args.starts, seed=args.seed,
+                      chain_length=args.chain_length, exact_grid=exact_grid, dask=args.dask, progress=progress)
+    except admsel.SpecError as err:
+        return _fail(err)
     finally:
         if bar is not None:
             bar.close()
     if args.plot:
         from admsel.plot import plot_sweep
 
-        plot_sweep(res, args.plot)
+        plot_sweep(res.to_dict(), args.plot)
     if not args.quiet:
         extra = f" and {args.plot}" if args.plot else ""
         print(f"sweep      {len(res['points'])} points -> {out} and {out.with_suffix('.csv')}{extra}")
-    return EXIT_OK if all(p["status"] == "optimal" for p in res["points"]) else EXIT_NOT_OPTIMAL
+    return EXIT_OK if all(pt["status"] == "optimal" for pt in res["points"]) else EXIT_NOT_OPTIMAL
 
 
 def _enumerate(args) -> int:
-    import time
-
-    from admsel.enumerate import dump_document, enumerate_states, state_entries, states_document
-    from admsel.report import write_atomic
-    from admsel.spec import SpecError, enumeration_problem, load_document, parse_spec
+    import admsel
 
     try:
-        doc, file, sha = load_document(args.spec)
-        if isinstance(doc, dict) and "generator" in doc:
-            raise SpecError(file, "generator", "is given", "a spec with fixture and part, not a generator")
-        spec = parse_spec(doc, file, sha, with_states=False)
-        if spec.enumeration is None:
-            raise SpecError(spec.file, "enumeration", "is missing",
-                            "lateral and cut_off (docs/spec.md), which the enumerator needs")
-    except SpecError as err:
-        print(f"admsel: {err}", file=sys.stderr)
-        return EXIT_BAD_INPUT
-    pb = enumeration_problem(spec.part_vertices, spec.part_order, spec.fixture_vertices, spec.fixture_edges,
-                             spec.v0, math.degrees(spec.theta_max), spec.enumeration)
-    t0 = time.perf_counter()
-    try:
-        states, info = enumerate_states(pb)
-    except ValueError as err:
-        print(f"admsel: {spec.file}: fixture.edges: {err} (expected one chain of edges)", file=sys.stderr)
-        return EXIT_BAD_INPUT
-    elapsed = time.perf_counter() - t0
-    entries = state_entries(pb, states)
-    out = Path(args.output) if args.output else Path("results") / f"{spec.name}.states.yaml"
-    header = (f"Contact states of {spec.file} (sha256 {spec.sha256[:16]}), written by admsel enumerate "
-              f"{__version__}.\n{len(states)} states from {info['candidates']} candidate contacts; boxes "
-              f"rounded outward to {spec.enumeration.round}.\nVerification: {info['verify_samples']} reachable "
-              f"samples on an independent grid, {info['outside']} outside every box.\n"
-              "Each note gives the unrounded box and the state's flags; docs/spec.md describes the enumeration.")
-    edit = [entries[k]["name"] for k in info["needs_editing"]]
-    if edit:
-        header += ("\nTO EDIT: no fixed friction sign under v0 (give each a slide by hand): " + ", ".join(edit))
-    write_atomic(out, dump_document(states_document(doc, entries), header))
+        p = admsel.load(args.spec, states=False)
+        en = p.enumerate()
+    except admsel.SpecError as err:
+        return _fail(err)
+    out = Path(args.output) if args.output else Path("results") / f"{p.name}.states.yaml"
+    en.write(out)
     if not args.quiet:
-        print(f"admsel enumerate  {spec.name}  ({spec.file})")
-        print(f"states     {len(states)}: " + ", ".join(f"{sum(s.type() == t for s in states)} {t}"
-                                                     for t in sorted({s.type() for s in states})))
-        print(f"verify     {info['verify_samples']} reachable samples, {info['outside']} outside every box")
-        if edit:
-            print(f"to edit    {len(edit)} state(s) without a fixed friction sign under v0: " + ", ".join(edit))
-        print(f"time       {elapsed:.2f} s")
+        types = sorted({s.type() for s in en.states})
+        print(f"admsel enumerate  {p.name}  ({p.file})")
+        print(f"states     {len(en.states)}: " + ", ".join(f"{sum(s.type() == t for s in en.states)} {t}"
+                                                        for t in types))
+        print(f"verify     {en.info['verify_samples']} reachable samples, {en.outside} outside every box")
+        if en.to_edit:
+            print(f"to edit    {len(en.to_edit)} state(s) without a fixed friction sign under v0: "
+                  + ", ".join(en.to_edit))
+        print(f"time       {en.time_s:.2f} s")
         print(f"states     {out}")
-    return EXIT_OK if info["outside"] == 0 and not edit else EXIT_NOT_OPTIMAL
+    return EXIT_OK if en.outside == 0 and not en.to_edit else EXIT_NOT_OPTIMAL
 
 
 def _simulate(args) -> int:
-    from admsel.insertion import initial_set, report_initial_set
-    from admsel.report import to_json, write_atomic
-    from admsel.simulate import simulate
-    from admsel.spec import SpecError, load_spec
+    import admsel
     from admsel.verify import load_matrix
 
     try:
         if not (args.mu >= 0 and args.mu < 1e6):
             raise ValueError(f"--mu {args.mu}: expected a number in [0, 1e6)")
-        spec = load_spec(args.spec)
+        p = admsel.load(args.spec)
         a = load_matrix(args.a_file)
-        initial = report_initial_set(args.a_file)
-        if initial is None:
-            initial = initial_set(spec)
-    except (SpecError, ValueError) as err:
-        print(f"admsel: {err}", file=sys.stderr)
-        return EXIT_BAD_INPUT
-    out = Path(args.output) if args.output else Path("results") / f"{spec.name}.simulate.json"
+        initial = read_initial(args.a_file) or p.initial_set()
+    except (admsel.SpecError, ValueError) as err:
+        return _fail(err)
+    out = Path(args.output) if args.output else Path("results") / f"{p.name}.simulate.json"
     if args.plot:
         from admsel.plot import PlotUnavailable, _pyplot
 
@@ -481,130 +401,104 @@ def _simulate(args) -> int:
         except PlotUnavailable as err:
             print(f"admsel: --plot: {err}", file=sys.stderr)
             return EXIT_BAD_INPUT
-    if args.engine == "mujoco":
-        from admsel.mujoco_engine import MujocoUnavailable, simulate_mujoco
-        from admsel.simulate import initial_poses
-
-        if args.mu_spread or args.jam_policy != "any":
-            print("admsel simulate: error: --mu-spread and --jam-policy are options of the quasi-static engine "
-                  "(MuJoCo has one friction per run, and its soft contacts creep where a rigid jam would hold)",
-                  file=sys.stderr)
-            return EXIT_BAD_INPUT
-        try:
-            rep = simulate_mujoco(spec, a, args.mu, initial_poses(spec, initial, args.trials, args.seed))
-        except MujocoUnavailable as err:
-            print(f"admsel: simulate --engine mujoco: {err}", file=sys.stderr)
-            return EXIT_BAD_INPUT
-        rep.update({"seed": args.seed, "initial_set": initial.as_dict()})
-    else:
-        rep = simulate(spec, a, args.mu, trials=args.trials, seed=args.seed, initial=initial,
-                       mu_spread=args.mu_spread, jam_policy=args.jam_policy)
-    rep = {"schema": "admsel.simulate/1", "name": spec.name, "spec_file": spec.file, "spec_sha256": spec.sha256,
-           "A": a.tolist(), **rep}
-    write_atomic(out, to_json(rep))
+    if args.engine == "mujoco" and (args.mu_spread or args.jam_policy != "any"):
+        print("admsel simulate: error: --mu-spread and --jam-policy are options of the quasi-static engine "
+              "(MuJoCo has one friction per run, and its soft contacts creep where a rigid jam would hold)",
+              file=sys.stderr)
+        return EXIT_BAD_INPUT
+    try:
+        sim = p.simulate(a, args.mu, args.trials, args.seed, engine=args.engine, initial=initial,
+                         mu_spread=args.mu_spread, jam_policy=args.jam_policy)
+    except ImportError as err:  # MujocoUnavailable
+        print(f"admsel: simulate --engine mujoco: {err}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    rep = {"schema": "admsel.simulate/1", "name": p.name, "spec_file": p.file, "spec_sha256": p.spec.sha256,
+           "A": a.tolist(), **sim.to_dict()}
+    admsel.write_json(out, rep)
     if args.plot:
         from admsel.plot import plot_simulation
 
-        plot_simulation(spec, rep, args.plot)
+        plot_simulation(p.spec, rep, args.plot)
     if not args.quiet:
-        fails = ", ".join(f"{k} {v}" for k, v in rep["failures"].items()) or "none"
-        ini = rep["initial_set"]
-        print(f"admsel simulate  {spec.name}  mu = {args.mu:g}{' (spread: each feature uniform in [0, mu])' if args.mu_spread else ''}"
-              f"  {args.trials} trials (seed {args.seed})")
-        print(f"initial    tilt [{ini['theta_deg'][0]:.4g}, {ini['theta_deg'][1]:.4g}] deg, lateral "
-              f"[{ini['lateral'][0]:.4g}, {ini['lateral'][1]:.4g}], {ini['height']:.4g} above the fixture")
-        print(f"success    {rep['success_rate']:.3f}; failures: {fails}")
-        if args.engine == "mujoco":
-            lr = rep["law_residual"]
-            print(f"law        |v - v0 - c A' w| / |v0| in contact: median {lr['p50']:.3g}, p90 {lr['p90']:.3g} "
-                  f"({lr['samples']} samples; max tilt {rep['max_tilt_deg']:.1f} deg)")
-        else:
-            pk = rep["peak_force"]
-            print(f"force      peak contact force per trial: median {pk['p50']:.4g}, p90 {pk['p90']:.4g}, "
-                  f"p99 {pk['p99']:.4g}, max {pk['max']:.4g} (this A at the spec's v0)")
-            print(f"tilt       {rep['left_theta_box']} trial(s) tilted beyond theta_M "
-                  f"(max {rep['max_tilt_deg']:.1f} deg); {rep['failures_after_leaving_theta_box']} of the failures "
-                  f"came after leaving it; error measure grew in {rep['error_grew']} trial(s)")
-        print(f"report     {out}")
+        print(simulate_summary(rep, args, out))
     return EXIT_OK if rep["success_rate"] == 1.0 else EXIT_NOT_OPTIMAL
 
 
-def _export(args) -> int:
-    import numpy as np
+def read_initial(a_file: str):
+    from admsel.insertion import report_initial_set
 
-    from admsel.mujoco_engine import MujocoSettings, mjcf
+    return report_initial_set(a_file)
+
+
+def simulate_summary(rep: dict, args, out) -> str:
+    fails = ", ".join(f"{k} {v}" for k, v in rep["failures"].items()) or "none"
+    ini = rep["initial_set"]
+    lines = [f"admsel simulate  {rep['name']}  mu = {args.mu:g}"
+             f"{' (spread: each feature uniform in [0, mu])' if args.mu_spread else ''}"
+             f"  {args.trials} trials (seed {args.seed})",
+             f"initial    tilt [{ini['theta_deg'][0]:.4g}, {ini['theta_deg'][1]:.4g}] deg, lateral "
+             f"[{ini['lateral'][0]:.4g}, {ini['lateral'][1]:.4g}], {ini['height']:.4g} above the fixture",
+             f"success    {rep['success_rate']:.3f}; failures: {fails}"]
+    if args.engine == "mujoco":
+        lr = rep["law_residual"]
+        lines.append(f"law        |v - v0 - c A' w| / |v0| in contact: median {lr['p50']:.3g}, p90 {lr['p90']:.3g} "
+                     f"({lr['samples']} samples; max tilt {rep['max_tilt_deg']:.1f} deg)")
+    else:
+        pk = rep["peak_force"]
+        lines.append(f"force      peak contact force per trial: median {pk['p50']:.4g}, p90 {pk['p90']:.4g}, "
+                     f"p99 {pk['p99']:.4g}, max {pk['max']:.4g} (this A at the spec's v0)")
+        lines.append(f"tilt       {rep['left_theta_box']} trial(s) tilted beyond theta_M "
+                     f"(max {rep['max_tilt_deg']:.1f} deg); {rep['failures_after_leaving_theta_box']} of the failures "
+                     f"came after leaving it; error measure grew in {rep['error_grew']} trial(s)")
+    lines.append(f"report     {out}")
+    return "\n".join(lines)
+
+
+def _export(args) -> int:
+    import admsel
     from admsel.report import write_atomic
-    from admsel.spec import SpecError, load_spec
     from admsel.verify import load_matrix
 
     try:
         if not (args.mu >= 0 and args.mu < 1e6):
             raise ValueError(f"--mu {args.mu}: expected a number in [0, 1e6)")
-        spec = load_spec(args.spec)
-        a = load_matrix(args.a_file) if args.a_file else np.eye(3)
-    except (SpecError, ValueError) as err:
-        print(f"admsel: {err}", file=sys.stderr)
-        return EXIT_BAD_INPUT
-    from admsel.initial import start_poses
-    from admsel.insertion import initial_set
-
-    st = MujocoSettings()
-    init = initial_set(spec)
-    start = start_poses(spec, init, 0.5 * (init.theta[0] + init.theta[1]), 0.5 * (init.lateral[0] + init.lateral[1]))
-    head = (f"<!-- admsel export {spec.name}: the scene of admsel simulate --engine mujoco (docs/device.md). The "
+        p = admsel.load(args.spec)
+        a = load_matrix(args.a_file) if args.a_file else None
+    except (admsel.SpecError, ValueError) as err:
+        return _fail(err)
+    head = (f"<!-- admsel export {p.name}: the scene of admsel simulate --engine mujoco (docs/device.md). The "
             f"joints j0_k follow the eigen-twists of the damper B = (cA)^-1 of "
             f"{'the identity' if not args.a_file else args.a_file}; after every mj_step move the body to its new "
             "pose and set qpos to 0 (the ten-line loop). Start from the keyframe 'start'. -->\n")
-    write_atomic(args.mjcf, head + mjcf(spec, a, args.mu, st, 1, start=start))
+    write_atomic(args.mjcf, head + p.mjcf(a, args.mu))
     if not args.quiet:
-        print(f"admsel export  {spec.name}  mu = {args.mu:g}  MJCF: {args.mjcf}")
+        print(f"admsel export  {p.name}  mu = {args.mu:g}  MJCF: {args.mjcf}")
     return EXIT_OK
 
 
 def _show(args) -> int:
-    from admsel.spec import SpecError, load_spec
+    import admsel
+    from admsel.plot import PlotUnavailable, _pyplot
+    from admsel.verify import load_matrix
 
     try:
-        spec = load_spec(args.spec)
-        from admsel.plot import PlotUnavailable, _pyplot
-
+        p = admsel.load(args.spec)
         _pyplot()
-    except SpecError as err:
-        print(f"admsel: {err}", file=sys.stderr)
-        return EXIT_BAD_INPUT
+        a = load_matrix(args.a_file) if args.a_file else None
+        tilt = _tilt(args, "show")
     except PlotUnavailable as err:
         print(f"admsel: show: {err}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    from admsel.plot import render_scene
-    from admsel.show import certified_scene, scene
-
-    out = Path(args.output) if args.output else Path("results") / f"{spec.name}.show.png"
-    if args.guarantee == "insertion":
-        from admsel.insertion import prepare
-
-        if args.tilt_max is not None and not 0 < args.tilt_max < 90:
-            print(f"admsel show: error: --tilt-max {args.tilt_max}: expected degrees in (0, 90)", file=sys.stderr)
-            return EXIT_BAD_INPUT
-        try:
-            sc = certified_scene(prepare(spec, args.tilt_max))
-        except SpecError as err:
-            print(f"admsel: {err}", file=sys.stderr)
-            return EXIT_BAD_INPUT
-    else:
-        sc = scene(spec)
-    if args.a_file:
-        from admsel.show import with_centre
-        from admsel.verify import load_matrix
-
-        try:
-            sc = with_centre(sc, spec, load_matrix(args.a_file))
-        except SpecError as err:
-            print(f"admsel: {err}", file=sys.stderr)
-            return EXIT_BAD_INPUT
-    render_scene(sc, out)
+    except (admsel.SpecError, ValueError) as err:
+        return _fail(err) if not str(err).startswith("admsel show:") else (print(err, file=sys.stderr) or 2)
+    out = Path(args.output) if args.output else Path("results") / f"{p.name}.show.png"
+    try:
+        sc = p.show(out, guarantee=args.guarantee, tilt_max=tilt, A=a)
+    except admsel.SpecError as err:
+        return _fail(err)
     if not args.quiet:
         n = sum(len(r) for r in sc.rows)
-        print(f"admsel show  {spec.name}  {len(sc.rows)} contact states, {n} boundary configurations")
+        print(f"admsel show  {p.name}  {len(sc.rows)} contact states, {n} boundary configurations")
         for note in sc.notes:
             print(f"note       {note}")
         print(f"picture    {out}")

@@ -476,10 +476,11 @@ def frictionless_rows(blocks: list[RowBlock]) -> list[RowBlock]:
     that includes friction terms which vanish at ``mu = 0``); condition (8) holds for every
     positive definite A (``D = wn^T A wn > 0``; ``det(Wn^T A Wn) > 0`` unless the two normal
     wrenches are parallel, where ``F2p(0,0) = det(M) omega = 0``, which the Proposition rows
-    exclude); and the sliding test only fixes the sign of a friction force that is zero. Kept: the Proposition rows at ``mu = 0``, unchanged
-    (same coefficients, scale and labels). Their margin is what the margin objective maximises;
-    (8) would otherwise bind through the conservativeness of its certificate (the middle Bernstein
-    coefficient of a positive quadratic can be negative), not through any physical limit.
+    exclude); and the sliding test only fixes the sign of a friction force that is zero. Kept: the
+    Proposition rows at ``mu = 0``, unchanged (same coefficients, scale and labels). Their margin
+    is what the margin objective maximises; (8) would otherwise bind through the conservativeness
+    of its certificate (the middle Bernstein coefficient of a positive quadratic can be negative),
+    not through any physical limit.
     """
     out = []
     for b in blocks:

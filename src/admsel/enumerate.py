@@ -872,3 +872,129 @@ def dump_document(doc: dict, header: str) -> str:
     """YAML text of a spec document: a comment header, then the document in the spec's key order."""
     comment = "".join(f"# {line}\n" if line else "#\n" for line in header.splitlines())
     return comment + yaml.safe_dump(doc, sort_keys=False, default_flow_style=None, width=110, allow_unicode=True)
+
+
+# --------------------------------------------------------------------------------------------
+# The explicit stage of ``contact_states: auto``
+
+
+def enumeration_problem(pverts, order, fverts, fedges, v0, theta_max_deg: float, enum) -> Problem:
+    """The :class:`Problem` of a geometry and its ``enumeration`` block (:class:`admsel.spec.Enumeration`)."""
+    return Problem(part=dict(pverts), order=tuple(order), fixture_vertices=dict(fverts),
+                   fixture_edges=dict(fedges), v0=tuple(v0), theta_max=math.radians(theta_max_deg),
+                   lateral=enum.lateral, cut_off=enum.cut_off, round_to=enum.round)
+
+
+def problem_of(spec, theta_max_deg: float | None = None, enum=None) -> Problem:
+    """The enumeration :class:`Problem` of a spec (its geometry, theta_M and ``enumeration`` block)."""
+    tmd = math.degrees(spec.theta_max) if theta_max_deg is None else theta_max_deg
+    return enumeration_problem(spec.part_vertices, spec.part_order, spec.fixture_vertices, spec.fixture_edges,
+                               spec.v0, tmd, enum or spec.enumeration)
+
+
+def auto_entries(spec, theta_max_deg: float | None = None) -> list[dict]:
+    """The enumerator's states of a spec as ``contact_states`` entries (what ``contact_states: auto`` means).
+
+    Raises:
+        SpecError: no ``enumeration`` block; a fixture that is not one chain of edges; a state
+            without a fixed friction sign; no state at all.
+    """
+    from admsel.spec import SpecError
+
+    if spec.enumeration is None:
+        raise SpecError(spec.file, "enumeration", "is missing", "lateral and cut_off, which contact_states: auto "
+                        "needs")
+    pb = problem_of(spec, theta_max_deg)
+    try:
+        states, info = enumerate_states(pb)
+    except ValueError as err:
+        raise SpecError(spec.file, "fixture.edges", str(err),
+                        "one chain of edges, walked with the free space on the left") from None
+    entries = state_entries(pb, states)
+    for k in info["needs_editing"]:
+        raise SpecError(spec.file, "contact_states (auto)", f"state {entries[k]['name']}, contact "
+                        f"{needs_editing(states[k])[0]}", "a state with a fixed friction sign; write the states with "
+                        "admsel enumerate and give this one its slide by hand")
+    if not entries:
+        raise SpecError(spec.file, "contact_states (auto)", "the enumerator found no reachable state",
+                        "a fixture the part can touch within enumeration.lateral and short of enumeration.cut_off")
+    return entries
+
+
+def expand(spec):
+    """The explicit stage of ``contact_states: auto``: the spec with its enumerated states.
+
+    A spec with hand-written states (or already expanded) is returned unchanged. Parsing a spec
+    (:func:`admsel.spec.parse_spec`) never runs the enumerator; this does.
+    """
+    from admsel.spec import with_states
+
+    if not spec.auto_states or spec.states:
+        return spec
+    return with_states(spec, auto_entries(spec), "contact_states (auto)")
+
+
+
+@dataclass(frozen=True)
+class Enumeration:
+    """What ``admsel enumerate`` finds: the states, the verification summary and the spec document to write."""
+
+    spec_name: str
+    spec_file: str
+    states: tuple
+    entries: tuple
+    info: dict
+    text: str
+    time_s: float
+
+    @property
+    def outside(self) -> int:
+        """Reachable verification samples outside every box (0: the boxes hold every sample)."""
+        return int(self.info["outside"])
+
+    @property
+    def to_edit(self) -> list[str]:
+        """States without a fixed friction sign under v0 (give each a slide by hand)."""
+        return [self.entries[k]["name"] for k in self.info["needs_editing"]]
+
+    def write(self, path) -> None:
+        """Write the spec document with the enumerated states (YAML, atomically)."""
+        from admsel.report import write_atomic
+
+        write_atomic(path, self.text)
+
+
+def enumeration_of(spec, document: dict | None) -> Enumeration:
+    """Enumerate a spec's states and build the spec document with them (``admsel enumerate``).
+
+    Raises:
+        SpecError: a generator spec, no ``enumeration`` block, a fixture that is not one chain.
+    """
+    import time
+
+    from admsel import __version__
+    from admsel.spec import SpecError
+
+    if isinstance(document, dict) and "generator" in document:
+        raise SpecError(spec.file, "generator", "is given", "a spec with fixture and part, not a generator")
+    if spec.enumeration is None:
+        raise SpecError(spec.file, "enumeration", "is missing",
+                        "lateral and cut_off (docs/spec.md), which the enumerator needs")
+    pb = problem_of(spec)
+    t0 = time.perf_counter()
+    try:
+        states, info = enumerate_states(pb)
+    except ValueError as err:
+        raise SpecError(spec.file, "fixture.edges", str(err), "one chain of edges") from None
+    elapsed = time.perf_counter() - t0
+    entries = state_entries(pb, states)
+    header = (f"Contact states of {spec.file} (sha256 {spec.sha256[:16]}), written by admsel enumerate "
+              f"{__version__}.\n{len(states)} states from {info['candidates']} candidate contacts; boxes "
+              f"rounded outward to {spec.enumeration.round}.\nVerification: {info['verify_samples']} reachable "
+              f"samples on an independent grid, {info['outside']} outside every box.\n"
+              "Each note gives the unrounded box and the state's flags; docs/spec.md describes the enumeration.")
+    edit = [entries[k]["name"] for k in info["needs_editing"]]
+    if edit:
+        header += ("\nTO EDIT: no fixed friction sign under v0 (give each a slide by hand): " + ", ".join(edit))
+    text = dump_document(states_document(document or {}, entries), header)
+    return Enumeration(spec.name, spec.file, tuple(states), tuple(entries), info, text, elapsed)

@@ -83,12 +83,11 @@ def start_poses(spec: Spec, init: InitialSet, theta0: np.ndarray, x0: np.ndarray
 
 def _solid_boundary(spec: Spec):
     """The fixture solid's boundary as segments, with what each is: ``(a, b, edge_or_None)``, and its vertices."""
-    from admsel.enumerate import edge_chain, fixture_solid
-    from admsel.spec import Enumeration, enumeration_problem
+    from admsel.enumerate import edge_chain, fixture_solid, problem_of
+    from admsel.spec import Enumeration
 
     enum = spec.enumeration or Enumeration(lateral=(-1e9, 1e9), cut_off=0.0)  # only the solid is used
-    pb = enumeration_problem(spec.part_vertices, spec.part_order, spec.fixture_vertices, spec.fixture_edges,
-                             spec.v0, math.degrees(spec.theta_max), enum)
+    pb = problem_of(spec, enum=enum)
     solid = fixture_solid(pb)
     ring = np.array(solid.exterior.coords)[:-1]
     chain, closed = edge_chain(spec.fixture_edges)

@@ -70,22 +70,16 @@ def certified_spec(spec: Spec, tilt_max_deg: float) -> Spec:
     Raises:
         SpecError: no ``enumeration`` block, or the enumerator finds nothing.
     """
-    from admsel.spec import _state, _V, auto_states
+    from admsel.enumerate import auto_entries
+    from admsel.spec import with_states
 
     if spec.enumeration is None:
         raise SpecError(spec.file, "enumeration", "is missing",
                         "lateral and cut_off, which --guarantee insertion needs to enumerate the states "
                         "up to the certified tilt")
-    v = _V(spec.file)
-    entries = auto_states(v, spec.part_vertices, spec.part_order, spec.fixture_vertices, spec.fixture_edges,
-                          spec.v0, tilt_max_deg, spec.enumeration)
-    if not entries:
-        raise SpecError(spec.file, "contact_states (insertion)", "the enumerator found no reachable state",
-                        "a fixture the part can touch within enumeration.lateral")
-    states = tuple(_state(v, e, f"contact_states (insertion)[{i}]", spec.part_vertices, spec.part_order,
-                          spec.fixture_vertices, spec.fixture_edges, tilt_max_deg, spec.options)
-                   for i, e in enumerate(entries))
-    return dataclasses.replace(spec, states=states, theta_max=math.radians(tilt_max_deg), auto_states=True)
+    entries = auto_entries(spec, tilt_max_deg)
+    out = with_states(spec, entries, "contact_states (insertion)", tilt_max_deg)
+    return dataclasses.replace(out, auto_states=True)
 
 
 def initial_set(spec: Spec) -> InitialSet:

@@ -105,11 +105,10 @@ def fixture_pieces(spec: Spec) -> list[np.ndarray]:
     """
     import shapely
 
-    from admsel.enumerate import fixture_solid
-    from admsel.spec import Enumeration, enumeration_problem
+    from admsel.enumerate import fixture_solid, problem_of
+    from admsel.spec import Enumeration
 
-    pb = enumeration_problem(spec.part_vertices, spec.part_order, spec.fixture_vertices, spec.fixture_edges, spec.v0,
-                             5.0, spec.enumeration or Enumeration((-1e9, 1e9), 0.0))
+    pb = problem_of(spec, 5.0, spec.enumeration or Enumeration((-1e9, 1e9), 0.0))
     fv = np.array(list(spec.fixture_vertices.values()), float)
     pad = pb.scale
     box = shapely.box(*(fv.min(axis=0) - pad), *(fv.max(axis=0) + pad))
@@ -163,7 +162,8 @@ def joint_twists(a: np.ndarray, settings: MujocoSettings) -> tuple[np.ndarray, n
     Joint k moves the part by the body twist ``e_k = s_k u_k`` per unit joint velocity: a hinge
     about the point ``(-u_y / u_w, u_x / u_w)`` (``s_k = 1 / u_w``) where the eigen-twist ``u_k``
     rotates, a slide along it where it does not (``|u_w| <= SLIDE_TOL``; the rotation, below 1e-6
-    of the twist, is then dropped rather than put on a hinge a million part lengths away). Then ``B (v0 - v)`` is, per joint, the damping
+    of the twist, is then dropped rather than put on a hinge a million part lengths away). Then
+    ``B (v0 - v)`` is, per joint, the damping
     ``d_k = s_k^2 b_k`` and the constant force ``g_k = s_k b_k (u_k . v0)``: diagonal, so the joints'
     inertia ``armature * d_k`` gives every direction the same time constant and MuJoCo's constraint
     solver sees the mass the damper acts on.
@@ -228,7 +228,8 @@ def mjcf(spec: Spec, a: np.ndarray, mu: float, settings: MujocoSettings = Mujoco
                 lines.append(f"      <joint {common} type=\"hinge\" axis=\"0 0 1\" pos=\"{px:.12g} {py:.12g} 0\"/>")
             else:
                 lines.append(f"      <joint {common} type=\"slide\" axis=\"{e[0, k]:.12g} {e[1, k]:.12g} 0\"/>")
-        lines += [f"      <geom name=\"part{i}\" type=\"mesh\" mesh=\"part\" mass=\"1e-9\" contype=\"1\" conaffinity=\"0\"/>",
+        lines += [f"      <geom name=\"part{i}\" type=\"mesh\" mesh=\"part\" mass=\"1e-9\""
+                  " contype=\"1\" conaffinity=\"0\"/>",
                   "    </body>"]
     lines += ["  </worldbody>", "  <actuator>"]
     for i in range(n_parts):
@@ -313,7 +314,8 @@ class _Batch:
         self.data.ctrl[3 * i:3 * i + 3] = 0.0
 
 
-def simulate_mujoco(spec: Spec, a: np.ndarray, mu: float, poses: np.ndarray, settings: MujocoSettings = MujocoSettings(),
+def simulate_mujoco(spec: Spec, a: np.ndarray, mu: float, poses: np.ndarray,
+                    settings: MujocoSettings = MujocoSettings(),
                     depth_cut: float | None = None, record: int = 3) -> dict:
     """Run the insertions that start at ``poses`` (trials x 3) in MuJoCo; outcomes and law residuals.
 

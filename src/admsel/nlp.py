@@ -103,7 +103,8 @@ def build_nlp(spec: Spec, blocks: list[RowBlock], nojam: list | None = None) -> 
             two-point configuration (n_gen = 4), or at the corners of a piece of a two-point state
             (:class:`admsel.insertion.NoJamPiece`), the friction-cone generators ``wn_i + s mu wt_i``
             as ``g[k] = (base, slope)`` pairs (``wn_i``, ``s wt_i``), contact 1's first and contact
-            2's last. For each sample a Farkas certificate ``y`` is added: ``y . (base + mu_M slope) >= 0`` for the four generators and
+            2's last. For each sample a Farkas certificate ``y`` is added: ``y . (base + mu_M slope) >= 0``
+            for the four generators and
             ``y . u <= -1`` with ``A u = -v0``: then ``u = -A^-1 v0`` is outside the composite
             friction cone at ``(mu_M, mu_M)``, hence at every ``mu1, mu2 <= mu_M`` (the cone grows
             with mu), i.e. the configuration cannot jam. Written without ``A^-1``: by Farkas'

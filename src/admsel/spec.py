@@ -85,7 +85,9 @@ class InitialSpec:
     theta_deg: tuple[float, float] | None = None
     """Range of the initial tilt; default ``[-theta_max_deg, theta_max_deg]``."""
     lateral: tuple[float, float] | None = None
-    """Range of the lateral offset of the body origin from its mated position; default: the largest that lands inside."""
+    """Range of the lateral offset of the body origin from its mated position.
+
+    Default: the largest that lands inside."""
     height: float | None = None
     """Gap between the part's lowest point and the fixture's highest point at the start; default 0.02."""
 
@@ -95,7 +97,9 @@ class InsertionSpec:
     """The ``insertion:`` block: parameters of ``--guarantee insertion`` (:mod:`admsel.insertion`)."""
 
     tilt_max_deg: float | None = None
-    """Theta: the largest tilt of the certified set, degrees; default :data:`admsel.insertion.DEFAULT_TILT_MARGIN_DEG` above the initial tilts."""
+    """Theta: the largest tilt of the certified set, degrees.
+
+    Default: :data:`admsel.insertion.DEFAULT_TILT_MARGIN_DEG` above the initial tilts."""
     descent: float = 0.05
     """Certified lower bound on the descent speed of the body origin, as a fraction of ``|v0|``."""
     nojam_pieces: int = 8
@@ -313,8 +317,9 @@ def parse_spec(doc: Any, file: str, sha256: str = "", overrides: dict[str, str] 
 
     A document with a ``generator`` key describes a family of problems by its geometry (today
     ``peg_in_hole``, :func:`admsel.examples.peg_in_hole`); it is expanded first. With
-    ``with_states=False`` the contact states are neither enumerated nor validated (the Spec has
-    none): what ``admsel enumerate`` needs.
+    ``with_states=False`` the contact states are not validated (the Spec has none): what ``admsel
+    enumerate`` needs. ``contact_states: auto`` gives a Spec with ``auto_states=True`` and no states
+    yet: parsing never runs the enumerator; :func:`admsel.enumerate.expand` does, explicitly.
     """
     v = _V(file)
     if isinstance(doc, dict) and "generator" in doc:
@@ -371,15 +376,11 @@ def parse_spec(doc: Any, file: str, sha256: str = "", overrides: dict[str, str] 
     states_raw = top["contact_states"] if with_states else []
     where = "contact_states"
     auto = top["contact_states"] == "auto"
-    if auto and with_states:
-        if enum is None:
+    if auto:  # expanded by the explicit stage admsel.enumerate.expand, not here
+        if enum is None and with_states:
             v.fail("enumeration", "is missing", "lateral and cut_off, which contact_states: auto needs")
-        states_raw = auto_states(v, pverts, order, fverts, fedges, v0, theta_max, enum)
-        where = "contact_states (auto)"
-        if not states_raw:
-            v.fail(where, "the enumerator found no reachable state", "a fixture the part can touch within "
-                   "enumeration.lateral and short of enumeration.cut_off")
-    if with_states and (not isinstance(states_raw, list) or not states_raw):
+        states_raw = []
+    if with_states and not auto and (not isinstance(states_raw, list) or not states_raw):
         v.fail("contact_states", f"is {_kind(states_raw)}", "a non-empty list of states or 'auto'")
     states = []
     seen: set[str] = set()
@@ -398,6 +399,34 @@ def parse_spec(doc: Any, file: str, sha256: str = "", overrides: dict[str, str] 
         for j, c in enumerate(st.contacts):
             _check_slide(v, spec, st, c, f"{where}[{i}].contacts[{j}]")
     return spec
+
+
+def with_states(spec: Spec, entries: list[dict], where: str, theta_max_deg: float | None = None) -> Spec:
+    """The spec with these ``contact_states`` entries, validated as hand-written ones are.
+
+    ``where`` names them in error messages (e.g. ``contact_states (auto)``); ``theta_max_deg``
+    sets theta_M (default: the spec's).
+
+    Raises:
+        SpecError: an entry is invalid, or a name is used twice.
+    """
+    import dataclasses
+
+    v = _V(spec.file)
+    tmd = math.degrees(spec.theta_max) if theta_max_deg is None else theta_max_deg
+    states, seen = [], set()
+    for i, e in enumerate(entries):
+        st = _state(v, e, f"{where}[{i}]", spec.part_vertices, spec.part_order, spec.fixture_vertices,
+                    spec.fixture_edges, tmd, spec.options)
+        if st.name in seen:
+            v.fail(f"{where}[{i}].name", f"'{st.name}' is used twice", "unique state names")
+        seen.add(st.name)
+        states.append(st)
+    out = dataclasses.replace(spec, states=tuple(states), theta_max=math.radians(tmd))
+    for i, st in enumerate(out.states):
+        for j, c in enumerate(st.contacts):
+            _check_slide(v, out, st, c, f"{where}[{i}].contacts[{j}]")
+    return out
 
 
 def _enumeration(v: _V, x: Any, v0: tuple[float, float, float]) -> Enumeration:
@@ -442,32 +471,6 @@ def _insertion(v: _V, x: Any) -> InsertionSpec:
     if "nojam_pieces" in e:
         out["nojam_pieces"] = v.integer(e["nojam_pieces"], "insertion.nojam_pieces", 1, 256)
     return InsertionSpec(**out)
-
-
-def enumeration_problem(pverts, order, fverts, fedges, v0, theta_max_deg: float, enum: Enumeration):
-    """The :class:`admsel.enumerate.Problem` of a spec's geometry and enumeration settings."""
-    from admsel.enumerate import Problem
-
-    return Problem(part=dict(pverts), order=tuple(order), fixture_vertices=dict(fverts),
-                   fixture_edges=dict(fedges), v0=tuple(v0), theta_max=math.radians(theta_max_deg),
-                   lateral=enum.lateral, cut_off=enum.cut_off, round_to=enum.round)
-
-
-def auto_states(v: _V, pverts, order, fverts, fedges, v0, theta_max_deg: float, enum: Enumeration) -> list[dict]:
-    """``contact_states: auto``: the enumerator's states as spec entries (validated like hand-written ones)."""
-    from admsel.enumerate import enumerate_states, needs_editing, state_entries
-
-    pb = enumeration_problem(pverts, order, fverts, fedges, v0, theta_max_deg, enum)
-    try:
-        states, info = enumerate_states(pb)
-    except ValueError as err:
-        v.fail("fixture.edges", str(err), "one chain of edges, walked with the free space on the left")
-    entries = state_entries(pb, states)
-    for k in info["needs_editing"]:
-        v.fail("contact_states (auto)", f"state {entries[k]['name']}, contact {needs_editing(states[k])[0]}",
-               "a state with a fixed friction sign; write the states with admsel enumerate and give this "
-               "one its slide by hand")
-    return entries
 
 
 GENERATOR_PARAMETERS = {"depth", "chamfer", "cut", "two_point_delta_box", "lateral_max"}

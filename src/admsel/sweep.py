@@ -47,6 +47,7 @@ from pathlib import Path
 import numpy as np
 
 from admsel.report import to_json, write_atomic
+from admsel.enumerate import expand
 from admsel.spec import SpecError, load_document, parse_spec
 
 CSV_FIELDS = ("theta_M_deg", "delta_M", "status", "mu_M", "mu_M_at_bound", "A11", "A22", "A33", "A12", "A13",
@@ -194,7 +195,7 @@ def solve_point(task: dict) -> dict:
     from admsel.solve import phase_one, solve, start_points
 
     t0 = time.perf_counter()
-    spec = parse_spec(task["doc"], task["file"], task["sha"])
+    spec = expand(parse_spec(task["doc"], task["file"], task["sha"]))
     blocks, checks = build_rows(spec)
     geo_bad = any(g.kind == "no_force" and not g.ok for g in checks)
     n_rows = sum(len(b.labels) for b in blocks)
@@ -331,7 +332,7 @@ def run_sweep(spec_path: str, thetas: list[float] | None, out: Path, *, deltas: 
     tasks = []
     for i, (th, d) in enumerate(grid):
         doc, dropped = point_document(base, file, th, d if deltas is not None else None)
-        spec = parse_spec(doc, file, sha)  # every point's spec is valid before anything runs
+        spec = expand(parse_spec(doc, file, sha))  # every point's spec is valid before anything runs
         if spec.options.objective != "mu":
             raise SpecError(file, "options.objective", f"is {spec.options.objective!r}; a sweep maximises mu_M",
                             "objective: mu (solve the frictionless case point by point with admsel solve)")
@@ -397,3 +398,39 @@ def _csv(points: list[dict]) -> str:
                 *ent, f"{p['time_s']:.3f}", str(p["warm_start"]).lower(), str(p["ipopt_runs"])]
         lines.append(",".join(vals))
     return "\n".join(lines) + "\n"
+
+
+def check_sweep(spec_path: str, thetas: list[float] | None, deltas: list[float] | None, plot: bool = False,
+                dask: str | None = None) -> str:
+    """Check a sweep before any work: every point's document, ``--plot`` and ``--dask`` available.
+
+    Returns the spec's name (for the default output path).
+
+    Raises:
+        SpecError: a point the spec cannot be swept to.
+        ValueError: no axis, a negative delta_M, matplotlib or dask.distributed missing.
+    """
+    if thetas is None and deltas is None:
+        raise ValueError("expected --theta-max START:STOP:N, --delta-max START:STOP:N or both")
+    if deltas is not None and min(deltas) < 0:
+        raise ValueError(f"--delta-max {deltas}: expected values >= 0")
+    base, file, _ = load_document(spec_path)
+    name = base.get("name") if isinstance(base, dict) and isinstance(base.get("name"), str) else "sweep"
+    if isinstance(base, dict):
+        for d in deltas or [None]:  # refuse a point the spec cannot be swept to, before any work
+            for th in thetas or [base.get("theta_max_deg")]:
+                point_document(base, file, th, d)
+    if plot:
+        from admsel.plot import PlotUnavailable, _pyplot
+
+        try:
+            _pyplot()
+        except PlotUnavailable as err:
+            raise ValueError(f"--plot: {err}") from None
+    if dask:
+        try:
+            import distributed  # noqa: F401
+        except ImportError:
+            raise ValueError("--dask: dask.distributed is not installed (pip install 'admsel[dask]')") from None
+    return name
+

@@ -16,6 +16,7 @@ import yaml
 
 from admsel import __version__
 from admsel.exact import check_all
+from admsel.enumerate import expand
 from admsel.spec import Spec, SpecError, load_spec
 
 DEFAULT_GRID = (41, 41, 11)
@@ -61,6 +62,21 @@ def check_matrix(doc, path: str) -> np.ndarray:
     return a
 
 
+def report_guarantee(arg: str) -> tuple[str | None, float | None]:
+    """``(guarantee, tilt_max_deg)`` of a solve report (``(None, None)`` for a spec or a report without them)."""
+    if not arg.endswith(".json"):
+        return None, None
+    try:
+        rep = json.loads(Path(arg).read_text())
+    except (OSError, ValueError):
+        return None, None
+    if not isinstance(rep, dict):
+        return None, None
+    g = rep.get("guarantee")
+    ins = rep.get("insertion")
+    return g, (ins.get("tilt_max_deg") if isinstance(ins, dict) and g == "insertion" else None)
+
+
 def load_target(arg: str, spec_path: str | None, a_path: str | None,
                 mu: float | None) -> tuple[Spec, np.ndarray, float]:
     """Resolve ``(spec, A, mu_M)`` from the command line."""
@@ -71,7 +87,7 @@ def load_target(arg: str, spec_path: str | None, a_path: str | None,
             raise SpecError(arg, "", f"cannot be read as a report ({type(err).__name__})") from None
         if not isinstance(rep, dict) or not isinstance(rep.get("spec_file"), str):
             raise SpecError(arg, "spec_file", "is missing or not a path", "an admsel solve report")
-        spec = load_spec(spec_path or _find_spec(rep["spec_file"], arg))
+        spec = expand(load_spec(spec_path or _find_spec(rep["spec_file"], arg)))
         if not spec_path and rep.get("spec_sha256") not in (None, spec.sha256):
             raise SpecError(arg, "spec_sha256", f"does not match {spec.file} (the spec changed since the solve)",
                             "the spec the report was solved from, or --spec SPEC")
@@ -85,7 +101,7 @@ def load_target(arg: str, spec_path: str | None, a_path: str | None,
         if isinstance(mu_v, bool) or not isinstance(mu_v, (int, float)) or not 0 <= mu_v < 1e6:
             raise SpecError(arg, "mu_M", f"is {mu_v!r}", "a number in [0, 1e6), or --mu")
         return spec, a, float(mu_v)
-    spec = load_spec(spec_path or arg)
+    spec = expand(load_spec(spec_path or arg))
     if a_path is None or mu is None:
         raise SpecError(arg, "", "is a spec: --A FILE and --mu MU are needed", "a report, or a spec with --A and --mu")
     return spec, load_matrix(a_path), float(mu)

@@ -1,0 +1,104 @@
+"""The public API: what the CLI, the scripts and the benchmarks stand on."""
+
+from __future__ import annotations
+
+import ast
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import admsel
+from problems import ROOT
+
+# benchmarks may time single stages through these documented building blocks (docs: Python API)
+BUILDING_BLOCKS = {"admsel.conditions", "admsel.nlp", "admsel.solve", "admsel.insertion"}
+
+
+def _imports(path):
+    tree = ast.parse(path.read_text())
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom) and node.module and node.module.split(".")[0] == "admsel":
+            yield node.module, [a.name for a in node.names]
+        elif isinstance(node, ast.Import):
+            for a in node.names:
+                if a.name.split(".")[0] == "admsel":
+                    yield a.name, []
+
+
+@pytest.mark.parametrize("folder", ["scripts", "benchmarks"])
+def test_scripts_and_benchmarks_use_public_names_only(folder):
+    """No private module (admsel._x) or name (_x); scripts only the top-level API, benchmarks also the
+    building blocks; every top-level name they use is in admsel.__all__."""
+    files = sorted((ROOT / folder).glob("*.py"))
+    assert files
+    for f in files:
+        for module, names in _imports(f):
+            assert not any(part.startswith("_") for part in module.split(".")), (f.name, module)
+            assert not any(n.startswith("_") for n in names), (f.name, module, names)
+            allowed = {"admsel"} | (BUILDING_BLOCKS if folder == "benchmarks" else set())
+            assert module in allowed, (f.name, module)
+            if module == "admsel":
+                assert set(names) <= set(admsel.__all__), (f.name, names)
+        tree = ast.parse(f.read_text())
+        used = {n.attr for n in ast.walk(tree) if isinstance(n, ast.Attribute) and isinstance(n.value, ast.Name)
+                and n.value.id == "admsel"}
+        assert used <= set(admsel.__all__), (f.name, used - set(admsel.__all__))
+
+
+def test_load_parses_and_does_not_enumerate():
+    p = admsel.load(ROOT / "problems" / "peg-auto.yaml")
+    assert p.auto and p.states == ()
+    assert len(p.expanded().states) == 8
+    tree = ast.parse((ROOT / "src" / "admsel" / "spec.py").read_text())
+    imported = {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.module}
+    assert "admsel.enumerate" not in imported  # parsing a spec cannot run the enumerator
+
+
+def test_the_one_liner_prints_the_committed_optimum():
+    out = subprocess.run([sys.executable, "-c", "import admsel; print(admsel.load('problems/peg.yaml').solve().mu_M)"],
+                         cwd=ROOT, capture_output=True, text=True, check=True).stdout.strip()
+    assert float(out) == json.loads((ROOT / "results" / "peg.json").read_text())["mu_M"]
+
+
+def test_the_api_report_is_the_cli_report_byte_for_byte(tmp_path):
+    """The same spec through the API and through the CLI gives the same JSON, timing and versions aside,
+    and both equal the committed report."""
+    from admsel.cli import main
+    from admsel.report import strip_timing, to_json
+
+    r = admsel.load(ROOT / "problems" / "peg.yaml").solve()
+    out = tmp_path / "cli.json"
+    assert main(["solve", str(ROOT / "problems" / "peg.yaml"), "-o", str(out), "--quiet"]) == 0
+    cli = json.loads(out.read_text())
+    committed = json.loads((ROOT / "results" / "peg.json").read_text())
+    a = to_json(strip_timing(r.to_dict()))
+    assert a == to_json(strip_timing(cli))
+    committed["spec_file"] = r["spec_file"]  # the committed report was written from a relative path
+    assert a == to_json(strip_timing(committed))
+
+
+def test_errors_are_typed():
+    with pytest.raises(admsel.SpecError) as err:
+        admsel.load(ROOT / "problems" / "missing.yaml")
+    assert "missing.yaml" in str(err.value) and err.value.file.endswith("missing.yaml")
+    p = admsel.load(ROOT / "problems" / "peg.yaml")
+    with pytest.raises(ValueError):
+        p.solve(guarantee="insertion", no_jam=True)
+    with pytest.raises(admsel.SpecError):
+        p.verify(np.ones((3, 3)), 0.5)  # not positive definite
+
+
+def test_result_and_report_objects():
+    p = admsel.load(ROOT / "problems" / "peg-frictionless.yaml")
+    r = p.solve(starts=1)
+    assert r.status in ("optimal", "inaccurate") and r.A.shape == (3, 3)
+    np.testing.assert_allclose(np.trace(r.A_normalized), 1.0)
+    d = r.to_dict()
+    d["status"] = "changed"
+    assert r.status != "changed"  # to_dict is a copy
+    assert "mu_M" in r.summary()
+    c = admsel.compliance_centre(r.A)
+    np.testing.assert_allclose(admsel.rcc(c), r.A_normalized, atol=1e-12)
