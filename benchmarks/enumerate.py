@@ -7,14 +7,11 @@ printed with the number of states found.
 
 from __future__ import annotations
 
-import math
 import statistics
 import sys
-import time
 from pathlib import Path
 
-from admsel.enumerate import enumerate_states
-from admsel.spec import enumeration_problem, load_spec
+import admsel
 
 ROOT = Path(__file__).resolve().parents[1]
 REPEAT = 5
@@ -23,19 +20,16 @@ REPEAT = 5
 def main(argv: list[str]) -> None:
     paths = [Path(a) for a in argv] or sorted((ROOT / "problems").glob("*.yaml"))
     for path in paths:
-        spec = load_spec(path)
-        if spec.enumeration is None:
+        p = admsel.load(path, states=False)
+        if p.spec.enumeration is None or p.document.get("generator"):
             continue
-        pb = enumeration_problem(spec.part_vertices, spec.part_order, spec.fixture_vertices, spec.fixture_edges,
-                                 spec.v0, math.degrees(spec.theta_max), spec.enumeration)
         times = []
         for _ in range(REPEAT):
-            t0 = time.perf_counter()
-            states, info = enumerate_states(pb)
-            times.append(time.perf_counter() - t0)
-        print(f"{path.name:24s} {len(states):3d} states  best {min(times):.2f} s  median "
-              f"{statistics.median(times):.2f} s  ({info['verify_samples']} verification samples, "
-              f"{info['outside']} outside)")
+            en = p.enumerate()
+            times.append(en.time_s)
+        print(f"{path.name:24s} {len(en.states):3d} states  best {min(times):.2f} s  median "
+              f"{statistics.median(times):.2f} s  ({en.info['verify_samples']} verification samples, "
+              f"{en.outside} outside)")
 
 
 if __name__ == "__main__":

@@ -18,10 +18,11 @@ import tempfile
 import time
 from pathlib import Path
 
-from admsel.insertion import check_insertion, insertion_rows, prepare
+from admsel.insertion import check_insertion, insertion_rows
 from admsel.nlp import MU, build_nlp, l_to_a
 from admsel.solve import DEFAULT_IPOPT, make_solver, solve
-from admsel.spec import load_spec
+
+import admsel
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -31,11 +32,12 @@ def main() -> int:
     ap.add_argument("spec", nargs="?", default=str(ROOT / "problems" / "peg.yaml"))
     ap.add_argument("--repeat", type=int, default=3)
     args = ap.parse_args()
-    spec = load_spec(args.spec)
+    problem = admsel.load(args.spec)
+    spec = problem.spec
     stages: dict[str, list[float]] = {"certified set": [], "rows + pieces": [], "NLP": [], "IPOPT object": []}
     for _ in range(args.repeat):
         t0 = time.perf_counter()
-        cert = prepare(spec)
+        cert = problem.certified()
         t1 = time.perf_counter()
         blocks, _, pieces = insertion_rows(cert.spec, cert.measure)
         t2 = time.perf_counter()

@@ -25,7 +25,8 @@ from scipy.optimize import Bounds, NonlinearConstraint, minimize
 from admsel.conditions import PAIRS, build_rows, monomials, sym_vec
 from admsel.nlp import L_INDEX, MU, build_nlp
 from admsel.solve import make_solver, DEFAULT_IPOPT, start_points, verify_point
-from admsel.spec import load_spec
+
+import admsel
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -75,21 +76,20 @@ def main() -> int:
     args = ap.parse_args()
     if args.warm:
         family = ROOT / "problems" / "peg-family.yaml"
-        from admsel.spec import load_document, parse_spec
-        from admsel.sweep import point_document
+        import yaml
 
-        base, file, sha = load_document(family)
-        spec_prev = parse_spec(point_document(base, file, 4.9)[0], file, sha)
+        base = yaml.safe_load(family.read_text())
+        spec_prev = admsel.from_document({**base, "theta_max_deg": 4.9}, str(family)).spec
         bl_prev, _ = build_rows(spec_prev)
         nlp_prev = build_nlp(spec_prev, bl_prev)
         r = make_solver(nlp_prev, DEFAULT_IPOPT)(x0=start_points(1, 0)[0][1], lbx=nlp_prev.lbx, ubx=nlp_prev.ubx,
                                                   lbg=nlp_prev.lbg, ubg=nlp_prev.ubg)
         warm = np.array(r["x"]).ravel()
-        spec = parse_spec(point_document(base, file, 5.0)[0], file, sha)
+        spec = admsel.from_document({**base, "theta_max_deg": 5.0}, str(family)).spec
         starts = [("warm", warm)] * args.starts
         print(f"warm start: the IPOPT optimum at 4.9 deg (mu_M {warm[MU]:.6f}), solved at 5 deg, {args.starts} repeats")
     else:
-        spec = load_spec(ROOT / "problems" / "peg.yaml")
+        spec = admsel.load(ROOT / "problems" / "peg.yaml").spec
         starts = start_points(args.starts, 0)
     blocks, _ = build_rows(spec)
     nlp = build_nlp(spec, blocks)

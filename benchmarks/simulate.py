@@ -16,24 +16,23 @@ from pathlib import Path
 
 import numpy as np
 
-from admsel.simulate import simulate
-from admsel.spec import load_spec
+import admsel
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
 def main() -> int:
-    spec = load_spec(ROOT / "problems" / "peg.yaml")
+    peg = admsel.load(ROOT / "problems" / "peg.yaml")
     a = np.array(json.loads((ROOT / "results" / "peg.json").read_text())["A"])
     for trials in (100, 1000):
         t0 = time.perf_counter()
-        r = simulate(spec, a, 0.5, trials=trials, seed=0)
+        r = peg.simulate(a, 0.5, trials=trials, seed=0)
         dt = time.perf_counter() - t0
         steps = sum(len(t) for t in r["trajectories"]) / max(len(r["trajectories"]), 1)
         print(f"{trials:5d} trials at mu = 0.5: {dt:6.2f} s, {trials / dt:7.1f} trials/s "
               f"(recorded trials average {steps:.0f} steps)")
     prof = cProfile.Profile()
-    prof.runcall(simulate, spec, a, 0.5, trials=100, seed=0)
+    prof.runcall(peg.simulate, a, 0.5, trials=100, seed=0)
     st = pstats.Stats(prof)
     total = st.total_tt
     search = sum(v[3] for k, v in st.stats.items() if k[2] == "_contacts")

@@ -19,7 +19,8 @@ from pathlib import Path
 from admsel.conditions import build_rows
 from admsel.nlp import build_nlp
 from admsel.solve import DEFAULT_IPOPT, make_solver, solve
-from admsel.spec import load_spec
+
+import admsel
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -29,7 +30,7 @@ def main() -> int:
     ap.add_argument("spec", nargs="?", default=str(ROOT / "problems" / "peg.yaml"))
     ap.add_argument("--repeat", type=int, default=3)
     args = ap.parse_args()
-    spec = load_spec(args.spec)
+    spec = admsel.load(args.spec).expanded().spec
 
     builds, solvers = [], []
     for _ in range(args.repeat):

@@ -19,11 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
-from admsel.insertion import report_initial_set
-from admsel.mujoco_engine import MujocoSettings, simulate_mujoco
-from admsel.report import to_json, write_atomic
-from admsel.simulate import initial_poses, simulate
-from admsel.spec import load_spec
+import admsel
+from admsel import MujocoSettings
 
 ROOT = Path(__file__).resolve().parents[1]
 MUS = (0.2, 0.5, 0.8314, 1.0)
@@ -80,7 +77,7 @@ def _merge_write(path: Path, out: dict, key: str) -> None:
     now = json.loads(path.read_text()) if path.exists() else {}
     now[key] = out[key]
     out.update(now)
-    write_atomic(path, to_json(now))
+    admsel.write_json(path, now)
 
 
 def main() -> int:
@@ -95,11 +92,11 @@ def main() -> int:
     if args.print_only:
         print_tables(out)
         return 0
-    spec = load_spec(ROOT / "problems" / "peg.yaml")
-    initial = report_initial_set(str(ROOT / "results" / "peg-insertion.json"))
+    prob = admsel.load(ROOT / "problems" / "peg.yaml")
+    initial = admsel.read_report(ROOT / "results" / "peg-insertion.json").initial_set
     adm = load_admittances()
     if args.only in (None, "sensitivity"):
-        poses = initial_poses(spec, initial, args.sens_trials, 0)
+        poses = prob.start_poses(args.sens_trials, 0, initial)
         names = list(adm)
         cells = {"insertion at mu_M": (adm[names[0]], 0.8258), "sliding at 0.5": (adm[names[2]], 0.5),
                  "paper at 0.8314": (adm[names[3]], 0.8314)}
@@ -111,14 +108,15 @@ def main() -> int:
             rows[label] = {}
             for cname, (a, mu) in cells.items():
                 t0 = time.perf_counter()
-                r = simulate_mujoco(spec, a, mu, poses, st, record=0)
+                r = prob.simulate(a, mu, engine="mujoco", poses=poses, mujoco=st, record=0)
                 rows[label][cname] = {"success_rate": r["success_rate"], "failures": r["failures"],
                                       "law_residual": r["law_residual"], "time_s": time.perf_counter() - t0}
             print(label, {c: fmt(v) for c, v in rows[label].items()}, flush=True)
-        out["sensitivity"] = {"trials": args.sens_trials, "cells": list(cells), "defaults": base.as_dict(), "rows": rows}
+        out["sensitivity"] = {"trials": args.sens_trials, "cells": list(cells), "defaults": base.as_dict(),
+                              "rows": rows}
         _merge_write(out_path, out, "sensitivity")
     if args.only in (None, "compare"):
-        poses = initial_poses(spec, initial, args.trials, 0)
+        poses = prob.start_poses(args.trials, 0, initial)
         rows = {}
         for name, a in adm.items():
             a = a / np.trace(a)
@@ -126,9 +124,9 @@ def main() -> int:
             for mu in MUS:
                 cell = {}
                 for pol in ("any", "if_no_slide"):
-                    r = simulate(spec, a, mu, init=poses, jam_policy=pol, record=0)
+                    r = prob.simulate(a, mu, poses=poses, jam_policy=pol, record=0)
                     cell[pol] = {"success_rate": r["success_rate"], "failures": r["failures"]}
-                r = simulate_mujoco(spec, a, mu, poses, record=0)
+                r = prob.simulate(a, mu, engine="mujoco", poses=poses, record=0)
                 cell["mujoco"] = {"success_rate": r["success_rate"], "failures": r["failures"],
                                   "law_residual": r["law_residual"]}
                 rows[name][str(mu)] = cell

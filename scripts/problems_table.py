@@ -14,7 +14,7 @@ import json
 import sys
 from pathlib import Path
 
-from admsel.spec import load_spec
+import admsel
 
 ROOT = Path(__file__).resolve().parents[1]
 PROBLEMS = ("peg", "peg-auto", "peg-asymmetric", "hexagon")
@@ -52,12 +52,12 @@ def main() -> int:
           "| verify rigid | solve s (sliding / no-jam) |")
     print("|---|---|---|---|---|---|---|---|")
     for name in PROBLEMS:
-        spec = load_spec(ROOT / "problems" / f"{name}.yaml")
+        spec = admsel.load(ROOT / "problems" / f"{name}.yaml").expanded()
         one = sum(len(s.contacts) == 1 for s in spec.states)
         two = len(spec.states) - one
         sl, nj = _read(name), _read(f"{name}-nojam")
         rows = sl["constraints"]["total"] if sl else "-"
-        auto = " (auto)" if spec.auto_states else ""
+        auto = " (auto)" if spec.auto else ""
         print(f"| {name} | {one} / {two}{auto} | {rows} | {_mu(sl)} | {_verified(_read(f'{name}.verify-sliding'))} / "
               f"{_verified(_read(f'{name}.verify'))} | {_mu(nj)} | {_verified(_read(f'{name}-nojam.verify'))} | "
               f"{_seconds(sl)} / {_seconds(nj)} |")

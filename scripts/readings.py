@@ -9,24 +9,18 @@ from __future__ import annotations
 
 import math
 import sys
-from dataclasses import replace
 
-from admsel.examples import peg_in_hole
-from admsel.report import run_solve
-from admsel.spec import load_spec, parse_spec
+import admsel
 
 ROOT = __file__.rsplit("/scripts/", 1)[0]
 
 
-def _spec(doc_kwargs=None, overrides=None, subs=None):
+def _problem(doc_kwargs=None, overrides=None, subs=None):
     if doc_kwargs is None:
-        spec = load_spec(f"{ROOT}/problems/peg.yaml", overrides)
+        p = admsel.load(f"{ROOT}/problems/peg.yaml", overrides)
     else:
-        spec = parse_spec(peg_in_hole(**doc_kwargs), "<peg_in_hole>", overrides=overrides)
-    if subs:
-        spec = replace(spec, states=tuple(replace(s, theta_sub_boxes=subs[0], delta_sub_boxes=subs[1])
-                                          for s in spec.states))
-    return spec
+        p = admsel.from_document(admsel.peg_in_hole(**doc_kwargs), "<peg_in_hole>", overrides)
+    return p.with_sub_boxes(*subs) if subs else p
 
 
 VARIANTS = [
@@ -53,8 +47,7 @@ def main() -> int:
           " paper's A holds up to | limited by | exact check |")
     print("|---|---|---|---|---|---|---|---|")
     for label, kw in VARIANTS:
-        spec = _spec(**kw)
-        rep = run_solve(spec, n_starts=8)
+        rep = _problem(**kw).solve(8).to_dict()
         p = rep["paper"]
         if rep["mu_M"] is None:
             held = "fails at 0" if p["largest_mu_satisfied"] is None else f"{p['largest_mu_satisfied']:.4f}"

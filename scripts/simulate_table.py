@@ -24,10 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from admsel.insertion import report_initial_set
-from admsel.report import to_json, write_atomic
-from admsel.simulate import simulate
-from admsel.spec import load_spec
+import admsel
 
 ROOT = Path(__file__).resolve().parents[1]
 PAPER_A = [[24.2029, -1.6472, -2.6031], [-1.6472, 35.7328, 0.0004], [-2.6031, 0.0004, 0.5331]]
@@ -45,7 +42,7 @@ def best_rcc(spec, initial) -> tuple[np.ndarray, dict]:
     best = None
     for ay, at in product((0.01, 0.1, 1.0), (0.01, 0.1, 1.0)):
         a = rcc(1.0, ay, at)
-        r = simulate(spec, a / np.trace(a), 0.5, trials=300, seed=1, initial=initial, record=0)
+        r = spec.simulate(a / np.trace(a), 0.5, trials=300, seed=1, initial=initial, record=0)
         if best is None or r["success_rate"] > best[0]:
             best = (r["success_rate"], a, {"a_x": 1.0, "a_y": ay, "a_t": at, "L": L_TIP,
                                            "success_at_0.5_300_trials_seed_1": r["success_rate"]})
@@ -54,7 +51,7 @@ def best_rcc(spec, initial) -> tuple[np.ndarray, dict]:
 
 def cell(spec, a, mu, trials, initial, spread=False) -> dict:
     t0 = time.perf_counter()
-    r = simulate(spec, a / np.trace(a), mu, trials=trials, seed=0, initial=initial, mu_spread=spread, record=0)
+    r = spec.simulate(a / np.trace(a), mu, trials=trials, seed=0, initial=initial, mu_spread=spread, record=0)
     return {"success_rate": r["success_rate"], "failures": r["failures"], "max_tilt_deg": r["max_tilt_deg"],
             "time_s": time.perf_counter() - t0}
 
@@ -93,13 +90,14 @@ def main() -> int:
         return 0
     out["trials"], out["seed"] = args.trials, 0
     if args.only in (None, "compare"):
-        spec = load_spec(ROOT / "problems" / "peg.yaml")
+        spec = admsel.load(ROOT / "problems" / "peg.yaml")
         rep = ROOT / "results" / "peg-insertion.json"
-        initial = report_initial_set(str(rep))
+        initial = admsel.read_report(rep).initial_set
         a_rcc, rcc_info = best_rcc(spec, initial)
         admittances = {
             "insertion (mu_M 0.826)": np.array(json.loads(rep.read_text())["A"]),
-            "instant, --no-jam (mu_M 1.085)": np.array(json.loads((ROOT / "results" / "peg-nojam.json").read_text())["A"]),
+            "instant, --no-jam (mu_M 1.085)": np.array(
+                json.loads((ROOT / "results" / "peg-nojam.json").read_text())["A"]),
             "instant, sliding (mu_M 1.843)": np.array(json.loads((ROOT / "results" / "peg.json").read_text())["A"]),
             "paper (mu_M 0.8314)": np.array(PAPER_A),
             f"RCC at the tip (a_y {rcc_info['a_y']}, a_t {rcc_info['a_t']})": a_rcc,
@@ -119,10 +117,9 @@ def main() -> int:
                                                                      "mu_M spread")) + " |")
         print("|---|---|" + "---|" * 6)
         for name in ("peg", "peg-asymmetric", "hexagon"):
-            spec = load_spec(ROOT / "problems" / f"{name}.yaml")
-            rep_path = ROOT / "results" / f"{name}-insertion.json"
-            rep = json.loads(rep_path.read_text())
-            a, mu_m, initial = np.array(rep["A"]), rep["mu_M"], report_initial_set(str(rep_path))
+            spec = admsel.load(ROOT / "problems" / f"{name}.yaml")
+            rep = admsel.read_report(ROOT / "results" / f"{name}-insertion.json")
+            a, mu_m, initial = rep.A, rep.mu_M, rep.initial_set
             cells = {}
             for spread in (False, True):
                 for m in (0.2, 0.5, mu_m):
@@ -131,7 +128,7 @@ def main() -> int:
             table[name] = {"mu_M": mu_m, "cells": cells}
             print(f"| {name} | {mu_m:.4f} | " + " | ".join(fmt(c) for c in cells.values()) + " |", flush=True)
         out["insertion"] = table
-    write_atomic(out_path, to_json(out))
+    admsel.write_json(out_path, out)
     return 0
 
 

@@ -15,8 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from admsel.exact import check_one_point
-from admsel.spec import load_spec
+import admsel
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -25,18 +24,18 @@ def main() -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--samples", type=int, default=3000)
     args = ap.parse_args()
-    spec = load_spec(ROOT / "problems" / "peg.yaml")
-    chamfers = [s for s in spec.states if s.name in ("left_chamfer", "right_chamfer")]
+    peg = admsel.load(ROOT / "problems" / "peg.yaml")
+    chamfers = ("left_chamfer", "right_chamfer")
     rng = np.random.default_rng(1)
     reducing, grows = 0, Counter()
     for _ in range(args.samples):
         g = rng.standard_normal((3, 3))
         a = g @ g.T + 1e-3 * np.eye(3)
         a /= np.trace(a)
-        res = [check_one_point(spec, st, a, 1e-9, n_theta=7, n_delta=5, n_mu=1) for st in chamfers]
-        if all(r.violations == 0 for r in res):
+        v = peg.verify(a, 1e-9, model="sliding", grid=(7, 5, 1), states=chamfers)
+        if v.passed:
             reducing += 1
-            grows[", ".join(r.state for r in res if r.tilt_grows) or "none"] += 1
+            grows[", ".join(s["state"] for s in v["states"] if s["tilt_grows_at_theta_max"]) or "none"] += 1
     print(f"{reducing} of {args.samples} random admittances reduce every error on both chamfers (mu = 0)")
     for k, v in grows.most_common():
         print(f"  tilt grows at theta_M on: {k}: {v}")
