@@ -17,8 +17,7 @@ from problems import ROOT
 BUILDING_BLOCKS = {"admsel.conditions", "admsel.nlp", "admsel.solve", "admsel.insertion"}
 
 
-def _imports(path):
-    tree = ast.parse(path.read_text())
+def _imports(tree):
     for node in ast.walk(tree):
         if isinstance(node, ast.ImportFrom) and node.module and node.module.split(".")[0] == "admsel":
             yield node.module, [a.name for a in node.names]
@@ -28,24 +27,35 @@ def _imports(path):
                     yield a.name, []
 
 
+def _check_public(name: str, source: str, allowed: set[str]) -> None:
+    """No private module (admsel._x) or name (_x); only the ``allowed`` modules; every top-level
+    name used (imported or as ``admsel.x``) is in admsel.__all__."""
+    tree = ast.parse(source)
+    for module, names in _imports(tree):
+        assert not any(part.startswith("_") for part in module.split(".")), (name, module)
+        assert not any(n.startswith("_") for n in names), (name, module, names)
+        assert module in allowed, (name, module)
+        if module == "admsel":
+            assert set(names) <= set(admsel.__all__), (name, names)
+    used = {n.attr for n in ast.walk(tree) if isinstance(n, ast.Attribute) and isinstance(n.value, ast.Name)
+            and n.value.id == "admsel"}
+    assert used <= set(admsel.__all__), (name, used - set(admsel.__all__))
+
+
 @pytest.mark.parametrize("folder", ["scripts", "benchmarks"])
 def test_scripts_and_benchmarks_use_public_names_only(folder):
-    """No private module (admsel._x) or name (_x); scripts only the top-level API, benchmarks also the
-    building blocks; every top-level name they use is in admsel.__all__."""
+    """Scripts only the top-level API, benchmarks also the building blocks."""
     files = sorted((ROOT / folder).glob("*.py"))
     assert files
     for f in files:
-        for module, names in _imports(f):
-            assert not any(part.startswith("_") for part in module.split(".")), (f.name, module)
-            assert not any(n.startswith("_") for n in names), (f.name, module, names)
-            allowed = {"admsel"} | (BUILDING_BLOCKS if folder == "benchmarks" else set())
-            assert module in allowed, (f.name, module)
-            if module == "admsel":
-                assert set(names) <= set(admsel.__all__), (f.name, names)
-        tree = ast.parse(f.read_text())
-        used = {n.attr for n in ast.walk(tree) if isinstance(n, ast.Attribute) and isinstance(n.value, ast.Name)
-                and n.value.id == "admsel"}
-        assert used <= set(admsel.__all__), (f.name, used - set(admsel.__all__))
+        _check_public(f.name, f.read_text(), {"admsel"} | (BUILDING_BLOCKS if folder == "benchmarks" else set()))
+
+
+def test_the_tutorial_uses_public_names_only():
+    nb = json.loads((ROOT / "docs" / "tutorial.ipynb").read_text())
+    code = "\n".join("".join(c["source"]) for c in nb["cells"] if c["cell_type"] == "code")
+    assert "import admsel" in code
+    _check_public("docs/tutorial.ipynb", code, {"admsel"})
 
 
 def test_load_parses_and_does_not_enumerate():

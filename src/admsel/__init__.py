@@ -38,11 +38,11 @@ never be certified), :class:`SolveError` (the solver failed); the CLI maps them 
 __version__ = "0.1.0"
 
 from admsel.api import (ComplianceCentre, ConditionError, InitialSet, Problem, Report, Result,  # noqa: E402
-                        SolveError, SpecError, compliance_centre, from_document, load, rcc, read_report,
-                        write_json)
+                        Simulation, SolveError, SpecError, Sweep, Verification, compliance_centre, from_document,
+                        load, rcc, read_report, write_json)
 from admsel.examples import peg_in_hole  # noqa: E402
 from admsel.mujoco_engine import MujocoSettings  # noqa: E402
 
 __all__ = ["ComplianceCentre", "ConditionError", "InitialSet", "MujocoSettings", "Problem", "Report", "Result",
-           "SolveError", "SpecError", "__version__", "compliance_centre", "from_document", "load", "peg_in_hole",
-           "rcc", "read_report", "write_json"]
+           "Simulation", "SolveError", "SpecError", "Sweep", "Verification", "__version__", "compliance_centre",
+           "from_document", "load", "peg_in_hole", "rcc", "read_report", "write_json"]

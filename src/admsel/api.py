@@ -79,30 +79,37 @@ class Result(Report):
 
     @property
     def status(self) -> str:
+        """``optimal``, ``inaccurate``, ``infeasible``, ``limit`` or ``error``."""
         return self._data["status"]
 
     @property
     def mu_M(self) -> float | None:  # noqa: N802 (the paper's name)
+        """The certified friction coefficient (``None`` if no admittance was found)."""
         return self._data["mu_M"]
 
     @property
     def A(self) -> np.ndarray | None:  # noqa: N802
+        """The admittance as solved (trace 1; every condition is invariant under ``A -> cA``)."""
         return None if self._data.get("A") is None else np.array(self._data["A"])
 
     @property
     def A_normalized(self) -> np.ndarray | None:  # noqa: N802
+        """``A / trace(A)``."""
         return None if self._data.get("A_normalized") is None else np.array(self._data["A_normalized"])
 
     @property
     def constraints(self) -> dict:
+        """The rows: ``total``, ``by_family``, ``binding``, ``min_slack`` and the census."""
         return self._data["constraints"]
 
     @property
     def guarantee(self) -> str:
+        """``instant`` (the paper's) or ``insertion`` (the whole insertion, docs/insertion.md)."""
         return self._data.get("guarantee", "instant")
 
     @property
     def timing(self) -> dict:
+        """Seconds per stage (the only machine-dependent group, with ``versions``)."""
         return self._data.get("timing", {})
 
     @property
@@ -132,19 +139,51 @@ class Verification(Report):
 
     @property
     def passed(self) -> bool:
+        """Error-reducing (or, for ``insertion``, every sampled motion certified) at every sample."""
         return self._data["passed"]
 
 
 class Simulation(Report):
     """A simulate report: ``success_rate``, ``failures``, ``outcomes``..."""
 
+    def __init__(self, data: dict, spec: Spec | None = None):
+        super().__init__(data)
+        self._spec = spec
+
     @property
     def success_rate(self) -> float:
+        """The fraction of trials that reached the cut-off depth."""
         return self._data["success_rate"]
 
     @property
     def failures(self) -> dict:
+        """Failed trials by mode (``jam``, ``tilted``, ``timeout``, ...)."""
         return self._data["failures"]
+
+    def plot(self, path: str | Path) -> Path:
+        """Draw the fixture, the recorded trajectories and the worst failure (``simulate --plot``)."""
+        from admsel.plot import plot_simulation
+
+        if self._spec is None:
+            raise ValueError("plot needs the simulation's problem (use Problem.simulate)")
+        plot_simulation(self._spec, self._data, path)
+        return Path(path)
+
+
+class Sweep(Report):
+    """A sweep report: ``points`` in grid order, each with ``theta_M_deg``, ``delta_M``, ``status``, ``mu_M``."""
+
+    @property
+    def points(self) -> list[dict]:
+        """The grid points (copies), in grid order."""
+        return copy.deepcopy(self._data["points"])
+
+    def plot(self, path: str | Path) -> Path:
+        """mu_M against theta_M (one line per delta_M), or a heat map for a 2-D grid (``sweep --plot``)."""
+        from admsel.plot import plot_sweep
+
+        plot_sweep(self._data, path)
+        return Path(path)
 
 
 @dataclass(frozen=True)
@@ -291,13 +330,14 @@ class Problem:
             start = poses if poses is not None else self.start_poses(trials, seed, ini)
             data = simulate_mujoco(self.spec, a, float(mu), start, mujoco or MujocoSettings(), record=record)
             data.update({"seed": seed, "initial_set": ini.as_dict()} if poses is None else {})
-            return Simulation(data)
+            return Simulation(data, self.spec)
         if engine != "quasi-static":
             raise ValueError(f"engine {engine!r}: expected 'quasi-static' or 'mujoco'")
         from admsel.simulate import simulate
 
         return Simulation(simulate(self.spec, a, float(mu), trials=trials, seed=seed, initial=initial,
-                                   init=poses, mu_spread=mu_spread, jam_policy=jam_policy, record=record))
+                                   init=poses, mu_spread=mu_spread, jam_policy=jam_policy, record=record),
+                          self.spec)
 
     def enumerate(self):
         """The contact states the enumerator finds (:class:`admsel.enumerate.Enumeration`)."""
@@ -338,13 +378,13 @@ class Problem:
 
     def sweep(self, theta_max=None, delta_max=None, *, output: str | Path, workers: int | None = None,
               starts: int = 8, seed: int = 0, chain_length: int = 8, exact_grid=(21, 21, 6), dask=None,
-              progress=None) -> Report:
+              progress=None) -> Sweep:
         """Solve at every point of a theta_M x delta_M grid (:mod:`admsel.sweep`); journaled in ``output``."""
         from admsel.sweep import run_sweep
 
-        return Report(run_sweep(self.file, theta_max, Path(output), deltas=delta_max, workers=workers,
-                                n_starts=starts, seed=seed, chain_length=chain_length, exact_grid=exact_grid,
-                                dask=dask, progress=progress))
+        return Sweep(run_sweep(self.file, theta_max, Path(output), deltas=delta_max, workers=workers,
+                               n_starts=starts, seed=seed, chain_length=chain_length, exact_grid=exact_grid,
+                               dask=dask, progress=progress))
 
 
 def load(path: str | Path, overrides: dict[str, str] | None = None, *, states: bool = True) -> Problem:

@@ -347,9 +347,7 @@ def _sweep(args) -> int:
         if bar is not None:
             bar.close()
     if args.plot:
-        from admsel.plot import plot_sweep
-
-        plot_sweep(res.to_dict(), args.plot)
+        res.plot(args.plot)
     if not args.quiet:
         extra = f" and {args.plot}" if args.plot else ""
         print(f"sweep      {len(res['points'])} points -> {out} and {out.with_suffix('.csv')}{extra}")
@@ -416,9 +414,7 @@ def _simulate(args) -> int:
            "A": a.tolist(), **sim.to_dict()}
     admsel.write_json(out, rep)
     if args.plot:
-        from admsel.plot import plot_simulation
-
-        plot_simulation(p.spec, rep, args.plot)
+        admsel.Simulation(rep, p.spec).plot(args.plot)
     if not args.quiet:
         print(simulate_summary(rep, args, out))
     return EXIT_OK if rep["success_rate"] == 1.0 else EXIT_NOT_OPTIMAL

@@ -271,7 +271,8 @@ def summary(report: dict, out_path: str) -> str:
         lines.append(f"diagnosis  conflicting: {what}")
     for w in report.get("warnings", []):
         lines.append(f"warning    {w}")
-    lines.append(f"report     {out_path}")
+    if out_path:
+        lines.append(f"report     {out_path}")
     return "\n".join(lines)
 
 

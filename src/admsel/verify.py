@@ -232,7 +232,8 @@ def summary_insertion(rep: dict, out_path: str) -> str:
     if "largest_mu" in rep:
         v = rep["largest_mu"]["insertion"]
         lines.append(f"largest mu for the insertion guarantee on the grid: {'fails at 0' if v is None else f'{v:.4f}'}")
-    lines.append(f"report     {out_path}")
+    if out_path:
+        lines.append(f"report     {out_path}")
     return "\n".join(lines)
 
 
@@ -272,5 +273,6 @@ def summary(rep: dict, out_path: str) -> str:
         lm = rep["largest_mu"]
         fmt = {k: ("fails at 0" if v is None else f"{v:.4f}") for k, v in lm.items()}
         lines.append(f"largest mu error-reducing on the grid: sliding {fmt['sliding']}, rigid {fmt['rigid']}")
-    lines.append(f"report     {out_path}")
+    if out_path:
+        lines.append(f"report     {out_path}")
     return "\n".join(lines)
