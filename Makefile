@@ -4,7 +4,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: solve test bench results clean
+.PHONY: solve test bench docs results clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -20,6 +20,10 @@ test: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/solve.py
+
+# The documentation site, into site/ (executes docs/tutorial.ipynb: about 1.5 minutes); open site/index.html.
+docs: $(STAMP)
+	NO_MKDOCS_2_WARNING=1 $(BIN)/mkdocs build --strict
 
 # Regenerate the committed solve, verify and bound reports in results/ (about 3 minutes; only timing fields change
 # unless the code or a spec did). The sweep and the simulation table have their own commands
@@ -51,4 +55,4 @@ results: $(STAMP)
 	done
 
 clean:
-	rm -rf $(VENV)
+	rm -rf $(VENV) site
