@@ -1,11 +1,12 @@
-"""The problems table of README, from the committed reports in results/.
+"""The problems table of docs/results.md, from the committed reports in results/.
 
     .venv/bin/python scripts/problems_table.py
 
 For each problem NAME it reads results/NAME.json (solve, sliding model), results/NAME.verify.json
 (rigid) and NAME.verify-sliding.json, results/NAME-nojam.json (solve --no-jam, rigid model) and
 NAME-nojam.verify.json; the states are counted from the spec (enumerated again if
-``contact_states: auto``). Missing reports are shown as "-".
+``contact_states: auto``). Missing reports are shown as "-". No timing: the table is generated
+(scripts/docs_tables.py) and must not change when a solve is re-run.
 """
 
 from __future__ import annotations
@@ -40,17 +41,10 @@ def _verified(rep: dict | None) -> str:
     return "passed" if rep["passed"] else f"failed ({sum(s['violations'] for s in rep['states'])} of {rep['samples']})"
 
 
-def _seconds(rep: dict | None) -> str:
-    if rep is None or "timing" not in rep:
-        return "-"
-    t = rep["timing"]
-    return f"{t.get('build_s', 0) + t.get('solver_build_s', 0) + t.get('ipopt_s', 0):.1f}"
-
-
 def main() -> int:
     print("| problem | states (1-pt / 2-pt) | rows | mu_M sliding | verify sliding / rigid | mu_M rigid (--no-jam) "
-          "| verify rigid | solve s (sliding / no-jam) |")
-    print("|---|---|---|---|---|---|---|---|")
+          "| verify rigid |")
+    print("|---|---|---|---|---|---|---|")
     for name in PROBLEMS:
         spec = admsel.load(ROOT / "problems" / f"{name}.yaml").expanded()
         one = sum(len(s.contacts) == 1 for s in spec.states)
@@ -59,8 +53,7 @@ def main() -> int:
         rows = sl["constraints"]["total"] if sl else "-"
         auto = " (auto)" if spec.auto else ""
         print(f"| {name} | {one} / {two}{auto} | {rows} | {_mu(sl)} | {_verified(_read(f'{name}.verify-sliding'))} / "
-              f"{_verified(_read(f'{name}.verify'))} | {_mu(nj)} | {_verified(_read(f'{name}-nojam.verify'))} | "
-              f"{_seconds(sl)} / {_seconds(nj)} |")
+              f"{_verified(_read(f'{name}.verify'))} | {_mu(nj)} | {_verified(_read(f'{name}-nojam.verify'))} |")
     return 0
 
 
