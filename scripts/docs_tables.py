@@ -19,6 +19,10 @@ import re
 import sys
 from pathlib import Path
 
+import numpy as np
+
+import admsel
+
 ROOT = Path(__file__).resolve().parents[1]
 FILES = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
 BLOCK = re.compile(r"(<!-- generated: ([\w-]+) -->\n)(.*?)(<!-- end generated -->)", re.S)
@@ -62,6 +66,13 @@ def headline() -> str:
     def a_str(a) -> str:
         return "[" + ", ".join("[" + ", ".join(num(x) for x in r) + "]" for r in a) + "]"
 
+    centre = sliding["compliance_center"]
+    tip_y = centre["point"][1] + centre["below_tip"]  # the part's tip in the body frame
+    paper_centre = admsel.compliance_centre(np.array(paper["A_normalized"]))
+
+    def below(y: float) -> str:
+        return f"{tip_y - y:.2f}"
+
     lines = [
         "| | paper | admsel, instant (sliding) | admsel, instant (rigid, `--no-jam`) "
         "| admsel, whole insertion (`--guarantee insertion`) |",
@@ -79,6 +90,11 @@ def headline() -> str:
         f"| {whole['exact_check']['samples']:,} {'passed' if whole['exact_check']['passed'] else 'failed'} |",
         f"| simulated success at mu = {' / '.join(mus)} ({sim['trials']} trials) | {success('paper')} "
         f"| {success('sliding')} | {success('rigid')} | {success('whole')} |",
+        f"| compliance centre, below the tip | {below(paper_centre.point[1])} "
+        f"| {below(sliding['compliance_center']['point'][1])} | {below(rigid['compliance_center']['point'][1])} "
+        f"| {below(whole['compliance_center']['point'][1])} |",
+        f"| largest contact force per unit speed (`force_scale`) | | {sliding['force_scale']['max_force']:,.1f} "
+        f"| {rigid['force_scale']['max_force']:,.1f} | {whole['force_scale']['max_force']:,.0f} |",
         f"| A (trace 1) | {a_str(paper['A_normalized'])} | {a_str(sliding['A_normalized'])} "
         f"| {a_str(rigid['A_normalized'])} | {a_str(whole['A_normalized'])} |",
     ]
