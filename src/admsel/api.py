@@ -245,27 +245,42 @@ class Problem:
     # -- the pipeline
     def solve(self, starts: int = 8, seed: int = 0, *, guarantee: str = "instant", no_jam: bool = False,
               no_jam_grid: int = 5, solver: str = "ipopt", ipopt_options: dict | None = None,
-              tilt_max: float | None = None, exact_grid: dict | None = None) -> Result:
+              tilt_max: float | None = None, exact_grid: dict | None = None, conditions: str = "sound",
+              f2p: str = "eq13", rule29: str = "point", repair: str = "none") -> Result:
         """Solve the max-mu_M problem and re-check the answer (:func:`admsel.pipeline.run_solve`).
 
         ``guarantee``: ``instant`` (the paper's) or ``insertion`` (docs/insertion.md; ``tilt_max``
         overrides Theta). ``no_jam``: also certify no jam at sampled two-point configurations
-        (instant only). Raises :class:`SpecError` or :class:`ConditionError` for a spec that cannot
-        be solved, :class:`SolveError` if the solver fails.
+        (instant only). ``conditions="printed"``: the paper's conditions as printed
+        (:func:`admsel.pipeline.run_printed_solve`; instant guarantee, IPOPT) with ``f2p``
+        (``eq13`` as printed, ``eq11`` corrected), ``rule29`` (``point`` or ``global``) and
+        ``repair`` (``none`` or ``sub-boxes``). Raises :class:`SpecError` or
+        :class:`ConditionError` for a spec that cannot be solved, :class:`SolveError` if the
+        solver fails.
         """
-        from admsel.pipeline import run_solve
+        from admsel.pipeline import run_printed_solve, run_solve
         from admsel.report import error_report
 
         if guarantee not in ("instant", "insertion"):
             raise ValueError(f"guarantee {guarantee!r}: expected 'instant' or 'insertion'")
         if guarantee == "insertion" and no_jam:
             raise ValueError("no_jam: the insertion guarantee certifies no jam itself, over every two-point state")
+        if conditions not in ("sound", "printed"):
+            raise ValueError(f"conditions {conditions!r}: expected 'sound' or 'printed'")
+        if conditions == "printed" and (guarantee != "instant" or no_jam or solver != "ipopt"):
+            raise ValueError("conditions 'printed': the paper's pipeline is the instant guarantee under the sliding "
+                             "model, solved with IPOPT (no --guarantee insertion, --no-jam or --solver sqp)")
         p = self.expanded()
         if tilt_max is not None:
             p = p.with_insertion(tilt_max_deg=tilt_max)
         try:
-            data = run_solve(p.spec, n_starts=starts, seed=seed, ipopt_options=ipopt_options, exact_grid=exact_grid,
-                             no_jam_grid=no_jam_grid if no_jam else None, method=solver, guarantee=guarantee)
+            if conditions == "printed":
+                data = run_printed_solve(p.spec, n_starts=starts, seed=seed, ipopt_options=ipopt_options,
+                                         exact_grid=exact_grid, f2p=f2p, rule29=rule29, repair=repair)
+            else:
+                data = run_solve(p.spec, n_starts=starts, seed=seed, ipopt_options=ipopt_options,
+                                 exact_grid=exact_grid, no_jam_grid=no_jam_grid if no_jam else None, method=solver,
+                                 guarantee=guarantee)
         except (SpecError, ConditionError):
             raise
         except Exception as err:  # a CasADi/IPOPT failure: say so, with a report that says so
@@ -378,13 +393,17 @@ class Problem:
 
     def sweep(self, theta_max=None, delta_max=None, *, output: str | Path, workers: int | None = None,
               starts: int = 8, seed: int = 0, chain_length: int = 8, exact_grid=(21, 21, 6), dask=None,
-              progress=None) -> Sweep:
-        """Solve at every point of a theta_M x delta_M grid (:mod:`admsel.sweep`); journaled in ``output``."""
+              progress=None, conditions: str = "sound", printed: dict | None = None) -> Sweep:
+        """Solve at every point of a theta_M x delta_M grid (:mod:`admsel.sweep`); journaled in ``output``.
+
+        ``conditions="printed"``: the paper's printed rows at every point (``printed``: ``f2p``,
+        ``rule29``, ``repair`` as for :meth:`solve`).
+        """
         from admsel.sweep import run_sweep
 
         return Sweep(run_sweep(self.file, theta_max, Path(output), deltas=delta_max, workers=workers,
                                n_starts=starts, seed=seed, chain_length=chain_length, exact_grid=exact_grid,
-                               dask=dask, progress=progress))
+                               dask=dask, progress=progress, conditions=conditions, printed=printed))
 
 
 def load(path: str | Path, overrides: dict[str, str] | None = None, *, states: bool = True) -> Problem:

@@ -49,6 +49,29 @@ def _add_output(p: argparse.ArgumentParser, default: str) -> None:
     p.add_argument("--quiet", action="store_true", help="print nothing but errors")
 
 
+def _add_conditions(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--conditions", choices=("sound", "printed"), default="sound",
+                   help="sound (default): admsel's conditions; printed: the paper's Propositions 1-3 and (8) as "
+                   "printed, row for row (docs/reproduction.md, 'The printed pipeline')")
+    p.add_argument("--printed-f2p", choices=("eq13", "eq11"), default="eq13",
+                   help="--conditions printed: F2p of the printed (13) (default) or derived from eq. (11)")
+    p.add_argument("--printed-29", choices=("point", "global"), default="point",
+                   help="--conditions printed: (29) at each boundary point (default, 8 per feature point) or "
+                   "once over all of them")
+    p.add_argument("--printed-repair", choices=("none", "sub-boxes"), default="none",
+                   help="--conditions printed: where (29) or (53) can never hold (delta_M >= 1), split those "
+                   "states' delta boxes (the sub-box reading; default none: the problem is then infeasible)")
+
+
+def _printed_misuse(args, command: str) -> str | None:
+    """The one-line error for printed-only flags without ``--conditions printed``, else None."""
+    flags = [f for f, v, d in (("--printed-f2p", args.printed_f2p, "eq13"), ("--printed-29", args.printed_29, "point"),
+                               ("--printed-repair", args.printed_repair, "none")) if v != d]
+    if args.conditions != "printed" and flags:
+        return f"admsel {command}: error: {flags[0]}: only with --conditions printed"
+    return None
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="admsel", description="Admittance selection for force-guided assembly of "
                 "polygonal parts despite friction (Huang & Schimmels 2004), with sound conditions.")
@@ -79,6 +102,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--tilt-max", type=float, default=None, metavar="DEG",
                    help="--guarantee insertion: Theta, the largest tilt of the certified set (default: "
                    "insertion.tilt_max_deg of the spec, else the initial tilts + 1.5 deg)")
+    _add_conditions(s)
     _add_output(s, "results/<name>.json")
 
     v = sub.add_parser("verify", help="check an admittance against the exact conditions on a dense grid",
@@ -118,6 +142,9 @@ def build_parser() -> argparse.ArgumentParser:
     _add_starts(b, 4)
     b.add_argument("--set", type=_kv, action="append", default=[], metavar="KEY=VALUE", dest="set_",
                    help="override a spec option, repeatable")
+    b.add_argument("--conditions", choices=("sound", "printed"), default="sound",
+                   help="accepted for symmetry with solve and sweep; bound solves the exact conditions, so "
+                   "'printed' is refused (exit 2)")
     _add_output(b, "results/<name>.bound.json")
 
     w = sub.add_parser("sweep", help="solve the max-mu_M problem over a grid of theta_M and delta_M (resumable)",
@@ -143,6 +170,7 @@ def build_parser() -> argparse.ArgumentParser:
     w.add_argument("--plot", metavar="PNG", help="also draw mu_M against theta_M (per delta_M), or a heat map "
                    "for a 2-D grid (pip install 'admsel[plot]')")
     _add_starts(w, 8, "starts per multistart")
+    _add_conditions(w)
     _add_output(w, "results/<name>.sweep.json")
 
     x = sub.add_parser("export", help="write the MuJoCo scene (MJCF) of a spec: fixture, part, damper actuators",
@@ -237,10 +265,21 @@ def _solve(args) -> int:
     if args.guarantee != "insertion" and args.tilt_max is not None:
         print("admsel solve: error: --tilt-max: only with --guarantee insertion", file=sys.stderr)
         return EXIT_BAD_INPUT
+    misuse = _printed_misuse(args, "solve")
+    if misuse:
+        print(misuse, file=sys.stderr)
+        return EXIT_BAD_INPUT
+    if args.conditions == "printed" and (args.guarantee != "instant" or args.no_jam or args.solver != "ipopt"):
+        bad = ("--guarantee insertion" if args.guarantee != "instant"
+               else "--no-jam" if args.no_jam else "--solver sqp")
+        print(f"admsel solve: error: {bad}: not with --conditions printed (the paper's pipeline is the instant "
+              "guarantee under the sliding model, solved with IPOPT)", file=sys.stderr)
+        return EXIT_BAD_INPUT
     try:
         r = p.solve(args.starts, args.seed, guarantee=args.guarantee, no_jam=args.no_jam,
                     no_jam_grid=args.no_jam_grid, solver=args.solver, ipopt_options=ipopt,
-                    tilt_max=_tilt(args, "solve"))
+                    tilt_max=_tilt(args, "solve"), conditions=args.conditions, f2p=args.printed_f2p,
+                    rule29=args.printed_29, repair=args.printed_repair)
     except admsel.ConditionError as err:  # a state whose conditions can never hold: the spec's problem
         print(f"admsel: {p.file}: {err}", file=sys.stderr)
         return EXIT_BAD_INPUT
@@ -286,6 +325,11 @@ def _verify(args) -> int:
 def _bound(args) -> int:
     import admsel
 
+    if args.conditions == "printed":
+        print("admsel bound: error: --conditions printed: bound maximises mu over the exact conditions at "
+              "sampled configurations, not over sufficient ones, so there are no printed conditions to use "
+              "(compare with admsel solve --conditions printed)", file=sys.stderr)
+        return EXIT_BAD_INPUT
     try:
         p = admsel.load(args.spec, dict(kv.split("=", 1) for kv in args.set_))
     except admsel.SpecError as err:
@@ -309,6 +353,10 @@ def _sweep(args) -> int:
     from admsel.sweep import check_sweep, parse_range
     from admsel.verify import parse_grid
 
+    misuse = _printed_misuse(args, "sweep")
+    if misuse:
+        print(misuse, file=sys.stderr)
+        return EXIT_BAD_INPUT
     try:
         thetas = parse_range(args.theta_max, "--theta-max") if args.theta_max else None
         deltas = parse_range(args.delta_max, "--delta-max") if args.delta_max else None
@@ -340,7 +388,9 @@ def _sweep(args) -> int:
     try:
         p = admsel.load(args.spec)
         res = p.sweep(thetas, deltas, output=out, workers=args.workers, starts=args.starts, seed=args.seed,
-                      chain_length=args.chain_length, exact_grid=exact_grid, dask=args.dask, progress=progress)
+                      chain_length=args.chain_length, exact_grid=exact_grid, dask=args.dask, progress=progress,
+                      conditions=args.conditions, printed={"f2p": args.printed_f2p, "rule29": args.printed_29,
+                                                           "repair": args.printed_repair})
     except admsel.SpecError as err:
         return _fail(err)
     finally:

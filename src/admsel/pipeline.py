@@ -275,3 +275,197 @@ def run_insertion_solve(spec: Spec, *, n_starts: int = 8, seed: int = 0, ipopt_o
     report["constraints"]["census"] = {"as_solved": census(blocks, checks)}
     _nojam_keys(report, nlp, sol, spec.options.margin, len(pieces))
     return _finish(report, status, t_build, sol, t_exact)
+
+
+PRINTED_READINGS = {
+    "P1": "each state's (sub-)box centred on its own origin: theta = theta_c + theta', delta = delta_c + u (III-D)",
+    "P2": "(29) at each of the 8 boundary points (F0/FM, theta' = +-theta_M, mu = 0/mu_M): 8 per feature point "
+          "(rule29 'point', Section VI's count), or over all of them at once (rule29 'global', (27)-(28))",
+    "P3": "the printed F2p < 0 of (64) read as -sigma F2p < 0, sigma the state's error-reducing sense; contact 1 "
+          "is the {v-e} contact, contact 2 the {e-v} one (Section V-A)",
+    "P4": "(17) of Proposition 1 and (19) of Proposition 3 at the box centre, at every friction extreme used",
+    "P5": "(8) at the same boundary configurations and nonzero friction extremes as the state's proposition",
+}
+
+
+def printed_repair(spec: Spec) -> tuple[Spec, list[str]]:
+    """The minimal repair the text allows where (29) or (53) can never hold: sub-boxes (Section III-D).
+
+    A state whose {e-v} contact has a delta half-width ``delta_M >= 1`` is split into the fewest
+    delta sub-boxes that bring every sub-box below 1 (``n = floor(width / 2) + 1``); nothing else
+    changes ({v-e} states need no repair: (36)-(41) hold on boxes of any width).
+    """
+    from dataclasses import replace
+
+    states, notes = [], []
+    for st in spec.states:
+        # the root bounds (29), (53) are in the delta of an {e-v} contact; (36)-(41) need no repair
+        widths = [c.delta[1] - c.delta[0] for c in st.contacts if c.kind == "e-v"]
+        n = max((int(np.floor(w / (2.0 * st.delta_sub_boxes))) + 1 for w in widths), default=1)
+        if n > 1:
+            n_sub = st.delta_sub_boxes * n
+            notes.append(f"state '{st.name}': delta split into {n_sub} sub-boxes (delta_M "
+                         f"{max(widths) / 2 / st.delta_sub_boxes:.4g} -> {max(widths) / 2 / n_sub:.4g})")
+            st = replace(st, delta_sub_boxes=n_sub)
+        states.append(st)
+    return replace(spec, states=tuple(states)), notes
+
+
+def printed_paper(rows, mu_max: float) -> dict:
+    """The paper's A (normalised) in the printed rows: at 0.8314 and the largest mu it satisfies.
+
+    Rows that can never hold (``never``) fail for every A; they are counted, and the largest mu
+    is over the others.
+    """
+    from admsel.conditions import monomials, sym_vec
+    from admsel.printed import printed_values
+    from admsel.report import PAPER_A, PAPER_MU, PAPER_ROWS
+
+    an = np.array(PAPER_A) / np.trace(PAPER_A)
+    live = [r for r in rows if not r.never]
+
+    def vals(rs, mu):
+        return printed_values(rs, np.array(monomials(sym_vec(an), mu)))
+
+    at = vals(rows, PAPER_MU)
+    fail = np.flatnonzero(at >= 0)
+
+    def ok(mu):
+        return bool(vals(live, mu).max() < 0) if live else True
+
+    lo, hi = 0.0, max(mu_max, 10.0)
+    mu_star = None
+    if ok(0.0):
+        if ok(hi):
+            mu_star = hi
+        else:
+            while hi - lo > 1e-9:
+                mid = 0.5 * (lo + hi)
+                lo, hi = (mid, hi) if ok(mid) else (lo, mid)
+            mu_star = lo
+    lim = vals(live, (mu_star or 0.0) + 1e-8) if live else np.zeros(1)
+    return {"mu_M": PAPER_MU, "A": PAPER_A, "A_normalized": an.tolist(), "rows": PAPER_ROWS,
+            "at_paper_mu": {"rows_failing": int(fail.size), "failing": [rows[i].label for i in fail[:20]],
+                            "worst_row": float(at.max()), "worst_label": rows[int(np.argmax(at))].label,
+                            "never_hold_failing": int(sum(rows[i].never is not None for i in fail))},
+            "largest_mu_satisfied": mu_star,
+            "limited_by": live[int(np.argmax(lim))].label if live else None}
+
+
+def run_printed_solve(spec: Spec, *, n_starts: int = 8, seed: int = 0, ipopt_options: dict | None = None,
+                      exact_grid: dict | None = None, f2p: str = "eq13", rule29: str = "point",
+                      repair: str = "none") -> dict:
+    """``--conditions printed``: the paper's pipeline as printed (:mod:`admsel.printed`), solved and checked.
+
+    The printed rows (readings :data:`PRINTED_READINGS`), their census, IPOPT with branch
+    re-selection and the numpy re-check of every printed expression
+    (:func:`admsel.solve.solve_branches`); then what admsel checks of any answer: eq. (7) sampled
+    under the sliding model (``exact_check``, the paper's guarantee) and the rigid model
+    (``exact_check_rigid``). The printed conditions are not all sound, so a failed exact check
+    does not change the status: it is the finding, and the report's warnings say so.
+    ``repair="sub-boxes"``: :func:`printed_repair`. Where a printed inequality can never hold
+    (``delta_M >= 1`` in (29) or (53)) the problem is infeasible by construction: no solve, and
+    ``diagnosis.never_hold`` names the rows.
+
+    Raises:
+        SpecError: a state the printed pipeline does not build (Propositions 4, 5; the definite
+            cases (55)-(56)).
+    """
+    from admsel.printed import PrintedError, active_forms, printed_rows
+    from admsel.printed import census as printed_census
+    from admsel.report import paper_comparison
+    from admsel.solve import solve_branches
+
+    if spec.options.objective != "mu":
+        raise SpecError(spec.file, "options.objective", f"is {spec.options.objective!r}",
+                        "'mu' with --conditions printed")
+    if repair not in ("none", "sub-boxes"):
+        raise ValueError(f"repair {repair!r}: expected 'none' or 'sub-boxes'")
+    t0 = time.perf_counter()
+    repaired, repair_notes = printed_repair(spec) if repair == "sub-boxes" else (spec, [])
+    try:
+        rows, notes = printed_rows(repaired, f2p=f2p, rule29=rule29)
+    except PrintedError as err:
+        raise SpecError(spec.file, "contact_states", str(err),
+                        "{e-v}, {v-e} and {e-v, v-e} states with --conditions printed") from None
+    cen = printed_census(rows)
+    t_build = time.perf_counter() - t0
+    never = [r for r in rows if r.never]
+    grid = {**EXACT_GRID, **(exact_grid or {})}
+    _, sound_blocks, _ = solved_rows(spec)
+    report: dict = {
+        "schema": "admsel.report/1", "name": spec.name, "spec_file": spec.file, "spec_sha256": spec.sha256,
+        "guarantee": "instant", "model": "sliding", "objective": "mu", "conditions": "printed",
+        "options": {k: getattr(spec.options, k) for k in spec.options.field_names()},
+        "printed": {"f2p": f2p, "rule29": rule29, "repair": repair, "repair_notes": repair_notes,
+                    "readings": PRINTED_READINGS, "census": cen, "notes": notes},
+        "paper": printed_paper(rows, spec.options.mu_max),
+        "paper_in_sound_rows": {k: v for k, v in paper_comparison(sound_blocks).items()
+                                if k in ("largest_mu_satisfied", "limited_by")},
+        "warnings": [],
+    }
+    if never:
+        from admsel.solve import Solution
+
+        sol = Solution("infeasible", None, [], {}, 0.0, 0.0)
+        rounds: list[int] = []
+        reasons = sorted({r.never for r in never})
+        report["diagnosis"] = {"never_hold": [r.label for r in never], "reasons": reasons,
+                               "families": sorted({r.family for r in never}),
+                               "repair": "--printed-repair sub-boxes (the sub-box reading of Section III-D)"}
+        report["warnings"].append(f"{len(never)} printed inequalities can never hold for any A ({reasons[0]}"
+                                  + (", ..." if len(reasons) > 1 else "") + "): the printed pipeline is "
+                                  "infeasible here; --printed-repair sub-boxes applies the sub-box reading")
+    else:
+        sol, rounds = solve_branches(repaired, rows, n_starts=n_starts, seed=seed, ipopt_options=ipopt_options)
+    report.update(_solver_keys(sol, "ipopt", n_starts, seed))
+    for s, k in zip(report["starts"], rounds):
+        s["branch_rounds"] = k
+    t_exact = 0.0
+    if sol.x is not None:
+        from admsel.conditions import monomials, sym_vec
+
+        a = l_to_a(sol.x, spec.options.min_eigenvalue)
+        mu = float(sol.x[MU])
+        z = np.array(monomials(sym_vec(a), mu))
+        vals, _, _ = active_forms(rows, z)
+        slack = -active_forms(rows, z)[0] / active_forms(rows, z)[2]
+        t1 = time.perf_counter()
+        checks = {}
+        for model in ("sliding", "rigid"):
+            ex = check_all(spec, a, mu, **grid, model=model)
+            checks[model] = {"model": model, "grid": grid, "passed": all(e.violations == 0 for e in ex),
+                             "samples": int(sum(e.samples for e in ex)), "states": [e.as_dict() for e in ex]}
+        t_exact = time.perf_counter() - t1
+        best = next(s for s in sol.starts if s.x is sol.x)
+        by_fam: dict[str, float] = {}
+        for r, s in zip(rows, slack):
+            by_fam[r.family] = min(by_fam.get(r.family, np.inf), float(s))
+        nlp_like = type("N", (), {"kappa": spec.options.min_eigenvalue})
+        report.update({
+            **_optimum_keys(spec, sol, nlp_like),
+            "constraints": {"total": cen["total"], "by_family": cen["by_family"], "margin": spec.options.margin,
+                            "min_slack": float(slack.min()), "min_slack_by_family": by_fam,
+                            "binding": [r.label for r, s in zip(rows, slack)
+                                        if s <= spec.options.margin + BINDING_TOL]},
+            "exact_check": checks["sliding"], "exact_check_rigid": checks["rigid"],
+            "force_scale": force_scale(spec, a, mu, "sliding"),
+        })
+        report["warnings"] += rigid_axes(a, spec.options.epsilon_diag, spec.options.min_eigenvalue)
+        for model, e in checks.items():
+            if not e["passed"]:
+                bad = [s["state"] for s in e["states"] if s["violations"]]
+                report["warnings"].append(
+                    f"the printed optimum is not error-reducing under the {model} model at "
+                    f"{sum(s['violations'] for s in e['states'])} of {e['samples']} samples ({', '.join(bad)}): "
+                    "the printed conditions do not guarantee what they claim there")
+        if "mu_M = mu_max" in report["active_bounds"]:
+            report["warnings"].append(f"mu_M reached options.mu_max = {spec.options.mu_max}")
+        report["solver"]["iterations"] = best.iterations
+        report["solver"]["best_start"] = best.index
+    else:
+        report.update({"mu_M": None, "A": None, "A_normalized": None, "eigenvalues": None,
+                       "constraints": {"total": cen["total"], "by_family": cen["by_family"]}})
+    report["constraints"]["census"] = {"as_solved": {"total": cen["total"], "by_family": cen["by_family"],
+                                                     "geometric_checks": 0}}
+    return _finish(report, sol.status, t_build, sol, t_exact)

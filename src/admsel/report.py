@@ -266,9 +266,22 @@ def summary(report: dict, out_path: str) -> str:
                  f" exact check {t['exact_check_s']:.2f} s")
     if "diagnosis" in report:
         d = report["diagnosis"]
-        what = ", ".join(f"{k} ({v:.2g})" for k, v in d.get("slack_needed", {}).items()) or \
-            ", ".join(d.get("geometric", []))
-        lines.append(f"diagnosis  conflicting: {what}")
+        if "never_hold" in d:
+            lines.append(f"diagnosis  {len(d['never_hold'])} printed row(s) can never hold, e.g. {d['never_hold'][0]}; "
+                         f"repair: {d['repair']}")
+        else:
+            what = ", ".join(f"{k} ({v:.2g})" for k, v in d.get("slack_needed", {}).items()) or \
+                ", ".join(d.get("geometric", []))
+            lines.append(f"diagnosis  conflicting: {what}")
+    if report.get("conditions") == "printed":
+        pr = report["printed"]
+        rig = report.get("exact_check_rigid")
+        lines.insert(2, f"conditions printed (F2p {pr['f2p']}, (29) per {pr['rule29']}, repair {pr['repair']}): "
+                        f"{pr['census']['total']} printed inequalities, by equation "
+                        + ", ".join(f"{k} {v}" for k, v in pr["census"]["by_equation"].items()))
+        if rig is not None:
+            lines.append(f"rigid      {'passed' if rig['passed'] else 'FAILED'}: every contact mode sampled at "
+                         f"{rig['samples']} points ({sum(s['violations'] for s in rig['states'])} violations)")
     for w in report.get("warnings", []):
         lines.append(f"warning    {w}")
     if out_path:

@@ -312,3 +312,118 @@ def diagnose_infeasible(nlp: NLP, blocks: list[RowBlock], ipopt_options: dict[st
     return {"relaxation": "one slack per family|state, mu_M = 0", "total_slack": best[0],
             "slack_needed": needed, "slacks": {groups[i]: float(slacks[i]) for i in order},
             "families": sorted({k.split("|")[0] for k in needed})}
+
+
+MAX_ROUNDS = 12  # branch re-selections per start of the printed pipeline
+
+
+def printed_starts(n: int, seed: int, kappa: float = 0.0) -> list[tuple[str, np.ndarray]]:
+    """:func:`start_points` with the paper's A (normalised, kind ``paper``) second, in place of the last random one.
+
+    The printed rows are not convex (the ``|.|`` that must be large are sign choices), and their
+    local optima differ widely (peg, repaired: 0.516, 0.610, 0.878 from 24 starts); the paper's
+    published optimum of these very conditions is the natural start for reproducing them.
+    """
+    from admsel.report import PAPER_A
+
+    pts = start_points(n, seed, kappa=kappa)
+    if n >= 2:
+        a = np.array(PAPER_A)
+        pts = [pts[0], ("paper", a_to_x(a / np.trace(a), 0.0, kappa))] + pts[1:-1]
+    return pts
+
+
+def solve_branches(spec, rows, *, n_starts: int = 8, seed: int = 0,
+                   ipopt_options: dict[str, object] | None = None) -> tuple[Solution, list[int]]:
+    """IPOPT on printed rows (:mod:`admsel.printed`), whose max, min and abs are resolved at each point.
+
+    Per start: expand every printed inequality at the current point into linear forms in ``z``
+    (:func:`admsel.printed.expanded_forms`: exact for a max that must be small, the active branch
+    of a min or an ``|.|`` that must be large), solve the max-mu_M problem on those forms (a
+    parametric IPOPT object of :func:`make_parametric_solver`, rebuilt only when the row count
+    outgrows it; spare rows repeat the first one, unbounded), and repeat from IPOPT's answer until the
+    forms at the answer are the ones it was solved with (at most :data:`MAX_ROUNDS`). The numpy
+    re-check evaluates every printed expression (:func:`admsel.printed.printed_values`),
+    independently of the CasADi graph and of the expansion. A start whose branches do not settle
+    is reported ``limit`` (kept if its re-check passes). Returns the solution and each start's
+    number of rounds.
+    """
+    from admsel.nlp import decision_bounds
+    from admsel.printed import expanded_forms, printed_values
+
+    ipopt = {**DEFAULT_IPOPT, **(ipopt_options or {})}
+    opt = spec.options
+    kappa = opt.min_eigenvalue
+    lbx, ubx = decision_bounds(spec)
+    cache: dict[int, ca.Function] = {}
+    build = 0.0
+
+    def solver_for(n: int) -> tuple[ca.Function, int]:
+        nonlocal build
+        cap = 256 * -(-n // 256)
+        if cap not in cache:
+            t0 = time.perf_counter()
+            cache[cap] = make_parametric_solver(cap, ipopt)[0]
+            build += time.perf_counter() - t0
+        return cache[cap], cap
+
+    def z_of(x: np.ndarray) -> np.ndarray:
+        return np.array(monomials(sym_vec(l_to_a(x, kappa)), float(x[MU])))
+
+    def key(c: np.ndarray) -> set:
+        return {r.tobytes() for r in np.round(c, 12)}
+
+    starts: list[Start] = []
+    rounds_of: list[int] = []
+    t1 = time.perf_counter()
+    for i, (kind, x0) in enumerate(printed_starts(n_starts, seed, kappa)):
+        ts = time.perf_counter()
+        x, ipst, iters, rounds, settled = x0, "unknown", 0, 0, False
+        try:
+            c, _ = expanded_forms(rows, z_of(x))
+            while rounds < MAX_ROUNDS:
+                solver, cap = solver_for(len(c))
+                cp = np.vstack([c, np.repeat(c[:1], cap - len(c), axis=0)])
+                res = solver(x0=x, lbx=lbx, ubx=ubx, lbg=np.concatenate([np.full(cap, -np.inf), [1.0]]),
+                             ubg=np.concatenate([np.full(len(c), -opt.margin), np.full(cap - len(c), np.inf), [1.0]]),
+                             p=np.concatenate([cp.ravel(order="F"), [kappa]]))
+                stats = solver.stats()
+                ipst = str(stats.get("return_status", "unknown"))
+                iters += int(stats.get("iter_count", 0))
+                x = np.array(res["x"]).ravel()
+                rounds += 1
+                c_new, _ = expanded_forms(rows, z_of(x))
+                if key(c_new) == key(c):
+                    settled = True
+                    break
+                c = c_new
+        except RuntimeError as err:  # CasADi raises on evaluation failures
+            starts.append(Start(i, kind, "error", f"exception: {err}".splitlines()[0], None, iters,
+                                time.perf_counter() - ts, None))
+            rounds_of.append(rounds)
+            continue
+        status = _STATUS.get(ipst, "error")
+        if status == "optimal" and not settled:
+            status = "limit"
+        a = l_to_a(x, kappa)
+        vals = printed_values(rows, z_of(x))
+        worst = float(vals.max()) if vals.size else -np.inf
+        ok = (bool(np.all(np.linalg.eigvalsh(a) > 0)) and abs(np.trace(a) - 1.0) < 1e-8 and worst < 0.0
+              and all(x[k] >= opt.epsilon_diag * (1 - 1e-9) for k, (p, q) in enumerate(L_INDEX) if p == q))
+        if status == "optimal" and not ok:
+            status = "inaccurate"
+        starts.append(Start(i, kind, status, ipst, float(x[MU]), iters, time.perf_counter() - ts, worst, ok, x,
+                            float(x[MU])))
+        rounds_of.append(rounds)
+    solver_time = time.perf_counter() - t1 - build
+    verified = [s for s in starts if s.verified]
+    if not verified:
+        status = "infeasible" if any(s.status == "infeasible" for s in starts) else \
+            ("error" if not starts else max(starts, key=lambda s: STATUSES.index(s.status)).status)
+        return Solution("error" if status == "optimal" else status, None, starts, ipopt, build, solver_time), \
+            rounds_of
+    top = max(s.value for s in verified)
+    near = [s for s in verified if s.value >= top - 1e-7 * max(1.0, abs(top))]
+    best = next((s for s in near if s.status == "optimal"), near[0])
+    status = best.status if best.status in ("optimal", "limit") else "inaccurate"
+    return Solution(status, best.x, starts, ipopt, build, solver_time), rounds_of

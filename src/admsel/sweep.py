@@ -196,6 +196,8 @@ def solve_point(task: dict) -> dict:
 
     t0 = time.perf_counter()
     spec = expand(parse_spec(task["doc"], task["file"], task["sha"]))
+    if task.get("conditions") == "printed":
+        return _solve_point_printed(task, spec, t0)
     blocks, checks = build_rows(spec)
     geo_bad = any(g.kind == "no_force" and not g.ok for g in checks)
     n_rows = sum(len(b.labels) for b in blocks)
@@ -238,6 +240,44 @@ def solve_point(task: dict) -> dict:
     point = {"index": task["index"], "theta_M_deg": task["theta"], "delta_M": task["delta"], "status": status,
              "mu_M": mu, "A_normalized": a_norm, "dropped_states": task["dropped"], "rows": n_rows,
              "active_bounds": active, "warm_start": warm_used, "ipopt_runs": runs, "phase_one_min": p1,
+             "time_s": time.perf_counter() - t0}
+    return {"point": point, "x": x_out}
+
+
+def _solve_point_printed(task: dict, spec, t0: float) -> dict:
+    """One grid point with ``--conditions printed``: the printed rows, the branch-iterating multistart.
+
+    No warm start and no phase 1 (the rows' branches depend on the point); a point whose printed
+    rows include one that can never hold is infeasible without a solve. The sampled eq. (7) check
+    is reported (``exact_check_passed``), not enforced: the printed conditions are not all sound.
+    """
+    from admsel.exact import check_all
+    from admsel.nlp import MU, l_to_a
+    from admsel.pipeline import printed_repair
+    from admsel.printed import printed_rows
+    from admsel.report import _active_bounds
+    from admsel.solve import solve_branches
+
+    opt = task["printed"]
+    if opt["repair"] == "sub-boxes":
+        spec = printed_repair(spec)[0]
+    rows, _ = printed_rows(spec, f2p=opt["f2p"], rule29=opt["rule29"])
+    never = any(r.never for r in rows)
+    sol, rounds = (None, []) if never else solve_branches(spec, rows, n_starts=task["starts"], seed=task["seed"])
+    status = "infeasible" if never else sol.status
+    a_norm, mu, active, x_out, passed = None, None, [], None, None
+    if sol is not None and sol.x is not None:
+        a = l_to_a(sol.x, spec.options.min_eigenvalue)
+        mu = float(sol.x[MU])
+        nt, nd, nm = task["exact_grid"]
+        passed = all(e.violations == 0 for e in check_all(spec, a, mu, nt, nd, nm, model="sliding"))
+        a_norm = (a / np.trace(a)).tolist()
+        active = _active_bounds(sol.x, spec.options.epsilon_diag, spec.options.mu_max)
+        x_out = [float(v) for v in sol.x]
+    point = {"index": task["index"], "theta_M_deg": task["theta"], "delta_M": task["delta"], "status": status,
+             "mu_M": mu, "A_normalized": a_norm, "dropped_states": task["dropped"], "rows": len(rows),
+             "active_bounds": active, "warm_start": False, "ipopt_runs": sum(rounds), "phase_one_min": None,
+             "exact_check_passed": passed, "never_hold": sum(r.never is not None for r in rows),
              "time_s": time.perf_counter() - t0}
     return {"point": point, "x": x_out}
 
@@ -316,13 +356,19 @@ def _read_journal(path: Path, key: dict) -> dict[int, dict]:
 
 def run_sweep(spec_path: str, thetas: list[float] | None, out: Path, *, deltas: list[float] | None = None,
               workers: int = 1, n_starts: int = 8, seed: int = 0, chain_length: int = CHAIN_LENGTH,
-              exact_grid: tuple[int, int, int] = SWEEP_EXACT_GRID, dask=None, progress=None) -> dict:
+              exact_grid: tuple[int, int, int] = SWEEP_EXACT_GRID, dask=None, progress=None,
+              conditions: str = "sound", printed: dict | None = None) -> dict:
     """Solve every point (skipping journaled ones) and write the sweep JSON and CSV.
 
     ``thetas`` None: the spec's own theta_max_deg; ``deltas`` None: the spec's own lateral bound
     (``delta_M`` is then the spec's ``parameters.lateral_max``, or None for reading R3).
     ``dask``: a scheduler address (or a ``distributed.Client``) to run the points on.
+    ``conditions="printed"``: every point with the paper's printed rows (``printed``: ``f2p``,
+    ``rule29``, ``repair`` as for ``solve``); the JSON then says ``"conditions": "printed"``.
     """
+    if conditions not in ("sound", "printed"):
+        raise ValueError(f"conditions {conditions!r}: expected 'sound' or 'printed'")
+    printed = {"f2p": "eq13", "rule29": "point", "repair": "none", **(printed or {})}
     base, file, sha = load_document(spec_path)
     if not isinstance(base, dict):
         parse_spec(base, file, sha)  # raises the one-line error
@@ -339,8 +385,12 @@ def run_sweep(spec_path: str, thetas: list[float] | None, out: Path, *, deltas: 
         tasks.append({"index": i, "doc": doc, "file": file, "sha": sha, "theta": th, "delta": d,
                       "dropped": dropped, "starts": n_starts, "seed": seed, "exact_grid": list(exact_grid),
                       "warm": None})
+        if conditions == "printed":
+            tasks[-1].update({"conditions": "printed", "printed": printed})
     key = {"spec_sha256": sha, "thetas": th_axis, "deltas": d_axis, "starts": n_starts, "seed": seed,
            "chain_length": chain_length, "exact_grid": list(exact_grid), "warm_start": "chain"}
+    if conditions == "printed":  # (sound journals keep their key, so they resume as before)
+        key.update({"conditions": "printed", "printed": printed})
     journal = out.with_name(out.name + ".journal.jsonl")
     done = _read_journal(journal, key)
     out.parent.mkdir(parents=True, exist_ok=True)
@@ -383,6 +433,8 @@ def run_sweep(spec_path: str, thetas: list[float] | None, out: Path, *, deltas: 
     result = {"schema": "admsel.sweep/1", "spec_file": file, "spec_sha256": sha, "axis": "theta_M_deg",
               "axes": {"theta_M_deg": th_axis, "delta_M": d_axis}, "order": ORDER, "starts": n_starts,
               "seed": seed, "chain_length": chain_length, "exact_grid": list(exact_grid), "points": points}
+    if conditions == "printed":
+        result.update({"conditions": "printed", "printed": printed})
     write_atomic(out, to_json(result))
     write_atomic(out.with_suffix(".csv"), _csv(points))
     return result
