@@ -25,7 +25,7 @@ bench: $(STAMP)
 docs: $(STAMP)
 	NO_MKDOCS_2_WARNING=1 $(BIN)/mkdocs build --strict
 
-# Regenerate the committed solve, verify and bound reports in results/ (about 3 minutes; only timing fields change
+# Regenerate the committed solve, verify and bound reports in results/ (about 4 minutes; only timing fields change
 # unless the code or a spec did). The sweep and the simulation table have their own commands
 # in README (minutes each).
 results: $(STAMP)
@@ -43,6 +43,17 @@ results: $(STAMP)
 	  $(BIN)/admsel solve problems/$$p.yaml --guarantee insertion -o results/$$p-insertion.json --quiet && \
 	  $(BIN)/admsel verify results/$$p-insertion.json -o results/$$p-insertion.verify.json --quiet || exit 1; \
 	done
+	@# the paper's pipeline as printed (docs/reproduction.md): literally it is infeasible (exit 1) by design
+	for f in eq13 eq11; do \
+	  $(BIN)/admsel solve problems/peg.yaml --conditions printed --printed-f2p $$f \
+	    -o results/peg-printed$$(test $$f = eq11 && echo -eq11).json --quiet; test $$? -eq 1 || exit 1; \
+	  $(BIN)/admsel solve problems/peg.yaml --conditions printed --printed-f2p $$f --printed-repair sub-boxes \
+	    -o results/peg-printed-sub$$(test $$f = eq11 && echo -eq11).json --quiet || exit 1; \
+	done
+	$(BIN)/admsel verify results/peg-printed-sub.json -o results/peg-printed-sub.verify.json --quiet
+	@# the corrected-F2p optimum jams (rigid check fails, exit 1) by design
+	$(BIN)/admsel verify results/peg-printed-sub-eq11.json -o results/peg-printed-sub-eq11.verify.json --quiet; \
+	  test $$? -eq 1
 	@# the problems table of README (scripts/problems_table.py); a rigid check may fail (exit 1)
 	for p in peg-auto peg-asymmetric hexagon; do \
 	  $(BIN)/admsel enumerate problems/$$p.yaml --quiet && \

@@ -97,8 +97,105 @@ def headline() -> str:
         f"| {rigid['force_scale']['max_force']:,.1f} | {whole['force_scale']['max_force']:,.0f} |",
         f"| A (trace 1) | {a_str(paper['A_normalized'])} | {a_str(sliding['A_normalized'])} "
         f"| {a_str(rigid['A_normalized'])} | {a_str(whole['A_normalized'])} |",
+        f"| paper as printed (`--conditions printed`) | {printed_sentence(sim)} | | | |",
     ]
     return "\n".join(lines) + "\n"
+
+
+def _a_str(a) -> str:
+    def num(x: float) -> str:
+        return f"{x:.4f}" if abs(x) >= 5e-5 else ("0" if abs(x) < 1e-9 else f"{x:.1e}")
+
+    return "[" + ", ".join("[" + ", ".join(num(x) for x in r) + "]" for r in a) + "]"
+
+
+PRINTED_REPORTS = {"peg-printed": "printed (13), boxes as given",
+                   "peg-printed-eq11": "printed, F2p of eq. (11), boxes as given",
+                   "peg-printed-sub": "printed (13), sub-box repair",
+                   "peg-printed-sub-eq11": "printed, F2p of eq. (11), sub-box repair"}
+EQUATIONS = {"(17)": "Prop. 1: F1p < 0 at the box centre", "(29)": "Prop. 1: the root bound, {e-v}",
+             "(36)": "Prop. 2, mu = 0: a < 0", "(37)": "Prop. 2, mu = 0: a + a+ sin theta_M < 0",
+             "(38)": "Prop. 2, mu = 0: a - a- sin theta_M < 0", "(39)": "Prop. 2, mu = mu_M: as (36)",
+             "(40)": "Prop. 2, mu = mu_M: as (37)", "(41)": "Prop. 2, mu = mu_M: as (38)",
+             "(19)": "Prop. 3: G < 0 at the box centre", "(53)": "Prop. 3: the root bound of (52)",
+             "(57)": "Prop. 3: indefinite Hessian, per edge of the friction box", "(8)": "det > 0 (8)"}
+
+
+def printed_census() -> str:
+    """The printed pipeline's rows for the peg, equation by equation (literal and repaired)."""
+    lit, sub, e11 = _report("peg-printed"), _report("peg-printed-sub"), _report("peg-printed-eq11")
+    cl, cs, c11 = (r["printed"]["census"] for r in (lit, sub, e11))
+    never = len(cl["never_hold"])
+    lines = ["| equation | what | printed (13), boxes as given | F2p of eq. (11) | sub-box repair |",
+             "|---|---|---|---|---|"]
+    for eq, what in EQUATIONS.items():
+        n = cl["by_equation"].get(eq, 0)
+        tag = " (never hold)" if eq == "(29)" and never else ""
+        lines.append(f"| {eq} | {what} | {n}{tag} | {c11['by_equation'].get(eq, 0)}{tag} "
+                     f"| {cs['by_equation'].get(eq, 0)} |")
+    lines.append(f"| **total** | | **{cl['total']}** | **{c11['total']}** | **{cs['total']}** |")
+    return "\n".join(lines) + "\n"
+
+
+def printed_compare() -> str:
+    """Printed pipeline against the sound one and the paper: rows, mu_M, A, exact checks, simulation."""
+    sound = _report("peg")
+    paper = sound["paper"]
+    sim = json.loads((ROOT / "results" / "simulate_table.json").read_text())["compare"]["rows"]
+    sims = {"paper": "paper (mu_M 0.8314)", "peg": "instant, sliding (mu_M 1.843)",
+            "peg-printed-sub": "paper as printed, sub-boxes (mu_M 0.878)",
+            "peg-printed-sub-eq11": "printed with eq. (11), sub-boxes (mu_M 1.913)"}
+    mus = ("0.5", "0.8314")
+
+    def success(key: str) -> str:
+        row = sim.get(sims.get(key, ""))
+        return " / ".join(f"{row[m]['success_rate']:.3f}" for m in mus) if row else ""
+
+    def check(rep: dict, key: str) -> str:
+        e = rep.get(key)
+        return "" if not e else ("passed" if e["passed"] else
+                                 f"failed ({sum(s['violations'] for s in e['states']):,} of {e['samples']:,})")
+
+    def held(rep: dict) -> str:
+        p = rep["paper"]
+        x = p["largest_mu_satisfied"]
+        return f"{x:.4f}" if x is not None else f"fails at mu = 0 ({p['limited_by'].split('|')[1]} (29))"
+
+    lines = ["| pipeline | rows | mu_M | A (trace 1) | exact check, sliding | exact check, rigid "
+             "| the paper's A holds up to | simulated success at mu = 0.5 / 0.8314 |",
+             "|---|---|---|---|---|---|---|---|",
+             f"| paper (Section VI) | {paper['rows']} | {paper['mu_M']} | {_a_str(paper['A_normalized'])} | | | "
+             f"(its claim: {paper['mu_M']}) | {success('paper')} |"]
+    for name, label in PRINTED_REPORTS.items():
+        r = _report(name)
+        if r["mu_M"] is None:
+            mu = f"{r['status']} ({len(r['diagnosis']['never_hold'])} rows never hold)"
+            a = ""
+        else:
+            mu, a = f"{r['mu_M']:.4f}", _a_str(r["A_normalized"])
+        lines.append(f"| {label} | {r['constraints']['total']} | {mu} | {a} | {check(r, 'exact_check')} "
+                     f"| {check(r, 'exact_check_rigid')} | {held(r)} | {success(name)} |")
+    rig = _report("peg.verify")
+    lines.append(f"| admsel, sound (`admsel solve`) | {sound['constraints']['total']} | {sound['mu_M']:.4f} "
+                 f"| {_a_str(sound['A_normalized'])} | {check(sound, 'exact_check')} "
+                 f"| {check({'r': rig}, 'r')} | {paper['largest_mu_satisfied']:.4f} "
+                 f"| {success('peg')} |")
+    return "\n".join(lines) + "\n"
+
+
+def printed_sentence(sim: dict) -> str:
+    """README's "paper as printed" row: the printed pipeline's numbers in one sentence."""
+    lit, sub, e11 = _report("peg-printed"), _report("peg-printed-sub"), _report("peg-printed-eq11")
+    row = sim["compare"]["rows"].get("paper as printed, sub-boxes (mu_M 0.878)")
+    ok = all(sub[k]["passed"] for k in ("exact_check", "exact_check_rigid"))
+    return (f"Built row for row, the printed conditions are {lit['constraints']['total']} inequalities, "
+            f"{len(lit['diagnosis']['never_hold'])} of which ((29) on the side edges, delta_M >= 1) no A can satisfy; "
+            f"the paper's A meets the rest only up to mu = {lit['paper']['largest_mu_satisfied']:.4f} "
+            f"({e11['paper']['largest_mu_satisfied']:.4f} with the F2p of eq. (11)). With the "
+            f"sub-box repair ({sub['constraints']['total']} rows) IPOPT finds mu_M = {sub['mu_M']:.4f}, "
+            f"A = {_a_str(sub['A_normalized'])}, exact check {'passed under both models' if ok else 'failed'}"
+            + (f", simulated {row['0.5']['success_rate']:.3f} / {row['0.8314']['success_rate']:.3f}" if row else "")
+            + " (docs/reproduction.md)")
 
 
 def _section(script: str, report: str, key: str):
@@ -114,7 +211,8 @@ def problems() -> str:
     return _printed(_script("problems_table").main)
 
 
-TABLES = {"headline": headline, "problems": problems,
+TABLES = {"headline": headline, "problems": problems, "printed-census": printed_census,
+          "printed-compare": printed_compare,
           "simulate-compare": _section("simulate_table", "simulate_table", "compare"),
           "simulate-insertion": _section("simulate_table", "simulate_table", "insertion"),
           "engines-compare": _section("engines_table", "engines_table", "compare"),

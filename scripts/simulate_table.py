@@ -2,8 +2,9 @@
 
     .venv/bin/python scripts/simulate_table.py [--trials N] [--only compare|insertion] [--print]
 
-1. *compare*: the peg, seven admittances, mu in {0.2, 0.5, 0.8314, 1.0} at every contact: the
-   insertion optimum, the instant optima (--no-jam and sliding), the paper's A, a remote-centre
+1. *compare*: the peg, nine admittances, mu in {0.2, 0.5, 0.8314, 1.0} at every contact: the
+   insertion optimum, the instant optima (--no-jam and sliding), the paper's A, the printed
+   pipeline's optima (sub-box repair; F2p of (13) and of eq. (11)), a remote-centre
    compliance after Whitney (centre at the tip, the best of a small grid at mu = 0.5 on 300 trials
    of another seed), the identity and diag(1, 1, 0.1);
 2. *insertion*: each problem's insertion optimum at mu in {0.2, 0.5, mu_M}, equal frictions and
@@ -100,6 +101,10 @@ def main() -> int:
                 json.loads((ROOT / "results" / "peg-nojam.json").read_text())["A"]),
             "instant, sliding (mu_M 1.843)": np.array(json.loads((ROOT / "results" / "peg.json").read_text())["A"]),
             "paper (mu_M 0.8314)": np.array(PAPER_A),
+            "paper as printed, sub-boxes (mu_M 0.878)": np.array(
+                json.loads((ROOT / "results" / "peg-printed-sub.json").read_text())["A"]),
+            "printed with eq. (11), sub-boxes (mu_M 1.913)": np.array(
+                json.loads((ROOT / "results" / "peg-printed-sub-eq11.json").read_text())["A"]),
             f"RCC at the tip (a_y {rcc_info['a_y']}, a_t {rcc_info['a_t']})": a_rcc,
             "identity": np.eye(3),
             "diag(1, 1, 0.1)": np.diag([1.0, 1.0, 0.1]),
