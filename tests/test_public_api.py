@@ -14,7 +14,8 @@ import admsel
 from problems import ROOT
 
 # benchmarks may time single stages through these documented building blocks (docs: Python API)
-BUILDING_BLOCKS = {"admsel.conditions", "admsel.nlp", "admsel.solve", "admsel.insertion"}
+BUILDING_BLOCKS = {"admsel.conditions", "admsel.nlp", "admsel.solve", "admsel.insertion", "admsel.printed",
+                   "admsel.pipeline"}
 
 
 def _imports(tree):

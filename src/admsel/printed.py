@@ -228,8 +228,9 @@ class PrintedRow:
 
 # Conjunctive expansions per printed inequality beyond which the active branch is used. Small is
 # fast and loses nothing: the branch rounds of :func:`admsel.solve.solve_branches` settle on the
-# same local optima with 2, 8, 32 and 256 (peg, repaired, 24 starts: identical mu_M per start), but
-# the NLP has ~4,500 rows at 256 against ~420 at 2 (solve 2 min against 8 s).
+# same local optima at every cap (peg, repaired, 8 starts: 0.5157, 0.6097, 0.6105, 0.8780 at caps
+# 2, 8 and 32), while the NLP grows from 456 rows at 2 to 1,464 at 8 and 4,520 at 32, and the
+# solve from 6 s to 15 s and 90 s (benchmarks/printed.py).
 EXPAND_CAP = 2
 
 
@@ -281,11 +282,11 @@ def bound_forms(e: Expr, z: np.ndarray, upper: bool = True, cap: int = EXPAND_CA
     return list(uniq.values())
 
 
-def expanded_forms(rows: list["PrintedRow"], z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def expanded_forms(rows: list["PrintedRow"], z: np.ndarray, cap: int | None = None) -> tuple[np.ndarray, np.ndarray]:
     """The NLP rows at ``z``: every printed inequality's :func:`bound_forms`, normalised; and each row's owner."""
     forms, owner = [], []
     for i, r in enumerate(rows):
-        for f in bound_forms(r.expr, z):
+        for f in bound_forms(r.expr, z, cap=EXPAND_CAP if cap is None else cap):
             s = float(np.max(np.abs(f)))
             forms.append(f / s if s > 0 else f)
             owner.append(i)

@@ -333,8 +333,8 @@ def printed_starts(n: int, seed: int, kappa: float = 0.0) -> list[tuple[str, np.
     return pts
 
 
-def solve_branches(spec, rows, *, n_starts: int = 8, seed: int = 0,
-                   ipopt_options: dict[str, object] | None = None) -> tuple[Solution, list[int]]:
+def solve_branches(spec, rows, *, n_starts: int = 8, seed: int = 0, ipopt_options: dict[str, object] | None = None,
+                   expand_cap: int | None = None) -> tuple[Solution, list[int]]:
     """IPOPT on printed rows (:mod:`admsel.printed`), whose max, min and abs are resolved at each point.
 
     Per start: expand every printed inequality at the current point into linear forms in ``z``
@@ -345,8 +345,9 @@ def solve_branches(spec, rows, *, n_starts: int = 8, seed: int = 0,
     forms at the answer are the ones it was solved with (at most :data:`MAX_ROUNDS`). The numpy
     re-check evaluates every printed expression (:func:`admsel.printed.printed_values`),
     independently of the CasADi graph and of the expansion. A start whose branches do not settle
-    is reported ``limit`` (kept if its re-check passes). Returns the solution and each start's
-    number of rounds.
+    is reported ``limit`` (kept if its re-check passes). ``expand_cap``: the expansion cap
+    (default :data:`admsel.printed.EXPAND_CAP`). Returns the solution and each start's number of
+    rounds.
     """
     from admsel.nlp import decision_bounds
     from admsel.printed import expanded_forms, printed_values
@@ -380,7 +381,7 @@ def solve_branches(spec, rows, *, n_starts: int = 8, seed: int = 0,
         ts = time.perf_counter()
         x, ipst, iters, rounds, settled = x0, "unknown", 0, 0, False
         try:
-            c, _ = expanded_forms(rows, z_of(x))
+            c, _ = expanded_forms(rows, z_of(x), expand_cap)
             while rounds < MAX_ROUNDS:
                 solver, cap = solver_for(len(c))
                 cp = np.vstack([c, np.repeat(c[:1], cap - len(c), axis=0)])
@@ -392,7 +393,7 @@ def solve_branches(spec, rows, *, n_starts: int = 8, seed: int = 0,
                 iters += int(stats.get("iter_count", 0))
                 x = np.array(res["x"]).ravel()
                 rounds += 1
-                c_new, _ = expanded_forms(rows, z_of(x))
+                c_new, _ = expanded_forms(rows, z_of(x), expand_cap)
                 if key(c_new) == key(c):
                     settled = True
                     break
