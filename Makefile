@@ -54,6 +54,11 @@ results: $(STAMP)
 	@# the corrected-F2p optimum jams (rigid check fails, exit 1) by design
 	$(BIN)/admsel verify results/peg-printed-sub-eq11.json -o results/peg-printed-sub-eq11.verify.json --quiet; \
 	  test $$? -eq 1
+	@# an A that satisfies the printed (13) rows of the two-point states and jams (docs/reproduction.md)
+	$(BIN)/admsel verify problems/peg.yaml --A results/printed-13-counterexample.A.json --mu 1.0 \
+	  -o results/printed-13-counterexample.verify.json --quiet; test $$? -eq 1
+	$(BIN)/admsel verify problems/peg.yaml --A results/printed-13-counterexample.A.json --mu 1.0 --model sliding \
+	  -o results/printed-13-counterexample.verify-sliding.json --quiet
 	@# the problems table of README (scripts/problems_table.py); a rigid check may fail (exit 1)
 	for p in peg-auto peg-asymmetric hexagon; do \
 	  $(BIN)/admsel enumerate problems/$$p.yaml --quiet && \

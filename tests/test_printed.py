@@ -1,6 +1,8 @@
 """Each printed condition that admsel replaces: a case where it fails and the sound one holds."""
 
+import json
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 
@@ -382,3 +384,32 @@ def test_condition_8_rows_are_the_denominators_at_their_configurations():
         _, _, det = mc.constrained_motion(a, np.array(spec.v0), np.stack([w1[0], w2[0]]), np.stack([w1[1], w2[1]]),
                                           np.array([m1, m2]))
         assert np.isclose(r.expr.evaluate(z)[0], -det, rtol=1e-9)
+
+
+def test_56_fails_on_a_real_f2p_of_the_printed_13():
+    """(56) on an actual two-point F2p: with the printed (13) (the only F2p with mu^2 terms, so the
+    only one whose Hessian can be definite; eq. (11) is bilinear) the Hessian is negative definite,
+    the stationary point lies beyond mu_M in both coordinates (56), the four corners are negative,
+    and yet sigma F2p is positive on the edge mu1 = mu_M."""
+    d = json.loads((Path(__file__).parent / "data" / "printed_56_counterexample.json").read_text())
+    a, v0, wn, wt = (np.array(d[k]) for k in ("A", "v0", "wn", "wt"))
+    mu_m, sg = d["mu_M"], d["sense_sign"]
+
+    def g(m1, m2):
+        return sg * float(mc.f2p_printed_eq13(a, v0, wn, wt, np.array([m1, m2])))
+
+    # the quadratic (54) from 6 evaluations
+    h6 = g(0, 0)
+    h4, h1 = 0.5 * (g(1, 0) - g(-1, 0)), 0.5 * (g(1, 0) + g(-1, 0)) - h6
+    h5, h3 = 0.5 * (g(0, 1) - g(0, -1)), 0.5 * (g(0, 1) + g(0, -1)) - h6
+    h2 = g(1, 1) - h1 - h3 - h4 - h5 - h6
+    hess = np.array([[2 * h1, h2], [h2, 2 * h3]])
+    assert np.all(np.linalg.eigvalsh(hess) < 0)
+    mu_s = np.linalg.solve(hess, -np.array([h4, h5]))
+    assert printed.cond56(tuple(mu_s), (mu_m, mu_m))
+    assert all(g(x, y) < 0 for x in (0.0, mu_m) for y in (0.0, mu_m))
+    edge = max(g(mu_m, y) for y in np.linspace(0.0, mu_m, 201))
+    assert edge > 1e-4
+    # the corrected F2p of eq. (11) at the same configuration is bilinear: no definite case at all
+    f11 = [float(mc.f2p(a, v0, wn, wt, np.array(m))) for m in ((1, 0), (-1, 0), (0, 0))]
+    assert np.isclose(f11[0] + f11[1] - 2 * f11[2], 0.0, atol=1e-15)

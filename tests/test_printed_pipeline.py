@@ -139,3 +139,37 @@ def test_sweep_with_printed_conditions(tmp_path):
     assert rep["conditions"] == "printed" and rep["printed"]["repair"] == "sub-boxes"
     assert len(rep["points"]) == 2 and all("exact_check_passed" in p for p in rep["points"])
     assert all(p["mu_M"] is not None and p["mu_M"] > 0 for p in rep["points"])
+
+
+def test_the_printed_13_admits_an_admittance_that_jams_and_verify_shows_it(tmp_path):
+    """The sense-of-rotation slip of the printed (13), shown by verify: an A (found by an IPOPT
+    adversary) satisfies every printed (13) row of the peg's two-point states at mu = 1, the same
+    rows with the F2p of eq. (11) reject it ((19) at the centre, both frictions at mu_M: the correct
+    F2p has the wrong sense there), and the rigid check finds the counter-clockwise state jamming
+    from mu = 0.8, below where any A must wedge. The sliding check passes and cannot see it: those
+    samples have no consistent sliding motion ("not judged")."""
+    import numpy as np
+
+    from admsel.conditions import monomials, sym_vec
+    from admsel.printed import printed_values
+
+    a_file = RESULTS / "printed-13-counterexample.A.json"
+    a = np.array(json.loads(a_file.read_text()))
+    z = np.array(monomials(sym_vec(a), 1.0))
+    spec = load_spec(PEG)
+    for f2p, holds in (("eq13", True), ("eq11", False)):
+        rows = [r for r in printed_rows(spec, f2p=f2p)[0] if r.state.startswith("two_point")]
+        worst = printed_values(rows, z).max()
+        assert (worst < -1e-6) if holds else (worst > 1e-3), (f2p, worst)
+    out = tmp_path / "v.json"
+    r = _cli("verify", PEG, "--A", a_file, "--mu", "1.0", "-o", out)
+    assert r.returncode == 1
+    states = {s["state"]: s for s in json.loads(out.read_text())["states"]}
+    ccw = states["two_point_ccw_tilt"]
+    assert ccw["violations"] > 80_000 and set(ccw["failures"]) == {"jam"}
+    r = _cli("verify", PEG, "--A", a_file, "--mu", "1.0", "--model", "sliding", "-o", tmp_path / "s.json")
+    s = {x["state"]: x for x in json.loads((tmp_path / "s.json").read_text())["states"]}
+    ccw_s = s["two_point_ccw_tilt"]
+    assert ccw_s["violations"] == 0 and ccw_s["no_sliding_solution"] == ccw["violations"]
+    committed = json.loads((RESULTS / "printed-13-counterexample.verify.json").read_text())
+    assert {x["state"]: x["violations"] for x in committed["states"]} == {k: v["violations"] for k, v in states.items()}
