@@ -50,6 +50,9 @@ results: $(STAMP)
 	  $(BIN)/admsel solve problems/peg.yaml --conditions printed --printed-f2p $$f --printed-repair sub-boxes \
 	    -o results/peg-printed-sub$$(test $$f = eq11 && echo -eq11).json --quiet || exit 1; \
 	done
+	@# Section VI's width-1 two-point delta box (reading R7)
+	$(BIN)/admsel solve problems/peg.yaml --conditions printed --printed-repair sub-boxes \
+	  --set two_point_delta_box=paper -o results/peg-printed-sub-r7.json --quiet
 	$(BIN)/admsel verify results/peg-printed-sub.json -o results/peg-printed-sub.verify.json --quiet
 	@# the corrected-F2p optimum jams (rigid check fails, exit 1) by design
 	$(BIN)/admsel verify results/peg-printed-sub-eq11.json -o results/peg-printed-sub-eq11.verify.json --quiet; \

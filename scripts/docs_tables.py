@@ -112,7 +112,8 @@ def _a_str(a) -> str:
 PRINTED_REPORTS = {"peg-printed": "printed (13), boxes as given",
                    "peg-printed-eq11": "printed, F2p of eq. (11), boxes as given",
                    "peg-printed-sub": "printed (13), sub-box repair",
-                   "peg-printed-sub-eq11": "printed, F2p of eq. (11), sub-box repair"}
+                   "peg-printed-sub-eq11": "printed, F2p of eq. (11), sub-box repair",
+                   "peg-printed-sub-r7": "printed (13), sub-box repair, Section VI's two-point delta box (R7)"}
 EQUATIONS = {"(17)": "Prop. 1: F1p < 0 at the box centre", "(29)": "Prop. 1: the root bound, {e-v}",
              "(36)": "Prop. 2, mu = 0: a < 0", "(37)": "Prop. 2, mu = 0: a + a+ sin theta_M < 0",
              "(38)": "Prop. 2, mu = 0: a - a- sin theta_M < 0", "(39)": "Prop. 2, mu = mu_M: as (36)",

@@ -279,12 +279,16 @@ def run_insertion_solve(spec: Spec, *, n_starts: int = 8, seed: int = 0, ipopt_o
 
 PRINTED_READINGS = {
     "P1": "each state's (sub-)box centred on its own origin: theta = theta_c + theta', delta = delta_c + u (III-D)",
-    "P2": "(29) at each of the 8 boundary points (F0/FM, theta' = +-theta_M, mu = 0/mu_M): 8 per feature point "
-          "(rule29 'point', Section VI's count), or over all of them at once (rule29 'global', (27)-(28))",
+    "P2": "(29) at each of the 8 boundary points (F0/FM, theta' = +-theta_M, mu = 0/mu_M; (29) does not depend on "
+          "delta, so F0/FM stands for Section VI's +-delta_M): 8 per feature point (rule29 'point', Section VI's "
+          "count), or over all of them at once (rule29 'global', (27)-(28))",
     "P3": "the printed F2p < 0 of (64) read as -sigma F2p < 0, sigma the state's error-reducing sense; contact 1 "
           "is the {v-e} contact, contact 2 the {e-v} one (Section V-A)",
     "P4": "(17) of Proposition 1 and (19) of Proposition 3 at the box centre, at every friction extreme used",
     "P5": "(8) at the same boundary configurations and nonzero friction extremes as the state's proposition",
+    "P6": "(57) on the edges L3, L4: the mu coefficient h4 + mu_M h2 (h5 + mu_M h2) bounded through S as one form",
+    "P7": "the boxes are the spec's (theta and delta ranges per state; two_point_delta_box=paper for Section VI's "
+          "width-1 box)",
 }
 
 

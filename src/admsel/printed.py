@@ -30,9 +30,12 @@ branch is the branch the paper's own evaluation takes at that A.
   III-D: "transformed to be centered about a local origin"). The printed formulas are in
   ``theta'`` and ``u``.
 * P2 (29) is imposed per boundary point: at each of the 8 points (F0 or FM, ``theta' = +-theta_M``,
-  mu = 0 or mu_M) ``|f0| / (max_i |f_i| + |f0|) > delta_M`` (``rule29="point"``: 8 inequalities per
-  feature point, the paper's count of Section VI); ``rule29="global"`` takes ``s0``, ``sM`` over
-  all 8 points as (27)-(28) define them (1 inequality per feature point).
+  mu = 0 or mu_M) ``|f0| / (max_i |f_i| + |f0|) > delta_M``, each f_i with the f_0 of the same F
+  (``rule29="point"``: 8 inequalities per feature point, the paper's count of Section VI, whose
+  8 are "four configuration extremals [+-delta_M, +-theta_M] and two extremal coefficients of
+  friction"; (29) does not depend on delta, so F0/FM stands for the delta pair);
+  ``rule29="global"`` takes ``s0``, ``sM`` over all 8 points as (27)-(28) define them (1
+  inequality per feature point).
 * P3 the printed F2p < 0 of (64) is read as ``-sigma F2p < 0``, sigma the state's error-reducing
   sense of rotation (the spec's ``rotation``): the peg's two mirrored two-point states need
   opposite senses. Contact 1 is the {v-e} contact and contact 2 the {e-v} one, as in Section V-A
@@ -42,11 +45,16 @@ branch is the branch the paper's own evaluation takes at that A.
 * P5 condition (8) ("used as an optimisation constraint", Section VII) is imposed at the same
   boundary configurations and friction extremes as the proposition of the state (at mu = 0 it
   holds for every positive definite A).
+* P6 on the edges L3 and L4 of the friction box, the mu coefficient of (57) (``h4 + mu_M h2``,
+  ``h5 + mu_M h2``) is bounded through the set S as one (48)-form ("the same process").
+* P7 the boxes are the spec's: its theta and delta ranges per state (for the peg, the readings
+  R1-R7 of problems/peg.yaml; ``--set two_point_delta_box=paper`` gives Section VI's width-1 box).
 
 What is not built: Propositions 4 and 5 ({e-v, e-v}, {v-e, v-e}; the peg problems have none) and
 the definite cases (55), (56) of the case split, whose rows are of degree 4 in A: a state whose
 F2p Hessian in (mu1, mu2) can be definite raises :class:`PrintedError`. For the printed (13) in the
-peg's states the mu2^2 term vanishes (contact 2 carries no force), so the Hessian is indefinite and
+peg's states the mu1^2 term vanishes (its factor ``wn2 . v0`` is 0: v0 is parallel to the side
+edge of the {e-v} contact), so the Hessian is indefinite and
 (57) applies; with eq. (11) F2p is bilinear, every edge of the friction box carries a linear
 function and (57) holds identically.
 
