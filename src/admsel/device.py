@@ -133,7 +133,7 @@ def state_forces(spec, a: np.ndarray, mu: float, model: str = "rigid", n_theta: 
     else over their box.
     """
     from admsel.exact import _grid, one_point_modes, two_point_modes
-    from admsel.geometry import two_point_pose, wrenches
+    from admsel.geometry import two_point_samples, wrenches
 
     v0 = np.array(spec.v0, float)
     mus = _grid(0.0, mu, n_mu)
@@ -148,15 +148,8 @@ def state_forces(spec, a: np.ndarray, mu: float, model: str = "rigid", n_theta: 
             where = (th, [de], [m])
         else:
             c1, c2 = (spec.contact(st, c) for c in st.contacts)
-            ths = _grid(*st.theta, n_theta * n_delta)
-            poses = [two_point_pose(c1, c2, float(t)) for t in ths]
-            keep = [i for i, p in enumerate(poses) if p is not None]
-            d = np.array([[poses[i][1], poses[i][2]] for i in keep]).reshape(-1, 2)
-            th, m1, m2 = np.meshgrid(ths[keep], mus, mus, indexing="ij")
-            g1 = np.broadcast_to(d[:, 0, None, None], th.shape)
-            g2 = np.broadcast_to(d[:, 1, None, None], th.shape)
-            wn1, wt1, _ = wrenches(c1, th, g1)
-            wn2, wt2, _ = wrenches(c2, th, g2)
+            th, (g1, g2), (m1, m2), (wn1, wt1), (wn2, wt2) = two_point_samples(
+                c1, c2, _grid(*st.theta, n_theta * n_delta), mus)
             modes = two_point_modes(a, v0, wn1, wt1, wn2, wt2, m1, m2, sliding_only=model != "rigid")
             where = (th, [g1, g2], [m1, m2])
         f_max = np.zeros(th.shape)

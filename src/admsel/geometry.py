@@ -156,3 +156,21 @@ def two_point_pose(c1: Contact, c2: Contact, theta: float) -> tuple[np.ndarray, 
         return None
     x = np.linalg.solve(m, np.concatenate([r1, r2]))
     return x[:2], float(x[2]), float(x[3])
+
+
+def two_point_samples(c1: Contact, c2: Contact, thetas: np.ndarray, mus: np.ndarray):
+    """A two-point state sampled along theta, with both contacts held, crossed with (mu1, mu2) grids.
+
+    Thetas at which the contacts do not fix the pose (:func:`two_point_pose` is None) are dropped.
+    Returns ``(th, (delta1, delta2), (mu1, mu2), (wn1, wt1), (wn2, wt2))``, every array of shape
+    ``(n_kept, n_mu, n_mu)`` (the wrenches with a trailing axis of 3).
+    """
+    poses = [two_point_pose(c1, c2, float(t)) for t in thetas]
+    keep = [i for i, p in enumerate(poses) if p is not None]
+    d = np.array([[poses[i][1], poses[i][2]] for i in keep]).reshape(-1, 2)
+    th, m1, m2 = np.meshgrid(np.asarray(thetas)[keep], mus, mus, indexing="ij")
+    g1 = np.broadcast_to(d[:, 0, None, None], th.shape)
+    g2 = np.broadcast_to(d[:, 1, None, None], th.shape)
+    wn1, wt1, _ = wrenches(c1, th, g1)
+    wn2, wt2, _ = wrenches(c2, th, g2)
+    return th, (g1, g2), (m1, m2), (wn1, wt1), (wn2, wt2)

@@ -49,7 +49,7 @@ from admsel import bernstein as bz
 from admsel.conditions import (_SL_A, _SL_AA, _SL_MU2AA, _SL_MUA, _SL_MUAA, K, GeometricCheck, RowBlock, _block,
                                _flatten, _mesh, _two_point_forms, lin)
 from admsel.exact import one_point_modes, two_point_modes
-from admsel.geometry import Contact, rot, two_point_pose, wrenches
+from admsel.geometry import Contact, rot, two_point_pose, two_point_samples, wrenches
 from admsel.initial import InitialSet, height, motion_axes, start_poses
 from admsel.spec import Spec, SpecError, StateSpec
 
@@ -730,15 +730,8 @@ def check_insertion(spec_c: Spec, meas: Measure, a: np.ndarray, mu_m: float, n_t
         else:
             c1, c2 = (spec_c.contact(st, c) for c in st.contacts)
             # the state's configurations: both contacts held, so theta fixes both deltas
-            ths = np.linspace(*st.theta, n_theta * n_delta)
-            poses = [two_point_pose(c1, c2, float(t)) for t in ths]
-            keep = [i for i, p in enumerate(poses) if p is not None]
-            d = np.array([[poses[i][1], poses[i][2]] for i in keep]).reshape(-1, 2)
-            th, m1, m2 = np.meshgrid(ths[keep], mus, mus, indexing="ij")
-            g1 = np.broadcast_to(d[:, 0, None, None], th.shape)
-            g2 = np.broadcast_to(d[:, 1, None, None], th.shape)
-            wn1, wt1, _ = wrenches(c1, th, g1)
-            wn2, wt2, _ = wrenches(c2, th, g2)
+            th, (g1, g2), (m1, m2), (wn1, wt1), (wn2, wt2) = two_point_samples(
+                c1, c2, np.linspace(*st.theta, n_theta * n_delta), mus)
             modes = two_point_modes(a, v0, wn1, wt1, wn2, wt2, m1, m2)
             good = {"slide+/slide+"} | {nm for nm, _, _ in modes if "free" in nm and nm != "free/free"}
             bad, fails, wv, wh = _judge(spec_c, meas, th, modes, good)

@@ -80,6 +80,13 @@ def press_warnings(checks) -> list[str]:
             for g in checks if g.kind == "presses" and not g.ok]
 
 
+def _warn_mu_max(report: dict, spec: Spec) -> None:
+    """The warning of a solve whose mu_M stopped at ``options.mu_max``."""
+    if "mu_M = mu_max" in report["active_bounds"]:
+        report["warnings"].append(f"mu_M reached options.mu_max = {spec.options.mu_max}: these "
+                                  "conditions do not bound mu_M; the true optimum is larger")
+
+
 def run_solve(spec: Spec, *, n_starts: int = 8, seed: int = 0,
               ipopt_options: dict | None = None, exact_grid: dict | None = None,
               no_jam_grid: int | None = None, method: str = "ipopt", guarantee: str = "instant") -> dict:
@@ -156,9 +163,7 @@ def run_solve(spec: Spec, *, n_starts: int = 8, seed: int = 0,
             report.update(frictionless_summary(all_blocks, a, best.value))
         report["force_scale"] = force_scale(spec, a, mu, model)
         report["warnings"] += rigid_axes(a, spec.options.epsilon_diag, spec.options.min_eigenvalue)
-        if "mu_M = mu_max" in report["active_bounds"]:
-            report["warnings"].append(f"mu_M reached options.mu_max = {spec.options.mu_max}: these "
-                                      "conditions do not bound mu_M; the true optimum is larger")
+        _warn_mu_max(report, spec)
         report["solver"]["iterations"] = best.iterations
         report["solver"]["best_start"] = best.index
     else:
@@ -258,9 +263,7 @@ def run_insertion_solve(spec: Spec, *, n_starts: int = 8, seed: int = 0, ipopt_o
                             "samples": int(sum(e.samples for e in exact)),
                             "states": [e.as_dict() for e in exact]},
         })
-        if "mu_M = mu_max" in report["active_bounds"]:
-            report["warnings"].append(f"mu_M reached options.mu_max = {spec.options.mu_max}: these "
-                                      "conditions do not bound mu_M; the true optimum is larger")
+        _warn_mu_max(report, spec)
         report["solver"]["iterations"] = best.iterations
         report["solver"]["best_start"] = best.index
     else:
@@ -323,7 +326,7 @@ def printed_paper(rows, mu_max: float) -> dict:
     """
     from admsel.conditions import monomials, sym_vec
     from admsel.printed import printed_values
-    from admsel.report import PAPER_A, PAPER_MU, PAPER_ROWS
+    from admsel.report import PAPER_A, PAPER_MU, PAPER_ROWS, largest_mu_where
 
     an = np.array(PAPER_A) / np.trace(PAPER_A)
     live = [r for r in rows if not r.never]
@@ -334,19 +337,7 @@ def printed_paper(rows, mu_max: float) -> dict:
     at = vals(rows, PAPER_MU)
     fail = np.flatnonzero(at >= 0)
 
-    def ok(mu):
-        return bool(vals(live, mu).max() < 0) if live else True
-
-    lo, hi = 0.0, max(mu_max, 10.0)
-    mu_star = None
-    if ok(0.0):
-        if ok(hi):
-            mu_star = hi
-        else:
-            while hi - lo > 1e-9:
-                mid = 0.5 * (lo + hi)
-                lo, hi = (mid, hi) if ok(mid) else (lo, mid)
-            mu_star = lo
+    mu_star = largest_mu_where(lambda mu: bool(vals(live, mu).max() < 0) if live else True, max(mu_max, 10.0), 1e-9)
     lim = vals(live, (mu_star or 0.0) + 1e-8) if live else np.zeros(1)
     return {"mu_M": PAPER_MU, "A": PAPER_A, "A_normalized": an.tolist(), "rows": PAPER_ROWS,
             "at_paper_mu": {"rows_failing": int(fail.size), "failing": [rows[i].label for i in fail[:20]],
@@ -463,8 +454,7 @@ def run_printed_solve(spec: Spec, *, n_starts: int = 8, seed: int = 0, ipopt_opt
                     f"the printed optimum is not error-reducing under the {model} model at "
                     f"{sum(s['violations'] for s in e['states'])} of {e['samples']} samples ({', '.join(bad)}): "
                     "the printed conditions do not guarantee what they claim there")
-        if "mu_M = mu_max" in report["active_bounds"]:
-            report["warnings"].append(f"mu_M reached options.mu_max = {spec.options.mu_max}")
+        _warn_mu_max(report, spec)
         report["solver"]["iterations"] = best.iterations
         report["solver"]["best_start"] = best.index
     else:

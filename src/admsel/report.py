@@ -32,20 +32,27 @@ def _labels(blocks: list[RowBlock]) -> list[str]:
     return [lab for b in blocks for lab in b.labels]
 
 
-def max_mu_satisfied(blocks: list[RowBlock], a: np.ndarray, hi: float = 10.0) -> float:
-    """Largest mu at which every certificate row holds for a fixed A (bisection, 1e-9)."""
-    def ok(mu: float) -> bool:
-        return bool(rows_numpy(blocks, a, mu).max() < 0)
+def largest_mu_where(ok, hi: float, tol: float) -> float | None:
+    """Largest mu in [0, hi] with ``ok(mu)``, by bisection to ``tol``.
 
+    Assumes the failing set grows with mu (checked only at the bisection points). ``None`` if
+    ``ok(0)`` is false; ``hi`` if ``ok(hi)`` holds.
+    """
     if not ok(0.0):
-        return float("nan")
-    lo = 0.0
+        return None
     if ok(hi):
         return hi
-    while hi - lo > 1e-9:
+    lo = 0.0
+    while hi - lo > tol:
         mid = 0.5 * (lo + hi)
         lo, hi = (mid, hi) if ok(mid) else (lo, mid)
     return lo
+
+
+def max_mu_satisfied(blocks: list[RowBlock], a: np.ndarray, hi: float = 10.0) -> float:
+    """Largest mu at which every certificate row holds for a fixed A (bisection, 1e-9; nan: none)."""
+    mu = largest_mu_where(lambda m: bool(rows_numpy(blocks, a, m).max() < 0), hi, 1e-9)
+    return float("nan") if mu is None else mu
 
 
 def paper_comparison(blocks: list[RowBlock]) -> dict:

@@ -123,18 +123,10 @@ def largest_mu(spec: Spec, a: np.ndarray, grid: tuple[int, int, int], model: str
     Assumes the failing set grows with mu (checked only at the bisection points). ``None`` if A
     already fails at mu = 0; ``hi`` if it never fails up to ``hi``.
     """
-    def ok(mu: float) -> bool:
-        return all(r.violations == 0 for r in check_all(spec, a, mu, *grid, model=model))
+    from admsel.report import largest_mu_where
 
-    if not ok(0.0):
-        return None
-    if ok(hi):
-        return hi
-    lo = 0.0
-    while hi - lo > tol:
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if ok(mid) else (lo, mid)
-    return lo
+    return largest_mu_where(lambda m: all(r.violations == 0 for r in check_all(spec, a, m, *grid, model=model)),
+                            hi, tol)
 
 
 def run_verify(spec: Spec, a: np.ndarray, mu: float, model: str, grid: tuple[int, int, int],
@@ -191,19 +183,11 @@ def run_verify_insertion(spec: Spec, a: np.ndarray, mu: float, grid: tuple[int, 
            "states": [st.as_dict() for st in states], **cert.as_dict(), "versions": {"admsel": __version__}}
     timing = {"check_s": t1 - t0}
     if find_largest:
-        def ok(m: float) -> bool:
-            return all(st.violations == 0 for st in check_insertion(cert.spec, cert.measure, a, m, *grid))
+        from admsel.report import largest_mu_where
 
-        lo, hi = 0.0, 4.0
-        if not ok(0.0):
-            best = None
-        elif ok(hi):
-            best = hi
-        else:
-            while hi - lo > 1e-3:
-                mid = 0.5 * (lo + hi)
-                lo, hi = (mid, hi) if ok(mid) else (lo, mid)
-            best = lo
+        best = largest_mu_where(
+            lambda m: all(st.violations == 0 for st in check_insertion(cert.spec, cert.measure, a, m, *grid)),
+            4.0, 1e-3)
         out["largest_mu"] = {"insertion": best}
         out["largest_mu_note"] = "bisection on [0, 4] to 1e-3 on the same grid; 4 means no failure up to 4"
         timing["largest_mu_s"] = time.perf_counter() - t1
