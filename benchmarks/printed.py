@@ -20,7 +20,7 @@ import numpy as np
 
 from admsel.conditions import monomials, sym_vec
 from admsel.nlp import MU, l_to_a
-from admsel.pipeline import printed_repair
+from admsel.guarantee import printed_repair
 from admsel.printed import EXPAND_CAP, census, expanded_forms, printed_rows
 from admsel.solve import printed_starts, solve_branches
 

@@ -22,7 +22,8 @@ from pathlib import Path
 import numpy as np
 from scipy.optimize import Bounds, NonlinearConstraint, minimize
 
-from admsel.conditions import PAIRS, build_rows, monomials, sym_vec
+from admsel.conditions import build_rows, monomials, sym_vec
+from admsel.rows import PAIRS
 from admsel.nlp import L_INDEX, MU, build_nlp
 from admsel.solve import make_solver, DEFAULT_IPOPT, start_points, verify_point
 

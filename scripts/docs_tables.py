@@ -68,7 +68,7 @@ def headline() -> str:
 
     centre = sliding["compliance_center"]
     tip_y = centre["point"][1] + centre["below_tip"]  # the part's tip in the body frame
-    paper_centre = admsel.compliance_centre(np.array(paper["A_normalized"]))
+    paper_centre = admsel.compliance_center(np.array(paper["A_normalized"]))
 
     def below(y: float) -> str:
         return f"{tip_y - y:.2f}"

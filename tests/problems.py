@@ -6,13 +6,15 @@ import copy
 from pathlib import Path
 
 import numpy as np
+
+import admsel
 import yaml
 
 from admsel.spec import Spec, load_spec, parse_spec
 
 ROOT = Path(__file__).resolve().parents[1]
 PEG = ROOT / "problems" / "peg.yaml"
-PAPER_A = np.array([[24.2029, -1.6472, -2.6031], [-1.6472, 35.7328, 0.0004], [-2.6031, 0.0004, 0.5331]])
+PAPER_A = np.array(admsel.PAPER_A)  # Section VI's A, from the package's one copy
 
 _SQUARE = {"P1": [1.0, -1.0], "P2": [1.0, 1.0], "P3": [-1.0, 1.0], "P4": [-1.0, -1.0]}
 _FIXTURE = {
@@ -103,3 +105,32 @@ def random_spd(rng: np.random.Generator) -> np.ndarray:
     g = rng.standard_normal((3, 3))
     a = g @ g.T + 0.02 * np.eye(3)
     return a / np.trace(a)
+
+
+REL = 1e-9
+"""Relative tolerance of regression comparisons. Another CPU (or BLAS) moves the last bits of a float
+(an AMD EPYC gave mu_M = 1.8432848822075156 against the committed ...065); 1e-9 is far above that
+and far below any change of the mathematics."""
+ABS = 1e-9
+"""Absolute floor of the same comparisons, for entries near zero: every compared quantity is of unit
+scale (A is normalised to trace 1, rows to unit largest coefficient)."""
+
+
+def assert_reports_close(new, old, path: str = "") -> None:
+    """Two reports equal key for key, floats to :data:`REL` (with :data:`ABS` near zero), the rest exactly."""
+    import math
+
+    if isinstance(old, bool) or not isinstance(old, (int, float)) or isinstance(new, bool):
+        if isinstance(old, dict):
+            assert isinstance(new, dict) and set(new) == set(old), f"{path}: keys {sorted(set(new) ^ set(old))}"
+            for k in old:
+                assert_reports_close(new[k], old[k], f"{path}/{k}")
+        elif isinstance(old, list):
+            assert isinstance(new, list) and len(new) == len(old), f"{path}: lengths differ"
+            for i, (a, b) in enumerate(zip(new, old)):
+                assert_reports_close(a, b, f"{path}[{i}]")
+        else:
+            assert new == old, f"{path}: {new!r} != {old!r}"
+        return
+    assert isinstance(new, (int, float)), f"{path}: {new!r} is not a number"
+    assert math.isclose(new, old, rel_tol=REL, abs_tol=ABS), f"{path}: {new!r} != {old!r} (rel {REL})"

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from admsel import mechanics as mc
-from admsel.conditions import (_one_point_forms, _two_point_forms, build_rows, monomials,
+from admsel.conditions import (f1p_forms, f2p_forms, build_rows, monomials,
                                rows_numpy, sym_vec)
 from admsel.geometry import error_line_vectors, wrenches
 from problems import FAMILIES, peg, random_spd, synthetic
@@ -20,7 +20,7 @@ def _aa_vec(a):
 
 
 @pytest.mark.parametrize("family", ["e-v", "v-e"])
-def test_one_point_forms_equal_eq10_and_eq9(family):
+def testf1p_forms_equal_eq10_and_eq9(family):
     spec = synthetic(family)
     st = spec.states[0]
     con = spec.contact(st, st.contacts[0])
@@ -29,7 +29,7 @@ def test_one_point_forms_equal_eq10_and_eq9(family):
     for _ in range(20):
         a = random_spd(rng)
         th, de, mu = rng.uniform(*st.theta), rng.uniform(*st.contacts[0].delta), rng.uniform(0, 1.5)
-        f1, den, slide, _, _ = _one_point_forms(con, th, de, mu, v0, spec.features())
+        f1, den, slide, _, _ = f1p_forms(con, th, de, mu, v0, spec.features())
         wn, wt, _ = wrenches(con, th, de)
         d = error_line_vectors(con, th, de, spec.features())
         for k in range(len(spec.feature_points)):
@@ -40,7 +40,7 @@ def test_one_point_forms_equal_eq10_and_eq9(family):
 
 
 @pytest.mark.parametrize("family", [f for f in FAMILIES if "," in f])
-def test_two_point_forms_equal_det_times_omega(family):
+def testf2p_forms_equal_det_times_omega(family):
     spec = synthetic(family)
     st = spec.states[0]
     c1, c2 = (spec.contact(st, c) for c in st.contacts)
@@ -51,7 +51,7 @@ def test_two_point_forms_equal_det_times_omega(family):
         th = rng.uniform(*st.theta)
         d1, d2 = (rng.uniform(*c.delta) for c in st.contacts)
         m1, m2 = rng.uniform(0, 1.5, 2)
-        f2, det = _two_point_forms(c1, c2, th, d1, d2, m1, m2, v0)
+        f2, det = f2p_forms(c1, c2, th, d1, d2, m1, m2, v0)
         (wn1, wt1, _), (wn2, wt2, _) = wrenches(c1, th, d1), wrenches(c2, th, d2)
         wn, wt = np.stack([wn1, wn2]), np.stack([wt1, wt2])
         v, _, dm = mc.constrained_motion(a, v0, wn, wt, np.array([m1, m2]))

@@ -7,7 +7,7 @@ import json
 import numpy as np
 import pytest
 
-from admsel.device import (ComplianceCentre, compliance_centre, force_scale, rcc, rigid_axes, state_forces,
+from admsel.device import (ComplianceCenter, compliance_center, force_scale, rcc, rigid_axes, state_forces,
                            transfer)
 from admsel.exact import one_point_modes
 from admsel.geometry import wrenches
@@ -18,7 +18,7 @@ def test_the_decomposition_reproduces_a():
     rng = np.random.default_rng(0)
     for _ in range(200):
         a = random_spd(rng) * rng.uniform(0.1, 10.0)
-        c = compliance_centre(a)
+        c = compliance_center(a)
         np.testing.assert_allclose(rcc(c), a, atol=1e-12 * np.abs(a).max(), rtol=0)
         ap = transfer(a, c.point)
         assert abs(ap[0, 2]) < 1e-12 * np.abs(a).max() and abs(ap[1, 2]) < 1e-12 * np.abs(a).max()
@@ -28,9 +28,9 @@ def test_the_decomposition_reproduces_a():
 def test_a_pure_rcc_is_recovered():
     rng = np.random.default_rng(1)
     for _ in range(50):
-        c0 = ComplianceCentre((rng.uniform(-3, 3), rng.uniform(-6, 3)), rng.uniform(-89, 89),
+        c0 = ComplianceCenter((rng.uniform(-3, 3), rng.uniform(-6, 3)), rng.uniform(-89, 89),
                               tuple(sorted(rng.uniform(0.01, 2.0, 2), reverse=True)) + (rng.uniform(0.01, 1.0),))
-        c = compliance_centre(rcc(c0))
+        c = compliance_center(rcc(c0))
         np.testing.assert_allclose(c.point, c0.point, atol=1e-10)
         np.testing.assert_allclose(c.compliances, c0.compliances, rtol=1e-10)
         assert c.axes_deg == pytest.approx(c0.axes_deg, abs=1e-8)
@@ -39,7 +39,7 @@ def test_a_pure_rcc_is_recovered():
 def test_whitneys_tip_centred_rcc_has_its_centre_at_the_tip():
     at, length = 0.1, 1.5
     a = np.array([[1 + length**2 * at, 0, -length * at], [0, 0.5, 0], [-length * at, 0, at]])
-    c = compliance_centre(a)
+    c = compliance_center(a)
     np.testing.assert_allclose(c.point, (0.0, -length), atol=1e-14)
     np.testing.assert_allclose(c.compliances, (1.0, 0.5, at), atol=1e-14)
 
@@ -53,7 +53,7 @@ def test_the_committed_optima_and_the_papers_a_as_rccs():
         got[name] = r["compliance_center"]
     assert got["peg"]["below_tip"] == pytest.approx(0.401, abs=1e-3)
     assert got["peg-nojam"]["below_tip"] == pytest.approx(0.223, abs=1e-3)
-    c = compliance_centre(PAPER_A)
+    c = compliance_center(PAPER_A)
     assert c.point[1] + 1.5 == pytest.approx(-3.383, abs=1e-3) and abs(c.point[0]) < 1e-3
 
 

@@ -15,6 +15,7 @@ from admsel.enumerate import (Problem, bisect_changes, context, edge_chain, enum
                               fixture_solid, one_point_reachable, pressing, round_out, two_point_pose,
                               two_point_state)
 from admsel.examples import _two_point
+from admsel.guarantee import Instant, Settings
 from admsel.pipeline import run_solve
 from admsel.enumerate import enumeration_problem, expand
 from admsel.spec import SpecError, load_spec, parse_spec
@@ -165,7 +166,7 @@ def test_peg_enumeration_verifies(enumerated):
 @pytest.mark.slow
 def test_peg_auto_gives_the_same_mu(auto):
     ref = json.loads((ROOT / "results" / "peg.json").read_text())["mu_M"]
-    rep = run_solve(auto, n_starts=2)
+    rep = run_solve(auto, Instant(), Settings(starts=2))
     assert rep["status"] == "optimal"
     assert rep["mu_M"] == pytest.approx(ref, rel=MU_REL)
     assert rep["mu_M"] == pytest.approx(1.843285, rel=MU_REL)

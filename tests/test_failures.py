@@ -10,7 +10,7 @@ import time
 import pytest
 import yaml
 
-from admsel import cli, pipeline
+from admsel import api, cli
 from admsel.examples import peg_in_hole
 from problems import PEG
 
@@ -33,7 +33,7 @@ def test_solver_exception_writes_an_error_report(tmp_path, monkeypatch, capsys):
     def boom(*a, **k):
         raise RuntimeError("Error in Function::call for 'admsel' [IpoptInterface] at .../casadi\nmore")
 
-    monkeypatch.setattr(pipeline, "run_solve", boom)
+    monkeypatch.setattr(api, "run_solve", boom)
     out = tmp_path / "r.json"
     assert cli.main(["solve", str(PEG), "-o", str(out)]) == 1
     err = capsys.readouterr().err

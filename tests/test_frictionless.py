@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from admsel.conditions import build_rows, frictionless_rows, rows_numpy
+from admsel.guarantee import Instant, Settings
 from admsel.pipeline import run_solve
 from admsel.spec import load_spec
 from problems import ROOT, peg, random_spd
@@ -19,7 +20,7 @@ OPT_TOL = 1e-7  # a perturbation of the optimum may not raise the margin by more
 @pytest.fixture(scope="module")
 def solved():
     spec = load_spec(FRICTIONLESS)
-    return spec, run_solve(spec, n_starts=3)
+    return spec, run_solve(spec, Instant(), Settings(starts=3))
 
 
 def _cli(*args, cwd=None):
@@ -119,7 +120,7 @@ def test_objective_mu_is_unchanged():
     """The default objective still maximises mu_M over every row (and says so)."""
     spec = peg()
     assert spec.options.objective == "mu"
-    rep = run_solve(spec, n_starts=1, exact_grid={"n_theta": 5, "n_delta": 5, "n_mu": 2})
+    rep = run_solve(spec, Instant(), Settings(starts=1, exact_grid={"n_theta": 5, "n_delta": 5, "n_mu": 2}))
     assert rep["objective"] == "mu" and "margin_M" not in rep
     assert rep["mu_M"] == pytest.approx(1.8433, abs=1e-4)
     assert rep["constraints"]["total"] == 834

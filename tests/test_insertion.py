@@ -16,7 +16,7 @@ from admsel.exact import _jam
 from admsel.geometry import rot, two_point_pose, wrenches
 from admsel.initial import InitialSet, first_contact, landing_problems, start_poses
 from admsel.nlp import MU, build_nlp, l_to_a
-from admsel.report import max_mu_satisfied
+from admsel.rows import max_mu_satisfied
 from admsel.solve import solve
 from problems import PAPER_A, ROOT, peg
 
@@ -55,7 +55,7 @@ def _one(spec, st):
 # the forms against eqs. (5)-(7) and the exact modes
 
 
-def test_one_point_forms_are_the_sliding_motion(cert):
+def testf1p_forms_are_the_sliding_motion(cert):
     """D, N, h'D and omega D against the slide+ motion of admsel.exact at random A, mu, configurations."""
     rng = np.random.default_rng(3)
     spec = cert.spec

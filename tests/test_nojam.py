@@ -51,9 +51,10 @@ def test_solve_no_jam_passes_the_rigid_verification(tmp_path, capsys):
 
 def test_no_jam_without_two_point_states_is_a_plain_solve():
     """A spec without two-point states has nothing that can jam: no rows, no crash (issue 6's hexagon)."""
+    from admsel.guarantee import Instant, Settings
     from admsel.pipeline import run_solve
     from problems import synthetic
 
-    rep = run_solve(synthetic("v-e"), n_starts=1, no_jam_grid=3)
+    rep = run_solve(synthetic("v-e"), Instant(no_jam=True, no_jam_grid=3), Settings(starts=1))
     assert rep["model"] == "rigid" and rep["constraints"]["no_jam_samples"] == 0
     assert rep["constraints"]["no_jam_min_slack"] is None and rep["constraints"]["no_jam_binding"] == []

@@ -11,6 +11,7 @@ from admsel import mechanics as mc
 from admsel import printed
 from admsel.conditions import K, monomials, sym_vec
 from admsel.geometry import error_line_vectors, wrenches
+from admsel.guarantee import Instant, Settings
 from admsel.pipeline import run_solve
 from admsel.spec import load_spec
 from problems import PEG, synthetic
@@ -26,7 +27,7 @@ def test_29_can_never_hold_for_wide_boxes_but_the_certificate_can():
     spec = synthetic("e-v")
     st = spec.states[0]
     whole = replace(spec, states=(replace(st, contacts=(replace(st.contacts[0], delta=(0.0, 2.0)),)),))
-    rep = run_solve(whole, n_starts=2, exact_grid={"n_theta": 21, "n_delta": 21, "n_mu": 7})
+    rep = run_solve(whole, Instant(), Settings(starts=2, exact_grid={"n_theta": 21, "n_delta": 21, "n_mu": 7}))
     assert rep["status"] == "optimal" and rep["mu_M"] > 0.1 and rep["exact_check"]["passed"]
 
 
@@ -104,7 +105,7 @@ def test_printed_13_gives_the_wrong_sense():
 def test_solve_on_a_wide_edge_vertex_box_succeeds():
     """End to end: a state with delta_M > 1 (where (29) is impossible) is solved and verified."""
     spec = synthetic("e-v")
-    rep = run_solve(spec, n_starts=2, exact_grid={"n_theta": 21, "n_delta": 21, "n_mu": 7})
+    rep = run_solve(spec, Instant(), Settings(starts=2, exact_grid={"n_theta": 21, "n_delta": 21, "n_mu": 7}))
     assert rep["status"] == "optimal" and rep["exact_check"]["passed"] and rep["mu_M"] > 0
 
 

@@ -7,7 +7,7 @@ import sys
 
 import pytest
 
-from admsel.pipeline import printed_repair
+from admsel.guarantee import printed_repair
 from admsel.printed import census, printed_rows
 from admsel.spec import load_spec
 from problems import PEG, ROOT

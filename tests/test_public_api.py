@@ -11,11 +11,11 @@ import numpy as np
 import pytest
 
 import admsel
-from problems import ROOT
+from problems import REL, ROOT, assert_reports_close
 
 # benchmarks may time single stages through these documented building blocks (docs: Python API)
 BUILDING_BLOCKS = {"admsel.conditions", "admsel.nlp", "admsel.solve", "admsel.insertion", "admsel.printed",
-                   "admsel.pipeline"}
+                   "admsel.rows", "admsel.guarantee", "admsel.pipeline"}
 
 
 def _imports(tree):
@@ -68,27 +68,29 @@ def test_load_parses_and_does_not_enumerate():
     assert "admsel.enumerate" not in imported  # parsing a spec cannot run the enumerator
 
 
+@pytest.mark.slow
 def test_the_one_liner_prints_the_committed_optimum():
     out = subprocess.run([sys.executable, "-c", "import admsel; print(admsel.load('problems/peg.yaml').solve().mu_M)"],
                          cwd=ROOT, capture_output=True, text=True, check=True).stdout.strip()
-    assert float(out) == json.loads((ROOT / "results" / "peg.json").read_text())["mu_M"]
+    assert float(out) == pytest.approx(json.loads((ROOT / "results" / "peg.json").read_text())["mu_M"], rel=REL)
 
 
-def test_the_api_report_is_the_cli_report_byte_for_byte(tmp_path):
-    """The same spec through the API and through the CLI gives the same JSON, timing and versions aside,
-    and both equal the committed report."""
+@pytest.mark.slow
+def test_the_api_report_is_the_cli_report_and_the_committed_one(tmp_path):
+    """The same spec through the API and through the CLI gives the same report (timing and versions
+    aside), and both equal the committed report to a relative 1e-9 (identical bytes hold only on one
+    machine: another CPU moves the last bits)."""
     from admsel.cli import main
-    from admsel.report import strip_timing, to_json
+    from admsel.files import strip_timing
 
     r = admsel.load(ROOT / "problems" / "peg.yaml").solve()
     out = tmp_path / "cli.json"
     assert main(["solve", str(ROOT / "problems" / "peg.yaml"), "-o", str(out), "--quiet"]) == 0
     cli = json.loads(out.read_text())
     committed = json.loads((ROOT / "results" / "peg.json").read_text())
-    a = to_json(strip_timing(r.to_dict()))
-    assert a == to_json(strip_timing(cli))
+    assert_reports_close(strip_timing(cli), strip_timing(r.to_dict()))
     committed["spec_file"] = r["spec_file"]  # the committed report was written from a relative path
-    assert a == to_json(strip_timing(committed))
+    assert_reports_close(strip_timing(r.to_dict()), strip_timing(committed))
 
 
 def test_errors_are_typed():
@@ -96,8 +98,10 @@ def test_errors_are_typed():
         admsel.load(ROOT / "problems" / "missing.yaml")
     assert "missing.yaml" in str(err.value) and err.value.file.endswith("missing.yaml")
     p = admsel.load(ROOT / "problems" / "peg.yaml")
-    with pytest.raises(ValueError):
-        p.solve(guarantee="insertion", no_jam=True)
+    with pytest.raises(admsel.UsageError):
+        admsel.from_flags("insertion", no_jam=True)  # a combination the API cannot even express
+    with pytest.raises(admsel.UsageError):
+        p.solve(guarantee="nonsense")
     with pytest.raises(admsel.SpecError):
         p.verify(np.ones((3, 3)), 0.5)  # not positive definite
 
@@ -111,5 +115,5 @@ def test_result_and_report_objects():
     d["status"] = "changed"
     assert r.status != "changed"  # to_dict is a copy
     assert "mu_M" in r.summary()
-    c = admsel.compliance_centre(r.A)
+    c = admsel.compliance_center(r.A)
     np.testing.assert_allclose(admsel.rcc(c), r.A_normalized, atol=1e-12)

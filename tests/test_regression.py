@@ -6,8 +6,9 @@ import sys
 
 import pytest
 
+from admsel.guarantee import Instant, Settings
 from admsel.pipeline import run_solve
-from admsel.report import strip_timing, to_json
+from admsel.files import strip_timing, to_json
 from problems import ROOT, peg
 
 REL_MU = 1e-6
@@ -42,6 +43,6 @@ def test_paper_comparison_is_stable(fresh):
 
 def test_report_is_deterministic():
     spec = peg()
-    a = to_json(strip_timing(run_solve(spec, n_starts=2)))
-    b = to_json(strip_timing(run_solve(spec, n_starts=2)))
+    a = to_json(strip_timing(run_solve(spec, Instant(), Settings(starts=2))))
+    b = to_json(strip_timing(run_solve(spec, Instant(), Settings(starts=2))))
     assert a == b

@@ -12,7 +12,7 @@ import pytest
 
 from admsel.conditions import PROPOSITIONS, rows_numpy
 from admsel.exact import check_all
-from admsel.report import max_mu_satisfied
+from admsel.rows import max_mu_satisfied
 from problems import FAMILIES, PAPER_A, peg, random_spd, synthetic
 
 GRID = {"n_theta": 31, "n_delta": 31, "n_mu": 9}

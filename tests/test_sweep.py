@@ -11,7 +11,8 @@ import pytest
 
 from admsel.cli import main
 from admsel.spec import load_document
-from admsel.sweep import chains, parse_range, point_document
+from admsel.cli import parse_range
+from admsel.sweep import chains, point_document
 from problems import PEG, ROOT
 
 FAMILY = ROOT / "problems" / "peg-family.yaml"

@@ -1,14 +1,16 @@
 """The public Python API: :func:`load` a spec into a :class:`Problem`, then solve, verify, simulate...
 
 Everything the CLI does goes through here; the CLI only parses arguments, prints and sets the exit
-code. Results are plain dicts (the JSON reports) wrapped in small classes with typed accessors,
-``to_dict()``, ``write(path)`` and ``summary()``.
+code. Every rule about which options go together, and every reading of an input file (specs,
+reports, A files), is here. Results are plain dicts (the JSON reports) wrapped in small classes
+with typed accessors, ``to_dict()``, ``write(path)`` and ``summary()``.
 """
 
 from __future__ import annotations
 
 import copy
 import dataclasses
+import json
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -16,33 +18,40 @@ from typing import Any, Callable
 
 import numpy as np
 
-from admsel.conditions import ConditionError
-from admsel.device import ComplianceCentre, compliance_centre, rcc
-from admsel.initial import InitialSet
-from admsel.spec import Spec, SpecError, load_document, parse_spec
+from admsel import summaries
+from admsel.bound import POLICIES, run_bound
+from admsel.device import ComplianceCenter, compliance_center, rcc
+from admsel.enumerate import Enumeration, enumeration_of, expand
+from admsel.errors import ConditionError, MissingExtra, SolveError, SpecError, UsageError
+from admsel.files import header, write_json
+from admsel.guarantee import Guarantee, Insertion, Instant, Printed, Settings, as_guarantee
+from admsel.initial import InitialSet, start_poses
+from admsel.insertion import initial_set, report_initial_set
+from admsel.mujoco_engine import MujocoSettings, mjcf, mujoco_module, simulate_mujoco
+from admsel.pipeline import run_solve, run_verify
+from admsel.plot import plot_simulation, plot_sweep, pyplot, render_scene
+from admsel.report import error_report
+from admsel.show import certified_scene, scene, with_centre
+from admsel.simulate import initial_poses, simulate
+from admsel.spec import Spec, load_document, parse_spec
+from admsel.sweep import run_sweep
+from admsel.verify import DEFAULT_GRID, check_matrix, load_matrix, load_target, report_guarantee
 
-__all__ = ["Problem", "Result", "Report", "SolveError", "SpecError", "ConditionError", "load", "from_document",
-           "read_report", "write_json", "compliance_centre", "rcc", "ComplianceCentre", "InitialSet"]
+__all__ = ["Problem", "Result", "Report", "Verification", "Simulation", "Sweep", "load", "from_document",
+           "read_report", "write_json", "verify", "check_extra", "compliance_center", "rcc", "ComplianceCenter",
+           "InitialSet", "Instant", "Insertion", "Printed", "Guarantee", "SolveError", "SpecError",
+           "ConditionError", "UsageError", "MissingExtra"]
 
-
-class SolveError(RuntimeError):
-    """The solver failed with an exception (CasADi/IPOPT). ``report`` is the error report (status ``error``)."""
-
-    def __init__(self, message: str, report: dict):
-        super().__init__(message)
-        self.report = report
-
-
-def write_json(path: str | Path, data: dict) -> Path:
-    """Write a report as canonical JSON (sorted keys, atomically); returns the path."""
-    from admsel.report import to_json, write_atomic
-
-    write_atomic(path, to_json(data))
-    return Path(path)
+SIMULATE_SCHEMA = "admsel.simulate/1"
+ENGINES = ("quasi-static", "mujoco")
 
 
 class Report:
-    """A report (a plain dict, as written to JSON) with ``to_dict``, ``write`` and ``summary``."""
+    """A report (a plain dict, as written to JSON) with ``to_dict``, ``write`` and ``summary``.
+
+    Args:
+        data: the report.
+    """
 
     _summary: Callable[[dict, str], str] | None = None
 
@@ -50,32 +59,56 @@ class Report:
         self._data = data
 
     def to_dict(self) -> dict:
-        """A deep copy of the report."""
+        """A deep copy of the report.
+
+        Returns:
+            The report as plain types.
+        """
         return copy.deepcopy(self._data)
 
     def __getitem__(self, key: str) -> Any:
         return self._data[key]
 
     def get(self, key: str, default: Any = None) -> Any:
+        """A key of the report, or ``default``.
+
+        Args:
+            key: the report key.
+            default: what to return if the key is missing.
+
+        Returns:
+            The value.
+        """
         return self._data.get(key, default)
 
     def write(self, path: str | Path) -> Path:
-        """Write the report (canonical JSON, atomically)."""
+        """Write the report (canonical JSON, atomically).
+
+        Args:
+            path: the file to write.
+
+        Returns:
+            The path written.
+        """
         return write_json(path, self._data)
 
     def summary(self, path: str = "") -> str:
-        """The terminal summary the CLI prints."""
-        return type(self)._summary(self._data, path) if type(self)._summary else str(self._data)
+        """The terminal summary the CLI prints.
+
+        Args:
+            path: the path the report was written to (printed last; empty: no path line).
+
+        Returns:
+            The text.
+        """
+        fn = type(self)._summary
+        return fn(self._data, path) if fn else json.dumps(self._data, sort_keys=True)
 
 
 class Result(Report):
     """A solve report: ``status``, ``mu_M``, ``A``, ``A_normalized``, ``constraints`` and the rest of its keys."""
 
-    @staticmethod
-    def _summary(data, path):
-        from admsel.report import summary
-
-        return summary(data, path)
+    _summary = staticmethod(summaries.solve_summary)
 
     @property
     def status(self) -> str:
@@ -122,20 +155,30 @@ class Result(Report):
 
 
 def read_report(path: str | Path) -> Result:
-    """A solve report read back from its JSON file."""
-    import json
+    """A solve report read back from its JSON file.
 
-    return Result(json.loads(Path(path).read_text()))
+    Args:
+        path: the report (``results/<name>.json``).
+
+    Returns:
+        The report.
+
+    Raises:
+        SpecError: the file cannot be read, is not JSON, or is not a solve report.
+    """
+    try:
+        data = json.loads(Path(path).read_text(encoding="utf-8"))
+    except (OSError, ValueError) as err:  # UnicodeDecodeError is a ValueError
+        raise SpecError(str(path), "", f"cannot be read as a report ({type(err).__name__})") from None
+    if not isinstance(data, dict) or not str(data.get("schema", "")).startswith("admsel.report/"):
+        raise SpecError(str(path), "schema", "is missing or not admsel.report/1", "an admsel solve report")
+    return Result(data)
 
 
 class Verification(Report):
     """A verify report: ``passed``, ``samples``, ``states``."""
 
-    @staticmethod
-    def _summary(data, path):
-        from admsel.verify import summary, summary_insertion
-
-        return (summary_insertion if data.get("guarantee") == "insertion" else summary)(data, path)
+    _summary = staticmethod(summaries.verify_summary)
 
     @property
     def passed(self) -> bool:
@@ -144,7 +187,14 @@ class Verification(Report):
 
 
 class Simulation(Report):
-    """A simulate report: ``success_rate``, ``failures``, ``outcomes``..."""
+    """A simulate report: ``success_rate``, ``failures``, ``outcomes``...
+
+    Args:
+        data: the report.
+        spec: the problem's spec (what :meth:`plot` draws the fixture from).
+    """
+
+    _summary = staticmethod(summaries.simulate_summary)
 
     def __init__(self, data: dict, spec: Spec | None = None):
         super().__init__(data)
@@ -161,11 +211,20 @@ class Simulation(Report):
         return self._data["failures"]
 
     def plot(self, path: str | Path) -> Path:
-        """Draw the fixture, the recorded trajectories and the worst failure (``simulate --plot``)."""
-        from admsel.plot import plot_simulation
+        """Draw the fixture, the recorded trajectories and the worst failure (``simulate --plot``).
 
+        Args:
+            path: the PNG to write.
+
+        Returns:
+            The path written.
+
+        Raises:
+            MissingExtra: matplotlib is not installed.
+            UsageError: the simulation has no problem attached.
+        """
         if self._spec is None:
-            raise ValueError("plot needs the simulation's problem (use Problem.simulate)")
+            raise UsageError("plot needs the simulation's problem (use Problem.simulate)")
         plot_simulation(self._spec, self._data, path)
         return Path(path)
 
@@ -179,11 +238,49 @@ class Sweep(Report):
         return copy.deepcopy(self._data["points"])
 
     def plot(self, path: str | Path) -> Path:
-        """mu_M against theta_M (one line per delta_M), or a heat map for a 2-D grid (``sweep --plot``)."""
-        from admsel.plot import plot_sweep
+        """mu_M against theta_M (one line per delta_M), or a heat map for a 2-D grid (``sweep --plot``).
 
+        Args:
+            path: the PNG to write.
+
+        Returns:
+            The path written.
+
+        Raises:
+            MissingExtra: matplotlib is not installed.
+        """
         plot_sweep(self._data, path)
         return Path(path)
+
+
+def check_extra(name: str) -> None:
+    """Check that an optional extra is installed, before any work that needs it.
+
+    Args:
+        name: ``plot`` (matplotlib), ``mujoco`` or ``dask``.
+
+    Raises:
+        MissingExtra: it is not installed (the message names the ``pip install``).
+        UsageError: an unknown extra.
+    """
+    if name == "plot":
+        pyplot()
+    elif name == "mujoco":
+        mujoco_module()
+    elif name == "dask":
+        try:
+            import distributed  # noqa: F401
+        except ImportError:
+            raise MissingExtra("dask.distributed is not installed (pip install 'admsel[dask]')") from None
+    else:
+        raise UsageError(f"extra {name!r}: expected 'plot', 'mujoco' or 'dask'")
+
+
+def _matrix(A, what: str = "A") -> tuple[np.ndarray, InitialSet | None]:  # noqa: N803
+    """An admittance given as an array or as a file (an A file or a solve report), and the report's initial set."""
+    if isinstance(A, (str, Path)):
+        return load_matrix(str(A)), report_initial_set(str(A))
+    return check_matrix(A, what), None
 
 
 @dataclass(frozen=True)
@@ -192,10 +289,16 @@ class Problem:
 
     A ``contact_states: auto`` spec has no states until :meth:`expanded` runs the enumerator
     (methods that need the states call it; :func:`load` never does).
+
+    Attributes:
+        spec: the validated spec.
+        document: the YAML document it was parsed from (what sweeps and overrides re-parse).
+        overrides: the ``--set KEY=VALUE`` options applied to the document.
     """
 
     spec: Spec
     document: dict | None = dataclasses.field(default=None, repr=False, compare=False)
+    overrides: dict | None = dataclasses.field(default=None, repr=False, compare=False)
 
     # -- what it is
     @property
@@ -219,207 +322,428 @@ class Problem:
         return self.spec.auto_states
 
     def expanded(self) -> Problem:
-        """The problem with its states enumerated (``contact_states: auto``; else itself)."""
-        from admsel.enumerate import expand
+        """The problem with its states enumerated (``contact_states: auto``; else itself).
 
+        Returns:
+            A new problem.
+        """
         return dataclasses.replace(self, spec=expand(self.spec))
 
     def with_options(self, **options: Any) -> Problem:
-        """The problem with spec options overridden (as ``--set KEY=VALUE``; values as for the CLI or typed)."""
+        """The problem with spec options overridden (as ``--set KEY=VALUE``; values as for the CLI or typed).
+
+        Args:
+            **options: option names and values (earlier overrides are kept unless replaced).
+
+        Returns:
+            A new problem.
+
+        Raises:
+            SpecError: an unknown option or a bad value.
+            UsageError: the problem has no document to re-parse.
+        """
         if self.document is None:
-            raise ValueError("with_options needs the problem's document (use admsel.load or admsel.from_document)")
+            raise UsageError("with_options needs the problem's document (use admsel.load or admsel.from_document)")
         text = {k: (str(v).lower() if isinstance(v, bool) else str(v)) for k, v in options.items()}
-        return from_document(self.document, self.file, text, sha256=self.spec.sha256)
+        return from_document(self.document, self.file, {**(self.overrides or {}), **text}, sha256=self.spec.sha256)
 
     def with_sub_boxes(self, theta: int, delta: int) -> Problem:
-        """Every state split into ``theta x delta`` sub-boxes (each certified on its own)."""
+        """Every state split into ``theta x delta`` sub-boxes (each certified on its own).
+
+        Args:
+            theta: sub-intervals of each theta range.
+            delta: sub-intervals of each delta range.
+
+        Returns:
+            A new problem.
+        """
         p = self.expanded()
         states = tuple(dataclasses.replace(s, theta_sub_boxes=theta, delta_sub_boxes=delta) for s in p.states)
         return dataclasses.replace(p, spec=dataclasses.replace(p.spec, states=states))
 
     def with_insertion(self, **fields: Any) -> Problem:
-        """The problem with ``insertion:`` fields overridden (``tilt_max_deg``, ``descent``, ``nojam_pieces``)."""
+        """The problem with ``insertion:`` fields overridden (``tilt_max_deg``, ``descent``, ``nojam_pieces``).
+
+        Args:
+            **fields: the fields and their values.
+
+        Returns:
+            A new problem.
+        """
         return dataclasses.replace(self, spec=dataclasses.replace(
             self.spec, insertion=dataclasses.replace(self.spec.insertion, **fields)))
 
     # -- the pipeline
-    def solve(self, starts: int = 8, seed: int = 0, *, guarantee: str = "instant", no_jam: bool = False,
-              no_jam_grid: int = 5, solver: str = "ipopt", ipopt_options: dict | None = None,
-              tilt_max: float | None = None, exact_grid: dict | None = None, conditions: str = "sound",
-              f2p: str = "eq13", rule29: str = "point", repair: str = "none") -> Result:
+    def solve(self, starts: int = 8, seed: int = 0, *, guarantee: Guarantee | str | None = None,
+              solver: str = "ipopt", ipopt_options: dict | None = None, exact_grid: dict | None = None) -> Result:
         """Solve the max-mu_M problem and re-check the answer (:func:`admsel.pipeline.run_solve`).
 
-        ``guarantee``: ``instant`` (the paper's) or ``insertion`` (docs/insertion.md; ``tilt_max``
-        overrides Theta). ``no_jam``: also certify no jam at sampled two-point configurations
-        (instant only). ``conditions="printed"``: the paper's conditions as printed
-        (:func:`admsel.pipeline.run_printed_solve`; instant guarantee, IPOPT) with ``f2p``
-        (``eq13`` as printed, ``eq11`` corrected), ``rule29`` (``point`` or ``global``) and
-        ``repair`` (``none`` or ``sub-boxes``). Raises :class:`SpecError` or
-        :class:`ConditionError` for a spec that cannot be solved, :class:`SolveError` if the
-        solver fails.
-        """
-        from admsel.pipeline import run_printed_solve, run_solve
-        from admsel.report import error_report
+        Args:
+            starts: the deterministic start plus ``starts - 1`` seeded random ones.
+            seed: seed of the random starts.
+            guarantee: :class:`Instant` (default; ``Instant(no_jam=True)`` for the rigid model),
+                :class:`Insertion` (the whole insertion; ``Insertion(tilt_max=DEG)``) or
+                :class:`Printed` (the paper's conditions as printed), or their names.
+            solver: ``ipopt`` or ``sqp`` (the printed pipeline: ``ipopt`` only).
+            ipopt_options: IPOPT options over the defaults.
+            exact_grid: the sampled check's grid (``n_theta``, ``n_delta``, ``n_mu``) over the defaults.
 
-        if guarantee not in ("instant", "insertion"):
-            raise ValueError(f"guarantee {guarantee!r}: expected 'instant' or 'insertion'")
-        if guarantee == "insertion" and no_jam:
-            raise ValueError("no_jam: the insertion guarantee certifies no jam itself, over every two-point state")
-        if conditions not in ("sound", "printed"):
-            raise ValueError(f"conditions {conditions!r}: expected 'sound' or 'printed'")
-        if conditions == "printed" and (guarantee != "instant" or no_jam or solver != "ipopt"):
-            raise ValueError("conditions 'printed': the paper's pipeline is the instant guarantee under the sliding "
-                             "model, solved with IPOPT (no --guarantee insertion, --no-jam or --solver sqp)")
+        Returns:
+            The report; its ``status`` is ``optimal`` only if the numpy re-check and the sampled
+            exact check both passed.
+
+        Raises:
+            SpecError: a spec the guarantee cannot solve (e.g. an initial set that lands outside
+                every state).
+            ConditionError: a state whose conditions can never hold.
+            UsageError: bad arguments (an unknown guarantee or solver, ``starts < 1``).
+            SolveError: the solver failed (its ``report`` says so).
+        """
+        g = as_guarantee(guarantee)
+        if isinstance(starts, bool) or not isinstance(starts, int) or starts < 1:
+            raise UsageError(f"starts {starts!r}: expected an integer >= 1")
+        if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+            raise UsageError(f"seed {seed!r}: expected an integer >= 0")
+        if solver not in ("ipopt", "sqp"):
+            raise UsageError(f"solver {solver!r}: expected 'ipopt' or 'sqp'")
         p = self.expanded()
-        if tilt_max is not None:
-            p = p.with_insertion(tilt_max_deg=tilt_max)
+        settings = Settings(starts, seed, solver, ipopt_options, exact_grid)
         try:
-            if conditions == "printed":
-                data = run_printed_solve(p.spec, n_starts=starts, seed=seed, ipopt_options=ipopt_options,
-                                         exact_grid=exact_grid, f2p=f2p, rule29=rule29, repair=repair)
-            else:
-                data = run_solve(p.spec, n_starts=starts, seed=seed, ipopt_options=ipopt_options,
-                                 exact_grid=exact_grid, no_jam_grid=no_jam_grid if no_jam else None, method=solver,
-                                 guarantee=guarantee)
-        except (SpecError, ConditionError):
+            data = run_solve(p.spec, g, settings)
+        except (SpecError, ConditionError, UsageError):
             raise
         except Exception as err:  # a CasADi/IPOPT failure: say so, with a report that says so
             msg = str(err).splitlines()[0] if str(err) else type(err).__name__
-            raise SolveError(f"{type(err).__name__}: {msg}", error_report(p.spec, f"{type(err).__name__}: {msg}")) \
-                from err
+            raise SolveError(f"{type(err).__name__}: {msg}", error_report(p.spec, f"{type(err).__name__}: {msg}",
+                                                                           g.model)) from err
         return Result(data)
 
-    def verify(self, A, mu: float, *, model: str = "rigid", grid: tuple[int, int, int] = (41, 41, 11),
-               largest_mu: bool = False, guarantee: str = "instant", tilt_max: float | None = None,
+    def verify(self, A, mu: float, *, guarantee: Guarantee | str | None = None, model: str = "rigid",  # noqa: N803
+               grid: tuple[int, int, int] = DEFAULT_GRID, largest_mu: bool = False,
                states: tuple[str, ...] | None = None) -> Verification:
-        """Sample the exact conditions of an admittance (:mod:`admsel.verify`).
+        """Sample the exact conditions of an admittance (:func:`admsel.pipeline.run_verify`).
 
-        ``instant``: every state's box under ``model`` (``rigid`` or ``sliding``); ``insertion``:
-        the certified set under the rigid model. ``states``: only these (instant).
+        Args:
+            A: a 3x3 SPD matrix, or the path of an A file or a solve report.
+            mu: the friction bound.
+            guarantee: :class:`Instant` (every state's box under ``model``) or :class:`Insertion`
+                (the certified set, rigid model), or their names.
+            model: ``rigid`` (sticks and jams fail) or ``sliding`` (eq. (7) only); instant only.
+            grid: points per theta, delta and mu axis.
+            largest_mu: also bisect for the largest mu that passes on the grid.
+            states: only these states (instant).
+
+        Returns:
+            The verify report.
+
+        Raises:
+            SpecError: a bad A.
+            UsageError: bad arguments.
         """
-        from admsel.verify import check_matrix, run_verify, run_verify_insertion
-
-        a = check_matrix(A, "A")
+        g = as_guarantee(guarantee)
+        a, _ = _matrix(A)
+        mu = _friction(mu)
+        _grid(grid)
+        if model not in ("rigid", "sliding"):
+            raise UsageError(f"model {model!r}: expected 'rigid' or 'sliding'")
         p = self.expanded()
-        if guarantee == "insertion":
-            return Verification(run_verify_insertion(p.spec, a, float(mu), grid, tilt_max, largest_mu))
         spec = p.spec
         if states is not None:
+            unknown = sorted(set(states) - {s.name for s in spec.states})
+            if unknown:
+                raise UsageError(f"states: unknown state {unknown[0]!r} (the spec has "
+                                 + ", ".join(s.name for s in spec.states) + ")")
             spec = dataclasses.replace(spec, states=tuple(s for s in spec.states if s.name in set(states)))
-        return Verification(run_verify(spec, a, float(mu), model, grid, largest_mu))
+        return Verification(run_verify(spec, a, mu, g, model=model, grid=tuple(grid), largest_mu=largest_mu))
 
     def bound(self, grid: int = 11, *, policy: str = "rigid", no_jam_grid: int = 5, starts: int = 4,
               seed: int = 0) -> Report:
-        """The largest mu any admittance can guarantee on a grid of exact conditions (:mod:`admsel.bound`)."""
-        from admsel.bound import run_bound
+        """The largest mu any admittance can guarantee on a grid of exact conditions (:mod:`admsel.bound`).
 
-        return Report(run_bound(self.expanded().spec, grid=grid, policy=policy, no_jam_grid=no_jam_grid,
-                                n_starts=starts, seed=seed))
+        Args:
+            grid: values per variable of each state's box.
+            policy: ``rigid`` (a jam counts as a failure) or ``sliding``.
+            no_jam_grid: no-jam samples per variable of each two-point state (rigid policy).
+            starts: multistart size.
+            seed: seed of the random starts.
+
+        Returns:
+            The bound report (``summary()`` prints it).
+        """
+        if policy not in POLICIES:
+            raise UsageError(f"policy {policy!r}: expected 'rigid' or 'sliding'")
+        rep = Report(run_bound(self.expanded().spec, grid=grid, policy=policy, no_jam_grid=no_jam_grid,
+                               n_starts=starts, seed=seed))
+        rep._summary = summaries.bound_summary
+        return rep
 
     def initial_set(self) -> InitialSet:
         """The spec's initial set with its defaults resolved (docs/spec.md)."""
-        from admsel.insertion import initial_set
-
         return initial_set(self.spec)
 
     def start_poses(self, trials: int, seed: int = 0, initial: InitialSet | None = None) -> np.ndarray:
-        """The start poses ``(x, y, theta)`` of a seeded run (both engines use these)."""
-        from admsel.simulate import initial_poses
+        """The start poses ``(x, y, theta)`` of a seeded run (both engines use these).
 
+        Args:
+            trials: number of poses.
+            seed: their seed.
+            initial: the initial set (default: the spec's).
+
+        Returns:
+            An array (trials, 3).
+        """
         return initial_poses(self.spec, initial or self.initial_set(), trials, seed)
 
-    def simulate(self, A, mu: float, trials: int = 100, seed: int = 0, *, engine: str = "quasi-static",
+    def simulate(self, A, mu: float, trials: int = 100, seed: int = 0, *, engine: str = "quasi-static",  # noqa: N803
                  initial: InitialSet | None = None, poses: np.ndarray | None = None, mu_spread: bool = False,
                  jam_policy: str = "any", record: int = 3, mujoco: Any = None) -> Simulation:
         """Quasi-static (rigid contacts, every mode) or MuJoCo insertions from the initial set (or ``poses``).
 
-        ``mujoco``: :class:`admsel.mujoco_engine.MujocoSettings` (default settings if None).
-        """
-        a = np.asarray(A, float)
-        if engine == "mujoco":
-            from admsel.mujoco_engine import MujocoSettings, simulate_mujoco
+        Args:
+            A: a 3x3 SPD matrix, or the path of an A file or a solve report (whose initial set is
+                then the default).
+            mu: the friction coefficient at every contact (``mu_spread``: the bound of each feature's).
+            trials: number of insertions.
+            seed: seed of the start poses (and of the spread frictions).
+            engine: ``quasi-static`` or ``mujoco``.
+            initial: the initial set (default: the report's, else the spec's).
+            poses: explicit start poses (trials x 3) instead of drawn ones.
+            mu_spread: each fixture feature its own friction, uniform in [0, mu] (quasi-static).
+            jam_policy: ``any`` or ``if_no_slide`` (quasi-static).
+            record: trajectories to keep in the report.
+            mujoco: :class:`admsel.MujocoSettings` (default settings if None).
 
+        Returns:
+            The simulate report, with its header (schema, name, spec file and hash, A).
+
+        Raises:
+            MissingExtra: ``engine="mujoco"`` without MuJoCo installed.
+            UsageError: bad arguments.
+        """
+        a, report_initial = _matrix(A)
+        mu = _friction(mu)
+        if engine not in ENGINES:
+            raise UsageError(f"engine {engine!r}: expected 'quasi-static' or 'mujoco'")
+        if isinstance(trials, bool) or not isinstance(trials, int) or not 1 <= trials <= 1_000_000:
+            raise UsageError(f"trials {trials!r}: expected an integer in [1, 1000000]")
+        if jam_policy not in ("any", "if_no_slide"):
+            raise UsageError(f"jam_policy {jam_policy!r}: expected 'any' or 'if_no_slide'")
+        if poses is not None:
+            poses = np.asarray(poses, float)
+            if poses.ndim != 2 or poses.shape[1] != 3 or not np.all(np.isfinite(poses)):
+                raise UsageError(f"poses: shape {poses.shape}: expected finite (trials, 3) rows of x, y, theta")
+        initial = initial or report_initial
+        head = {**header(SIMULATE_SCHEMA, self.spec), "A": a.tolist()}
+        if engine == "mujoco":
             if mu_spread or jam_policy != "any":
-                raise ValueError("mu_spread and jam_policy are options of the quasi-static engine")
+                raise UsageError("--mu-spread and --jam-policy are options of the quasi-static engine (MuJoCo has "
+                                 "one friction per run, and its soft contacts creep where a rigid jam would hold)")
+            check_extra("mujoco")
             ini = initial or self.initial_set()
             start = poses if poses is not None else self.start_poses(trials, seed, ini)
-            data = simulate_mujoco(self.spec, a, float(mu), start, mujoco or MujocoSettings(), record=record)
+            data = simulate_mujoco(self.spec, a, mu, start, mujoco or MujocoSettings(), record=record)
             data.update({"seed": seed, "initial_set": ini.as_dict()} if poses is None else {})
-            return Simulation(data, self.spec)
-        if engine != "quasi-static":
-            raise ValueError(f"engine {engine!r}: expected 'quasi-static' or 'mujoco'")
-        from admsel.simulate import simulate
+            return Simulation({**head, **data}, self.spec)
 
-        return Simulation(simulate(self.spec, a, float(mu), trials=trials, seed=seed, initial=initial,
-                                   init=poses, mu_spread=mu_spread, jam_policy=jam_policy, record=record),
+        return Simulation({**head, **simulate(self.spec, a, mu, trials=trials, seed=seed, initial=initial, init=poses,
+                                              mu_spread=mu_spread, jam_policy=jam_policy, record=record)},
                           self.spec)
 
-    def enumerate(self):
-        """The contact states the enumerator finds (:class:`admsel.enumerate.Enumeration`)."""
-        from admsel.enumerate import enumeration_of
+    def enumerate(self) -> Enumeration:
+        """The contact states the enumerator finds (:class:`admsel.enumerate.Enumeration`).
 
+        Raises:
+            SpecError: no ``enumeration`` block, a generator spec, a fixture that is not one chain.
+        """
         return enumeration_of(self.spec, self.document)
 
     def certified(self, tilt_max: float | None = None):
-        """The insertion guarantee's certified set (:class:`admsel.insertion.Certified`)."""
-        from admsel.insertion import prepare
+        """The insertion guarantee's certified set (:class:`admsel.insertion.Certified`).
 
-        return prepare(self.spec, tilt_max)
+        Args:
+            tilt_max: Theta in degrees (default: the spec's).
+        """
+        return Insertion(tilt_max).certified(self.spec)
 
-    def scene(self, *, guarantee: str = "instant", tilt_max: float | None = None, A=None):
-        """What ``admsel show`` draws (:class:`admsel.show.Scene`): the states, or the certified set."""
-        from admsel.show import certified_scene, scene, with_centre
+    def scene(self, *, guarantee: Guarantee | str | None = None, A=None):  # noqa: N803
+        """What ``admsel show`` draws (:class:`admsel.show.Scene`): the states, or the certified set.
 
-        sc = certified_scene(self.certified(tilt_max)) if guarantee == "insertion" else scene(self.expanded().spec)
-        return with_centre(sc, self.spec, np.asarray(A, float)) if A is not None else sc
+        Args:
+            guarantee: :class:`Instant` (the spec's states) or :class:`Insertion` (its certified set).
+            A: also mark this admittance's compliance centre (an array or a file).
+        """
+        g = as_guarantee(guarantee)
+        sc = certified_scene(g.certified(self.spec)) if isinstance(g, Insertion) else scene(self.expanded().spec)
+        return with_centre(sc, self.spec, _matrix(A)[0]) if A is not None else sc
 
     def show(self, path: str | Path, **kw: Any):
-        """Draw :meth:`scene` to a PNG (needs matplotlib); returns the scene."""
-        from admsel.plot import render_scene
+        """Draw :meth:`scene` to a PNG (needs matplotlib); returns the scene.
 
+        Args:
+            path: the PNG to write.
+            **kw: as for :meth:`scene`.
+
+        Raises:
+            MissingExtra: matplotlib is not installed.
+        """
         sc = self.scene(**kw)
         render_scene(sc, path)
         return sc
 
-    def mjcf(self, A=None, mu: float = 0.5) -> str:
-        """The MuJoCo scene of ``admsel export`` (one part at the initial set's centre, a keyframe to start)."""
-        from admsel.initial import start_poses
-        from admsel.mujoco_engine import MujocoSettings, mjcf
+    def mjcf(self, A=None, mu: float = 0.5) -> str:  # noqa: N803
+        """The MuJoCo scene of ``admsel export`` (one part at the initial set's centre, a keyframe to start).
 
+        Args:
+            A: the admittance (an array or a file; default the identity).
+            mu: the friction coefficient.
+
+        Returns:
+            The MJCF text.
+        """
+        a = np.eye(3) if A is None else _matrix(A)[0]
         ini = self.initial_set()
         start = start_poses(self.spec, ini, 0.5 * sum(ini.theta), 0.5 * sum(ini.lateral))
-        return mjcf(self.spec, np.eye(3) if A is None else np.asarray(A, float), float(mu), MujocoSettings(), 1,
-                    start=start)
+        return mjcf(self.spec, a, _friction(mu), MujocoSettings(), 1, start=start)
 
     def sweep(self, theta_max=None, delta_max=None, *, output: str | Path, workers: int | None = None,
               starts: int = 8, seed: int = 0, chain_length: int = 8, exact_grid=(21, 21, 6), dask=None,
-              progress=None, conditions: str = "sound", printed: dict | None = None) -> Sweep:
+              progress=None, guarantee: Guarantee | str | None = None) -> Sweep:
         """Solve at every point of a theta_M x delta_M grid (:mod:`admsel.sweep`); journaled in ``output``.
 
-        ``conditions="printed"``: the paper's printed rows at every point (``printed``: ``f2p``,
-        ``rule29``, ``repair`` as for :meth:`solve`).
-        """
-        from admsel.sweep import run_sweep
+        Args:
+            theta_max: the theta_M values in degrees (default: the spec's).
+            delta_max: the delta_M values (a generator or ``contact_states: auto`` spec).
+            output: the sweep JSON (its journal and CSV beside it).
+            workers: worker processes (default 1).
+            starts: multistart size of a chain's first point.
+            seed: seed of the random starts.
+            chain_length: points per warm-start chain.
+            exact_grid: the sampled check of each point.
+            dask: a Dask scheduler address or ``distributed.Client``.
+            progress: called with ``(point, n_done, n_all)`` after each point.
+            guarantee: :class:`Instant` or :class:`Printed` (the paper's rows at every point).
 
-        return Sweep(run_sweep(self.file, theta_max, Path(output), deltas=delta_max, workers=workers,
-                               n_starts=starts, seed=seed, chain_length=chain_length, exact_grid=exact_grid,
-                               dask=dask, progress=progress, conditions=conditions, printed=printed))
+        Returns:
+            The sweep report.
+
+        Raises:
+            SpecError: a point the spec cannot be swept to.
+            UsageError: no axis, a negative delta_M, an unsupported guarantee.
+            MissingExtra: ``dask`` without dask.distributed.
+        """
+        g = as_guarantee(guarantee)
+        if not isinstance(g, (Instant, Printed)) or (isinstance(g, Instant) and g.no_jam):
+            raise UsageError("a sweep solves the instant guarantee (sound or printed conditions), without no-jam")
+        if theta_max is None and delta_max is None:
+            raise UsageError("expected --theta-max START:STOP:N, --delta-max START:STOP:N or both")
+        if delta_max is not None and min(delta_max) < 0:
+            raise UsageError(f"--delta-max {list(delta_max)}: expected values >= 0")
+        if dask is not None and isinstance(dask, str):
+            check_extra("dask")
+        if self.document is None:
+            raise UsageError("sweep needs the problem's document (use admsel.load or admsel.from_document)")
+        return Sweep(run_sweep(self.document, self.file, self.spec.sha256, theta_max, Path(output),
+                               overrides=self.overrides, deltas=delta_max, workers=workers or 1, n_starts=starts,
+                               seed=seed, chain_length=chain_length, exact_grid=tuple(exact_grid), dask=dask,
+                               progress=progress, guarantee=g))
+
+
+def _friction(mu) -> float:
+    if isinstance(mu, bool) or not isinstance(mu, (int, float)) or not 0 <= mu < 1e6:
+        raise UsageError(f"mu {mu!r}: expected a number in [0, 1e6)")
+    return float(mu)
+
+
+def _grid(grid) -> None:
+    if (not isinstance(grid, (tuple, list)) or len(grid) != 3
+            or any(isinstance(n, bool) or not isinstance(n, int) or not 2 <= n <= 2001 for n in grid)):
+        raise UsageError(f"grid {grid!r}: expected three integers in [2, 2001] (theta, delta, mu)")
 
 
 def load(path: str | Path, overrides: dict[str, str] | None = None, *, states: bool = True) -> Problem:
     """Read and validate a spec file into a :class:`Problem` (no enumeration, no solve).
 
-    ``overrides``: spec options as ``--set`` gives them (strings). ``states=False`` leaves the
-    contact states unvalidated (the Problem has none): what ``admsel enumerate`` needs.
+    Args:
+        path: the YAML spec.
+        overrides: spec options as ``--set`` gives them (strings).
+        states: ``False`` leaves the contact states unvalidated (the Problem has none): what
+            ``admsel enumerate`` needs.
+
+    Returns:
+        The problem.
 
     Raises:
         SpecError: a one-line message naming the file and the field.
     """
     doc, file, sha = load_document(path)
-    return Problem(parse_spec(copy.deepcopy(doc), file, sha, overrides, with_states=states), doc)
+    return Problem(parse_spec(copy.deepcopy(doc), file, sha, overrides, with_states=states), doc,
+                   dict(overrides) if overrides else None)
 
 
 def from_document(doc: dict, file: str = "<document>", overrides: dict[str, str] | None = None,
                   sha256: str = "") -> Problem:
-    """A :class:`Problem` from a spec document already in memory (e.g. ``admsel.peg_in_hole(...)``)."""
-    return Problem(parse_spec(copy.deepcopy(doc), file, sha256, overrides), copy.deepcopy(doc))
+    """A :class:`Problem` from a spec document already in memory (e.g. ``admsel.peg_in_hole(...)``).
+
+    Args:
+        doc: the spec document.
+        file: what error messages call it.
+        overrides: spec options as ``--set`` gives them.
+        sha256: its hash, if it came from a file.
+
+    Returns:
+        The problem.
+
+    Raises:
+        SpecError: a one-line message naming the field.
+    """
+    return Problem(parse_spec(copy.deepcopy(doc), file, sha256, overrides), copy.deepcopy(doc),
+                   dict(overrides) if overrides else None)
+
+
+def verify(target: str | Path, *, spec: str | Path | None = None, A=None, mu: float | None = None,  # noqa: N803
+           guarantee: Guarantee | str | None = None, model: str = "rigid",
+           grid: tuple[int, int, int] = DEFAULT_GRID, largest_mu: bool = False,
+           tilt_max: float | None = None) -> Verification:
+    """``admsel verify``: check a solve report's A (or an A given for a spec) against the exact conditions.
+
+    Args:
+        target: a solve report (its spec, A and mu_M; the spec's hash must match) or a spec.
+        spec: a spec to use instead of the report's ``spec_file``.
+        A: the admittance (an array or a file); required for a spec target.
+        mu: the friction bound (default: the report's mu_M); required for a spec target.
+        guarantee: what to check (default: the report's guarantee with its Theta, instant for a spec).
+        model: ``rigid`` or ``sliding`` (instant).
+        grid: points per theta, delta and mu axis.
+        largest_mu: also bisect for the largest mu that passes on the grid.
+        tilt_max: Theta in degrees for an insertion check (default: the report's, else the spec's).
+
+    Returns:
+        The verify report.
+
+    Raises:
+        SpecError: an unreadable or mismatched report, spec or A file.
+        UsageError: bad arguments.
+    """
+    if mu is not None:
+        mu = _friction(mu)
+    if A is None or isinstance(A, (str, Path)):
+        spec_obj, a, mu_v = load_target(str(target), None if spec is None else str(spec),
+                                        None if A is None else str(A), mu)
+    else:
+        a = check_matrix(A, "A")
+        if str(target).endswith(".json"):
+            spec_obj, _, mu_v = load_target(str(target), None if spec is None else str(spec), None, mu)
+        elif mu is None:
+            raise UsageError(f"{target}: a spec: mu is needed (and A)")
+        else:
+            spec_obj, mu_v = expand(load(spec or target).spec), mu
+    if tilt_max is not None:
+        Insertion(tilt_max)  # checks the range
+    if guarantee is None:
+        name, tilt = report_guarantee(str(target))
+        g = Insertion(tilt_max if tilt_max is not None else tilt) if name == "insertion" else Instant()
+    else:
+        g = as_guarantee(guarantee)
+        if isinstance(g, Insertion) and tilt_max is not None:
+            g = Insertion(tilt_max)
+    return Problem(spec_obj).verify(a, mu_v, guarantee=g, model=model, grid=grid, largest_mu=largest_mu)

@@ -18,11 +18,13 @@ from dataclasses import replace
 
 import numpy as np
 
-from admsel import __version__
-from admsel.conditions import census, nojam_samples, sampled_rows
-from admsel.nlp import MU, a_to_x, build_nlp, l_to_a
+from admsel.conditions import nojam_samples, sampled_rows
+from admsel.files import header
+from admsel.nlp import a_to_x, build_nlp
+from admsel.rows import census
 from admsel.solve import solve
 from admsel.spec import Spec
+from admsel.version import versions
 
 POLICIES = ("rigid", "sliding")
 
@@ -40,29 +42,26 @@ def run_bound(spec: Spec, *, grid: int = 11, policy: str = "rigid", no_jam_grid:
     if policy == "rigid":
         nj = nojam_samples(spec, no_jam_grid)
         nlp = build_nlp(spec, blocks, nj)
-        extra = [a_to_x(l_to_a(sliding.x, nlp.kappa), 0.0, nlp.kappa)] if sliding.x is not None else []
+        extra = [a_to_x(sliding.a, 0.0, nlp.kappa)] if sliding.x is not None else []
         sol = solve(nlp, blocks, n_starts=n_starts, seed=seed, ipopt_options=ipopt_options,
                     eps=spec.options.epsilon_diag, extra_starts=extra)
     rep = {
-        "schema": "admsel.bound/1",
-        "name": spec.name,
-        "spec_file": spec.file,
-        "spec_sha256": spec.sha256,
+        **header("admsel.bound/1", spec),
         "policy": policy,
         "grid": grid,
         "no_jam_grid": no_jam_grid if policy == "rigid" else None,
         "rows": census(blocks, [])["total"],
         "no_jam_samples": len(nj),
         "status": sol.status,
-        "mu_bound": float(sol.x[MU]) if sol.x is not None else None,
-        "mu_bound_sliding": float(sliding.x[MU]) if sliding.x is not None else None,
-        "A": l_to_a(sol.x, spec.options.min_eigenvalue).tolist() if sol.x is not None else None,
+        "mu_bound": sol.mu,
+        "mu_bound_sliding": sliding.mu,
+        "A": sol.a.tolist() if sol.x is not None else None,
         "starts": [{"index": s.index, "kind": s.kind, "status": s.status, "mu_M": s.mu_M,
                     "verified": s.verified} for s in sol.starts],
         "note": ("an estimate from above of the largest mu that any admittance can guarantee on this "
                  "grid (exact conditions at sampled configurations), if the multistart finds the global "
                  "optimum; IPOPT is a local solver, so a start can miss it and report a lower value"),
-        "versions": {"admsel": __version__},
+        "versions": versions(),
         "timing": {"total_s": time.perf_counter() - t0},
     }
     if rep["A"] is not None:

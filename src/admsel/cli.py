@@ -12,9 +12,21 @@ import os
 import sys
 from pathlib import Path
 
-from admsel import __version__
+import numpy as np
 
-EXIT_OK, EXIT_NOT_OPTIMAL, EXIT_BAD_INPUT = 0, 1, 2
+import admsel
+
+EXIT_OK, EXIT_NOT_OPTIMAL, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
+
+EXIT_CODES: tuple[tuple[type[BaseException], int], ...] = (
+    (admsel.SpecError, EXIT_BAD_INPUT),
+    (admsel.ConditionError, EXIT_BAD_INPUT),
+    (admsel.UsageError, EXIT_BAD_INPUT),
+    (admsel.MissingExtra, EXIT_BAD_INPUT),
+    (admsel.SolveError, EXIT_NOT_OPTIMAL),
+    (KeyboardInterrupt, EXIT_INTERRUPTED),
+)
+"""Exception type -> exit code, first match wins; anything else is an internal error (exit 1)."""
 
 
 class _Parser(argparse.ArgumentParser):
@@ -53,29 +65,20 @@ def _add_conditions(p: argparse.ArgumentParser) -> None:
     p.add_argument("--conditions", choices=("sound", "printed"), default="sound",
                    help="sound (default): admsel's conditions; printed: the paper's Propositions 1-3 and (8) as "
                    "printed, row for row (docs/reproduction.md, 'The printed pipeline')")
-    p.add_argument("--printed-f2p", choices=("eq13", "eq11"), default="eq13",
+    p.add_argument("--printed-f2p", choices=("eq13", "eq11"), default=None,
                    help="--conditions printed: F2p of the printed (13) (default) or derived from eq. (11)")
-    p.add_argument("--printed-29", choices=("point", "global"), default="point",
+    p.add_argument("--printed-29", choices=("point", "global"), default=None,
                    help="--conditions printed: (29) at each boundary point (default, 8 per feature point) or "
                    "once over all of them")
-    p.add_argument("--printed-repair", choices=("none", "sub-boxes"), default="none",
+    p.add_argument("--printed-repair", choices=("none", "sub-boxes"), default=None,
                    help="--conditions printed: where (29) or (53) can never hold (delta_M >= 1), split those "
                    "states' delta boxes (the sub-box reading; default none: the problem is then infeasible)")
-
-
-def _printed_misuse(args, command: str) -> str | None:
-    """The one-line error for printed-only flags without ``--conditions printed``, else None."""
-    flags = [f for f, v, d in (("--printed-f2p", args.printed_f2p, "eq13"), ("--printed-29", args.printed_29, "point"),
-                               ("--printed-repair", args.printed_repair, "none")) if v != d]
-    if args.conditions != "printed" and flags:
-        return f"admsel {command}: error: {flags[0]}: only with --conditions printed"
-    return None
 
 
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="admsel", description="Admittance selection for force-guided assembly of "
                 "polygonal parts despite friction (Huang & Schimmels 2004), with sound conditions.")
-    p.add_argument("--version", action="version", version=f"admsel {__version__}")
+    p.add_argument("--version", action="version", version=f"admsel {admsel.__version__}")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
     s = sub.add_parser("solve", help="maximise mu_M over admittances for a spec and write a JSON report",
                        description="Compile the spec's contact states into certificate rows "
@@ -236,135 +239,106 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
-def _fail(err: Exception) -> int:
-    print(f"admsel: {err}", file=sys.stderr)
-    return EXIT_BAD_INPUT
+def parse_grid(text: str, flag: str = "--grid") -> tuple[int, int, int]:
+    """``"NT,ND,NMU"`` -> three integers in [2, 2001]."""
+    try:
+        vals = tuple(int(p) for p in text.split(","))
+    except ValueError:
+        vals = ()
+    if len(vals) != 3 or min(vals) < 2 or max(vals) > 2001:
+        raise admsel.UsageError(f"{flag} {text!r}: expected N_THETA,N_DELTA,N_MU, integers in [2, 2001]")
+    return vals  # type: ignore[return-value]
 
 
-def _tilt(args, command: str) -> float | None:
-    """``--tilt-max`` checked: degrees in (0, 90); ``ValueError`` otherwise."""
-    if args.tilt_max is not None and not 0 < args.tilt_max < 90:
-        raise ValueError(f"admsel {command}: error: --tilt-max {args.tilt_max}: expected degrees in (0, 90)")
-    return args.tilt_max
+def parse_range(text: str, flag: str) -> list[float]:
+    """``START:STOP:N`` -> N evenly spaced values (N = 1 gives START)."""
+    parts = text.split(":")
+    try:
+        start, stop, n = float(parts[0]), float(parts[1]), int(parts[2])
+        if len(parts) != 3 or n < 1 or n > 10_000:
+            raise ValueError
+    except (ValueError, IndexError):
+        raise admsel.UsageError(f"{flag} {text!r}: expected START:STOP:N with N in [1, 10000]") from None
+    return [float(v) for v in np.linspace(start, stop, n)] if n > 1 else [start]
+
+
+def parse_options(items: list[str]) -> dict[str, object]:
+    """``KEY=VALUE`` strings to a dict (ints and floats converted)."""
+    out: dict[str, object] = {}
+    for it in items:
+        key, _, val = it.partition("=")
+        for conv in (int, float):
+            try:
+                out[key] = conv(val)
+                break
+            except ValueError:
+                continue
+        else:
+            out[key] = val
+    return out
+
+
+def _mu(value: float | None, flag: str = "--mu") -> float | None:
+    if value is not None and not (value >= 0 and value < 1e6):
+        raise admsel.UsageError(f"{flag} {value}: expected a number in [0, 1e6)")
+    return value
+
+
+def _guarantee(args, **extra) -> admsel.Guarantee:
+    return admsel.from_flags(args.guarantee, tilt_max=args.tilt_max, **extra)
 
 
 def _solve(args) -> int:
-    import admsel
-    from admsel.solve import parse_ipopt_options
-
-    try:
-        p = admsel.load(args.spec, dict(kv.split("=", 1) for kv in args.set_))
-        ipopt = parse_ipopt_options(args.ipopt_option)
-    except (admsel.SpecError, ValueError) as err:
-        return _fail(err)
+    g = admsel.from_flags(args.guarantee, no_jam=args.no_jam, no_jam_grid=args.no_jam_grid, tilt_max=args.tilt_max,
+                          conditions=args.conditions, f2p=args.printed_f2p, rule29=args.printed_29,
+                          repair=args.printed_repair, solver=args.solver)
+    p = admsel.load(args.spec, dict(kv.split("=", 1) for kv in args.set_))
     out = Path(args.output) if args.output else Path("results") / f"{p.name}.json"
-    if args.guarantee == "insertion" and args.no_jam:
-        print("admsel solve: error: --no-jam: the insertion guarantee certifies no jam itself, over every "
-              "two-point state (drop --no-jam)", file=sys.stderr)
-        return EXIT_BAD_INPUT
-    if args.guarantee != "insertion" and args.tilt_max is not None:
-        print("admsel solve: error: --tilt-max: only with --guarantee insertion", file=sys.stderr)
-        return EXIT_BAD_INPUT
-    misuse = _printed_misuse(args, "solve")
-    if misuse:
-        print(misuse, file=sys.stderr)
-        return EXIT_BAD_INPUT
-    if args.conditions == "printed" and (args.guarantee != "instant" or args.no_jam or args.solver != "ipopt"):
-        bad = ("--guarantee insertion" if args.guarantee != "instant"
-               else "--no-jam" if args.no_jam else "--solver sqp")
-        print(f"admsel solve: error: {bad}: not with --conditions printed (the paper's pipeline is the instant "
-              "guarantee under the sliding model, solved with IPOPT)", file=sys.stderr)
-        return EXIT_BAD_INPUT
     try:
-        r = p.solve(args.starts, args.seed, guarantee=args.guarantee, no_jam=args.no_jam,
-                    no_jam_grid=args.no_jam_grid, solver=args.solver, ipopt_options=ipopt,
-                    tilt_max=_tilt(args, "solve"), conditions=args.conditions, f2p=args.printed_f2p,
-                    rule29=args.printed_29, repair=args.printed_repair)
-    except admsel.ConditionError as err:  # a state whose conditions can never hold: the spec's problem
-        print(f"admsel: {p.file}: {err}", file=sys.stderr)
-        return EXIT_BAD_INPUT
-    except ValueError as err:
-        print(str(err), file=sys.stderr)
-        return EXIT_BAD_INPUT
-    except admsel.SpecError as err:  # the insertion guarantee's own checks of the spec (initial set, enumeration)
-        return _fail(err)
+        r = p.solve(args.starts, args.seed, guarantee=g, solver=args.solver,
+                    ipopt_options=parse_options(args.ipopt_option))
     except admsel.SolveError as err:  # the solver failed: a report that says so
         admsel.write_json(out, err.report)
-        print(f"admsel: solver failure: {err} (report: {out})", file=sys.stderr)
-        return EXIT_NOT_OPTIMAL
+        raise
     r.write(out)
-    if not args.quiet:
-        print(r.summary(str(out)))
+    _say(args, r.summary(str(out)))
     return EXIT_OK if r.status == "optimal" else EXIT_NOT_OPTIMAL
 
 
 def _verify(args) -> int:
-    import admsel
-    from admsel.api import Problem
-    from admsel.verify import load_target, parse_grid, report_guarantee
-
-    try:
-        grid = parse_grid(args.grid)
-        if args.mu is not None and not (args.mu >= 0 and args.mu < 1e6):
-            raise ValueError(f"--mu {args.mu}: expected a number in [0, 1e6)")
-        spec, a, mu = load_target(args.target, args.spec, args.a_file, args.mu)
-        guarantee, tilt = report_guarantee(args.target)
-        guarantee = args.guarantee or guarantee or "instant"
-        tilt = _tilt(args, "verify") if args.tilt_max is not None else tilt
-        out = Path(args.output) if args.output else Path("results") / f"{spec.name}.verify.json"
-        v = Problem(spec).verify(a, mu, model=args.model, grid=grid, largest_mu=args.largest_mu,
-                                 guarantee=guarantee, tilt_max=tilt)
-    except (admsel.SpecError, ValueError) as err:
-        return _fail(err) if not str(err).startswith("admsel verify:") else (print(err, file=sys.stderr) or 2)
+    grid = parse_grid(args.grid)
+    g = admsel.from_flags(args.guarantee) if args.guarantee else None
+    v = admsel.verify(args.target, spec=args.spec, A=args.a_file, mu=_mu(args.mu), guarantee=g, model=args.model,
+                      grid=grid, largest_mu=args.largest_mu, tilt_max=args.tilt_max)
+    out = Path(args.output) if args.output else Path("results") / f"{v['name']}.verify.json"
     v.write(out)
-    if not args.quiet:
-        print(v.summary(str(out)))
+    _say(args, v.summary(str(out)))
     return EXIT_OK if v.passed else EXIT_NOT_OPTIMAL
 
 
 def _bound(args) -> int:
-    import admsel
-
     if args.conditions == "printed":
-        print("admsel bound: error: --conditions printed: bound maximises mu over the exact conditions at "
-              "sampled configurations, not over sufficient ones, so there are no printed conditions to use "
-              "(compare with admsel solve --conditions printed)", file=sys.stderr)
-        return EXIT_BAD_INPUT
-    try:
-        p = admsel.load(args.spec, dict(kv.split("=", 1) for kv in args.set_))
-    except admsel.SpecError as err:
-        return _fail(err)
+        raise admsel.UsageError("--conditions printed: bound maximises mu over the exact conditions at sampled "
+                                "configurations, not over sufficient ones, so there are no printed conditions to "
+                                "use (compare with admsel solve --conditions printed)")
+    p = admsel.load(args.spec, dict(kv.split("=", 1) for kv in args.set_))
     out = Path(args.output) if args.output else Path("results") / f"{p.name}.bound.json"
     rep = p.bound(args.grid, policy=args.policy, no_jam_grid=args.no_jam_grid, starts=args.starts, seed=args.seed)
     rep.write(out)
-    if not args.quiet:
-        mb = "none" if rep["mu_bound"] is None else f"{rep['mu_bound']:.6f}"
-        ms = "none" if rep["mu_bound_sliding"] is None else f"{rep['mu_bound_sliding']:.6f}"
-        print(f"admsel bound  {rep['name']}  policy {rep['policy']}  grid {rep['grid']} per variable "
-              f"({rep['rows']} rows, {rep['no_jam_samples']} no-jam samples)")
-        print(f"mu_bound   {mb} ({rep['status']}); sliding policy {ms}")
-        print(f"note       {rep['note']}")
-        print(f"report     {out}")
+    _say(args, rep.summary(str(out)))
     return EXIT_OK if rep["status"] == "optimal" else EXIT_NOT_OPTIMAL
 
 
 def _sweep(args) -> int:
-    import admsel
-    from admsel.sweep import check_sweep, parse_range
-    from admsel.verify import parse_grid
-
-    misuse = _printed_misuse(args, "sweep")
-    if misuse:
-        print(misuse, file=sys.stderr)
-        return EXIT_BAD_INPUT
-    try:
-        thetas = parse_range(args.theta_max, "--theta-max") if args.theta_max else None
-        deltas = parse_range(args.delta_max, "--delta-max") if args.delta_max else None
-        exact_grid = parse_grid(args.exact_grid, "--exact-grid")
-        name = check_sweep(args.spec, thetas, deltas, bool(args.plot), args.dask)
-    except (admsel.SpecError, ValueError) as err:
-        return _fail(err)
-    out = Path(args.output) if args.output else Path("results") / f"{name}.sweep.json"
+    g = admsel.from_flags(conditions=args.conditions, f2p=args.printed_f2p, rule29=args.printed_29,
+                          repair=args.printed_repair)
+    thetas = parse_range(args.theta_max, "--theta-max") if args.theta_max else None
+    deltas = parse_range(args.delta_max, "--delta-max") if args.delta_max else None
+    exact_grid = parse_grid(args.exact_grid, "--exact-grid")
+    if args.plot:
+        admsel.check_extra("plot")
+    p = admsel.load(args.spec)
+    out = Path(args.output) if args.output else Path("results") / f"{p.name}.sweep.json"
     bar = None
 
     def progress(point, n_done, n_all):
@@ -386,199 +360,110 @@ def _sweep(args) -> int:
                   flush=True)
 
     try:
-        p = admsel.load(args.spec)
         res = p.sweep(thetas, deltas, output=out, workers=args.workers, starts=args.starts, seed=args.seed,
                       chain_length=args.chain_length, exact_grid=exact_grid, dask=args.dask, progress=progress,
-                      conditions=args.conditions, printed={"f2p": args.printed_f2p, "rule29": args.printed_29,
-                                                           "repair": args.printed_repair})
-    except admsel.SpecError as err:
-        return _fail(err)
+                      guarantee=g)
     finally:
         if bar is not None:
             bar.close()
     if args.plot:
         res.plot(args.plot)
-    if not args.quiet:
-        extra = f" and {args.plot}" if args.plot else ""
-        print(f"sweep      {len(res['points'])} points -> {out} and {out.with_suffix('.csv')}{extra}")
+    extra = f" and {args.plot}" if args.plot else ""
+    _say(args, f"sweep      {len(res['points'])} points -> {out} and {out.with_suffix('.csv')}{extra}")
     return EXIT_OK if all(pt["status"] == "optimal" for pt in res["points"]) else EXIT_NOT_OPTIMAL
 
 
 def _enumerate(args) -> int:
-    import admsel
-
-    try:
-        p = admsel.load(args.spec, states=False)
-        en = p.enumerate()
-    except admsel.SpecError as err:
-        return _fail(err)
+    p = admsel.load(args.spec, states=False)
+    en = p.enumerate()
     out = Path(args.output) if args.output else Path("results") / f"{p.name}.states.yaml"
     en.write(out)
-    if not args.quiet:
-        types = sorted({s.type() for s in en.states})
-        print(f"admsel enumerate  {p.name}  ({p.file})")
-        print(f"states     {len(en.states)}: " + ", ".join(f"{sum(s.type() == t for s in en.states)} {t}"
-                                                        for t in types))
-        print(f"verify     {en.info['verify_samples']} reachable samples, {en.outside} outside every box")
-        if en.to_edit:
-            print(f"to edit    {len(en.to_edit)} state(s) without a fixed friction sign under v0: "
-                  + ", ".join(en.to_edit))
-        print(f"time       {en.time_s:.2f} s")
-        print(f"states     {out}")
+    _say(args, admsel.summaries.enumerate_summary(en, str(out)))
     return EXIT_OK if en.outside == 0 and not en.to_edit else EXIT_NOT_OPTIMAL
 
 
 def _simulate(args) -> int:
-    import admsel
-    from admsel.verify import load_matrix
-
-    try:
-        if not (args.mu >= 0 and args.mu < 1e6):
-            raise ValueError(f"--mu {args.mu}: expected a number in [0, 1e6)")
-        p = admsel.load(args.spec)
-        a = load_matrix(args.a_file)
-        initial = read_initial(args.a_file) or p.initial_set()
-    except (admsel.SpecError, ValueError) as err:
-        return _fail(err)
+    _mu(args.mu)
+    p = admsel.load(args.spec)
     out = Path(args.output) if args.output else Path("results") / f"{p.name}.simulate.json"
     if args.plot:
-        from admsel.plot import PlotUnavailable, _pyplot
-
-        try:
-            _pyplot()
-        except PlotUnavailable as err:
-            print(f"admsel: --plot: {err}", file=sys.stderr)
-            return EXIT_BAD_INPUT
-    if args.engine == "mujoco" and (args.mu_spread or args.jam_policy != "any"):
-        print("admsel simulate: error: --mu-spread and --jam-policy are options of the quasi-static engine "
-              "(MuJoCo has one friction per run, and its soft contacts creep where a rigid jam would hold)",
-              file=sys.stderr)
-        return EXIT_BAD_INPUT
-    try:
-        sim = p.simulate(a, args.mu, args.trials, args.seed, engine=args.engine, initial=initial,
-                         mu_spread=args.mu_spread, jam_policy=args.jam_policy)
-    except ImportError as err:  # MujocoUnavailable
-        print(f"admsel: simulate --engine mujoco: {err}", file=sys.stderr)
-        return EXIT_BAD_INPUT
-    rep = {"schema": "admsel.simulate/1", "name": p.name, "spec_file": p.file, "spec_sha256": p.spec.sha256,
-           "A": a.tolist(), **sim.to_dict()}
-    admsel.write_json(out, rep)
+        admsel.check_extra("plot")
+    sim = p.simulate(args.a_file, args.mu, args.trials, args.seed, engine=args.engine, mu_spread=args.mu_spread,
+                     jam_policy=args.jam_policy)
+    sim.write(out)
     if args.plot:
-        admsel.Simulation(rep, p.spec).plot(args.plot)
-    if not args.quiet:
-        print(simulate_summary(rep, args, out))
-    return EXIT_OK if rep["success_rate"] == 1.0 else EXIT_NOT_OPTIMAL
-
-
-def read_initial(a_file: str):
-    from admsel.insertion import report_initial_set
-
-    return report_initial_set(a_file)
-
-
-def simulate_summary(rep: dict, args, out) -> str:
-    fails = ", ".join(f"{k} {v}" for k, v in rep["failures"].items()) or "none"
-    ini = rep["initial_set"]
-    lines = [f"admsel simulate  {rep['name']}  mu = {args.mu:g}"
-             f"{' (spread: each feature uniform in [0, mu])' if args.mu_spread else ''}"
-             f"  {args.trials} trials (seed {args.seed})",
-             f"initial    tilt [{ini['theta_deg'][0]:.4g}, {ini['theta_deg'][1]:.4g}] deg, lateral "
-             f"[{ini['lateral'][0]:.4g}, {ini['lateral'][1]:.4g}], {ini['height']:.4g} above the fixture",
-             f"success    {rep['success_rate']:.3f}; failures: {fails}"]
-    if args.engine == "mujoco":
-        lr = rep["law_residual"]
-        lines.append(f"law        |v - v0 - c A' w| / |v0| in contact: median {lr['p50']:.3g}, p90 {lr['p90']:.3g} "
-                     f"({lr['samples']} samples; max tilt {rep['max_tilt_deg']:.1f} deg)")
-    else:
-        pk = rep["peak_force"]
-        lines.append(f"force      peak contact force per trial: median {pk['p50']:.4g}, p90 {pk['p90']:.4g}, "
-                     f"p99 {pk['p99']:.4g}, max {pk['max']:.4g} (this A at the spec's v0)")
-        lines.append(f"tilt       {rep['left_theta_box']} trial(s) tilted beyond theta_M "
-                     f"(max {rep['max_tilt_deg']:.1f} deg); {rep['failures_after_leaving_theta_box']} of the failures "
-                     f"came after leaving it; error measure grew in {rep['error_grew']} trial(s)")
-    lines.append(f"report     {out}")
-    return "\n".join(lines)
+        sim.plot(args.plot)
+    _say(args, sim.summary(str(out)))
+    return EXIT_OK if sim.success_rate == 1.0 else EXIT_NOT_OPTIMAL
 
 
 def _export(args) -> int:
-    import admsel
-    from admsel.report import write_atomic
-    from admsel.verify import load_matrix
-
-    try:
-        if not (args.mu >= 0 and args.mu < 1e6):
-            raise ValueError(f"--mu {args.mu}: expected a number in [0, 1e6)")
-        p = admsel.load(args.spec)
-        a = load_matrix(args.a_file) if args.a_file else None
-    except (admsel.SpecError, ValueError) as err:
-        return _fail(err)
+    _mu(args.mu)
+    p = admsel.load(args.spec)
     head = (f"<!-- admsel export {p.name}: the scene of admsel simulate --engine mujoco (docs/device.md). The "
             f"joints j0_k follow the eigen-twists of the damper B = (cA)^-1 of "
             f"{'the identity' if not args.a_file else args.a_file}; after every mj_step move the body to its new "
             "pose and set qpos to 0 (the ten-line loop). Start from the keyframe 'start'. -->\n")
-    write_atomic(args.mjcf, head + p.mjcf(a, args.mu))
-    if not args.quiet:
-        print(f"admsel export  {p.name}  mu = {args.mu:g}  MJCF: {args.mjcf}")
+    admsel.write_text(args.mjcf, head + p.mjcf(args.a_file, args.mu))
+    _say(args, f"admsel export  {p.name}  mu = {args.mu:g}  MJCF: {args.mjcf}")
     return EXIT_OK
 
 
 def _show(args) -> int:
-    import admsel
-    from admsel.plot import PlotUnavailable, _pyplot
-    from admsel.verify import load_matrix
-
-    try:
-        p = admsel.load(args.spec)
-        _pyplot()
-        a = load_matrix(args.a_file) if args.a_file else None
-        tilt = _tilt(args, "show")
-    except PlotUnavailable as err:
-        print(f"admsel: show: {err}", file=sys.stderr)
-        return EXIT_BAD_INPUT
-    except (admsel.SpecError, ValueError) as err:
-        return _fail(err) if not str(err).startswith("admsel show:") else (print(err, file=sys.stderr) or 2)
+    p = admsel.load(args.spec)
+    admsel.check_extra("plot")
+    g = _guarantee(args)
     out = Path(args.output) if args.output else Path("results") / f"{p.name}.show.png"
-    try:
-        sc = p.show(out, guarantee=args.guarantee, tilt_max=tilt, A=a)
-    except admsel.SpecError as err:
-        return _fail(err)
-    if not args.quiet:
-        n = sum(len(r) for r in sc.rows)
-        print(f"admsel show  {p.name}  {len(sc.rows)} contact states, {n} boundary configurations")
-        for note in sc.notes:
-            print(f"note       {note}")
-        print(f"picture    {out}")
+    sc = p.show(out, guarantee=g, A=args.a_file)
+    _say(args, admsel.summaries.show_summary(p.name, sc, str(out)))
     return EXIT_OK
 
 
+def _say(args, text: str) -> None:
+    if not args.quiet:
+        print(text)
+
+
+COMMANDS = {"solve": _solve, "verify": _verify, "bound": _bound, "sweep": _sweep, "simulate": _simulate,
+            "show": _show, "enumerate": _enumerate, "export": _export}
+
+
+def _message(err: BaseException, args) -> str:
+    """The one line printed for an expected error."""
+    command = args.command
+    if isinstance(err, admsel.SpecError):
+        return f"admsel: {err}"
+    if isinstance(err, admsel.ConditionError):  # a state whose conditions can never hold: the spec's problem
+        return f"admsel: {getattr(args, 'spec', None) or command}: {err}"
+    if isinstance(err, admsel.SolveError):
+        return f"admsel: solver failure: {err}"
+    if isinstance(err, KeyboardInterrupt):
+        return "admsel: interrupted"
+    return f"admsel {command}: error: {err}"
+
+
 def main(argv: list[str] | None = None) -> int:
-    """Entry point of the ``admsel`` console script."""
+    """Entry point of the ``admsel`` console script.
+
+    Args:
+        argv: the arguments (default ``sys.argv[1:]``).
+
+    Returns:
+        The exit code (:data:`EXIT_CODES`).
+    """
     args = build_parser().parse_args(argv)
     try:
-        if args.command == "solve":
-            return _solve(args)
-        if args.command == "verify":
-            return _verify(args)
-        if args.command == "bound":
-            return _bound(args)
-        if args.command == "sweep":
-            return _sweep(args)
-        if args.command == "simulate":
-            return _simulate(args)
-        if args.command == "show":
-            return _show(args)
-        if args.command == "enumerate":
-            return _enumerate(args)
-        if args.command == "export":
-            return _export(args)
-    except KeyboardInterrupt:
-        print("admsel: interrupted", file=sys.stderr)
-        return 130
-    except Exception as err:  # never a traceback for the user
-        msg = str(err).splitlines()[0] if str(err) else type(err).__name__
-        print(f"admsel: internal error: {type(err).__name__}: {msg}", file=sys.stderr)
-        return EXIT_NOT_OPTIMAL
-    return EXIT_BAD_INPUT
+        return COMMANDS[args.command](args)
+    except BaseException as err:  # never a traceback for the user
+        if isinstance(err, SystemExit):
+            raise
+        code = next((c for kind, c in EXIT_CODES if isinstance(err, kind)), None)
+        if code is None:
+            msg = str(err).splitlines()[0] if str(err) else type(err).__name__
+            print(f"admsel: internal error: {type(err).__name__}: {msg}", file=sys.stderr)
+            return EXIT_NOT_OPTIMAL
+        print(_message(err, args).splitlines()[0], file=sys.stderr)
+        return code
 
 
 if __name__ == "__main__":

@@ -31,104 +31,30 @@ How each proposition is made sound (details in each docstring and in docs/condit
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from itertools import product
 
 import numpy as np
 
 from admsel import bernstein as bz
+from admsel.errors import ConditionError
 from admsel.geometry import Contact, error_line_vectors, wrenches
+from admsel.rows import (SL_A, SL_AA, SL_MU2AA, SL_MUA, SL_MUAA, K, GeometricCheck, RowBlock, block, census, flatten,
+                         lin, mesh, monomials, quad, rows_numpy, sym_vec)
 from admsel.spec import Spec, StateSpec
 
-SYM = ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))
-PAIRS = tuple((i, j) for i in range(6) for j in range(i, 6))
-N_LIN, N_QUAD = 6, len(PAIRS)
-K = 2 * N_LIN + 3 * N_QUAD
-_SL_A, _SL_MUA = slice(0, 6), slice(6, 12)
-_SL_AA, _SL_MUAA, _SL_MU2AA = slice(12, 33), slice(33, 54), slice(54, 75)
 E3 = np.array([0.0, 0.0, 1.0])
 
-FAMILIES = ("prop1", "prop2", "prop3", "prop4", "prop5", "cond8", "slide", "tilt", "descent", "measure", "phi")
-
-
-class ConditionError(ValueError):
-    """A state whose conditions can never hold, whatever the admittance."""
-
-
-@dataclass(frozen=True)
-class RowBlock:
-    """Certificate rows of one family for one state: ``coeffs @ z(A, mu_M) < 0`` for every row.
-
-    Rows are scaled to unit largest coefficient. ``labels[i]`` reads
-    ``family|state|feature|sub-box|Bernstein index|friction extreme``.
-    """
-
-    family: str
-    state: str
-    coeffs: np.ndarray
-    labels: tuple[str, ...]
-    scale: np.ndarray  # the positive divisor applied to each row
-
-
-@dataclass(frozen=True)
-class GeometricCheck:
-    """A condition that does not involve A.
-
-    ``kind == "no_force"``: a degenerate contact (``wn . v0 = 0``): ``d . v0`` of ``feature`` must
-    be negative on the box (its largest Bernstein coefficient ``max_value < 0``), else no
-    admittance can be certified. ``kind == "presses"``: ``wn . v0 <= 0`` on the box, i.e. the
-    nominal motion pushes into contact ``feature`` (its index); where it does not, the contact
-    separates and the state's box is wider than the state (conservative, but worth a look).
-    """
-
-    state: str
-    feature: str
-    max_value: float
-    kind: str = "no_force"
-
-    @property
-    def ok(self) -> bool:
-        return self.max_value < 0 if self.kind == "no_force" else self.max_value <= 1e-12
-
-
-# --------------------------------------------------------------------------------------------
-# Linear and quadratic forms in the entries of A
-
-
-def lin(x: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """Coefficients over ``a`` of the linear form ``x^T A y`` (A symmetric), shape (..., 6)."""
-    return np.stack([x[..., i] * y[..., j] + (x[..., j] * y[..., i] if i != j else 0.0)
-                     for i, j in SYM], axis=-1)
-
-
-def quad(l1: np.ndarray, l2: np.ndarray) -> np.ndarray:
-    """Coefficients over ``aa`` of the product of two linear forms, shape (..., 21)."""
-    return np.stack([l1[..., i] * l2[..., j] + (l1[..., j] * l2[..., i] if i != j else 0.0)
-                     for i, j in PAIRS], axis=-1)
-
-
-def sym_vec(a) -> list:
-    """``a = (A11, A22, A33, A12, A13, A23)`` of a 3x3 matrix (numpy or CasADi)."""
-    return [a[i, j] for i, j in SYM]
-
-
-def monomials(a: list, mu) -> list:
-    """The monomial vector ``z`` of the module docstring, as a list (works for numpy and SX)."""
-    aa = [a[i] * a[j] for i, j in PAIRS]
-    return a + [mu * x for x in a] + aa + [mu * x for x in aa] + [mu * mu * x for x in aa]
-
-
-def rows_numpy(blocks: list[RowBlock], a_mat: np.ndarray, mu: float) -> np.ndarray:
-    """All rows evaluated for a numeric A (same coefficients as the NLP)."""
-    z = np.array(monomials(sym_vec(np.asarray(a_mat, float)), float(mu)))
-    return np.concatenate([b.coeffs @ z for b in blocks]) if blocks else np.zeros(0)
+__all__ = ["ConditionError", "GeometricCheck", "RowBlock", "build_rows", "census", "f1p_forms", "f2p_forms",
+           "frictionless_rows", "monomials", "nojam_samples", "prop1_edge_vertex", "prop2_vertex_edge",
+           "prop3_ev_ve", "prop4_ev_ev", "prop5_ve_ve", "rows_numpy", "sampled_rows", "solved_rows", "sym_vec",
+           "tilt_form"]
 
 
 # --------------------------------------------------------------------------------------------
 # The error-reduction functions as coefficient arrays over A
 
 
-def _one_point_forms(contact: Contact, theta, delta, mu_unit: float, v0, feats):
+def f1p_forms(contact: Contact, theta, delta, mu_unit: float, v0, feats):
     """Coefficients over ``a`` of F1p (10) per feature, D (9)/(8) and the sliding test G."""
     wn, wt, _ = wrenches(contact, theta, delta)
     w = wn + mu_unit * wt
@@ -157,7 +83,7 @@ def tilt_form(contact: Contact, theta, delta, mu_unit: float, v0) -> np.ndarray:
     return v0[2] * lin(wn, w) - (wn @ v0)[..., None] * lin(e3, w)
 
 
-def _two_point_forms(c1: Contact, c2: Contact, theta, d1, d2, mu1: float, mu2: float, v0):
+def f2p_forms(c1: Contact, c2: Contact, theta, d1, d2, mu1: float, mu2: float, v0):
     """Coefficients over ``aa`` of F2p (derived from (11)) and of det(Wn^T A W) (8)."""
     wn1, wt1, _ = wrenches(c1, theta, d1)
     wn2, wt2, _ = wrenches(c2, theta, d2)
@@ -176,11 +102,6 @@ def _two_point_forms(c1: Contact, c2: Contact, theta, d1, d2, mu1: float, mu2: f
 # Assembling certificates
 
 
-def _mesh(axes):
-    nodes = [ax.nodes() for ax in axes]
-    return np.meshgrid(*nodes, indexing="ij")
-
-
 def _sub_axes(state: StateSpec, make):
     """Yield ``(tag, axes)`` over the state's sub-boxes; ``make(theta_box, delta_boxes)``."""
     tsubs = bz.split(*state.theta, state.theta_sub_boxes)
@@ -189,29 +110,6 @@ def _sub_axes(state: StateSpec, make):
         for di in product(*[range(len(x)) for x in dsubs]):
             tag = f"t{ti}" + "".join(f"d{k}" for k in di)
             yield tag, make(tb, [dsubs[c][k] for c, k in enumerate(di)])
-
-
-def _block(family: str, state: str, rows: list[np.ndarray], labels: list[str]) -> RowBlock:
-    c = np.concatenate(rows)
-    # rows repeated across sub-boxes of a variable the function does not depend on (e.g. the
-    # delta of a v-e contact in (8)) are dropped; the first label is kept
-    _, first = np.unique(np.round(c, 12), axis=0, return_index=True)
-    keep = np.sort(first)
-    c = c[keep]
-    labels = [labels[i] for i in keep]
-    s = np.max(np.abs(c), axis=1)
-    bad = np.flatnonzero(s == 0)
-    if bad.size:
-        raise ConditionError(f"state '{state}': {family} row {labels[bad[0]]} is identically zero, "
-                             "so it can never be negative (for a two-point state: omega = 0 for "
-                             "every A, the instantaneous centre is at infinity)")
-    return RowBlock(family, state, c / s[:, None], tuple(labels), s)
-
-
-def _flatten(bern: np.ndarray, axes, prefix: str) -> tuple[np.ndarray, list[str]]:
-    """(n_b1, ..., n_bk, nA) -> rows and Bernstein index labels."""
-    labs = [",".join(x) for x in product(*[ax.labels() for ax in axes])]
-    return bern.reshape(len(labs), -1), [f"{prefix}|{x}" for x in labs]
 
 
 def _one_point(spec: Spec, state: StateSpec, family: str, deg_f1, deg_den, deg_slide):
@@ -228,9 +126,9 @@ def _one_point(spec: Spec, state: StateSpec, family: str, deg_f1, deg_den, deg_s
             return [bz.PolyAxis(*dbs[0], deg[0]), bz.TrigAxis(*tb, deg[1])]
 
         ax_f = axes_for(deg_f1)
-        d_grid, t_grid = _mesh(ax_f)
-        f0, _, _, nv, dv0 = _one_point_forms(contact, t_grid, d_grid, 0.0, v0, feats)
-        f1, _, _, _, _ = _one_point_forms(contact, t_grid, d_grid, 1.0, v0, feats)
+        d_grid, t_grid = mesh(ax_f)
+        f0, _, _, nv, dv0 = f1p_forms(contact, t_grid, d_grid, 0.0, v0, feats)
+        f1, _, _, _, _ = f1p_forms(contact, t_grid, d_grid, 1.0, v0, feats)
         degenerate = bool(np.max(np.abs(nv)) <= 1e-12)
         checks.append(GeometricCheck(state.name, "0", float(np.max(bz.certificate(nv, ax_f))),
                                      "presses"))
@@ -238,8 +136,8 @@ def _one_point(spec: Spec, state: StateSpec, family: str, deg_f1, deg_den, deg_s
             # wn . v0 = 0: phi = 0, v = v0 for every A and mu; F1p = (d . v0) D, and D > 0 is
             # imposed by (8) below. What is left does not involve A.
             ax_g = axes_for((1, 1))
-            dg, tg = _mesh(ax_g)
-            *_, dv = _one_point_forms(contact, tg, dg, 0.0, v0, feats)
+            dg, tg = mesh(ax_g)
+            *_, dv = f1p_forms(contact, tg, dg, 0.0, v0, feats)
             bern = bz.certificate(dv, ax_g)
             for k, nm in enumerate(names):
                 checks.append(GeometricCheck(state.name, nm, float(np.max(bern[..., k]))))
@@ -247,41 +145,41 @@ def _one_point(spec: Spec, state: StateSpec, family: str, deg_f1, deg_den, deg_s
             for mu_tag, parts in (("mu=0", (f0, None)), ("mu=M", (f0, f1 - f0))):
                 for k, nm in enumerate(names):
                     z = np.zeros(f0.shape[:-2] + (K,))
-                    z[..., _SL_A] = parts[0][..., k, :]
+                    z[..., SL_A] = parts[0][..., k, :]
                     if parts[1] is not None:
-                        z[..., _SL_MUA] = parts[1][..., k, :]
-                    rows, labs = _flatten(bz.certificate(z, ax_f), ax_f,
+                        z[..., SL_MUA] = parts[1][..., k, :]
+                    rows, labs = flatten(bz.certificate(z, ax_f), ax_f,
                                           f"{family}|{state.name}|{nm}|{tag}")
                     out[family][0].append(rows)
                     out[family][1] += [f"{x}|{mu_tag}" for x in labs]
         # condition (8): D = wn^T A (wn + mu wt) > 0 for mu in [0, mu_M]; at mu = 0 it is
         # wn^T A wn > 0 for any positive definite A, so only mu = mu_M is imposed.
         ax_d = axes_for(deg_den)
-        dd, td = _mesh(ax_d)
-        _, g0, s0, _, _ = _one_point_forms(contact, td, dd, 0.0, v0, feats)
-        _, g1, s1, _, _ = _one_point_forms(contact, td, dd, 1.0, v0, feats)
+        dd, td = mesh(ax_d)
+        _, g0, s0, _, _ = f1p_forms(contact, td, dd, 0.0, v0, feats)
+        _, g1, s1, _, _ = f1p_forms(contact, td, dd, 1.0, v0, feats)
         z = np.zeros(g0.shape[:-1] + (K,))
-        z[..., _SL_A] = -g0
-        z[..., _SL_MUA] = -(g1 - g0)
-        rows, labs = _flatten(bz.certificate(z, ax_d), ax_d, f"cond8|{state.name}|-|{tag}")
+        z[..., SL_A] = -g0
+        z[..., SL_MUA] = -(g1 - g0)
+        rows, labs = flatten(bz.certificate(z, ax_d), ax_d, f"cond8|{state.name}|-|{tag}")
         out["cond8"][0].append(rows)
         out["cond8"][1] += [f"{x}|mu=M" for x in labs]
         if spec.options.sliding_consistency and not degenerate:
             ax_s = axes_for(deg_slide)
-            ds, ts = _mesh(ax_s)
-            _, _, s0, _, _ = _one_point_forms(contact, ts, ds, 0.0, v0, feats)
-            _, _, s1, _, _ = _one_point_forms(contact, ts, ds, 1.0, v0, feats)
+            ds, ts = mesh(ax_s)
+            _, _, s0, _, _ = f1p_forms(contact, ts, ds, 0.0, v0, feats)
+            _, _, s1, _, _ = f1p_forms(contact, ts, ds, 1.0, v0, feats)
             for mu_tag, parts in (("mu=0", (s0, None)), ("mu=M", (s0, s1 - s0))):
                 z = np.zeros(s0.shape[:-1] + (K,))
-                z[..., _SL_A] = parts[0]
+                z[..., SL_A] = parts[0]
                 if parts[1] is not None:
-                    z[..., _SL_MUA] = parts[1]
-                rows, labs = _flatten(bz.certificate(z, ax_s), ax_s, f"slide|{state.name}|-|{tag}")
+                    z[..., SL_MUA] = parts[1]
+                rows, labs = flatten(bz.certificate(z, ax_s), ax_s, f"slide|{state.name}|-|{tag}")
                 out["slide"][0].append(rows)
                 out["slide"][1] += [f"{x}|{mu_tag}" for x in labs]
         if spec.options.tilt_invariance and not degenerate:
             _tilt_rows(spec, state, contact, tb, dbs[0], deg_den[0], tag, out)
-    blocks = [_block(fam, state.name, r, lab) for fam, (r, lab) in out.items() if r]
+    blocks = [block(fam, state.name, r, lab) for fam, (r, lab) in out.items() if r]
     return blocks, checks
 
 
@@ -303,11 +201,11 @@ def _tilt_rows(spec: Spec, state: StateSpec, contact: Contact, tb, db, deg: int,
         t1 = np.sign(edge) * tilt_form(contact, th, nodes, 1.0, v0)
         for mu_tag, lin_part in (("mu=0", None), ("mu=M", t1 - t0)):
             z = np.zeros(t0.shape[:-1] + (K,))
-            z[..., _SL_A] = t0
+            z[..., SL_A] = t0
             if lin_part is not None:
-                z[..., _SL_MUA] = lin_part
+                z[..., SL_MUA] = lin_part
             side = "+" if edge > 0 else "-"
-            rows, labs = _flatten(bz.certificate(z, ax), ax, f"tilt|{state.name}|theta={side}M|{tag}")
+            rows, labs = flatten(bz.certificate(z, ax), ax, f"tilt|{state.name}|theta={side}M|{tag}")
             out.setdefault("tilt", [[], []])
             out["tilt"][0].append(rows)
             out["tilt"][1] += [f"{x}|{mu_tag}" for x in labs]
@@ -368,7 +266,7 @@ def _two_point(spec: Spec, state: StateSpec, family: str):
         n_ve = sum(k == "v-e" for k in kinds)
         if n_ve:
             axes.append(bz.TrigAxis(*tb, 2 * n_ve))
-        grids = _mesh(axes)
+        grids = mesh(axes)
         gi = iter(grids)
         dvals = [next(gi) if k == "e-v" else 0.0 for k in kinds]
         theta = grids[-1] if n_ve else np.zeros_like(grids[0])
@@ -379,7 +277,7 @@ def _two_point(spec: Spec, state: StateSpec, family: str):
                                          "presses"))
         f = {}
         for m1, m2 in product((0.0, 1.0), repeat=2):
-            f[m1, m2] = _two_point_forms(c1, c2, theta, dvals[0], dvals[1], m1, m2, v0)
+            f[m1, m2] = f2p_forms(c1, c2, theta, dvals[0], dvals[1], m1, m2, v0)
         corners = {
             "mu=(0,0)": (0, None, None),
             "mu=(M,0)": (0, "10", None),
@@ -398,16 +296,16 @@ def _two_point(spec: Spec, state: StateSpec, family: str):
                     # are parallel; then F2p(0,0) = 0 too, which the prop rows at mu=(0,0) exclude.
                     continue
                 z = np.zeros(g[0, 0].shape[:-1] + (K,))
-                z[..., _SL_AA] = sign * g[0, 0]
+                z[..., SL_AA] = sign * g[0, 0]
                 if l1 is not None:
-                    z[..., _SL_MUAA] = sign * lin1[l1]
+                    z[..., SL_MUAA] = sign * lin1[l1]
                 if l2 is not None:
-                    z[..., _SL_MU2AA] = sign * bil
-                rows, labs = _flatten(bz.certificate(z, axes), axes, f"{fam}|{state.name}|-|{tag}")
+                    z[..., SL_MU2AA] = sign * bil
+                rows, labs = flatten(bz.certificate(z, axes), axes, f"{fam}|{state.name}|-|{tag}")
                 store_r.append(rows)
                 store_l += [f"{x}|{mu_tag}" for x in labs]
-    return [_block(family, state.name, fam_rows, fam_labs),
-            _block("cond8", state.name, det_rows, det_labs)], checks
+    return [block(family, state.name, fam_rows, fam_labs),
+            block("cond8", state.name, det_rows, det_labs)], checks
 
 
 def prop3_ev_ve(spec: Spec, state: StateSpec):
@@ -503,16 +401,6 @@ def solved_rows(spec: Spec) -> tuple[list[RowBlock], list[RowBlock], list[Geomet
     return blocks, solved, checks
 
 
-def census(blocks: list[RowBlock], checks: list[GeometricCheck]) -> dict:
-    """Number of rows by family (and of geometric checks), plus the total."""
-    by = {f: 0 for f in FAMILIES}
-    for b in blocks:
-        by[b.family] += len(b.labels)
-    by = {k: v for k, v in by.items() if v}
-    return {"by_family": by, "total": sum(by.values()),
-            "geometric_checks": sum(c.kind == "no_force" for c in checks)}
-
-
 def nojam_samples(spec: Spec, n: int = 11) -> list[tuple[str, np.ndarray]]:
     """Configurations of every two-point state at which the no-jam certificate is imposed.
 
@@ -556,8 +444,8 @@ def sampled_rows(spec: Spec, n: int = 21) -> list[RowBlock]:
         if len(st.contacts) == 1:
             con = spec.contact(st, st.contacts[0])
             d, t = np.meshgrid(np.linspace(*st.contacts[0].delta, n), np.linspace(*st.theta, n), indexing="ij")
-            f0, g0, s0, nv, _ = _one_point_forms(con, t, d, 0.0, v0, feats)
-            f1, g1, s1, _, _ = _one_point_forms(con, t, d, 1.0, v0, feats)
+            f0, g0, s0, nv, _ = f1p_forms(con, t, d, 0.0, v0, feats)
+            f1, g1, s1, _, _ = f1p_forms(con, t, d, 1.0, v0, feats)
             fam = "prop1" if con.kind == "e-v" else "prop2"
             parts = [(fam, f0, f1, True), ("cond8", -g0, -g1, False)]
             if spec.options.sliding_consistency and np.max(np.abs(nv)) > 1e-12:
@@ -575,13 +463,13 @@ def sampled_rows(spec: Spec, n: int = 21) -> list[RowBlock]:
                         if family == "cond8" and mu_tag == "mu=0":
                             continue
                         z = np.zeros(a0.shape[:-1] + (K,))
-                        z[..., _SL_A] = a0
+                        z[..., SL_A] = a0
                         if lin_part is not None:
-                            z[..., _SL_MUA] = lin_part
+                            z[..., SL_MUA] = lin_part
                         rows.append(z.reshape(-1, K))
                         labs += [f"{family}|{st.name}|{nm}|sample{i}|{mu_tag}" for i in range(d.size)]
                 if rows:
-                    blocks.append(_block(family, st.name, rows, labs))
+                    blocks.append(block(family, st.name, rows, labs))
         else:
             c1, c2 = (spec.contact(st, c) for c in st.contacts)
             kinds = [c.kind for c in st.contacts]
@@ -589,7 +477,7 @@ def sampled_rows(spec: Spec, n: int = 21) -> list[RowBlock]:
             axes += [np.linspace(*c.delta, n) if c.kind == "e-v" else np.array([np.mean(c.delta)])
                      for c in st.contacts]
             th, d1, d2 = np.meshgrid(*axes, indexing="ij")
-            f = {(m1, m2): _two_point_forms(c1, c2, th, d1, d2, m1, m2, v0)
+            f = {(m1, m2): f2p_forms(c1, c2, th, d1, d2, m1, m2, v0)
                  for m1, m2 in product((0.0, 1.0), repeat=2)}
             fam = "prop3" if sorted(kinds) == ["e-v", "v-e"] else ("prop4" if kinds[0] == "e-v" else "prop5")
             for which, family, sign in ((0, fam, -st.rotation), (1, "cond8", -1.0)):
@@ -603,12 +491,12 @@ def sampled_rows(spec: Spec, n: int = 21) -> list[RowBlock]:
                     if family == "cond8" and tag == "mu=(0,0)":
                         continue
                     z = np.zeros(q0.shape[:-1] + (K,))
-                    z[..., _SL_AA] = sign * q0
+                    z[..., SL_AA] = sign * q0
                     if q1 is not None:
-                        z[..., _SL_MUAA] = sign * q1
+                        z[..., SL_MUAA] = sign * q1
                     if q2 is not None:
-                        z[..., _SL_MU2AA] = sign * q2
+                        z[..., SL_MU2AA] = sign * q2
                     rows.append(z.reshape(-1, K))
                     labs += [f"{family}|{st.name}|-|sample{i}|{tag}" for i in range(th.size)]
-                blocks.append(_block(family, st.name, rows, labs))
+                blocks.append(block(family, st.name, rows, labs))
     return blocks

@@ -9,7 +9,7 @@ velocity of the point p) and wrenches by ``w = T^T w_p`` (the power ``w . v`` is
 compliance centre ``p = (-A23 / A33, A13 / A33)``. There a force through p only translates the
 part and a moment only turns it about p. The remaining 2 x 2 translational block diagonalises by
 a rotation: so every A is a centre, the angle of its principal axes, two translational compliances
-and one rotational compliance (:class:`ComplianceCentre`, :func:`rcc`, which builds A back).
+and one rotational compliance (:class:`ComplianceCenter`, :func:`rcc`, which builds A back).
 
 **Forces.** The conditions fix only the shape of A; its scale sets the forces: with ``A = c A_n``
 the motion is the same and every contact wrench is ``w = A^-1 (v - v0) = (|v0| / c) w_n`` with
@@ -25,6 +25,10 @@ from dataclasses import dataclass
 import numpy as np
 
 
+from admsel.exact import one_point_modes, sample_axis, two_point_modes
+from admsel.geometry import two_point_samples, wrenches
+from admsel.initial import motion_axes
+
 def transfer_matrix(p) -> np.ndarray:
     """``T`` with ``v_p = T v``: the twist of the body origin to the twist of the body point ``p``."""
     px, py = float(p[0]), float(p[1])
@@ -38,7 +42,7 @@ def transfer(a: np.ndarray, p) -> np.ndarray:
 
 
 @dataclass(frozen=True)
-class ComplianceCentre:
+class ComplianceCenter:
     """An admittance read as a remote-centre compliance.
 
     ``point``: the compliance centre (body frame). ``axes_deg``: the angle of the first principal
@@ -55,7 +59,7 @@ class ComplianceCentre:
         return {"point": list(self.point), "axes_deg": self.axes_deg, "compliances": list(self.compliances)}
 
 
-def compliance_centre(a: np.ndarray) -> ComplianceCentre:
+def compliance_center(a: np.ndarray) -> ComplianceCenter:
     """The compliance centre, principal axes and compliances of a planar SPD admittance."""
     a = np.asarray(a, float)
     p = (-a[1, 2] / a[2, 2], a[0, 2] / a[2, 2])
@@ -64,11 +68,11 @@ def compliance_centre(a: np.ndarray) -> ComplianceCentre:
     first = vec[:, 1]  # the larger compliance's axis
     ang = math.degrees(math.atan2(first[1], first[0]))
     ang = ang - 180.0 if ang > 90.0 else (ang + 180.0 if ang <= -90.0 else ang)
-    return ComplianceCentre((float(p[0]), float(p[1])), float(ang), (float(lam[1]), float(lam[0]), float(ap[2, 2])))
+    return ComplianceCenter((float(p[0]), float(p[1])), float(ang), (float(lam[1]), float(lam[0]), float(ap[2, 2])))
 
 
-def rcc(centre: ComplianceCentre) -> np.ndarray:
-    """The admittance about the body origin of a remote-centre compliance (the inverse of :func:`compliance_centre`)."""
+def rcc(centre: ComplianceCenter) -> np.ndarray:
+    """The admittance about the body origin of a remote-centre compliance (the inverse of :func:`compliance_center`)."""
     c, s = math.cos(math.radians(centre.axes_deg)), math.sin(math.radians(centre.axes_deg))
     r = np.array([[c, -s], [s, c]])
     ap = np.zeros((3, 3))
@@ -78,12 +82,10 @@ def rcc(centre: ComplianceCentre) -> np.ndarray:
     return t_inv @ ap @ t_inv.T
 
 
-def centre_reading(spec, centre: ComplianceCentre) -> dict:
+def centre_reading(spec, centre: ComplianceCenter) -> dict:
     """Where the centre lies relative to the part: ``below_tip`` (height of the part's lowest point
     at the mated pose minus the centre's, against the direction of insertion) and ``lateral`` (offset
     from the body origin along the lateral axis), both in the part's length unit."""
-    from admsel.initial import motion_axes
-
     m, lat = motion_axes(spec)
     body = np.array([spec.part_vertices[k] for k in spec.part_order], float)
     tip = float(np.min(-(body @ m)))
@@ -91,13 +93,13 @@ def centre_reading(spec, centre: ComplianceCentre) -> dict:
     return {"below_tip": tip - float(-(p @ m)), "lateral": float(p @ lat)}
 
 
-def summary_line(spec, centre: ComplianceCentre) -> str:
+def summary_line(spec, centre: ComplianceCenter) -> str:
     """``remote-centre compliance 0.40 below the tip, on the axis; axes 0.0 deg; compliances ...``."""
     rd = centre_reading(spec, centre)
     return summary_line_from(rd["below_tip"], rd["lateral"], centre)
 
 
-def summary_line_from(below_tip: float, lateral: float, centre: ComplianceCentre) -> str:
+def summary_line_from(below_tip: float, lateral: float, centre: ComplianceCenter) -> str:
     """:func:`summary_line` from a report's ``below_tip`` and ``lateral``."""
     where = f"{below_tip:.3g} below the tip" if below_tip >= 0 else f"{-below_tip:.3g} above the tip"
     side = "on the axis" if abs(lateral) < 5e-4 else f"{lateral:+.3g} off the axis"
@@ -113,7 +115,7 @@ def summary_line_from(below_tip: float, lateral: float, centre: ComplianceCentre
 
 def centre_dict(spec, a: np.ndarray) -> dict:
     """The report's ``compliance_center``: point, axes_deg, compliances, below_tip, lateral."""
-    c = compliance_centre(a)
+    c = compliance_center(a)
     return {**c.as_dict(), **centre_reading(spec, c)}
 
 
@@ -132,16 +134,13 @@ def state_forces(spec, a: np.ndarray, mu: float, model: str = "rigid", n_theta: 
     ``-A^-1 v0``. Two-point states are sampled along their curve where both contacts fix the pose,
     else over their box.
     """
-    from admsel.exact import _grid, one_point_modes, two_point_modes
-    from admsel.geometry import two_point_samples, wrenches
-
     v0 = np.array(spec.v0, float)
-    mus = _grid(0.0, mu, n_mu)
+    mus = sample_axis(0.0, mu, n_mu)
     out = []
     for st in spec.states:
         if len(st.contacts) == 1:
             con = spec.contact(st, st.contacts[0])
-            th, de, m = np.meshgrid(_grid(*st.theta, n_theta), _grid(*st.contacts[0].delta, n_delta), mus,
+            th, de, m = np.meshgrid(sample_axis(*st.theta, n_theta), sample_axis(*st.contacts[0].delta, n_delta), mus,
                                     indexing="ij")
             wn, wt, _ = wrenches(con, th, de)
             modes = one_point_modes(a, v0, wn, wt, m, stick=model == "rigid")
@@ -149,7 +148,7 @@ def state_forces(spec, a: np.ndarray, mu: float, model: str = "rigid", n_theta: 
         else:
             c1, c2 = (spec.contact(st, c) for c in st.contacts)
             th, (g1, g2), (m1, m2), (wn1, wt1), (wn2, wt2) = two_point_samples(
-                c1, c2, _grid(*st.theta, n_theta * n_delta), mus)
+                c1, c2, sample_axis(*st.theta, n_theta * n_delta), mus)
             modes = two_point_modes(a, v0, wn1, wt1, wn2, wt2, m1, m2, sliding_only=model != "rigid")
             where = (th, [g1, g2], [m1, m2])
         f_max = np.zeros(th.shape)
@@ -209,3 +208,8 @@ def rigid_axes(a: np.ndarray, epsilon_diag: float, min_eigenvalue: float = 0.0) 
                    f"[{ax[0]:+.3f}, {ax[1]:+.3f}, {ax[2]:+.3f}]): that axis is rigid, and the contact forces "
                    "along it are limited only by the part")
     return out
+
+
+# The British spellings of the first API; the report key was always ``compliance_center``.
+ComplianceCentre = ComplianceCenter
+compliance_centre = compliance_center

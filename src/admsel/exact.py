@@ -236,7 +236,8 @@ def _contact_modes(a, v0, contacts, kinds):
     return out
 
 
-def _grid(lo: float, hi: float, n: int) -> np.ndarray:
+def sample_axis(lo: float, hi: float, n: int) -> np.ndarray:
+    """``n`` evenly spaced samples of [lo, hi] (its midpoint for n = 1)."""
     return np.linspace(lo, hi, n) if n > 1 else np.array([0.5 * (lo + hi)])
 
 
@@ -288,8 +289,8 @@ def check_one_point(spec: Spec, state: StateSpec, a: np.ndarray, mu_m: float,
                     n_theta: int = 41, n_delta: int = 41, n_mu: int = 11, model: str = "sliding") -> StateCheck:
     """Sample a one-point state under the given model."""
     con = spec.contact(state, state.contacts[0])
-    th, de, mu = np.meshgrid(_grid(*state.theta, n_theta), _grid(*state.contacts[0].delta, n_delta),
-                             _grid(0.0, mu_m, n_mu), indexing="ij")
+    th, de, mu = np.meshgrid(sample_axis(*state.theta, n_theta), sample_axis(*state.contacts[0].delta, n_delta),
+                             sample_axis(0.0, mu_m, n_mu), indexing="ij")
     v0 = np.array(spec.v0)
     wn, wt, _ = wrenches(con, th, de)
     d = error_line_vectors(con, th, de, spec.features())
@@ -334,8 +335,8 @@ def check_two_point(spec: Spec, state: StateSpec, a: np.ndarray, mu_m: float,
     kinds = [c.kind for c in state.contacts]
     nd = [n_delta if k == "e-v" else 1 for k in kinds]  # a v-e wrench does not depend on delta
     nt = n_theta if "v-e" in kinds else 1
-    axes = [_grid(*state.theta, nt), _grid(*state.contacts[0].delta, nd[0]),
-            _grid(*state.contacts[1].delta, nd[1]), _grid(0.0, mu_m, n_mu), _grid(0.0, mu_m, n_mu)]
+    axes = [sample_axis(*state.theta, nt), sample_axis(*state.contacts[0].delta, nd[0]),
+            sample_axis(*state.contacts[1].delta, nd[1]), sample_axis(0.0, mu_m, n_mu), sample_axis(0.0, mu_m, n_mu)]
     th, g1, g2, m1, m2 = np.meshgrid(*axes, indexing="ij")
     v0 = np.array(spec.v0)
     wn1, wt1, _ = wrenches(c1, th, g1)

@@ -46,8 +46,8 @@ from itertools import product
 import numpy as np
 
 from admsel import bernstein as bz
-from admsel.conditions import (_SL_A, _SL_AA, _SL_MU2AA, _SL_MUA, _SL_MUAA, K, GeometricCheck, RowBlock, _block,
-                               _flatten, _mesh, _two_point_forms, lin)
+from admsel.conditions import f2p_forms
+from admsel.rows import SL_A, SL_AA, SL_MU2AA, SL_MUA, SL_MUAA, K, GeometricCheck, RowBlock, block, flatten, lin, mesh
 from admsel.exact import one_point_modes, two_point_modes
 from admsel.geometry import Contact, rot, two_point_pose, two_point_samples, wrenches
 from admsel.initial import InitialSet, height, motion_axes, start_poses
@@ -382,8 +382,8 @@ def _affine_rows(f0: np.ndarray, f1: np.ndarray, lams: tuple[float, ...]) -> lis
     out = []
     for s in lams:
         z = np.zeros(f0.shape[:-1] + (K,))
-        z[..., _SL_A] = f0
-        z[..., _SL_MUA] = s * (f1 - f0)
+        z[..., SL_A] = f0
+        z[..., SL_MUA] = s * (f1 - f0)
         out.append((f"mu={'-' if s < 0 else ''}{'M' if s else '0'}", z))
     return out
 
@@ -393,13 +393,13 @@ class _Rows:
     rows: dict = field(default_factory=dict)
 
     def add(self, family: str, state: str, prefix: str, z: np.ndarray, axes, mu_tag: str) -> None:
-        r, labs = _flatten(bz.certificate(z, axes), axes, f"{family}|{state}|{prefix}")
+        r, labs = flatten(bz.certificate(z, axes), axes, f"{family}|{state}|{prefix}")
         fam = self.rows.setdefault(family, ([], []))
         fam[0].append(r)
         fam[1].extend(f"{x}|{mu_tag}" for x in labs)
 
     def blocks(self, state: str) -> list[RowBlock]:
-        return [_block(fam, state, r, lab) for fam, (r, lab) in self.rows.items() if r]
+        return [block(fam, state, r, lab) for fam, (r, lab) in self.rows.items() if r]
 
 
 def one_point_rows(spec: Spec, state: StateSpec, meas: Measure) -> tuple[list[RowBlock], list[GeometricCheck]]:
@@ -423,7 +423,7 @@ def one_point_rows(spec: Spec, state: StateSpec, meas: Measure) -> tuple[list[Ro
             axes = [bz.PolyAxis(*dbs[0], 0), bz.TrigAxis(*tb, 3)]
         else:
             axes = [bz.PolyAxis(*dbs[0], 2), bz.TrigAxis(*tb, 1)]
-        dg, tg = _mesh(axes)
+        dg, tg = mesh(axes)
         d0, n0, h0, w0 = one_point_forms(con, tg, dg, 0.0, v0, m)
         d1, n1, h1, w1 = one_point_forms(con, tg, dg, 1.0, v0, m)
         nv = wrenches(con, tg, dg)[0] @ v0
@@ -457,7 +457,7 @@ def _two_point_axes(spec: Spec, state: StateSpec, tb, dbs, kinds, deg_ev: int, d
     n_ve = sum(k == "v-e" for k in kinds)
     if deg_ve:
         axes.append(bz.TrigAxis(*tb, deg_ve))
-    grids = _mesh(axes)
+    grids = mesh(axes)
     gi = iter(grids)
     dvals = [next(gi) if k == "e-v" else None for k in kinds]
     theta = grids[-1] if deg_ve else np.full(grids[0].shape, 0.5 * (tb[0] + tb[1]))
@@ -516,9 +516,9 @@ def _corner_z(g: dict, corners, sign: float, extra: dict | None = None, c_extra:
     out = []
     for s1, s2 in corners:
         z = np.zeros(p[0].shape[:-1] + (K,))
-        z[..., _SL_AA] = sign * p[0] + (c_extra * e[0] if e else 0.0)
-        z[..., _SL_MUAA] = sign * (s1 * p[1] + s2 * p[2]) + (c_extra * (s1 * e[1] + s2 * e[2]) if e else 0.0)
-        z[..., _SL_MU2AA] = sign * s1 * s2 * p[3] + (c_extra * s1 * s2 * e[3] if e else 0.0)
+        z[..., SL_AA] = sign * p[0] + (c_extra * e[0] if e else 0.0)
+        z[..., SL_MUAA] = sign * (s1 * p[1] + s2 * p[2]) + (c_extra * (s1 * e[1] + s2 * e[2]) if e else 0.0)
+        z[..., SL_MU2AA] = sign * s1 * s2 * p[3] + (c_extra * s1 * s2 * e[3] if e else 0.0)
         tag = ",".join(("-M" if s < 0 else "M") if s else "0" for s in (s1, s2))
         out.append((f"mu=({tag})", z))
     return out
@@ -545,7 +545,7 @@ def two_point_rows(spec: Spec, state: StateSpec, meas: Measure) -> tuple[list[Ro
         for ci, con in enumerate((c1, c2)):
             nv = wrenches(con, theta, dv[ci])[0] @ v0
             checks.append(GeometricCheck(state.name, str(ci), float(np.max(bz.certificate(nv, axes))), "presses"))
-        f = {(a, b): _two_point_forms(c1, c2, theta, dv[0], dv[1], float(a), float(b), v0)
+        f = {(a, b): f2p_forms(c1, c2, theta, dv[0], dv[1], float(a), float(b), v0)
              for a, b in product((0, 1), repeat=2)}
         f2 = {k: v[0] for k, v in f.items()}
         det = {k: v[1] for k, v in f.items()}

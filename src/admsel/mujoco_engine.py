@@ -35,6 +35,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from admsel.errors import MissingExtra
 from admsel.geometry import rot
 from admsel.spec import Spec
 
@@ -43,11 +44,16 @@ AVG = 20  # steps over which the law's residual is taken (5 ms at the default st
 SLIDE_TOL = 1e-6  # an eigen-twist whose rotation is below this (unit twist) is a slide, not a far hinge
 
 
-class MujocoUnavailable(RuntimeError):
+class MujocoUnavailable(MissingExtra):
     """MuJoCo is not installed."""
 
 
-def _mujoco():
+def mujoco_module():
+    """The mujoco package.
+
+    Raises:
+        MujocoUnavailable: it is not installed.
+    """
     try:
         import mujoco
     except ImportError:
@@ -257,7 +263,7 @@ class _Batch:
     """One MuJoCo model with ``n`` parts, and the bookkeeping of the loop."""
 
     def __init__(self, spec: Spec, a: np.ndarray, mu: float, settings: MujocoSettings, poses: np.ndarray):
-        mj = _mujoco()
+        mj = mujoco_module()
         settings = dataclasses_replace(settings, v0=tuple(spec.v0))
         self.mj, self.spec, self.settings = mj, spec, settings
         self.n = len(poses)

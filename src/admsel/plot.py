@@ -10,8 +10,9 @@ from pathlib import Path
 
 import numpy as np
 
+from admsel.errors import MissingExtra
 from admsel.geometry import rot
-from admsel.report import write_atomic
+from admsel.files import write_atomic
 from admsel.show import Panel, Scene
 from admsel.spec import Spec
 
@@ -34,11 +35,16 @@ PAD = 0.06  # margin around a panel's geometry, as a fraction of its larger side
 OVERVIEW_PAD = 0.2  # the overview's labels need room
 
 
-class PlotUnavailable(RuntimeError):
+class PlotUnavailable(MissingExtra):
     """matplotlib is not installed."""
 
 
-def _pyplot():
+def pyplot():
+    """matplotlib's pyplot on the Agg backend.
+
+    Raises:
+        PlotUnavailable: matplotlib is not installed.
+    """
     try:
         import matplotlib
 
@@ -54,7 +60,7 @@ def plot_simulation(spec: Spec, rep: dict, path: str | Path) -> tuple[float, flo
 
     Returns the data bounding box ``(xmin, xmax, ymin, ymax)`` of what was drawn.
     """
-    plt = _pyplot()
+    plt = pyplot()
     fig, (ax, axf) = plt.subplots(2, 1, figsize=(6, 9), gridspec_kw={"height_ratios": [3.2, 1]})
     xs, ys = [], []
     for a, b in spec.fixture_edges.values():
@@ -101,7 +107,7 @@ def save_figure(fig, path: str | Path, dpi: int) -> None:
     try:
         fig.savefig(buf, format="png", dpi=dpi)
     finally:
-        _pyplot().close(fig)
+        pyplot().close(fig)
     write_atomic(path, buf.getvalue())
 
 
@@ -182,7 +188,7 @@ def render_scene(sc: Scene, path: str | Path, dpi: int = 100) -> list[tuple[floa
     Each state's panels share the limits of that state's geometry. Returns the drawn limits
     ``(xmin, xmax, ymin, ymax)`` of every panel, in the order of ``sc.panels()``.
     """
-    plt = _pyplot()
+    plt = pyplot()
     n_rows = max(len(sc.rows), 2)
     n_cols = max((len(r) for r in sc.rows), default=1)
     top = max(1, min(n_rows - 1, round(0.55 * n_rows)))  # rows the overview spans; the legend below
@@ -213,7 +219,7 @@ def plot_sweep(result: dict, path: str | Path) -> dict:
     conditions do not bound mu_M there). Returns what was drawn: ``kind`` ("lines" or "heatmap")
     and the plotted mu_M values (NaN for no answer) in grid order.
     """
-    plt = _pyplot()
+    plt = pyplot()
     thetas = result["axes"]["theta_M_deg"]
     deltas = result["axes"]["delta_M"]
     pts = result["points"]

@@ -69,8 +69,10 @@ from itertools import product
 
 import numpy as np
 
-from admsel.conditions import _SL_A, _SL_AA, _SL_MU2AA, _SL_MUA, _SL_MUAA, K, _one_point_forms, lin, quad
+from admsel import bernstein as bz
+from admsel.conditions import f1p_forms
 from admsel.geometry import wrenches
+from admsel.rows import K, SL_A, SL_AA, SL_MU2AA, SL_MUA, SL_MUAA, lin, quad
 from admsel.spec import Spec, StateSpec
 
 FIT_TOL = 1e-9  # relative residual of an exact basis fit (the basis spans the function)
@@ -174,12 +176,12 @@ class Abs(Expr):
 
 def times_mu(form: np.ndarray) -> np.ndarray:
     """The form of ``mu_M * (form . z)`` for a form without a ``mu^2`` part (slots shift by one power)."""
-    if np.any(form[_SL_MU2AA]) or np.any(form[_SL_MUA]):
+    if np.any(form[SL_MU2AA]) or np.any(form[SL_MUA]):
         raise ValueError("times_mu: the form already has the highest power of mu in its slot")
     out = np.zeros(K)
-    out[_SL_MUA] = form[_SL_A]
-    out[_SL_MUAA] = form[_SL_AA]
-    out[_SL_MU2AA] = form[_SL_MUAA]
+    out[SL_MUA] = form[SL_A]
+    out[SL_MUAA] = form[SL_AA]
+    out[SL_MU2AA] = form[SL_MUAA]
     return out
 
 
@@ -200,7 +202,7 @@ class MulMu(Expr):
 def z_form(a=None, mua=None, aa=None, muaa=None, mu2aa=None) -> np.ndarray:
     """A form over ``z = [a, mu a, aa, mu aa, mu^2 aa]`` from its parts (missing parts are 0)."""
     f = np.zeros(K)
-    for sl, part in ((_SL_A, a), (_SL_MUA, mua), (_SL_AA, aa), (_SL_MUAA, muaa), (_SL_MU2AA, mu2aa)):
+    for sl, part in ((SL_A, a), (SL_MUA, mua), (SL_AA, aa), (SL_MUAA, muaa), (SL_MU2AA, mu2aa)):
         if part is not None:
             f[sl] = part
     return f
@@ -329,8 +331,6 @@ def local_boxes(state: StateSpec) -> list[tuple[str, tuple[float, float], list[t
     With ``options.theta_sub_boxes`` / ``delta_sub_boxes`` > 1 every sub-box is a box of its own
     (the repair the text allows for (29) when ``delta_M >= 1``).
     """
-    from admsel import bernstein as bz
-
     out = []
     tsubs = bz.split(*state.theta, state.theta_sub_boxes)
     dsubs = [bz.split(*c.delta, state.delta_sub_boxes) for c in state.contacts]
@@ -373,7 +373,7 @@ def ev_coefficients(contact, theta_c: float, delta_c: float, mu_unit: float, v0,
     th = np.linspace(-0.6, 0.6, 7)
     u = np.linspace(-1.0, 1.0, 6)
     tg, ug = np.meshgrid(th, u, indexing="ij")
-    f1 = _one_point_forms(contact, theta_c + tg, delta_c + ug, mu_unit, v0, feats)[0]  # (7, 6, nf, 6)
+    f1 = f1p_forms(contact, theta_c + tg, delta_c + ug, mu_unit, v0, feats)[0]  # (7, 6, nf, 6)
     trig = np.stack([np.cos(tg), np.sin(tg), np.ones_like(tg)], -1)  # (7, 6, 3)
     powers = np.stack([ug ** k for k in range(4)], -1)  # (7, 6, 4)
     basis = (powers[..., :, None] * trig[..., None, :]).reshape(-1, 12)
@@ -452,8 +452,8 @@ def _cond8_one_point(state, contact, tag, thetas, deltas, v0, feats) -> list[Pri
     """(8) for a one-point state: ``-D < 0`` at the given boundary configurations and mu_M."""
     rows = []
     for (th, tname), (d, dname) in product(thetas, deltas):
-        d0 = _one_point_forms(contact, np.array(th), np.array(d), 0.0, v0, feats)[1]
-        d1 = _one_point_forms(contact, np.array(th), np.array(d), 1.0, v0, feats)[1] - d0
+        d0 = f1p_forms(contact, np.array(th), np.array(d), 0.0, v0, feats)[1]
+        d1 = f1p_forms(contact, np.array(th), np.array(d), 1.0, v0, feats)[1] - d0
         cfg = ",".join(x for x in (tname, dname) if x)
         rows.append(PrintedRow(f"cond8|{state.name}|-|{tag}|(8) {cfg}|mu=M", "cond8", state.name, "(8)", "-",
                                cfg, "mu=M", Lin(z_form(a=-d0, mua=-d1))))
@@ -473,7 +473,7 @@ def ve_coefficients(contact, theta_c: float, delta: float, mu_unit: float, v0, f
     ``theta = theta_c + theta'``; forms over A, shape (n_features, 7, 6), for friction ``mu_unit``.
     """
     th = np.linspace(-0.6, 0.6, 11)
-    f1 = _one_point_forms(contact, theta_c + th, np.full_like(th, delta), mu_unit, v0, feats)[0]  # (11, nf, 6)
+    f1 = f1p_forms(contact, theta_c + th, np.full_like(th, delta), mu_unit, v0, feats)[0]  # (11, nf, 6)
     c, s = np.cos(th), np.sin(th)
     basis = np.stack([c ** 3, s * c ** 2, c ** 2, s * c, s, c, np.ones_like(c)], -1)
     nf = f1.shape[-2]

@@ -22,7 +22,9 @@ from itertools import product
 
 import numpy as np
 
+from admsel.device import centre_reading, compliance_center
 from admsel.geometry import body_pose, rot, two_point_pose
+from admsel.initial import start_poses
 from admsel.spec import Spec, StateSpec
 
 BOX_TOL = 1e-9  # a solved delta this far outside its box still counts as inside
@@ -214,9 +216,7 @@ def with_centre(sc: Scene, spec: Spec, a) -> Scene:
     A centre farther from the part than the part's own size is not drawn (it would shrink the
     picture to nothing); a note says where it is instead.
     """
-    from admsel.device import centre_reading, compliance_centre
-
-    c = compliance_centre(a)
+    c = compliance_center(a)
     rd = centre_reading(spec, c)
     body = np.array([spec.part_vertices[k] for k in spec.part_order], float)
     size = float(np.ptp(body, axis=0).max())
@@ -235,8 +235,6 @@ def certified_scene(cert) -> Scene:
     the start height; role ``initial``); the rows are the certified states cut to the funnel, each
     at the corners of its box, as :func:`scene` draws a spec's states.
     """
-    from admsel.initial import start_poses
-
     base = scene(cert.spec)
     ov = base.overview
     init = cert.initial

@@ -26,6 +26,7 @@ import numpy as np
 from admsel.exact import one_point_modes, two_point_modes
 from admsel.geometry import rot, rot_t
 from admsel.initial import InitialSet, start_poses
+from admsel.insertion import initial_set
 from admsel.mechanics import unit_wrench
 from admsel.spec import Spec
 
@@ -322,7 +323,6 @@ def simulate(spec: Spec, a: np.ndarray, mu: float, trials: int = 100, seed: int 
     """
     if jam_policy not in JAM_POLICIES:
         raise ValueError(f"jam_policy {jam_policy!r}: expected one of {', '.join(JAM_POLICIES)}")
-    from admsel.insertion import initial_set
 
     sc = _scene(spec)
     if depth_cut is None:

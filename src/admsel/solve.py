@@ -13,8 +13,10 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
-from admsel.conditions import RowBlock, monomials, rows_numpy, sym_vec
-from admsel.nlp import MU, NLP, L_INDEX, Z_MAX, a_to_x, build_parametric, l_to_a, nojam_rows_numpy
+from admsel.nlp import L_INDEX, MU, NLP, Z_MAX, a_to_x, build_parametric, decision_bounds, l_to_a, nojam_rows_numpy
+from admsel.paper import paper_a_normalized
+from admsel.printed import expanded_forms, printed_values
+from admsel.rows import RowBlock, monomials, rows_numpy, sym_vec
 
 DEFAULT_IPOPT: dict[str, object] = {
     "tol": 1e-10,
@@ -94,6 +96,43 @@ class Solution:
     options: dict
     build_time_s: float
     solver_time_s: float
+    kappa: float = 0.0  # A = L L^T + kappa I (the spec's min_eigenvalue)
+
+    @property
+    def a(self) -> np.ndarray | None:
+        """The admittance of the best point (trace 1), or None."""
+        return None if self.x is None else l_to_a(self.x, self.kappa)
+
+    @property
+    def mu(self) -> float | None:
+        """mu_M of the best point, or None."""
+        return None if self.x is None else float(self.x[MU])
+
+    @property
+    def best(self) -> Start | None:
+        """The start whose point is the answer, or None."""
+        return next((s for s in self.starts if s.x is self.x), None) if self.x is not None else None
+
+
+def best_of(starts: list[Start], options: dict, build: float, solver_time: float, kappa: float) -> Solution:
+    """The solution of a multistart: the best verified start, or the status that explains why there is none.
+
+    The largest verified value (mu_M, or the margin); among starts within 1e-7 of it an optimal
+    one, then the first (deterministic).
+    """
+    verified = [s for s in starts if s.verified]
+    if not starts:
+        return Solution("error", None, starts, options, build, solver_time, kappa)
+    if not verified:
+        worst_first = sorted(starts, key=lambda s: STATUSES.index(s.status))
+        status = "infeasible" if any(s.status == "infeasible" for s in starts) else worst_first[-1].status
+        return Solution("error" if status == "optimal" else status, None, starts, options, build, solver_time,
+                        kappa)
+    top = max(s.value for s in verified)
+    near = [s for s in verified if s.value >= top - 1e-7 * max(1.0, abs(top))]
+    best = next((s for s in near if s.status == "optimal"), near[0])
+    status = best.status if best.status in ("optimal", "limit") else "inaccurate"
+    return Solution(status, best.x, starts, options, build, solver_time, kappa)
 
 
 def parse_ipopt_options(items: list[str]) -> dict[str, object]:
@@ -249,23 +288,7 @@ def solve(nlp: NLP, blocks: list[RowBlock], *, n_starts: int = 8, seed: int = 0,
             status = "inaccurate"
         starts.append(Start(i, kind, status, ipst, float(x[MU]), iters,
                             time.perf_counter() - ts, worst, ok, x, Start.objective_value(nlp, x, worst)))
-    solver_time = time.perf_counter() - t1
-    verified = [s for s in starts if s.verified]
-    if not starts:
-        return Solution("error", None, starts, ipopt, build, solver_time)
-    if not verified:
-        worst_first = sorted(starts, key=lambda s: STATUSES.index(s.status))
-        status = "infeasible" if any(s.status == "infeasible" for s in starts) else worst_first[-1].status
-        if status == "optimal":
-            status = "error"
-        return Solution(status, None, starts, ipopt, build, solver_time)
-    # best verified point; ties broken by start order (deterministic)
-    # the largest verified mu (or margin); among starts within 1e-7 of it an optimal one, then the first
-    top = max(s.value for s in verified)
-    near = [s for s in verified if s.value >= top - 1e-7 * max(1.0, abs(top))]
-    best = next((s for s in near if s.status == "optimal"), near[0])
-    status = best.status if best.status in ("optimal", "limit") else "inaccurate"
-    return Solution(status, best.x, starts, ipopt, build, solver_time)
+    return best_of(starts, ipopt, build, time.perf_counter() - t1, nlp.kappa)
 
 
 def diagnose_infeasible(nlp: NLP, blocks: list[RowBlock], ipopt_options: dict[str, object] | None = None,
@@ -324,12 +347,9 @@ def printed_starts(n: int, seed: int, kappa: float = 0.0) -> list[tuple[str, np.
     local optima differ widely (peg, repaired: 0.516, 0.610, 0.878 from 24 starts); the paper's
     published optimum of these very conditions is the natural start for reproducing them.
     """
-    from admsel.report import PAPER_A
-
     pts = start_points(n, seed, kappa=kappa)
     if n >= 2:
-        a = np.array(PAPER_A)
-        pts = [pts[0], ("paper", a_to_x(a / np.trace(a), 0.0, kappa))] + pts[1:-1]
+        pts = [pts[0], ("paper", a_to_x(paper_a_normalized(), 0.0, kappa))] + pts[1:-1]
     return pts
 
 
@@ -349,9 +369,6 @@ def solve_branches(spec, rows, *, n_starts: int = 8, seed: int = 0, ipopt_option
     (default :data:`admsel.printed.EXPAND_CAP`). Returns the solution and each start's number of
     rounds.
     """
-    from admsel.nlp import decision_bounds
-    from admsel.printed import expanded_forms, printed_values
-
     ipopt = {**DEFAULT_IPOPT, **(ipopt_options or {})}
     opt = spec.options
     kappa = opt.min_eigenvalue
@@ -416,15 +433,4 @@ def solve_branches(spec, rows, *, n_starts: int = 8, seed: int = 0, ipopt_option
         starts.append(Start(i, kind, status, ipst, float(x[MU]), iters, time.perf_counter() - ts, worst, ok, x,
                             float(x[MU])))
         rounds_of.append(rounds)
-    solver_time = time.perf_counter() - t1 - build
-    verified = [s for s in starts if s.verified]
-    if not verified:
-        status = "infeasible" if any(s.status == "infeasible" for s in starts) else \
-            ("error" if not starts else max(starts, key=lambda s: STATUSES.index(s.status)).status)
-        return Solution("error" if status == "optimal" else status, None, starts, ipopt, build, solver_time), \
-            rounds_of
-    top = max(s.value for s in verified)
-    near = [s for s in verified if s.value >= top - 1e-7 * max(1.0, abs(top))]
-    best = next((s for s in near if s.status == "optimal"), near[0])
-    status = best.status if best.status in ("optimal", "limit") else "inaccurate"
-    return Solution(status, best.x, starts, ipopt, build, solver_time), rounds_of
+    return best_of(starts, ipopt, build, time.perf_counter() - t1 - build, kappa), rounds_of

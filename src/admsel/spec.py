@@ -16,6 +16,8 @@ from typing import Any
 import numpy as np
 import yaml
 
+from admsel.errors import SpecError
+from admsel.examples import GeometryError, peg_in_hole
 from admsel.geometry import Contact, EdgeVertex, VertexEdge, rot
 
 SCHEMA_VERSIONS = (1,)
@@ -23,17 +25,6 @@ STATE_TYPES = ("e-v", "v-e", "e-v,v-e", "e-v,e-v", "v-e,v-e")
 OBJECTIVES = ("mu", "margin")
 _MAX_BYTES = 1_000_000
 _MAX_ABS = 1e9
-
-
-class SpecError(ValueError):
-    """An invalid spec. ``str(err)`` is the one-line message for the user."""
-
-    def __init__(self, file: str, path: str, what: str, expected: str | None = None):
-        self.file, self.path, self.what, self.expected = file, path, what, expected
-        msg = f"{file}: {path}: {what}" if path else f"{file}: {what}"
-        if expected:
-            msg += f" (expected {expected})"
-        super().__init__("".join(ch if ch.isprintable() else repr(ch)[1:-1] for ch in msg))
 
 
 @dataclass(frozen=True)
@@ -477,8 +468,6 @@ GENERATOR_PARAMETERS = {"depth", "chamfer", "cut", "two_point_delta_box", "later
 
 
 def _expand_generator(v: _V, doc: dict) -> dict:
-    from admsel.examples import GeometryError, peg_in_hole
-
     top = v.mapping(doc, "", {"schema_version", "name", "generator", "theta_max_deg"},
                     {"description", "parameters", "options"})
     if top["generator"] != "peg_in_hole":

@@ -46,9 +46,15 @@ from pathlib import Path
 
 import numpy as np
 
-from admsel.report import to_json, write_atomic
+from admsel.conditions import build_rows
 from admsel.enumerate import expand
-from admsel.spec import SpecError, load_document, parse_spec
+from admsel.errors import SpecError, UsageError
+from admsel.files import to_json, write_atomic
+from admsel.guarantee import Guarantee, Instant, Printed, Settings
+from admsel.nlp import parametric_nlp, parametric_values
+from admsel.report import active_bounds
+from admsel.solve import DEFAULT_IPOPT, make_parametric_solver, phase_one, solve, start_points
+from admsel.spec import parse_spec
 
 CSV_FIELDS = ("theta_M_deg", "delta_M", "status", "mu_M", "mu_M_at_bound", "A11", "A22", "A33", "A12", "A13",
               "A23", "time_s", "warm_start", "ipopt_runs")
@@ -56,18 +62,6 @@ CHAIN_LENGTH = 8
 SWEEP_EXACT_GRID = (21, 21, 6)
 WARM_MAX_ITER = 60
 ORDER = "delta_M outer, theta_M inner"
-
-
-def parse_range(text: str, flag: str) -> list[float]:
-    """``START:STOP:N`` -> N evenly spaced values (N = 1 gives START)."""
-    parts = text.split(":")
-    try:
-        start, stop, n = float(parts[0]), float(parts[1]), int(parts[2])
-        if len(parts) != 3 or n < 1 or n > 10_000:
-            raise ValueError
-    except (ValueError, IndexError):
-        raise ValueError(f"{flag} {text!r}: expected START:STOP:N with N in [1, 10000]") from None
-    return [float(v) for v in np.linspace(start, stop, n)] if n > 1 else [start]
 
 
 def grid_points(thetas: list[float], deltas: list[float | None]) -> list[tuple[float, float | None]]:
@@ -154,8 +148,6 @@ def _parametric_solver(n_rows: int, kind: str = "main"):
     WARM_MAX_ITER``: a warm start that needs more is not warm, and the multistart takes over) or
     ``phase1`` (:func:`admsel.solve.phase_one`).
     """
-    from admsel.solve import DEFAULT_IPOPT, make_parametric_solver
-
     cache = getattr(_CACHE, "solvers", None)
     if cache is None:
         cache = _CACHE.solvers = {}
@@ -180,26 +172,36 @@ def _better(first, second):
     return first if m1 > m2 else second
 
 
+def point_spec(task: dict):
+    """The spec of one grid point (overrides applied, states enumerated)."""
+    return expand(parse_spec(copy.deepcopy(task["doc"]), task["file"], task["sha"], task.get("overrides")))
+
+
+def _check(g: Guarantee, built, a: np.ndarray, mu: float, task: dict, status: str):
+    nt, nd, nm = task["exact_grid"]
+    grid = {"n_theta": nt, "n_delta": nd, "n_mu": nm}
+    if isinstance(g, Printed):  # the sliding model only: the finding, not a status
+        return g.check(built, a, mu, grid, status, rigid=False)
+    return g.check(built, a, mu, grid, status)
+
+
 def solve_point(task: dict) -> dict:
     """Solve one grid point: warm start (if the task has one), multistart where it fails.
 
+    The guarantee (``task["guarantee"]``, :class:`admsel.guarantee.Instant` or
+    :class:`admsel.guarantee.Printed`) builds the rows and checks the answer, as in a solve.
     Before a multistart with no verified point in hand, phase 1 (:func:`admsel.solve.phase_one`)
     from the same starts: if no start can reach a point with every row negative, the point is
     infeasible and the multistart is skipped. Returns ``{"point": ..., "x": decision vector or
     None}``; ``x`` is what a successor warm-starts from. Pure apart from ``time_s``.
     """
-    from admsel.conditions import build_rows
-    from admsel.exact import check_all
-    from admsel.nlp import MU, l_to_a, parametric_nlp, parametric_values
-    from admsel.report import _active_bounds
-    from admsel.solve import phase_one, solve, start_points
-
     t0 = time.perf_counter()
-    spec = expand(parse_spec(task["doc"], task["file"], task["sha"]))
-    if task.get("conditions") == "printed":
-        return _solve_point_printed(task, spec, t0)
+    spec = point_spec(task)
+    g: Guarantee = task.get("guarantee") or Instant()
+    if isinstance(g, Printed):
+        return _solve_point_printed(task, g, spec, t0)
     blocks, checks = build_rows(spec)
-    geo_bad = any(g.kind == "no_force" and not g.ok for g in checks)
+    geo_bad = any(g_.kind == "no_force" and not g_.ok for g_ in checks)
     n_rows = sum(len(b.labels) for b in blocks)
     solver, xs, gs = _parametric_solver(n_rows)
     nlp = parametric_nlp(spec, blocks, xs, gs)
@@ -229,13 +231,11 @@ def solve_point(task: dict) -> dict:
     status = "infeasible" if geo_bad or sol is None else sol.status
     a_norm, mu, active, x_out = None, None, [], None
     if sol is not None and sol.x is not None:
-        a = l_to_a(sol.x, nlp.kappa)
-        mu = float(sol.x[MU])
-        nt, nd, nm = task["exact_grid"]
-        if not all(e.violations == 0 for e in check_all(spec, a, mu, nt, nd, nm, model="sliding")):
-            status = "error"  # a sound certificate cannot be violated: never report it as optimal
+        a, mu = sol.a, sol.mu
+        built = g.build_from(spec, blocks, checks)
+        status = _check(g, built, a, mu, task, status).status  # a violated certificate is never optimal
         a_norm = (a / np.trace(a)).tolist()
-        active = _active_bounds(sol.x, eps, spec.options.mu_max)
+        active = active_bounds(sol.x, eps, spec.options.mu_max)
         x_out = [float(v) for v in sol.x]
     point = {"index": task["index"], "theta_M_deg": task["theta"], "delta_M": task["delta"], "status": status,
              "mu_M": mu, "A_normalized": a_norm, "dropped_states": task["dropped"], "rows": n_rows,
@@ -244,40 +244,29 @@ def solve_point(task: dict) -> dict:
     return {"point": point, "x": x_out}
 
 
-def _solve_point_printed(task: dict, spec, t0: float) -> dict:
-    """One grid point with ``--conditions printed``: the printed rows, the branch-iterating multistart.
+def _solve_point_printed(task: dict, g: Printed, spec, t0: float) -> dict:
+    """One grid point with the printed conditions: the printed rows, the branch-iterating multistart.
 
     No warm start and no phase 1 (the rows' branches depend on the point); a point whose printed
     rows include one that can never hold is infeasible without a solve. The sampled eq. (7) check
     is reported (``exact_check_passed``), not enforced: the printed conditions are not all sound.
     """
-    from admsel.exact import check_all
-    from admsel.nlp import MU, l_to_a
-    from admsel.pipeline import printed_repair
-    from admsel.printed import printed_rows
-    from admsel.report import _active_bounds
-    from admsel.solve import solve_branches
-
-    opt = task["printed"]
-    if opt["repair"] == "sub-boxes":
-        spec = printed_repair(spec)[0]
-    rows, _ = printed_rows(spec, f2p=opt["f2p"], rule29=opt["rule29"])
-    never = any(r.never for r in rows)
-    sol, rounds = (None, []) if never else solve_branches(spec, rows, n_starts=task["starts"], seed=task["seed"])
+    built = g.build(spec)
+    rows = built.extra["rows"]
+    sol, extra = g.solve(built, Settings(starts=task["starts"], seed=task["seed"]))
+    never = bool(built.extra["never"])
     status = "infeasible" if never else sol.status
     a_norm, mu, active, x_out, passed = None, None, [], None, None
-    if sol is not None and sol.x is not None:
-        a = l_to_a(sol.x, spec.options.min_eigenvalue)
-        mu = float(sol.x[MU])
-        nt, nd, nm = task["exact_grid"]
-        passed = all(e.violations == 0 for e in check_all(spec, a, mu, nt, nd, nm, model="sliding"))
+    if sol.x is not None:
+        a, mu = sol.a, sol.mu
+        passed = _check(g, built, a, mu, task, status).passed
         a_norm = (a / np.trace(a)).tolist()
-        active = _active_bounds(sol.x, spec.options.epsilon_diag, spec.options.mu_max)
+        active = active_bounds(sol.x, spec.options.epsilon_diag, spec.options.mu_max)
         x_out = [float(v) for v in sol.x]
     point = {"index": task["index"], "theta_M_deg": task["theta"], "delta_M": task["delta"], "status": status,
              "mu_M": mu, "A_normalized": a_norm, "dropped_states": task["dropped"], "rows": len(rows),
-             "active_bounds": active, "warm_start": False, "ipopt_runs": sum(rounds), "phase_one_min": None,
-             "exact_check_passed": passed, "never_hold": sum(r.never is not None for r in rows),
+             "active_bounds": active, "warm_start": False, "ipopt_runs": sum(e["branch_rounds"] for e in extra),
+             "phase_one_min": None, "exact_check_passed": passed, "never_hold": sum(r.never is not None for r in rows),
              "time_s": time.perf_counter() - t0}
     return {"point": point, "x": x_out}
 
@@ -354,43 +343,49 @@ def _read_journal(path: Path, key: dict) -> dict[int, dict]:
     return done
 
 
-def run_sweep(spec_path: str, thetas: list[float] | None, out: Path, *, deltas: list[float] | None = None,
-              workers: int = 1, n_starts: int = 8, seed: int = 0, chain_length: int = CHAIN_LENGTH,
+def run_sweep(base: dict, file: str, sha: str, thetas: list[float] | None, out: Path, *,
+              overrides: dict[str, str] | None = None, deltas: list[float] | None = None, workers: int = 1,
+              n_starts: int = 8, seed: int = 0, chain_length: int = CHAIN_LENGTH,
               exact_grid: tuple[int, int, int] = SWEEP_EXACT_GRID, dask=None, progress=None,
-              conditions: str = "sound", printed: dict | None = None) -> dict:
+              guarantee: Guarantee | None = None) -> dict:
     """Solve every point (skipping journaled ones) and write the sweep JSON and CSV.
 
-    ``thetas`` None: the spec's own theta_max_deg; ``deltas`` None: the spec's own lateral bound
-    (``delta_M`` is then the spec's ``parameters.lateral_max``, or None for reading R3).
-    ``dask``: a scheduler address (or a ``distributed.Client``) to run the points on.
-    ``conditions="printed"``: every point with the paper's printed rows (``printed``: ``f2p``,
-    ``rule29``, ``repair`` as for ``solve``); the JSON then says ``"conditions": "printed"``.
+    ``base``, ``file``, ``sha``: the spec document, its name and hash (``overrides``: ``--set``
+    options applied at every point). ``thetas`` None: the spec's own theta_max_deg; ``deltas``
+    None: the spec's own lateral bound (``delta_M`` is then the spec's ``parameters.lateral_max``,
+    or None for reading R3). ``dask``: a scheduler address (or a ``distributed.Client``) to run the
+    points on. ``guarantee``: :class:`admsel.guarantee.Instant` (default) or
+    :class:`admsel.guarantee.Printed` (every point with the paper's printed rows; the JSON then
+    says ``"conditions": "printed"``).
     """
-    if conditions not in ("sound", "printed"):
-        raise ValueError(f"conditions {conditions!r}: expected 'sound' or 'printed'")
-    printed = {"f2p": "eq13", "rule29": "point", "repair": "none", **(printed or {})}
-    base, file, sha = load_document(spec_path)
+    g = guarantee or Instant()
+    if not isinstance(g, (Instant, Printed)):
+        raise UsageError("a sweep solves the instant guarantee (sound or printed conditions)")
+    printed = g.options() if isinstance(g, Printed) else None
     if not isinstance(base, dict):
         parse_spec(base, file, sha)  # raises the one-line error
     th_axis = thetas if thetas is not None else [float(base.get("theta_max_deg", 0.0))]
     d_axis: list[float | None] = list(deltas) if deltas is not None else [spec_delta(base)]
     grid = grid_points(th_axis, d_axis)
     tasks = []
+    name = None
     for i, (th, d) in enumerate(grid):
         doc, dropped = point_document(base, file, th, d if deltas is not None else None)
-        spec = expand(parse_spec(doc, file, sha))  # every point's spec is valid before anything runs
+        task = {"index": i, "doc": doc, "file": file, "sha": sha, "theta": th, "delta": d, "dropped": dropped,
+                "starts": n_starts, "seed": seed, "exact_grid": list(exact_grid), "warm": None, "guarantee": g,
+                "overrides": overrides}
+        spec = point_spec(task)  # every point's spec is valid before anything runs
+        name = spec.name
         if spec.options.objective != "mu":
             raise SpecError(file, "options.objective", f"is {spec.options.objective!r}; a sweep maximises mu_M",
                             "objective: mu (solve the frictionless case point by point with admsel solve)")
-        tasks.append({"index": i, "doc": doc, "file": file, "sha": sha, "theta": th, "delta": d,
-                      "dropped": dropped, "starts": n_starts, "seed": seed, "exact_grid": list(exact_grid),
-                      "warm": None})
-        if conditions == "printed":
-            tasks[-1].update({"conditions": "printed", "printed": printed})
+        tasks.append(task)
     key = {"spec_sha256": sha, "thetas": th_axis, "deltas": d_axis, "starts": n_starts, "seed": seed,
            "chain_length": chain_length, "exact_grid": list(exact_grid), "warm_start": "chain"}
-    if conditions == "printed":  # (sound journals keep their key, so they resume as before)
+    if printed:  # (sound journals keep their key, so they resume as before)
         key.update({"conditions": "printed", "printed": printed})
+    if overrides:
+        key["overrides"] = dict(sorted(overrides.items()))
     journal = out.with_name(out.name + ".journal.jsonl")
     done = _read_journal(journal, key)
     out.parent.mkdir(parents=True, exist_ok=True)
@@ -430,11 +425,14 @@ def run_sweep(spec_path: str, thetas: list[float] | None, out: Path, *, deltas: 
     finally:
         ex.close()
     points = [done[i]["point"] for i in range(len(tasks))]
-    result = {"schema": "admsel.sweep/1", "spec_file": file, "spec_sha256": sha, "axis": "theta_M_deg",
-              "axes": {"theta_M_deg": th_axis, "delta_M": d_axis}, "order": ORDER, "starts": n_starts,
-              "seed": seed, "chain_length": chain_length, "exact_grid": list(exact_grid), "points": points}
-    if conditions == "printed":
+    result = {"schema": "admsel.sweep/1", "name": name, "spec_file": file, "spec_sha256": sha,
+              "axis": "theta_M_deg", "axes": {"theta_M_deg": th_axis, "delta_M": d_axis}, "order": ORDER,
+              "starts": n_starts, "seed": seed, "chain_length": chain_length, "exact_grid": list(exact_grid),
+              "points": points}
+    if printed:
         result.update({"conditions": "printed", "printed": printed})
+    if overrides:
+        result["overrides"] = dict(sorted(overrides.items()))
     write_atomic(out, to_json(result))
     write_atomic(out.with_suffix(".csv"), _csv(points))
     return result
@@ -450,39 +448,3 @@ def _csv(points: list[dict]) -> str:
                 *ent, f"{p['time_s']:.3f}", str(p["warm_start"]).lower(), str(p["ipopt_runs"])]
         lines.append(",".join(vals))
     return "\n".join(lines) + "\n"
-
-
-def check_sweep(spec_path: str, thetas: list[float] | None, deltas: list[float] | None, plot: bool = False,
-                dask: str | None = None) -> str:
-    """Check a sweep before any work: every point's document, ``--plot`` and ``--dask`` available.
-
-    Returns the spec's name (for the default output path).
-
-    Raises:
-        SpecError: a point the spec cannot be swept to.
-        ValueError: no axis, a negative delta_M, matplotlib or dask.distributed missing.
-    """
-    if thetas is None and deltas is None:
-        raise ValueError("expected --theta-max START:STOP:N, --delta-max START:STOP:N or both")
-    if deltas is not None and min(deltas) < 0:
-        raise ValueError(f"--delta-max {deltas}: expected values >= 0")
-    base, file, _ = load_document(spec_path)
-    name = base.get("name") if isinstance(base, dict) and isinstance(base.get("name"), str) else "sweep"
-    if isinstance(base, dict):
-        for d in deltas or [None]:  # refuse a point the spec cannot be swept to, before any work
-            for th in thetas or [base.get("theta_max_deg")]:
-                point_document(base, file, th, d)
-    if plot:
-        from admsel.plot import PlotUnavailable, _pyplot
-
-        try:
-            _pyplot()
-        except PlotUnavailable as err:
-            raise ValueError(f"--plot: {err}") from None
-    if dask:
-        try:
-            import distributed  # noqa: F401
-        except ImportError:
-            raise ValueError("--dask: dask.distributed is not installed (pip install 'admsel[dask]')") from None
-    return name
-

@@ -1,0 +1,50 @@
+"""The package's typed errors, in one place (a leaf: imports nothing from admsel).
+
+The CLI maps each to an exit code (``admsel.cli.EXIT_CODES``): bad input is 2 with one line, a
+failure of the work itself is 1 with a report that says so.
+"""
+
+from __future__ import annotations
+
+
+class SpecError(ValueError):
+    """An invalid input file (a spec, a report, an A file). ``str(err)`` is the one-line message.
+
+    Args:
+        file: the file's path as the user wrote it.
+        path: the field (a YAML path, e.g. ``contact_states[2].theta_deg``); empty for the whole file.
+        what: what is wrong.
+        expected: what was expected (appended as ``(expected ...)``).
+    """
+
+    def __init__(self, file: str, path: str, what: str, expected: str | None = None):
+        self.file, self.path, self.what, self.expected = file, path, what, expected
+        msg = f"{file}: {path}: {what}" if path else f"{file}: {what}"
+        if expected:
+            msg += f" (expected {expected})"
+        super().__init__("".join(ch if ch.isprintable() else repr(ch)[1:-1] for ch in msg))
+
+
+class ConditionError(ValueError):
+    """A state whose conditions can never hold, whatever the admittance."""
+
+
+class UsageError(ValueError):
+    """Arguments that cannot go together or are out of range. ``str(err)`` is the one-line message."""
+
+
+class SolveError(RuntimeError):
+    """The solver failed with an exception (CasADi/IPOPT).
+
+    Args:
+        message: the one-line message.
+        report: the error report (status ``error``) to write in place of a result.
+    """
+
+    def __init__(self, message: str, report: dict):
+        super().__init__(message)
+        self.report = report
+
+
+class MissingExtra(ImportError):
+    """An optional dependency is not installed; the message names the ``pip install`` that brings it."""

@@ -1,0 +1,71 @@
+"""Reports as files: canonical JSON, atomic writes, the report header (a leaf: imports nothing from admsel).
+
+Every report field is a plain type. The machine-dependent fields are grouped under ``timing`` and
+``versions`` (:data:`TIMING_KEYS`); with those two removed, the same input gives the same JSON on
+the same machine (another CPU may differ in the last bits of a float).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+TIMING_KEYS = ("timing", "versions")
+
+
+def header(schema: str, spec) -> dict:
+    """``{schema, name, spec_file, spec_sha256}`` of a report on ``spec`` (anything with name, file, sha256)."""
+    return {"schema": schema, "name": spec.name, "spec_file": spec.file, "spec_sha256": spec.sha256}
+
+
+def to_json(report: dict) -> str:
+    """Canonical JSON: sorted keys, two-space indent, trailing newline; NaN refused."""
+    return json.dumps(report, indent=2, sort_keys=True, allow_nan=False, default=_plain) + "\n"
+
+
+def _plain(x):
+    if isinstance(x, (np.floating, np.integer, np.bool_)):
+        return x.item()
+    if isinstance(x, np.ndarray):
+        return x.tolist()
+    raise TypeError(f"not JSON serialisable: {type(x).__name__}")
+
+
+def write_atomic(path: str | Path, text: str | bytes) -> None:
+    """Write ``text`` (or bytes, e.g. a PNG) to ``path`` via a temporary file in the same folder, fsync and rename."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(tmp, 0o666 & ~umask)  # an ordinary file, not mkstemp's 0600
+    try:
+        with (os.fdopen(fd, "wb") if isinstance(text, bytes) else os.fdopen(fd, "w", encoding="utf-8")) as fh:
+            fh.write(text)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def write_text(path: str | Path, text: str) -> Path:
+    """Write a text file atomically (:func:`write_atomic`); returns the path."""
+    write_atomic(path, text)
+    return Path(path)
+
+
+def write_json(path: str | Path, data: dict) -> Path:
+    """Write a report as canonical JSON (:func:`to_json`), atomically; returns the path."""
+    write_atomic(path, to_json(data))
+    return Path(path)
+
+
+def strip_timing(report: dict) -> dict:
+    """The report without its machine-dependent groups (for comparisons)."""
+    return {k: v for k, v in report.items() if k not in TIMING_KEYS}

@@ -1,0 +1,47 @@
+"""Section VI's published example, in one place: the constants, and the paper's A in admsel's rows.
+
+Huang & Schimmels (2004), Section VI: the peg-in-hole with 296 constraints, ``mu_M = 0.8314`` and
+the admittance :data:`PAPER_A` (its scale is arbitrary: every condition is invariant under
+``A -> cA``, so it is compared normalised to trace 1).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from admsel.rows import RowBlock, labels, max_mu_satisfied, rows_numpy
+
+PAPER_MU = 0.8314
+"""The paper's certified friction coefficient (Section VI)."""
+PAPER_A = [[24.2029, -1.6472, -2.6031], [-1.6472, 35.7328, 0.0004], [-2.6031, 0.0004, 0.5331]]
+"""The paper's admittance as printed (four decimals)."""
+PAPER_ROWS = 296
+"""The paper's count of constraints."""
+
+
+def paper_a_normalized() -> np.ndarray:
+    """:data:`PAPER_A` scaled to trace 1."""
+    a = np.array(PAPER_A)
+    return a / np.trace(a)
+
+
+def paper_comparison(blocks: list[RowBlock]) -> dict:
+    """The paper's A (normalised) in our rows at mu = 0.8314, and the largest mu it satisfies."""
+    an = paper_a_normalized()
+    rows = rows_numpy(blocks, an, PAPER_MU)
+    labs = labels(blocks)
+    fail = np.flatnonzero(rows >= 0)
+    mu_star = max_mu_satisfied(blocks, an)
+    at = rows_numpy(blocks, an, mu_star + 1e-8 if np.isfinite(mu_star) else 0.0)
+    return {
+        "mu_M": PAPER_MU,
+        "A": PAPER_A,
+        "A_normalized": an.tolist(),
+        "rows": PAPER_ROWS,
+        "at_paper_mu": {"rows_failing": int(fail.size),
+                        "failing": [labs[i] for i in fail[:20]],
+                        "worst_row": float(rows.max()),
+                        "worst_label": labs[int(np.argmax(rows))]},
+        "largest_mu_satisfied": mu_star if np.isfinite(mu_star) else None,  # None: fails at mu = 0
+        "limited_by": labs[int(np.argmax(at))],
+    }

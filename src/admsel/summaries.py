@@ -1,0 +1,250 @@
+"""Every terminal summary, in one place: what ``admsel`` prints after each command.
+
+Each function takes a report (a plain dict, as written to JSON) and the path it was written to
+(empty: no path line) and returns the text; nothing here computes anything the report lacks.
+"""
+
+from __future__ import annotations
+
+from admsel.device import ComplianceCenter, summary_line_from
+from admsel.version import __version__
+
+
+def solve_summary(report: dict, out_path: str) -> str:
+    """The terminal summary of a solve report."""
+    lines = [f"admsel {__version__}  {report['name']}  ({report['spec_file']})"]
+    n_opt = sum(s["status"] == "optimal" for s in report["starts"])
+    lines.append(f"status     {report['status']}  (model: {report['model']}; "
+                 f"{n_opt}/{len(report['starts'])} starts optimal)")
+    p = report["paper"]
+    if report.get("margin_M") is not None:
+        lm = report["largest_mu_satisfied"]
+        lines.append(f"margin_M   {report['margin_M']:.6e}  (objective margin: mu_M fixed to 0; every row "
+                     f"<= -margin_M; the A satisfies every row up to mu = "
+                     f"{'none' if lm is None else f'{lm:.4f}'})")
+    elif report.get("mu_M") is not None:
+        lines.append(f"mu_M       {report['mu_M']:.6f}    paper: {p['mu_M']}")
+    if report.get("mu_M") is not None:
+        lines.append("A (trace 1)")
+        for row in report["A_normalized"]:
+            lines.append("  [" + "  ".join(f"{v:+.6f}" for v in row) + "]")
+        ev = report["eigenvalues"]
+        lines.append("eigenvalues " + "  ".join(f"{v:.3e}" for v in ev)
+                     + ("   active: " + ", ".join(report["active_bounds"]) if report["active_bounds"] else ""))
+        if "force_scale" in report:
+            fs = report["force_scale"]
+            lines.append(f"forces     at most {fs['max_force']:.4g} (force), {fs['max_moment']:.4g} (moment) per unit "
+                         "speed for A_normalized: choose A = c A_normalized with c >= |v0| * "
+                         f"{fs['max_force']:.4g} / F_max")
+        if "compliance_center" in report:
+            cc = report["compliance_center"]
+            c = ComplianceCenter(tuple(cc["point"]), cc["axes_deg"], tuple(cc["compliances"]))
+            lines.append("device     " + summary_line_from(cc["below_tip"], cc["lateral"], c))
+    c = report["constraints"]
+    fam = " + ".join(f"{k} {v}" for k, v in c["by_family"].items())
+    cen = c["census"]
+    nosub = f" {cen['without_sub_boxes']['total']} without sub-boxes;" if "without_sub_boxes" in cen else ""
+    lines.append(f"rows       {c['total']} = {fam}  (+{cen['as_solved']['geometric_checks']} geometric checks;"
+                 f"{nosub} paper: {p['rows']})")
+    if "binding" in c:
+        b = c["binding"] + c.get("no_jam_binding", [])
+        lines.append(f"binding    {len(b)} row(s)" + (f": {b[0]}" + (" ..." if len(b) > 1 else "") if b else ""))
+    if report.get("no_jam") == "certified":
+        lines.append(f"no-jam     certified: a Farkas certificate on each of {c['no_jam_samples']} pieces of the "
+                     "two-point states (every configuration of each piece)")
+    elif "no_jam" in report:
+        lines.append(f"no-jam     {report['no_jam']}: a Farkas certificate at {c['no_jam_samples']} two-point "
+                     f"configurations ({report['no_jam_grid']} per variable); checked on the finer exact grid")
+    if report.get("guarantee") == "insertion":
+        ini, cs, me = report["initial_set"], report["certified_set"], report["measure"]
+        lines.append(f"initial    tilt [{ini['theta_deg'][0]:.4g}, {ini['theta_deg'][1]:.4g}] deg, lateral "
+                     f"[{ini['lateral'][0]:.4g}, {ini['lateral'][1]:.4g}], {ini['height']:.4g} above the fixture")
+        lines.append(f"certified  {len(cs['states'])} states up to |theta| <= {cs['tilt_max_deg']:.4g} deg"
+                     + (f" ({len(cs['dropped_by_funnel'])} cut away by the funnel)" if cs["dropped_by_funnel"] else ""))
+        lines.append(f"measure    V = |theta| + k h decreases, k = {me['k_rad_per_length']:.4g} rad per length; "
+                     f"descent >= {me['descent_min']:.3g} |v0|, inserted within {me['time_bound']:.4g} time units")
+    at = p["at_paper_mu"]
+    held = ("fails even at mu = 0" if p["largest_mu_satisfied"] is None
+            else f"holds up to mu = {p['largest_mu_satisfied']:.4f}")
+    lines.append(f"paper's A  at mu = {p['mu_M']}: {at['rows_failing']} row(s) fail (worst {at['worst_row']:+.2e});"
+                 f" {held} (limited by {p['limited_by']})")
+    if "exact_check" in report and report["exact_check"].get("guarantee") == "insertion":
+        e = report["exact_check"]
+        wm = max((s["worst_measure_rate"] for s in e["states"] if s["worst_measure_rate"] is not None),
+                 default=None)
+        lines.append(f"exact      {'passed' if e['passed'] else 'FAILED'}: every contact mode (rigid model) sampled at "
+                     f"{e['samples']} points: one motion, no jam, dV/dt <= "
+                     + ("-" if wm is None else f"{wm:+.2e}") + " |v0|")
+    elif "exact_check" in report:
+        e = report["exact_check"]
+        judged = [s for s in e["states"] if s["worst_margin"] is not None]  # None: no sample judged
+        worst = (f"worst margin {max(judged, key=lambda s: s['worst_margin'])['worst_margin']:+.2e} "
+                 f"({max(judged, key=lambda s: s['worst_margin'])['state']})" if judged else "no sample judged")
+        unjudged = [s["state"] for s in e["states"] if s["worst_margin"] is None]
+        lines.append(f"exact      {'passed' if e['passed'] else 'FAILED'}: eq. (7) sampled at {e['samples']} points, "
+                     + worst + (f"; not judged anywhere (no sliding motion keeps the contacts): {', '.join(unjudged)}"
+                                if unjudged and judged else ""))
+    t = report["timing"]
+    n_st = len(report["starts"])
+    method = "IPOPT" if report["solver"]["name"] == "ipopt" else "SQP"
+    lines.append(f"time       build {t['build_s']:.2f} s, {method} {t['ipopt_s']:.2f} s for {n_st} starts,"
+                 f" exact check {t['exact_check_s']:.2f} s")
+    if "diagnosis" in report:
+        d = report["diagnosis"]
+        if "never_hold" in d:
+            lines.append(f"diagnosis  {len(d['never_hold'])} printed row(s) can never hold, e.g. {d['never_hold'][0]}; "
+                         f"repair: {d['repair']}")
+        else:
+            what = ", ".join(f"{k} ({v:.2g})" for k, v in d.get("slack_needed", {}).items()) or \
+                ", ".join(d.get("geometric", []))
+            lines.append(f"diagnosis  conflicting: {what}")
+    if report.get("conditions") == "printed":
+        pr = report["printed"]
+        rig = report.get("exact_check_rigid")
+        lines.insert(2, f"conditions printed (F2p {pr['f2p']}, (29) per {pr['rule29']}, repair {pr['repair']}): "
+                        f"{pr['census']['total']} printed inequalities, by equation "
+                        + ", ".join(f"{k} {v}" for k, v in pr["census"]["by_equation"].items()))
+        if rig is not None:
+            lines.append(f"rigid      {'passed' if rig['passed'] else 'FAILED'}: every contact mode sampled at "
+                         f"{rig['samples']} points ({sum(s['violations'] for s in rig['states'])} violations)")
+    for w in report.get("warnings", []):
+        lines.append(f"warning    {w}")
+    if out_path:
+        lines.append(f"report     {out_path}")
+    return "\n".join(lines)
+
+
+def verify_insertion_summary(rep: dict, out_path: str) -> str:
+    """The terminal table of an insertion check."""
+    g = rep["grid"]
+    lines = [f"admsel verify  {rep['name']}  guarantee insertion (rigid model)  mu_M = {rep['mu_M']:.6g}  "
+             f"grid {g['n_theta']}x{g['n_delta']}x{g['n_mu']}  Theta = {rep['certified_set']['tilt_max_deg']:.4g} deg"]
+    lines.append(f"{'state':<30} {'samples':>8} {'violations':>10} {'dV/dt max':>11} {'dh/dt max':>11}"
+                 "  failures / first violation")
+    for st in rep["states"]:
+        fails = ", ".join(f"{k} {v}" for k, v in st["failures"].items())
+        fv = st["first_violation"]
+        where = (f"  at theta={fv['theta_deg']:.4g} delta={_g(fv['delta'])} mu={_g(fv['mu'])} "
+                 f"({', '.join(fv['modes'])})") if fv else ""
+        wv = "n/a" if st["worst_measure_rate"] is None else f"{st['worst_measure_rate']:+.3e}"
+        wh = "n/a" if st["worst_descent_rate"] is None else f"{st['worst_descent_rate']:+.3e}"
+        lines.append(f"{st['state']:<30} {st['samples']:>8} {st['violations']:>10} {wv:>11} {wh:>11}  {fails}{where}")
+    lines.append(f"result     {'PASSED' if rep['passed'] else 'FAILED'}: {rep['samples']} samples, "
+                 f"{sum(st['violations'] for st in rep['states'])} violating (rates per unit |v0|; certified: "
+                 f"dV/dt < 0, dh/dt <= -{rep['measure']['descent_min']:g})")
+    if "largest_mu" in rep:
+        v = rep["largest_mu"]["insertion"]
+        lines.append(f"largest mu for the insertion guarantee on the grid: {'fails at 0' if v is None else f'{v:.4f}'}")
+    if out_path:
+        lines.append(f"report     {out_path}")
+    return "\n".join(lines)
+
+
+def _g(x) -> str:
+    return "[" + ", ".join(f"{v:.4g}" for v in x) + "]" if isinstance(x, list) else f"{x:.4g}"
+
+
+def verify_instant_summary(rep: dict, out_path: str) -> str:
+    """The terminal table of an instant check."""
+    lines = [f"admsel verify  {rep['name']}  model {rep['model']}  mu_M = {rep['mu_M']:.6g}  "
+             f"grid {rep['grid']['n_theta']}x{rep['grid']['n_delta']}x{rep['grid']['n_mu']}"]
+    lines.append(f"{'state':<22} {'samples':>8} {'violations':>10} {'not judged':>10} {'worst margin':>13}"
+                 "  failures / first violation")
+    for s in rep["states"]:
+        fails = ", ".join(f"{k} {v}" for k, v in s["failures"].items())
+        fv = s["first_violation"]
+        where = ""
+        if fv:
+            where = (f"  at theta={fv['theta_deg']:.4g} delta={_g(fv['delta'])} mu={_g(fv['mu'])}"
+                     f" ({', '.join(fv['modes'])})")
+            if fv.get("features"):
+                where += f" features {','.join(fv['features'])}"
+        wm = "n/a" if s["worst_margin"] is None else f"{s['worst_margin']:+.3e}"
+        lines.append(f"{s['state']:<22} {s['samples']:>8} {s['violations']:>10} {s['no_sliding_solution']:>10} "
+                     f"{wm:>13}  {fails}{where}")
+    unjudged = sum(s["no_sliding_solution"] for s in rep["states"])
+    note = f", {unjudged} not judged (no {'sliding ' if rep['model'] == 'sliding' else ''}solution there)" \
+        if unjudged else ""
+    lines.append(f"result     {'PASSED' if rep['passed'] else 'FAILED'}: {rep['samples']} samples, "
+                 f"{sum(s['violations'] for s in rep['states'])} violating{note}")
+    grows = [f"{s['state']} {s['tilt_grows_at_theta_max']}" for s in rep["states"]
+             if s.get("tilt_grows_at_theta_max")]
+    if grows:
+        lines.append(f"note       the tilt grows at |theta| = theta_M ({', '.join(grows)} samples): motions leave "
+                     "the certified box there (not a condition of the paper; see README)")
+    if "largest_mu" in rep:
+        lm = rep["largest_mu"]
+        fmt = {k: ("fails at 0" if v is None else f"{v:.4f}") for k, v in lm.items()}
+        lines.append(f"largest mu error-reducing on the grid: sliding {fmt['sliding']}, rigid {fmt['rigid']}")
+    if out_path:
+        lines.append(f"report     {out_path}")
+    return "\n".join(lines)
+
+
+def simulate_summary(rep: dict, out_path: str) -> str:
+    """The terminal summary of a simulate report."""
+    fails = ", ".join(f"{k} {v}" for k, v in rep["failures"].items()) or "none"
+    ini = rep["initial_set"]
+    lines = [f"admsel simulate  {rep['name']}  mu = {rep['mu']:g}"
+             f"{' (spread: each feature uniform in [0, mu])' if rep.get('mu_spread') else ''}"
+             f"  {rep['trials']} trials (seed {rep.get('seed', 0)})",
+             f"initial    tilt [{ini['theta_deg'][0]:.4g}, {ini['theta_deg'][1]:.4g}] deg, lateral "
+             f"[{ini['lateral'][0]:.4g}, {ini['lateral'][1]:.4g}], {ini['height']:.4g} above the fixture",
+             f"success    {rep['success_rate']:.3f}; failures: {fails}"]
+    if rep.get("engine") == "mujoco":
+        lr = rep["law_residual"]
+        lines.append(f"law        |v - v0 - c A' w| / |v0| in contact: median {lr['p50']:.3g}, p90 {lr['p90']:.3g} "
+                     f"({lr['samples']} samples; max tilt {rep['max_tilt_deg']:.1f} deg)")
+    else:
+        pk = rep["peak_force"]
+        lines.append(f"force      peak contact force per trial: median {pk['p50']:.4g}, p90 {pk['p90']:.4g}, "
+                     f"p99 {pk['p99']:.4g}, max {pk['max']:.4g} (this A at the spec's v0)")
+        lines.append(f"tilt       {rep['left_theta_box']} trial(s) tilted beyond theta_M "
+                     f"(max {rep['max_tilt_deg']:.1f} deg); {rep['failures_after_leaving_theta_box']} of the failures "
+                     f"came after leaving it; error measure grew in {rep['error_grew']} trial(s)")
+    if out_path:
+        lines.append(f"report     {out_path}")
+    return "\n".join(lines)
+
+
+def verify_summary(rep: dict, out_path: str) -> str:
+    """The terminal table of a verify report (instant or insertion)."""
+    return (verify_insertion_summary if rep.get("guarantee") == "insertion" else verify_instant_summary)(rep, out_path)
+
+
+def bound_summary(rep: dict, out_path: str) -> str:
+    """The terminal summary of a bound report."""
+    mb = "none" if rep["mu_bound"] is None else f"{rep['mu_bound']:.6f}"
+    ms = "none" if rep["mu_bound_sliding"] is None else f"{rep['mu_bound_sliding']:.6f}"
+    lines = [f"admsel bound  {rep['name']}  policy {rep['policy']}  grid {rep['grid']} per variable "
+             f"({rep['rows']} rows, {rep['no_jam_samples']} no-jam samples)",
+             f"mu_bound   {mb} ({rep['status']}); sliding policy {ms}",
+             f"note       {rep['note']}"]
+    if out_path:
+        lines.append(f"report     {out_path}")
+    return "\n".join(lines)
+
+
+def enumerate_summary(en, out_path: str) -> str:
+    """The terminal summary of an enumeration (:class:`admsel.enumerate.Enumeration`)."""
+    types = sorted({s.type() for s in en.states})
+    lines = [f"admsel enumerate  {en.spec_name}  ({en.spec_file})",
+             f"states     {len(en.states)}: " + ", ".join(f"{sum(s.type() == t for s in en.states)} {t}"
+                                                     for t in types),
+             f"verify     {en.info['verify_samples']} reachable samples, {en.outside} outside every box"]
+    if en.to_edit:
+        lines.append(f"to edit    {len(en.to_edit)} state(s) without a fixed friction sign under v0: "
+                     + ", ".join(en.to_edit))
+    lines.append(f"time       {en.time_s:.2f} s")
+    if out_path:
+        lines.append(f"states     {out_path}")
+    return "\n".join(lines)
+
+
+def show_summary(name: str, sc, out_path: str) -> str:
+    """The terminal summary of ``admsel show`` (:class:`admsel.show.Scene`)."""
+    n = sum(len(r) for r in sc.rows)
+    lines = [f"admsel show  {name}  {len(sc.rows)} contact states, {n} boundary configurations"]
+    lines += [f"note       {note}" for note in sc.notes]
+    lines.append(f"picture    {out_path}")
+    return "\n".join(lines)
