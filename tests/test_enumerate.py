@@ -11,7 +11,7 @@ import pytest
 import shapely
 import yaml
 
-from admsel.enumerate import (Problem, bisect_changes, context, edge_chain, enumerate_states, features,
+from admsel.enumerate import (EnumerationProblem, bisect_changes, context, edge_chain, enumerate_states, features,
                               fixture_solid, one_point_reachable, pressing, round_out, two_point_pose,
                               two_point_state)
 from admsel.examples import _two_point
@@ -29,7 +29,7 @@ def _auto_doc() -> dict:
     return yaml.safe_load(PEG_AUTO.read_text())
 
 
-def _problem(doc: dict) -> Problem:
+def _problem(doc: dict) -> EnumerationProblem:
     spec = parse_spec(doc, "<doc>", with_states=False)
     return enumeration_problem(spec.part_vertices, spec.part_order, spec.fixture_vertices, spec.fixture_edges,
                                spec.v0, math.degrees(spec.theta_max), spec.enumeration)

@@ -1,0 +1,141 @@
+"""Contact-state enumeration: from the part polygon and the fixture to every reachable state and its box.
+
+The package: :mod:`~admsel.enumerate.problem` (the :class:`EnumerationProblem`, its candidate
+contacts and their pose maths), :mod:`~admsel.enumerate.reach` (the fixture solid and the
+reachability tests), :mod:`~admsel.enumerate.boxes` (sampling, bisection, components, slabs,
+rounding), :mod:`~admsel.enumerate.states` (the states, their names, the spec document and
+:class:`Enumeration`); here, the explicit stage of ``contact_states: auto`` (:func:`expand`,
+:func:`auto_entries`) and ``admsel enumerate``'s run (:func:`enumeration_of`).
+
+A *candidate* is a set of one or two contacts between a part feature and a fixture feature
+(``{v-e}``: a part vertex on a fixture edge; ``{e-v}``: a part edge on a fixture vertex). Its
+configurations are parametrised as in :mod:`admsel.geometry`: one-point states by
+``(theta, delta)``, two-point states by ``theta`` alone (both contacts' deltas follow from it).
+
+A configuration is *reachable* (docs/spec.md, ``enumeration``) when
+
+1. ``|theta| <= theta_M``;
+2. every contact point lies on its feature (``0 <= delta <= length``);
+3. every contact point of the part is within the lateral bound: its displacement from its mated
+   location (= its body coordinates, the world frame being the mated body frame) along the
+   lateral axis lies in ``enumeration.lateral``. The lateral axis is the direction of motion
+   (v0's translation) turned +90 degrees;
+4. the state is at least ``cut_off`` short of seating: the displacement of its *depth points*
+   against the direction of motion is ``>= cut_off``. The depth points are the part vertices of
+   its ``{v-e}`` contacts, or, for a state of ``{e-v}`` contacts only, the part's contact points
+   (this is reading R4 of ``problems/peg.yaml``, "the contact vertex");
+5. every contact is pressed or neutral under the nominal motion: ``n . v0(c) <= 0`` in the body
+   frame (n the contact normal on the part, v0(c) the velocity of the contact point). A contact
+   that v0 pulls apart is not maintained (the paper's R6: a wall presses only when the part
+   tilts toward it); one with ``n . v0(c) = 0`` everywhere is kept and flagged as carrying no
+   force;
+6. the part does not penetrate the fixture solid except at its contacts: the part polygon,
+   shrunk by ``PENETRATION_TOL`` (relative to the part's size), does not intersect the solid
+   (shapely). This excludes a pose where another vertex or edge "hits first".
+
+The fixture solid is the region on the right of its edge chain (docs/spec.md): a closed chain is
+the boundary of the solid (or of a cavity), an open chain is closed far away by extending its
+ends along the lateral axis and joining them behind the chain.
+
+Sampling (what the boxes rest on): one-point states on ``N_THETA`` rows of theta, each row
+sampled at ``N_DELTA`` deltas, every change of reachability along a row located by bisection to
+``BISECT_STEPS`` halvings; theta ends of a component not at +-theta_M are located by bisection
+too. Two-point states on ``N_THETA_2`` thetas with every change bisected; their delta ranges are
+the extremes over ``N_ALONG`` thetas of each interval. Each component's box (or, where one box
+would be less than ``FILL_MIN`` full, up to ``MAX_SLABS`` theta slabs) is rounded outward to
+``enumeration.round`` and then checked against a second, offset sample of ``N_VERIFY`` points
+per candidate: a reachable sample outside every box is reported (``outside``). A component is
+split where a contact's sliding direction under v0 changes sign (the spec fixes one friction
+sign per state); a state without any sliding under v0 is reported (``needs_editing``).
+"""
+
+from __future__ import annotations
+
+import time
+
+from admsel import __version__
+from admsel.enumerate.boxes import Box, bisect_changes, round_out
+from admsel.enumerate.problem import (EnumerationProblem, Feature, enumeration_problem, features, pressing,
+                                      problem_of, two_point_pose)
+from admsel.enumerate.reach import Context, context, edge_chain, fixture_solid, one_point_reachable, two_point_state
+from admsel.enumerate.states import (Enumeration, State, dump_document, enumerate_states, needs_editing,
+                                     state_entries, states_document)
+from admsel.spec import SpecError, with_states
+
+__all__ = ["Box", "Context", "Enumeration", "EnumerationProblem", "Feature", "State", "auto_entries",
+           "bisect_changes", "context", "edge_chain", "enumerate_states", "enumeration_of", "enumeration_problem",
+           "expand", "features", "fixture_solid", "one_point_reachable", "pressing", "problem_of", "round_out",
+           "two_point_pose", "two_point_state"]
+
+
+# --------------------------------------------------------------------------------------------
+# The explicit stage of ``contact_states: auto``
+
+
+def auto_entries(spec, theta_max_deg: float | None = None) -> list[dict]:
+    """The enumerator's states of a spec as ``contact_states`` entries (what ``contact_states: auto`` means).
+
+    Raises:
+        SpecError: no ``enumeration`` block; a fixture that is not one chain of edges; a state
+            without a fixed friction sign; no state at all.
+    """
+    if spec.enumeration is None:
+        raise SpecError(spec.file, "enumeration", "is missing", "lateral and cut_off, which contact_states: auto "
+                        "needs")
+    pb = problem_of(spec, theta_max_deg)
+    try:
+        states, info = enumerate_states(pb)
+    except ValueError as err:
+        raise SpecError(spec.file, "fixture.edges", str(err),
+                        "one chain of edges, walked with the free space on the left") from None
+    entries = state_entries(pb, states)
+    for k in info["needs_editing"]:
+        raise SpecError(spec.file, "contact_states (auto)", f"state {entries[k]['name']}, contact "
+                        f"{needs_editing(states[k])[0]}", "a state with a fixed friction sign; write the states with "
+                        "admsel enumerate and give this one its slide by hand")
+    if not entries:
+        raise SpecError(spec.file, "contact_states (auto)", "the enumerator found no reachable state",
+                        "a fixture the part can touch within enumeration.lateral and short of enumeration.cut_off")
+    return entries
+
+
+def expand(spec):
+    """The explicit stage of ``contact_states: auto``: the spec with its enumerated states.
+
+    A spec with hand-written states (or already expanded) is returned unchanged. Parsing a spec
+    (:func:`admsel.spec.parse_spec`) never runs the enumerator; this does.
+    """
+    if not spec.auto_states or spec.states:
+        return spec
+    return with_states(spec, auto_entries(spec), "contact_states (auto)")
+
+
+def enumeration_of(spec, document: dict | None) -> Enumeration:
+    """Enumerate a spec's states and build the spec document with them (``admsel enumerate``).
+
+    Raises:
+        SpecError: a generator spec, no ``enumeration`` block, a fixture that is not one chain.
+    """
+    if isinstance(document, dict) and "generator" in document:
+        raise SpecError(spec.file, "generator", "is given", "a spec with fixture and part, not a generator")
+    if spec.enumeration is None:
+        raise SpecError(spec.file, "enumeration", "is missing",
+                        "lateral and cut_off (docs/spec.md), which the enumerator needs")
+    pb = problem_of(spec)
+    t0 = time.perf_counter()
+    try:
+        states, info = enumerate_states(pb)
+    except ValueError as err:
+        raise SpecError(spec.file, "fixture.edges", str(err), "one chain of edges") from None
+    elapsed = time.perf_counter() - t0
+    entries = state_entries(pb, states)
+    header = (f"Contact states of {spec.file} (sha256 {spec.sha256[:16]}), written by admsel enumerate "
+              f"{__version__}.\n{len(states)} states from {info['candidates']} candidate contacts; boxes "
+              f"rounded outward to {spec.enumeration.round}.\nVerification: {info['verify_samples']} reachable "
+              f"samples on an independent grid, {info['outside']} outside every box.\n"
+              "Each note gives the unrounded box and the state's flags; docs/spec.md describes the enumeration.")
+    edit = [entries[k]["name"] for k in info["needs_editing"]]
+    if edit:
+        header += ("\nTO EDIT: no fixed friction sign under v0 (give each a slide by hand): " + ", ".join(edit))
+    text = dump_document(states_document(document or {}, entries), header)
+    return Enumeration(spec.name, spec.file, tuple(states), tuple(entries), info, text, elapsed)
