@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from admsel.geometry import EdgeVertex, VertexEdge, rot, rot_t
+from admsel.mechanics import point_velocity
 
 
 @dataclass(frozen=True)
@@ -109,15 +110,8 @@ def contact_world_point(f: Feature, delta: np.ndarray) -> np.ndarray:
 
 def normal_body(f: Feature, theta: np.ndarray) -> np.ndarray:
     """Unit contact normal on the part, body frame (eqs. (14), (15))."""
-    if f.kind == "v-e":
-        return rot_t(theta, np.array(f.contact.n))
-    return np.broadcast_to(np.array(f.contact.n), np.shape(theta) + (2,))
-
-
-def point_velocity(v0: tuple[float, float, float], r: np.ndarray) -> np.ndarray:
-    """Body-frame velocity of body point r under the twist v0 = [vx, vy, omega]."""
-    vx, vy, w = v0
-    return np.stack([vx - w * r[..., 1], vy + w * r[..., 0]], axis=-1)
+    _, n, _, _ = f.contact.frame(theta, np.zeros_like(theta))
+    return n
 
 
 def pressing(pb: EnumerationProblem, f: Feature, theta: np.ndarray, delta: np.ndarray) -> np.ndarray:

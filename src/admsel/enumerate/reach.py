@@ -11,8 +11,9 @@ import numpy as np
 import shapely
 
 from admsel.enumerate.problem import (EnumerationProblem, Feature, contact_body_point, contact_world_point,
-                                      delta_of_pose, orientation, point_velocity, pressing, two_point_pose)
+                                      delta_of_pose, orientation, pressing, two_point_pose)
 from admsel.geometry import body_pose, rot
+from admsel.mechanics import point_velocity
 
 PENETRATION_TOL = 1e-11  # shrink of the part polygon, relative to its diameter (see boxes.MIN_WIDTH)
 BOUND_TOL = 1e-9  # slack on the lateral, cut-off, delta and pressing tests, relative to the diameter
