@@ -30,8 +30,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from admsel.enumerate import edge_chain, fixture_solid, problem_of
 from admsel.geometry import rot
-from admsel.spec import Spec
+from admsel.spec import Enumeration, Spec
 
 LANDING_MARGIN = 0.01  # distance of a first touch from the ends of the fixture's edge chain (length units)
 DEFAULT_HEIGHT = 0.02
@@ -83,9 +84,6 @@ def start_poses(spec: Spec, init: InitialSet, theta0: np.ndarray, x0: np.ndarray
 
 def _solid_boundary(spec: Spec):
     """The fixture solid's boundary as segments, with what each is: ``(a, b, edge_or_None)``, and its vertices."""
-    from admsel.enumerate import edge_chain, fixture_solid, problem_of
-    from admsel.spec import Enumeration
-
     enum = spec.enumeration or Enumeration(lateral=(-1e9, 1e9), cut_off=0.0)  # only the solid is used
     pb = problem_of(spec, enum=enum)
     solid = fixture_solid(pb)

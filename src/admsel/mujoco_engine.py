@@ -35,9 +35,10 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from admsel.enumerate import fixture_solid, problem_of
 from admsel.errors import MissingExtra
 from admsel.geometry import rot
-from admsel.spec import Spec
+from admsel.spec import Enumeration, Spec
 
 OUTCOMES = ("success", "no_progress", "tilted", "timeout")
 AVG = 20  # steps over which the law's residual is taken (5 ms at the default step)
@@ -111,8 +112,6 @@ def fixture_pieces(spec: Spec) -> list[np.ndarray]:
     """
     import shapely
 
-    from admsel.enumerate import fixture_solid, problem_of
-    from admsel.spec import Enumeration
 
     pb = problem_of(spec, 5.0, spec.enumeration or Enumeration((-1e9, 1e9), 0.0))
     fv = np.array(list(spec.fixture_vertices.values()), float)

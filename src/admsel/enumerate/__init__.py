@@ -53,14 +53,15 @@ from __future__ import annotations
 
 import time
 
-from admsel import __version__
 from admsel.enumerate.boxes import Box, bisect_changes, round_out
 from admsel.enumerate.problem import (EnumerationProblem, Feature, enumeration_problem, features, pressing,
                                       problem_of, two_point_pose)
 from admsel.enumerate.reach import Context, context, edge_chain, fixture_solid, one_point_reachable, two_point_state
 from admsel.enumerate.states import (Enumeration, State, dump_document, enumerate_states, needs_editing,
                                      state_entries, states_document)
-from admsel.spec import SpecError, with_states
+from admsel.errors import SpecError
+from admsel.spec import with_states
+from admsel.version import __version__
 
 __all__ = ["Box", "Context", "Enumeration", "EnumerationProblem", "Feature", "State", "auto_entries",
            "bisect_changes", "context", "edge_chain", "enumerate_states", "enumeration_of", "enumeration_problem",
