@@ -1,0 +1,289 @@
+"""The certified set of the insertion guarantee: initial set, Theta, the measure, the funnel.
+
+The initial set (:func:`initial_set`, :func:`report_initial_set`), the certified tilt Theta
+(:func:`tilt_max`), the states enumerated up to Theta (:func:`certified_spec`), the measure ``V =
+|theta| + k h`` (:class:`Measure`, :func:`measure_for`), the funnel that cuts each state to the tilts
+a certified motion can reach (:func:`funnel_spec`), and all of it together (:func:`prepare`,
+:class:`Certified`, :func:`certified_set_dict`). The argument: :mod:`admsel.insertion` and
+docs/insertion.md.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from admsel.enumerate import auto_entries
+from admsel.geometry import rot, two_point_pose
+from admsel.initial import DEFAULT_HEIGHT, InitialSet, default_lateral, height, landing_problems, start_poses
+from admsel.spec import Spec, SpecError, StateSpec, with_states
+
+DEFAULT_TILT_MARGIN_DEG = 1.5  # default Theta: this much above the largest initial tilt
+_H_PAD = 1e-4  # safety on sampled heights (length units; makes k smaller, never larger)
+
+
+# --------------------------------------------------------------------------------------------
+# The certified set and the measure
+
+
+def certified_spec(spec: Spec, tilt_max_deg: float) -> Spec:
+    """The spec with its states enumerated up to ``|theta| <= tilt_max_deg`` (the certified set's states).
+
+    Uses the spec's ``enumeration`` block (lateral bound, cut-off, rounding) with theta_M =
+    Theta; the part, fixture, options and everything else are the spec's.
+
+    Raises:
+        SpecError: no ``enumeration`` block, or the enumerator finds nothing.
+    """
+    if spec.enumeration is None:
+        raise SpecError(spec.file, "enumeration", "is missing",
+                        "lateral and cut_off, which --guarantee insertion needs to enumerate the states "
+                        "up to the certified tilt")
+    entries = auto_entries(spec, tilt_max_deg)
+    out = with_states(spec, entries, "contact_states (insertion)", tilt_max_deg)
+    return dataclasses.replace(out, auto_states=True)
+
+
+def initial_set(spec: Spec) -> InitialSet:
+    """The spec's ``initial:`` block with its defaults resolved (:mod:`admsel.initial`)."""
+    ini = spec.initial
+    th = tuple(math.radians(t) for t in ini.theta_deg) if ini.theta_deg else (-spec.theta_max, spec.theta_max)
+    h = ini.height if ini.height is not None else DEFAULT_HEIGHT
+    lat = ini.lateral if ini.lateral is not None else default_lateral(spec, th, h)
+    return InitialSet(th, lat, h)
+
+
+def report_initial_set(path: str) -> InitialSet | None:
+    """The ``initial_set`` of a solve report (JSON), or ``None`` (a plain matrix file, or no such key).
+
+    Raises:
+        SpecError: the key is there but malformed.
+    """
+    if not str(path).endswith(".json"):
+        return None
+    try:
+        doc = json.loads(Path(path).read_text())
+    except (OSError, ValueError):
+        return None
+    ini = doc.get("initial_set") if isinstance(doc, dict) else None
+    if ini is None:
+        return None
+    try:
+        th = tuple(math.radians(float(t)) for t in ini["theta_deg"])
+        lat = tuple(float(x) for x in ini["lateral"])
+        h = float(ini["height"])
+        assert len(th) == 2 and len(lat) == 2 and th[0] <= th[1] and lat[0] <= lat[1] and h > 0
+    except (KeyError, TypeError, ValueError, AssertionError):
+        raise SpecError(str(path), "initial_set", "is malformed",
+                        "theta_deg [lo, hi], lateral [lo, hi] and height > 0") from None
+    return InitialSet(th, lat, h)
+
+
+def tilt_max(spec: Spec, init: InitialSet) -> float:
+    """Theta in radians: ``insertion.tilt_max_deg``, or DEFAULT_TILT_MARGIN_DEG above the initial tilts."""
+    if spec.insertion.tilt_max_deg is not None:
+        return math.radians(spec.insertion.tilt_max_deg)
+    return max(abs(init.theta[0]), abs(init.theta[1])) + math.radians(DEFAULT_TILT_MARGIN_DEG)
+
+
+@dataclass(frozen=True)
+class Measure:
+    """``V(q) = |theta| + k h(q)``: what decreases along every certified motion, and the rate bound.
+
+    ``h`` is the height of the body origin against the direction of insertion. ``k`` (rad per
+    length) is the largest with ``V(q0) - k h_min <= Theta`` for every start ``q0``: then
+    ``|theta| <= V(q) - k h(q) <= V(q0) - k h_min <= Theta`` wherever the part goes.
+    """
+
+    tilt_max: float
+    k: float
+    h_min: float
+    h0_max: float
+    descent: float
+    v0_norm: float
+    v_max: float = 0.0  # the largest V over the initial set (with the safety pads)
+
+    def as_dict(self) -> dict:
+        return {"V": "|theta| + k h", "h": "height of the body origin against the direction of insertion",
+                "k_rad_per_length": self.k, "tilt_max_deg": math.degrees(self.tilt_max),
+                "h_min": self.h_min, "h0_max": self.h0_max, "descent_min": self.descent,
+                "descent_min_speed": self.descent * self.v0_norm,
+                "time_bound": (self.h0_max - self.h_min) / (self.descent * self.v0_norm)}
+
+
+def box_heights(spec: Spec, n: int = 41) -> np.ndarray:
+    """Heights of the body origin over every state's box (a grid of ``n`` per variable, its corners included)."""
+    out = []
+    for st in spec.states:
+        th = np.linspace(*st.theta, n)
+        if len(st.contacts) == 1:
+            con = spec.contact(st, st.contacts[0])
+            t, d = np.meshgrid(th, np.linspace(*st.contacts[0].delta, n), indexing="ij")
+            r, _, _, c = con.frame(t, d)
+            p = c - rot(t, r)
+        else:
+            c1, c2 = (spec.contact(st, c) for c in st.contacts)
+            poses = [two_point_pose(c1, c2, float(t)) for t in np.linspace(*st.theta, n * n)]
+            p = np.array([pp[0] for pp in poses if pp is not None]).reshape(-1, 2)
+        out.append(np.ravel(height(spec, p)))
+    return np.concatenate(out)
+
+
+def measure_for(spec_c: Spec, init: InitialSet, descent: float) -> Measure:
+    """The measure of the certified set ``spec_c`` (states up to Theta) for the initial set ``init``.
+
+    ``h_min`` is the lowest origin height over the states' boxes and ``h0(theta0)`` the start height
+    (:func:`admsel.initial.start_poses`), both sampled and padded by ``_H_PAD`` in the safe
+    direction; ``k`` solves ``max_theta0 (|theta0| + k (h0 - h_min)) = Theta`` by bisection.
+
+    Raises:
+        ValueError: an initial tilt exceeds Theta.
+    """
+    big = spec_c.theta_max
+    if max(abs(init.theta[0]), abs(init.theta[1])) > big + 1e-12:
+        raise ValueError(f"the initial tilts reach {math.degrees(max(map(abs, init.theta))):.4g} deg, beyond "
+                         f"the certified tilt {math.degrees(big):.4g} deg")
+    h_min = float(box_heights(spec_c).min()) - _H_PAD
+    th0 = np.linspace(*init.theta, 401)
+    h0 = height(spec_c, start_poses(spec_c, init, th0, np.zeros_like(th0))[:, :2]) + _H_PAD
+    lo, hi = 0.0, 1.0
+    while np.max(np.abs(th0) + hi * (h0 - h_min)) < big:
+        hi *= 2.0
+    for _ in range(100):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if np.max(np.abs(th0) + mid * (h0 - h_min)) <= big else (lo, mid)
+    return Measure(tilt_max=big, k=lo, h_min=h_min, h0_max=float(h0.max()), descent=descent,
+                   v0_norm=float(np.linalg.norm(spec_c.v0[:2])), v_max=float(np.max(np.abs(th0) + lo * h0)))
+
+
+def state_tilt_bound(spec_c: Spec, st: StateSpec, meas: Measure) -> float:
+    """The largest tilt a part can have in state ``st``: ``V_max - k h_min(st)`` (radians, <= Theta).
+
+    Along any certified motion ``V`` does not grow, so a pose at origin height ``h`` has ``|theta| <=
+    V_max - k h``; over the state's box ``h >= h_min(st)`` (sampled, padded by ``_H_PAD``).
+    """
+    one = dataclasses.replace(spec_c, states=(st,))
+    return float(meas.v_max - meas.k * (box_heights(one).min() - _H_PAD))
+
+
+def funnel_spec(spec_c: Spec, meas: Measure) -> Spec:
+    """The certified set cut to the funnel: each state's theta box within ``+-state_tilt_bound``.
+
+    The poses cut away are ones no certified motion reaches (:func:`state_tilt_bound`); a state
+    left with no theta range is dropped. The conditions are then imposed on less, and the
+    argument of docs/insertion.md still covers every pose a motion can reach.
+    """
+    out = []
+    for st in spec_c.states:
+        b = min(state_tilt_bound(spec_c, st, meas), spec_c.theta_max)
+        lo, hi = max(st.theta[0], -b), min(st.theta[1], b)
+        if len(st.contacts) == 2 and hi - lo > 1e-9:
+            lo, hi = _two_point_funnel(spec_c, st, meas, lo, hi)
+        if hi - lo > 1e-9:
+            out.append(dataclasses.replace(st, theta=(lo, hi)))
+    return dataclasses.replace(spec_c, states=tuple(out))
+
+
+def _two_point_funnel(spec_c: Spec, st: StateSpec, meas: Measure, lo: float, hi: float,
+                      n: int = 401) -> tuple[float, float]:
+    """The part of a two-point state's theta range inside the funnel ``|theta| <= V_max - k h(theta)``.
+
+    Both contacts fix the pose at each theta (:func:`admsel.geometry.two_point_pose`), so the
+    funnel test is one inequality along the state's curve. The range is cut at the outermost
+    crossing (sampled at ``n`` thetas, bisected to 1e-12 rad), rounded outward by ``_H_PAD * k``
+    for the sampling of the heights. Returns ``(lo, hi)``; ``lo >= hi`` if nothing is inside.
+    """
+    c1, c2 = (spec_c.contact(st, c) for c in st.contacts)
+
+    def slack(t: float) -> float:  # > 0 inside the funnel
+        p = two_point_pose(c1, c2, t)
+        return np.inf if p is None else float(meas.v_max - meas.k * (height(spec_c, p[0]) - _H_PAD) - abs(t))
+
+    ts = np.linspace(lo, hi, n)
+    ok = np.array([slack(float(t)) >= 0 for t in ts])
+    if not ok.any():
+        return lo, lo
+    far = hi if lo >= 0 else lo  # the large-tilt end
+    i = (np.flatnonzero(ok)[-1] if lo >= 0 else np.flatnonzero(ok)[0])
+    if ts[i] == far:
+        return lo, hi
+    a, b = float(ts[i]), float(ts[i + 1] if lo >= 0 else ts[i - 1])
+    for _ in range(60):
+        mid = 0.5 * (a + b)
+        a, b = (mid, b) if slack(mid) >= 0 else (a, mid)
+    pad = 1e-9 + _H_PAD * meas.k
+    return (lo, min(hi, b + pad)) if lo >= 0 else (max(lo, b - pad), hi)
+
+
+@dataclass(frozen=True)
+class Certified:
+    """Everything the insertion guarantee certifies over: initial set, enumerated and funnel-cut states, measure."""
+
+    initial: InitialSet
+    enumerated: Spec  # the states enumerated up to Theta
+    measure: Measure
+    spec: Spec  # the states cut to the funnel: what the rows certify
+
+    def as_dict(self) -> dict:
+        """``initial_set``, ``certified_set`` and ``measure`` of a report."""
+        return {"initial_set": {**self.initial.as_dict(),
+                                "landing_checked": "first touch of the free fall on a 41 x 41 grid of the set, "
+                                "corners included: every one on a state"},
+                "certified_set": certified_set_dict(self.spec, self.enumerated),
+                "measure": self.measure.as_dict()}
+
+
+def prepare(spec: Spec, tilt_max_deg: float | None = None) -> Certified:
+    """The certified set of a spec: initial set (landing checked), states up to Theta, measure, funnel.
+
+    ``tilt_max_deg`` overrides ``insertion.tilt_max_deg`` (and its default).
+
+    Raises:
+        SpecError: no ``enumeration`` block; an initial set whose free fall lands outside every
+            state; an initial tilt beyond Theta; v0 with a rotation.
+    """
+    if spec.enumeration is None:
+        raise SpecError(spec.file, "enumeration", "is missing",
+                        "lateral and cut_off, which --guarantee insertion needs to enumerate the states "
+                        "up to the certified tilt")
+    init = initial_set(spec)
+    landing = landing_problems(spec, init)
+    if landing:
+        raise SpecError(spec.file, "initial", f"{landing[0]} ({len(landing)} of the checked start poses)",
+                        "an initial set whose free fall first touches a listed fixture edge inside "
+                        "enumeration.lateral, away from the ends of the edge chain")
+    big = math.radians(tilt_max_deg) if tilt_max_deg is not None else tilt_max(spec, init)
+    spec_e = certified_spec(spec, math.degrees(big))
+    try:
+        meas = measure_for(spec_e, init, spec.insertion.descent)
+    except ValueError as err:
+        raise SpecError(spec.file, "insertion.tilt_max_deg", str(err),
+                        "a certified tilt at least the largest initial tilt") from None
+    return Certified(init, spec_e, meas, funnel_spec(spec_e, meas))
+
+
+
+def certified_set_dict(spec_c: Spec, spec_e: Spec) -> dict:
+    """The certified set for the report: Theta, every state with its box, what the funnel cut away.
+
+    ``spec_e``: the states as enumerated up to Theta; ``spec_c``: the same cut to the funnel
+    (:func:`funnel_spec`), the boxes the rows certify.
+    """
+    cut = {st.name: st for st in spec_c.states}
+    states, dropped = [], []
+    for st in spec_e.states:
+        if st.name not in cut:
+            dropped.append(st.name)
+            continue
+        c = cut[st.name]
+        states.append({"name": st.name, "type": st.type, "theta_deg": [math.degrees(t) for t in c.theta],
+                       "enumerated_theta_deg": [math.degrees(t) for t in st.theta],
+                       "contacts": [{"part": x.part, "fixture": x.fixture, "delta": list(x.delta)}
+                                    for x in c.contacts]})
+    return {"tilt_max_deg": math.degrees(spec_c.theta_max), "states": states, "dropped_by_funnel": dropped,
+            "free": f"every pose with |theta| <= {math.degrees(spec_c.theta_max):.6g} deg out of contact"}
