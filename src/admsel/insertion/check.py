@@ -1,0 +1,131 @@
+"""The sampled rigid-model check of the insertion guarantee (:func:`check_insertion`).
+
+Independent of the rows: every certified state's box and friction box sampled with the exact
+contact modes of :mod:`admsel.exact`; every consistent motion must be one the guarantee allows, and
+must decrease the measure and descend at the certified rate (:class:`InsertionCheck` per state).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from admsel.exact import one_point_modes, two_point_modes
+from admsel.geometry import two_point_samples, wrenches
+from admsel.initial import motion_axes
+from admsel.insertion.certified import Measure
+from admsel.spec import Spec
+
+
+@dataclass
+class InsertionCheck:
+    """Outcome of sampling one state of the certified set under the rigid model."""
+
+    state: str
+    samples: int
+    violations: int
+    failures: dict
+    worst_measure: float  # largest dV/dt / |v0| over the consistent motions (< 0 is good)
+    worst_descent: float  # largest dh/dt / |v0| over the consistent motions (<= -descent is good)
+    first_violation: dict | None = None
+
+    def as_dict(self) -> dict:
+        return {"state": self.state, "samples": self.samples, "violations": self.violations,
+                "failures": self.failures, "worst_measure_rate": _finite(self.worst_measure),
+                "worst_descent_rate": _finite(self.worst_descent), "first_violation": self.first_violation}
+
+
+def _finite(x: float):
+    return float(x) if np.isfinite(x) else None
+
+
+def _rates(spec: Spec, meas: Measure, theta, v):
+    """``(dV/dt, dh/dt)`` per unit ``|v0|`` of twists v at tilts theta (``dV/dt`` upper: ``|omega|`` at 0)."""
+    m, _ = motion_axes(spec)
+    c, s = np.cos(theta), np.sin(theta)
+    wx, wy = c * v[..., 0] - s * v[..., 1], s * v[..., 0] + c * v[..., 1]
+    hd = -(m[0] * wx + m[1] * wy)
+    tilt = np.where(theta > 0, v[..., 2], np.where(theta < 0, -v[..., 2], np.abs(v[..., 2])))
+    return (tilt + meas.k * hd) / meas.v0_norm, hd / meas.v0_norm
+
+
+def _judge(spec, meas, theta, modes, good: set[str], tol: float = 1e-12):
+    """Per sample: failing consistent modes (by name), and the worst rates of the good ones.
+
+    A good mode fails where ``dV/dt > tol`` (the measure grows: the proof needs it not to) or
+    ``dh/dt > -descent + tol`` (slower than certified); ``tol`` is floating-point slack only.
+    """
+    shape = theta.shape
+    bad = np.zeros(shape, bool)
+    fails: dict[str, int] = {}
+    worst_v = np.full(shape, -np.inf)
+    worst_h = np.full(shape, -np.inf)
+    any_ok = np.zeros(shape, bool)
+    for name, ok, v in modes:
+        if not ok.any():
+            continue
+        if name not in good:
+            fails[name] = fails.get(name, 0) + int(ok.sum())
+            bad |= ok
+            continue
+        any_ok |= ok
+        dv, dh = _rates(spec, meas, theta, v)
+        worst_v = np.maximum(worst_v, np.where(ok, dv, -np.inf))
+        worst_h = np.maximum(worst_h, np.where(ok, dh, -np.inf))
+    grow = any_ok & (worst_v > tol)
+    slow = any_ok & (worst_h > -meas.descent + tol)
+    none = ~any_ok & ~bad
+    for key, arr in (("measure_grows", grow), ("too_slow", slow), ("no_solution", none)):
+        if arr.any():
+            fails[key] = int(arr.sum())
+    return bad | grow | slow | none, fails, worst_v, worst_h
+
+
+def check_insertion(spec_c: Spec, meas: Measure, a: np.ndarray, mu_m: float, n_theta: int = 41, n_delta: int = 41,
+                    n_mu: int = 11) -> list[InsertionCheck]:
+    """Sample every certified state's box and friction box under the rigid model (all contact modes).
+
+    One-point states: the only consistent mode may be the state's sliding direction (``slide+``;
+    ``free`` where the contact carries no force). Two-point states, at ``n_theta * n_delta``
+    configurations along the state (both contacts held; the rows certify the wider box in (theta,
+    delta1, delta2), the no-jam pieces the curve itself) and (mu1, mu2) independent: both
+    contacts sliding the spec's way, or one contact separating (the part leaves for a one-point
+    state); a jam, a sticking contact or any other sliding combination fails. Every consistent
+    motion must have ``dV/dt <= 0`` and ``dh/dt <= -descent |v0|`` (the rows certify both strictly).
+    """
+    v0 = np.array(spec_c.v0)
+    out = []
+    mus = np.linspace(0.0, mu_m, n_mu) if n_mu > 1 else np.array([mu_m])
+    for st in spec_c.states:
+        if len(st.contacts) == 1:
+            con = spec_c.contact(st, st.contacts[0])
+            th, de, mu = np.meshgrid(np.linspace(*st.theta, n_theta), np.linspace(*st.contacts[0].delta, n_delta),
+                                     mus, indexing="ij")
+            wn, wt, _ = wrenches(con, th, de)
+            modes = one_point_modes(a, v0, wn, wt, mu)
+            forceless = np.abs(wn @ v0) <= 1e-12
+            good_modes = [(nm, ok & (forceless if nm == "free" else ~forceless), v) for nm, ok, v in modes]
+            bad, fails, wv, wh = _judge(spec_c, meas, th, good_modes, {"free", "slide+"})
+            grid = (th, de, mu)
+        else:
+            c1, c2 = (spec_c.contact(st, c) for c in st.contacts)
+            # the state's configurations: both contacts held, so theta fixes both deltas
+            th, (g1, g2), (m1, m2), (wn1, wt1), (wn2, wt2) = two_point_samples(
+                c1, c2, np.linspace(*st.theta, n_theta * n_delta), mus)
+            modes = two_point_modes(a, v0, wn1, wt1, wn2, wt2, m1, m2)
+            good = {"slide+/slide+"} | {nm for nm, _, _ in modes if "free" in nm and nm != "free/free"}
+            bad, fails, wv, wh = _judge(spec_c, meas, th, modes, good)
+            grid = (th, g1, g2, m1, m2)
+        res = InsertionCheck(st.name, int(th.size), int(bad.sum()), fails,
+                             float(np.max(wv)) if np.isfinite(wv).any() else float("nan"),
+                             float(np.max(wh)) if np.isfinite(wh).any() else float("nan"))
+        if bad.any():
+            k = np.unravel_index(np.argmax(bad), th.shape)
+            n_d = 2 if len(grid) == 5 else 1
+            res.first_violation = {"theta_deg": float(np.degrees(grid[0][k])),
+                                   "delta": [float(g[k]) for g in grid[1:1 + n_d]],
+                                   "mu": [float(g[k]) for g in grid[1 + n_d:]],
+                                   "modes": sorted(nm for nm, ok, _ in modes if ok[k])}
+        out.append(res)
+    return out
