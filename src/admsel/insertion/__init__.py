@@ -2,7 +2,7 @@
 
 The paper's guarantee (``--guarantee instant``) is instantaneous: inside the certified boxes every
 feature point approaches its mated location. It does not keep the part inside the boxes, and a part
-that tilts beyond them can wedge. This module certifies a whole insertion instead. The claim, proved
+that tilts beyond them can wedge. This package certifies a whole insertion instead. The claim, proved
 in docs/insertion.md: for every start in the initial set (:mod:`admsel.initial`) and any friction
 coefficients ``mu_i(t) <= mu_M`` at the contacts, independently and varying in time, every motion the
 rigid quasi-static model allows (sliding, sticking and jamming all considered)
@@ -34,352 +34,30 @@ coefficients, as the Proposition rows of :mod:`admsel.conditions`):
 
 :func:`check_insertion` samples all of this with the exact contact modes of :mod:`admsel.exact`,
 independently of the rows.
+
+The package, as the instant guarantee is split into :mod:`admsel.conditions` (rows) and
+:mod:`admsel.exact` (check): :mod:`admsel.insertion.certified` (the certified set: initial set,
+Theta, measure, funnel, :func:`prepare`), :mod:`admsel.insertion.rows` (the forms, the rows and the
+no-jam pieces) and :mod:`admsel.insertion.check` (the sampled check). Every name is re-exported here.
 """
 
 from __future__ import annotations
 
-import dataclasses
-import math
-from dataclasses import dataclass, field
-from itertools import product
-
-import numpy as np
-
-from admsel import bernstein as bz
-from admsel.conditions import (_SL_A, _SL_AA, _SL_MU2AA, _SL_MUA, _SL_MUAA, K, GeometricCheck, RowBlock, _block,
-                               _flatten, _mesh, _two_point_forms, lin)
-from admsel.exact import one_point_modes, two_point_modes
-from admsel.geometry import Contact, rot, two_point_pose, two_point_samples, wrenches
-from admsel.initial import InitialSet, height, motion_axes, start_poses
-from admsel.spec import Spec, SpecError, StateSpec
-
 from admsel.insertion.certified import (DEFAULT_TILT_MARGIN_DEG, Certified, Measure, box_heights, certified_set_dict,
                                         certified_spec, funnel_spec, initial_set, measure_for, prepare,
                                         report_initial_set, state_tilt_bound, tilt_max)
-from admsel.insertion.check import (InsertionCheck, check_insertion)
+from admsel.insertion.check import InsertionCheck, check_insertion
+from admsel.insertion.rows import (BACKWARD, FORWARD, NoJamPiece, insertion_rows, nojam_pieces, one_point_forms,
+                                   one_point_rows, two_point_direction, two_point_geometry, two_point_phi_forms,
+                                   two_point_rows)
 
-
-# --------------------------------------------------------------------------------------------
-# The forms (coefficients over a = (A11, A22, A33, A12, A13, A23))
-
-
-def _height_rate(m: np.ndarray, theta, vx, vy):
-    """``dh/dt = -m . R(theta) [vx, vy]`` for coefficient arrays ``vx, vy`` (..., n)."""
-    c, s = np.cos(theta)[..., None], np.sin(theta)[..., None]
-    return -(m[0] * (c * vx - s * vy) + m[1] * (s * vx + c * vy))
-
-
-def one_point_forms(contact: Contact, theta, delta, lam: float, v0: np.ndarray, m: np.ndarray):
-    """``(D, N, h' D, omega D)`` of one contact sliding with friction ``lam`` (coefficients over a).
-
-    ``w = wn + lam wt`` (``wt`` opposes the state's sliding direction; ``lam < 0`` is friction the
-    other way), ``D = wn^T A w`` (eqs. (8), (9)), ``phi = -(wn . v0) / D`` (eq. (6)) and
-    ``v D = v0 D - (wn . v0) A w`` (eqs. (5), (7)). ``N = (v . wt) D`` is the sliding test of
-    Section II-A (negative: the part slides opposite to ``wt``, as friction ``lam > 0`` requires);
-    ``h' D`` the height rate of the body origin times D; ``omega D`` the rotation times D.
-    """
-    wn, wt, _ = wrenches(contact, theta, delta)
-    w = wn + lam * wt
-    d = lin(wn, w)
-    nv = (wn @ v0)[..., None]
-    slide = (wt @ v0)[..., None] * d - nv * lin(wt, w)
-    e = np.eye(3)
-    vd = [v0[i] * d - nv * lin(np.broadcast_to(e[i], w.shape), w) for i in range(3)]
-    th = np.broadcast_to(np.asarray(theta, float), d.shape[:-1])
-    return d, slide, _height_rate(m, th, vd[0], vd[1]), vd[2]
-
-
-def two_point_direction(c1: Contact, c2: Contact, theta, d1, d2, m: np.ndarray) -> np.ndarray:
-    """The twist reciprocal to both contact normals, ``t = wn1 x wn2`` (a geometric 3-vector field).
-
-    Maintaining both contacts (``wn_i . v = 0``) leaves ``v`` parallel to ``t``; which of ``+-t``
-    descends is decided by the sign of its height rate (:func:`two_point_geometry`).
-    """
-    wn1 = wrenches(c1, theta, d1)[0]
-    wn2 = wrenches(c2, theta, d2)[0]
-    return np.cross(wn1, wn2)
-
-
-def two_point_phi_forms(c1: Contact, c2: Contact, theta, d1, d2, mu1: float, mu2: float, v0: np.ndarray):
-    """``(phi1 det M, phi2 det M)`` of eq. (6) as coefficients over a (M = Wn^T A W, adjugate form).
-
-    ``phi1 det = -(M22 wn1.v0 - M12 wn2.v0)`` (affine in mu2), ``phi2 det = -(M11 wn2.v0 - M21 wn1.v0)``
-    (affine in mu1), with ``M_ij = wn_i^T A w_j``.
-    """
-    wn1, wt1, _ = wrenches(c1, theta, d1)
-    wn2, wt2, _ = wrenches(c2, theta, d2)
-    w1, w2 = wn1 + mu1 * wt1, wn2 + mu2 * wt2
-    m11, m12, m21, m22 = lin(wn1, w1), lin(wn1, w2), lin(wn2, w1), lin(wn2, w2)
-    nv1, nv2 = (wn1 @ v0)[..., None], (wn2 @ v0)[..., None]
-    return -(m22 * nv1 - m12 * nv2), -(m11 * nv2 - m21 * nv1)
-
-
-# --------------------------------------------------------------------------------------------
-# Rows
-
-
-def _sub_boxes_split_at_zero(state: StateSpec, split_zero: bool):
-    """``(tag, theta box, delta boxes)`` over the state's sub-boxes, theta pieces split at 0."""
-    tb = bz.split(*state.theta, state.theta_sub_boxes)
-    if split_zero:
-        tb = [piece for lo, hi in tb for piece in (((lo, 0.0), (0.0, hi)) if lo < 0.0 < hi else ((lo, hi),))]
-    dsubs = [bz.split(*c.delta, state.delta_sub_boxes) for c in state.contacts]
-    for ti, t in enumerate(tb):
-        for di in product(*[range(len(x)) for x in dsubs]):
-            yield f"t{ti}" + "".join(f"d{k}" for k in di), t, [dsubs[c][k] for c, k in enumerate(di)]
-
-
-def _affine_rows(f0: np.ndarray, f1: np.ndarray, lams: tuple[float, ...]) -> list[tuple[str, np.ndarray]]:
-    """Rows ``f(lam) = f0 + lam (f1 - f0)`` at ``lam = s mu_M`` as z-vectors over (a, mu a)."""
-    out = []
-    for s in lams:
-        z = np.zeros(f0.shape[:-1] + (K,))
-        z[..., _SL_A] = f0
-        z[..., _SL_MUA] = s * (f1 - f0)
-        out.append((f"mu={'-' if s < 0 else ''}{'M' if s else '0'}", z))
-    return out
-
-
-@dataclass
-class _Rows:
-    rows: dict = field(default_factory=dict)
-
-    def add(self, family: str, state: str, prefix: str, z: np.ndarray, axes, mu_tag: str) -> None:
-        r, labs = _flatten(bz.certificate(z, axes), axes, f"{family}|{state}|{prefix}")
-        fam = self.rows.setdefault(family, ([], []))
-        fam[0].append(r)
-        fam[1].extend(f"{x}|{mu_tag}" for x in labs)
-
-    def blocks(self, state: str) -> list[RowBlock]:
-        return [_block(fam, state, r, lab) for fam, (r, lab) in self.rows.items() if r]
-
-
-def one_point_rows(spec: Spec, state: StateSpec, meas: Measure) -> tuple[list[RowBlock], list[GeometricCheck]]:
-    """Rows of a one-point state: cond8 and slide at ``lam = +-mu_M``; descent and measure at ``lam = 0, mu_M``.
-
-    Sub-boxes are split at theta = 0 (``sign(theta)`` of the measure is constant on each). Axes:
-    ``{v-e}`` (wrenches depend on theta only): theta of degree 3 (``h' D``); ``{e-v}`` (the point
-    moves with delta): delta of degree 2, theta of degree 1. A contact that carries no force
-    (``wn . v0 = 0`` everywhere) moves with ``v = v0``: only cond8 (which excludes sticking, see
-    docs/insertion.md) and the geometric checks of the free motion remain.
-    """
-    con = spec.contact(state, state.contacts[0])
-    v0 = np.array(spec.v0)
-    m, _ = motion_axes(spec)
-    acc = _Rows()
-    checks: list[GeometricCheck] = []
-    cvel = meas.descent * meas.v0_norm
-    for tag, tb, dbs in _sub_boxes_split_at_zero(state, True):
-        sgn = 1.0 if tb[0] >= 0.0 else -1.0
-        if con.kind == "v-e":
-            axes = [bz.PolyAxis(*dbs[0], 0), bz.TrigAxis(*tb, 3)]
-        else:
-            axes = [bz.PolyAxis(*dbs[0], 2), bz.TrigAxis(*tb, 1)]
-        dg, tg = _mesh(axes)
-        d0, n0, h0, w0 = one_point_forms(con, tg, dg, 0.0, v0, m)
-        d1, n1, h1, w1 = one_point_forms(con, tg, dg, 1.0, v0, m)
-        nv = wrenches(con, tg, dg)[0] @ v0
-        checks.append(GeometricCheck(state.name, "0", float(np.max(bz.certificate(nv, axes))), "presses"))
-        forceless = float(np.max(np.abs(nv))) <= 1e-12
-        # (8) for the sliding mode (lam in [0, mu_M]); a contact without force needs it for
-        # lam in [-mu_M, mu_M] too, where it is what excludes sticking (docs/insertion.md)
-        for mu_tag, z in _affine_rows(-d0, -d1, (1.0, -1.0) if forceless else (1.0,)):
-            acc.add("cond8", state.name, f"-|{tag}", z, axes, mu_tag)
-        if forceless:  # v = v0
-            hv = _height_rate(m, tg, np.full(tg.shape + (1,), v0[0]), np.full(tg.shape + (1,), v0[1]))[..., 0]
-            for nm, val in (("free_descent", hv + cvel), ("free_measure", sgn * v0[2] + meas.k * hv)):
-                checks.append(GeometricCheck(state.name, nm, float(np.max(bz.certificate(val, axes)))))
-            continue
-        for mu_tag, z in _affine_rows(n0, n1, (1.0, -1.0)):
-            acc.add("slide", state.name, f"-|{tag}", z, axes, mu_tag)
-        for mu_tag, z in _affine_rows(h0 + cvel * d0, h1 + cvel * d1, (0.0, 1.0)):
-            acc.add("descent", state.name, f"-|{tag}", z, axes, mu_tag)
-        for mu_tag, z in _affine_rows(sgn * w0 + meas.k * h0, sgn * w1 + meas.k * h1, (0.0, 1.0)):
-            acc.add("measure", state.name, f"-|{tag}", z, axes, mu_tag)
-    return acc.blocks(state.name), checks
-
-
-def _two_point_axes(spec: Spec, state: StateSpec, tb, dbs, kinds, deg_ev: int, deg_ve: int):
-    """Axes and the mesh values ``(theta, d1, d2)`` of a two-point sub-box.
-
-    e-v contacts enter through their delta (degree ``deg_ev``), v-e contacts through theta (degree
-    ``deg_ve`` per v-e contact); theta is an axis whenever ``deg_ve`` asks for it.
-    """
-    axes = [bz.PolyAxis(*dbs[i], deg_ev) for i, k in enumerate(kinds) if k == "e-v"]
-    n_ve = sum(k == "v-e" for k in kinds)
-    if deg_ve:
-        axes.append(bz.TrigAxis(*tb, deg_ve))
-    grids = _mesh(axes)
-    gi = iter(grids)
-    dvals = [next(gi) if k == "e-v" else None for k in kinds]
-    theta = grids[-1] if deg_ve else np.full(grids[0].shape, 0.5 * (tb[0] + tb[1]))
-    dvals = [np.broadcast_to(np.asarray(x if x is not None else 0.0, float), theta.shape) for x in dvals]
-    del n_ve
-    return axes, theta, dvals
-
-
-def two_point_geometry(spec: Spec, state: StateSpec, c1: Contact, c2: Contact, tb, dbs, kinds, meas: Measure):
-    """Geometric facts of a two-point sub-box: the descending direction and what the rows need of it.
-
-    Returns ``(sigma, c_omega, checks)``: ``sigma`` the sign of omega along the descending
-    direction ``t_d``; ``c_omega = c |v0| / rho_min`` with ``rho_min`` a lower bound of
-    ``|h'| / |omega|`` along ``t_d`` (so ``sigma omega >= c_omega`` gives ``h' <= -c |v0|``); and
-    the checks (max Bernstein coefficient must be negative): ``descends`` (``h'(t_d) < 0``),
-    ``turns`` (``sigma t_d,omega > 0``), ``friction_i`` (``wt_i . t_d < 0``: the contact slides the way
-    its friction opposes) and ``measure`` (``sign(theta) omega + k h' < 0`` along ``t_d``).
-    """
-    n_ve = sum(k == "v-e" for k in kinds)
-    axes, theta, dv = _two_point_axes(spec, state, tb, dbs, kinds, 2, n_ve + 1)
-    m, _ = motion_axes(spec)
-    t = two_point_direction(c1, c2, theta, dv[0], dv[1], m)
-    y = _height_rate(m, theta, t[..., 0:1], t[..., 1:2])[..., 0]
-    by = bz.certificate(y, axes)
-    sign = -1.0 if np.max(by) < 0 else (1.0 if np.min(by) > 0 else 0.0)
-    checks = []
-    if sign == 0.0:
-        checks.append(GeometricCheck(state.name, "descends", float(min(np.max(by), np.max(-by)))))
-        return 1.0, 0.0, checks
-    td, yd = -sign * t, -sign * y
-    bw = bz.certificate(td[..., 2], axes)
-    sigma = 1.0 if np.min(bw) > 0 else (-1.0 if np.max(bw) < 0 else 0.0)
-    checks.append(GeometricCheck(state.name, "turns", float(np.max(-sigma * bw)) if sigma else float(np.max(bw))))
-    for i, con in enumerate((c1, c2)):
-        wt = wrenches(con, theta, dv[i])[1]
-        checks.append(GeometricCheck(state.name, f"friction_{i}", float(np.max(bz.certificate(
-            np.sum(wt * td, axis=-1), axes)))))
-    sgn_t = 1.0 if tb[0] >= 0 else -1.0
-    checks.append(GeometricCheck(state.name, "measure", float(np.max(bz.certificate(
-        sgn_t * td[..., 2] + meas.k * yd, axes)))))
-    rho = float(np.min(-bz.certificate(yd, axes))) / max(float(np.max(np.abs(bw))), 1e-300)
-    c_omega = meas.descent * meas.v0_norm / rho if rho > 0 else np.inf
-    return (sigma or 1.0), c_omega, checks
-
-
-def _corner_z(g: dict, corners, sign: float, extra: dict | None = None, c_extra: float = 0.0):
-    """z-vectors over (aa, mu aa, mu^2 aa) of ``sign F(lam1, lam2) + c_extra E`` at ``lam_i = s_i mu_M``.
-
-    ``F`` bilinear in (lam1, lam2), given by its values ``g[(m1, m2)]`` at m in {0, 1}.
-    """
-    def parts(h):
-        return h[0, 0], h[1, 0] - h[0, 0], h[0, 1] - h[0, 0], h[1, 1] - h[1, 0] - h[0, 1] + h[0, 0]
-
-    p = parts(g)
-    e = parts(extra) if extra is not None else None
-    out = []
-    for s1, s2 in corners:
-        z = np.zeros(p[0].shape[:-1] + (K,))
-        z[..., _SL_AA] = sign * p[0] + (c_extra * e[0] if e else 0.0)
-        z[..., _SL_MUAA] = sign * (s1 * p[1] + s2 * p[2]) + (c_extra * (s1 * e[1] + s2 * e[2]) if e else 0.0)
-        z[..., _SL_MU2AA] = sign * s1 * s2 * p[3] + (c_extra * s1 * s2 * e[3] if e else 0.0)
-        tag = ",".join(("-M" if s < 0 else "M") if s else "0" for s in (s1, s2))
-        out.append((f"mu=({tag})", z))
-    return out
-
-
-FORWARD = ((0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0))  # friction of the descending motion
-BACKWARD = ((-1.0, 0.0), (0.0, -1.0), (-1.0, -1.0))  # both frictions reversed: the rising motion's
-
-
-def two_point_rows(spec: Spec, state: StateSpec, meas: Measure) -> tuple[list[RowBlock], list[GeometricCheck]]:
-    """Rows of a two-point state (see the module docstring); family ``prop3/4/5`` for the motion."""
-    c1, c2 = (spec.contact(state, c) for c in state.contacts)
-    kinds = tuple(c.kind for c in state.contacts)
-    v0 = np.array(spec.v0)
-    fam = {("e-v", "v-e"): "prop3", ("v-e", "e-v"): "prop3", ("e-v", "e-v"): "prop4",
-           ("v-e", "v-e"): "prop5"}[kinds]
-    acc = _Rows()
-    checks: list[GeometricCheck] = []
-    n_ve = sum(k == "v-e" for k in kinds)
-    for tag, tb, dbs in _sub_boxes_split_at_zero(state, False):
-        sigma, c_om, geo = two_point_geometry(spec, state, c1, c2, tb, dbs, kinds, meas)
-        checks += geo
-        axes, theta, dv = _two_point_axes(spec, state, tb, dbs, kinds, 2, 2 * n_ve)
-        for ci, con in enumerate((c1, c2)):
-            nv = wrenches(con, theta, dv[ci])[0] @ v0
-            checks.append(GeometricCheck(state.name, str(ci), float(np.max(bz.certificate(nv, axes))), "presses"))
-        f = {(a, b): _two_point_forms(c1, c2, theta, dv[0], dv[1], float(a), float(b), v0)
-             for a, b in product((0, 1), repeat=2)}
-        f2 = {k: v[0] for k, v in f.items()}
-        det = {k: v[1] for k, v in f.items()}
-        if not np.isfinite(c_om):
-            c_om = 0.0
-        for mu_tag, z in _corner_z(f2, FORWARD, -sigma, det, c_om) + _corner_z(f2, BACKWARD, -sigma):
-            acc.add(fam, state.name, f"-|{tag}", z, axes, mu_tag)
-        for mu_tag, z in _corner_z(det, FORWARD[1:] + BACKWARD, -1.0):
-            acc.add("cond8", state.name, f"-|{tag}", z, axes, mu_tag)
-        p0 = two_point_phi_forms(c1, c2, theta, dv[0], dv[1], 0.0, 0.0, v0)
-        p1 = two_point_phi_forms(c1, c2, theta, dv[0], dv[1], 1.0, 1.0, v0)
-        for i in range(2):
-            for mu_tag, z in _affine_rows(-p0[i], -p1[i], (0.0, 1.0)):
-                acc.add("phi", state.name, f"phi{i + 1}|{tag}", z, axes, mu_tag)
-    return acc.blocks(state.name), checks
-
-
-@dataclass(frozen=True)
-class NoJamPiece:
-    """One piece of a two-point state with its own no-jam certificate.
-
-    ``gens`` (n, 3, 2): the friction-cone generators ``wn_i(corner) + s mu wt_i(corner)`` as
-    (base, slope) pairs at the corners of the piece's box (``{v-e}``: the corners of its (cos, sin)
-    box, ``{e-v}``: the ends of its delta range along the state's curve), contact 1's first and
-    contact 2's last. Every configuration of the piece has its generators in their convex hull
-    (the wrenches are linear in (cos, sin) and in delta), so one separating certificate for all of
-    them covers the piece.
-    """
-
-    label: str
-    theta: tuple[float, float]
-    deltas: tuple[tuple[float, float], tuple[float, float]]
-    gens: np.ndarray
-
-
-def nojam_pieces(spec: Spec, n_pieces: int, n_along: int = 65) -> list[NoJamPiece]:
-    """The no-jam pieces of every two-point state: its theta range cut into ``n_pieces`` intervals.
-
-    On each interval the deltas follow the state's curve (both contacts held,
-    :func:`admsel.geometry.two_point_pose`); their ranges are sampled at ``n_along`` thetas and
-    widened by the largest step between samples (a delta moves less than that between them).
-    """
-    out = []
-    for st in spec.states:
-        if len(st.contacts) != 2:
-            continue
-        c1, c2 = (spec.contact(st, c) for c in st.contacts)
-        for k, (lo, hi) in enumerate(bz.split(*st.theta, n_pieces)):
-            ths = np.linspace(lo, hi, n_along)
-            poses = [two_point_pose(c1, c2, float(t)) for t in ths]
-            if any(p is None for p in poses):
-                raise SpecError(spec.file, f"contact_states: {st.name}", "the two contacts do not fix the pose",
-                                "two contacts whose lines are not parallel")
-            d = np.array([[p[1], p[2]] for p in poses])
-            pad = np.max(np.abs(np.diff(d, axis=0)), axis=0) if n_along > 1 else np.zeros(2)
-            dr = tuple((float(d[:, i].min() - pad[i]), float(d[:, i].max() + pad[i])) for i in range(2))
-            gens = []
-            for ci, con in enumerate((c1, c2)):
-                if con.kind == "v-e":
-                    ax = bz.TrigAxis(lo, hi, 1)
-                    clo, chi, slo, shi = ax.cos_sin_box()
-                    pts = [(cc, ss) for cc in (clo, chi) for ss in (slo, shi)]
-                    for cc, ss in pts:
-                        th = math.atan2(ss, cc)
-                        scale = math.hypot(cc, ss)  # wrenches are linear in (c, s): scale the unit-circle value
-                        wn, wt, _ = wrenches(con, th, 0.0)
-                        gens += [np.stack([wn * scale, s * wt * scale], axis=-1) for s in (1.0, -1.0)]
-                else:
-                    for dd in dr[ci]:
-                        wn, wt, _ = wrenches(con, 0.0, dd)
-                        gens += [np.stack([wn, s * wt], axis=-1) for s in (1.0, -1.0)]
-            out.append(NoJamPiece(f"{st.name}|piece{k}|theta=[{math.degrees(lo):.4f},{math.degrees(hi):.4f}]",
-                                  (lo, hi), dr, np.array(gens)))
-    return out
-
-
-def insertion_rows(spec_c: Spec, meas: Measure) -> tuple[list[RowBlock], list[GeometricCheck], list[NoJamPiece]]:
-    """Every row, geometric check and no-jam piece of the insertion guarantee for the certified set."""
-    blocks: list[RowBlock] = []
-    checks: list[GeometricCheck] = []
-    for st in spec_c.states:
-        b, c = (one_point_rows if len(st.contacts) == 1 else two_point_rows)(spec_c, st, meas)
-        blocks += b
-        checks += c
-    return blocks, checks, nojam_pieces(spec_c, spec_c.insertion.nojam_pieces)
+__all__ = [
+    # the certified set (admsel.insertion.certified)
+    "DEFAULT_TILT_MARGIN_DEG", "Certified", "Measure", "box_heights", "certified_set_dict", "certified_spec",
+    "funnel_spec", "initial_set", "measure_for", "prepare", "report_initial_set", "state_tilt_bound", "tilt_max",
+    # the sampled check (admsel.insertion.check)
+    "InsertionCheck", "check_insertion",
+    # the forms, the rows and the no-jam pieces (admsel.insertion.rows)
+    "BACKWARD", "FORWARD", "NoJamPiece", "insertion_rows", "nojam_pieces", "one_point_forms", "one_point_rows",
+    "two_point_direction", "two_point_geometry", "two_point_phi_forms", "two_point_rows",
+]
