@@ -69,7 +69,7 @@ plugins:
         python:
           paths: [src]
           options:
-            docstring_style: sphinx
+            docstring_style: google
             show_source: false
             show_root_heading: true
             show_signature_annotations: true

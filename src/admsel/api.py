@@ -37,7 +37,7 @@ from admsel.spec import Spec, load_document, parse_spec
 from admsel.sweep import run_sweep
 from admsel.verify import DEFAULT_GRID, check_matrix, load_matrix, load_target, report_guarantee
 
-__all__ = ["Problem", "Result", "Report", "Verification", "Simulation", "Sweep", "load", "from_document",
+__all__ = ["Problem", "Result", "Report", "Bound", "Verification", "Simulation", "Sweep", "load", "from_document",
            "read_report", "write_json", "verify", "check_extra", "compliance_center", "rcc", "ComplianceCenter",
            "InitialSet", "Instant", "Insertion", "Printed", "Guarantee", "SolveError", "SpecError",
            "ConditionError", "UsageError", "MissingExtra"]
@@ -48,6 +48,8 @@ ENGINES = ("quasi-static", "mujoco")
 
 class Report:
     """A report (a plain dict, as written to JSON) with ``to_dict``, ``write`` and ``summary``.
+
+    ``report[key]`` reads a key of the report itself; :meth:`to_dict` is a copy.
 
     Args:
         data: the report.
@@ -106,7 +108,14 @@ class Report:
 
 
 class Result(Report):
-    """A solve report: ``status``, ``mu_M``, ``A``, ``A_normalized``, ``constraints`` and the rest of its keys."""
+    """A solve report: ``status``, ``mu_M``, ``A``, ``A_normalized``, ``constraints`` and the rest of its keys.
+
+    What :meth:`Problem.solve` returns and :func:`read_report` reads back; :meth:`to_dict` is the
+    report ``admsel solve`` writes (docs/reports.md).
+
+    Args:
+        data: the solve report (schema ``admsel.report/1``).
+    """
 
     _summary = staticmethod(summaries.solve_summary)
 
@@ -117,12 +126,12 @@ class Result(Report):
 
     @property
     def mu_M(self) -> float | None:  # noqa: N802 (the paper's name)
-        """The certified friction coefficient (``None`` if no admittance was found)."""
+        """The certified friction coefficient mu_M, dimensionless (``None`` if no admittance was found)."""
         return self._data["mu_M"]
 
     @property
     def A(self) -> np.ndarray | None:  # noqa: N802
-        """The admittance as solved (trace 1; every condition is invariant under ``A -> cA``)."""
+        """The admittance A of eq. (1) as solved (trace 1; every condition is invariant under ``A -> cA``)."""
         return None if self._data.get("A") is None else np.array(self._data["A"])
 
     @property
@@ -176,7 +185,13 @@ def read_report(path: str | Path) -> Result:
 
 
 class Verification(Report):
-    """A verify report: ``passed``, ``samples``, ``states``."""
+    """A verify report: ``passed``, ``samples``, ``states``.
+
+    What :meth:`Problem.verify` and :func:`verify` return.
+
+    Args:
+        data: the verify report (schema ``admsel.verify/1``).
+    """
 
     _summary = staticmethod(summaries.verify_summary)
 
@@ -189,8 +204,10 @@ class Verification(Report):
 class Simulation(Report):
     """A simulate report: ``success_rate``, ``failures``, ``outcomes``...
 
+    What :meth:`Problem.simulate` returns.
+
     Args:
-        data: the report.
+        data: the simulate report (schema ``admsel.simulate/1``).
         spec: the problem's spec (what :meth:`plot` draws the fixture from).
     """
 
@@ -229,8 +246,33 @@ class Simulation(Report):
         return Path(path)
 
 
+class Bound(Report):
+    """A bound report: ``mu_bound`` (the estimate from above), ``mu_bound_sliding``, ``status``, ``A``.
+
+    What :meth:`Problem.bound` returns.
+
+    Args:
+        data: the bound report.
+    """
+
+    _summary = staticmethod(summaries.bound_summary)
+
+    @property
+    def mu_bound(self) -> float | None:
+        """The largest mu the multistart found any admittance to guarantee on the grid (``None``: none)."""
+        return self._data["mu_bound"]
+
+
 class Sweep(Report):
-    """A sweep report: ``points`` in grid order, each with ``theta_M_deg``, ``delta_M``, ``status``, ``mu_M``."""
+    """A sweep report: ``points`` in grid order, each with ``theta_M_deg``, ``delta_M``, ``status``, ``mu_M``.
+
+    What :meth:`Problem.sweep` returns.
+
+    Args:
+        data: the sweep report.
+    """
+
+    _summary = staticmethod(summaries.sweep_summary)
 
     @property
     def points(self) -> list[dict]:
@@ -326,6 +368,9 @@ class Problem:
 
         Returns:
             A new problem.
+
+        Raises:
+            SpecError: the enumerator cannot expand the spec (no ``enumeration`` block, no reachable state).
         """
         return dataclasses.replace(self, spec=expand(self.spec))
 
@@ -356,6 +401,9 @@ class Problem:
 
         Returns:
             A new problem.
+
+        Raises:
+            SpecError: as for :meth:`expanded`.
         """
         p = self.expanded()
         states = tuple(dataclasses.replace(s, theta_sub_boxes=theta, delta_sub_boxes=delta) for s in p.states)
@@ -365,7 +413,7 @@ class Problem:
         """The problem with ``insertion:`` fields overridden (``tilt_max_deg``, ``descent``, ``nojam_pieces``).
 
         Args:
-            **fields: the fields and their values.
+            **fields: the fields and their values (``tilt_max_deg``: Theta in degrees).
 
         Returns:
             A new problem.
@@ -379,7 +427,7 @@ class Problem:
         """Solve the max-mu_M problem and re-check the answer (:func:`admsel.pipeline.run_solve`).
 
         Args:
-            starts: the deterministic start plus ``starts - 1`` seeded random ones.
+            starts: the multistart size: the deterministic start plus ``starts - 1`` seeded random ones.
             seed: seed of the random starts.
             guarantee: :class:`Instant` (default; ``Instant(no_jam=True)`` for the rigid model),
                 :class:`Insertion` (the whole insertion; ``Insertion(tilt_max=DEG)``) or
@@ -394,7 +442,7 @@ class Problem:
 
         Raises:
             SpecError: a spec the guarantee cannot solve (e.g. an initial set that lands outside
-                every state).
+                every state), or an enumeration that fails (:meth:`expanded`).
             ConditionError: a state whose conditions can never hold.
             UsageError: bad arguments (an unknown guarantee or solver, ``starts < 1``).
             SolveError: the solver failed (its ``report`` says so).
@@ -424,8 +472,9 @@ class Problem:
         """Sample the exact conditions of an admittance (:func:`admsel.pipeline.run_verify`).
 
         Args:
-            A: a 3x3 SPD matrix, or the path of an A file or a solve report.
-            mu: the friction bound.
+            A (np.ndarray | str | Path): the admittance of eq. (1): a 3x3 SPD matrix, or the path of
+                an A file or a solve report.
+            mu: the friction bound (dimensionless, >= 0).
             guarantee: :class:`Instant` (every state's box under ``model``) or :class:`Insertion`
                 (the certified set, rigid model), or their names.
             model: ``rigid`` (sticks and jams fail) or ``sliding`` (eq. (7) only); instant only.
@@ -437,8 +486,8 @@ class Problem:
             The verify report.
 
         Raises:
-            SpecError: a bad A.
-            UsageError: bad arguments.
+            SpecError: a bad A (or an enumeration that fails, :meth:`expanded`).
+            UsageError: bad arguments (an unknown guarantee, model or state, a bad grid or mu).
         """
         g = as_guarantee(guarantee)
         a, _ = _matrix(A)
@@ -457,7 +506,7 @@ class Problem:
         return Verification(run_verify(spec, a, mu, g, model=model, grid=tuple(grid), largest_mu=largest_mu))
 
     def bound(self, grid: int = 11, *, policy: str = "rigid", no_jam_grid: int = 5, starts: int = 4,
-              seed: int = 0) -> Report:
+              seed: int = 0) -> Bound:
         """The largest mu any admittance can guarantee on a grid of exact conditions (:mod:`admsel.bound`).
 
         Args:
@@ -469,16 +518,22 @@ class Problem:
 
         Returns:
             The bound report (``summary()`` prints it).
+
+        Raises:
+            UsageError: an unknown policy.
+            SpecError: as for :meth:`expanded`.
         """
         if policy not in POLICIES:
             raise UsageError(f"policy {policy!r}: expected 'rigid' or 'sliding'")
-        rep = Report(run_bound(self.expanded().spec, grid=grid, policy=policy, no_jam_grid=no_jam_grid,
+        return Bound(run_bound(self.expanded().spec, grid=grid, policy=policy, no_jam_grid=no_jam_grid,
                                n_starts=starts, seed=seed))
-        rep._summary = summaries.bound_summary
-        return rep
 
     def initial_set(self) -> InitialSet:
-        """The spec's initial set with its defaults resolved (docs/spec.md)."""
+        """The spec's initial set with its defaults resolved (docs/spec.md).
+
+        Returns:
+            The initial set (tilts in radians).
+        """
         return initial_set(self.spec)
 
     def start_poses(self, trials: int, seed: int = 0, initial: InitialSet | None = None) -> np.ndarray:
@@ -500,8 +555,8 @@ class Problem:
         """Quasi-static (rigid contacts, every mode) or MuJoCo insertions from the initial set (or ``poses``).
 
         Args:
-            A: a 3x3 SPD matrix, or the path of an A file or a solve report (whose initial set is
-                then the default).
+            A (np.ndarray | str | Path): the admittance of eq. (1): a 3x3 SPD matrix, or the path of
+                an A file or a solve report (whose initial set is then the default).
             mu: the friction coefficient at every contact (``mu_spread``: the bound of each feature's).
             trials: number of insertions.
             seed: seed of the start poses (and of the spread frictions).
@@ -518,6 +573,7 @@ class Problem:
 
         Raises:
             MissingExtra: ``engine="mujoco"`` without MuJoCo installed.
+            SpecError: a bad A file or report.
             UsageError: bad arguments.
         """
         a, report_initial = _matrix(A)
@@ -552,6 +608,9 @@ class Problem:
     def enumerate(self) -> Enumeration:
         """The contact states the enumerator finds (:class:`admsel.enumerate.Enumeration`).
 
+        Returns:
+            The enumeration (its states, their names, the YAML document).
+
         Raises:
             SpecError: no ``enumeration`` block, a generator spec, a fixture that is not one chain.
         """
@@ -562,6 +621,13 @@ class Problem:
 
         Args:
             tilt_max: Theta in degrees (default: the spec's).
+
+        Returns:
+            (Certified): The initial set, the states enumerated up to Theta and cut to the funnel, the measure.
+
+        Raises:
+            SpecError: no ``enumeration`` block; an initial set whose free fall lands outside every state.
+            UsageError: ``tilt_max`` not in (0, 90).
         """
         return Insertion(tilt_max).certified(self.spec)
 
@@ -570,21 +636,34 @@ class Problem:
 
         Args:
             guarantee: :class:`Instant` (the spec's states) or :class:`Insertion` (its certified set).
-            A: also mark this admittance's compliance centre (an array or a file).
+            A (np.ndarray | str | Path | None): also mark this admittance's compliance centre (an
+                array or a file).
+
+        Returns:
+            (Scene): The scene (no drawing: :meth:`show` draws it).
+
+        Raises:
+            SpecError: a bad A file, or a spec the guarantee cannot enumerate.
+            UsageError: an unknown guarantee.
         """
         g = as_guarantee(guarantee)
         sc = certified_scene(g.certified(self.spec)) if isinstance(g, Insertion) else scene(self.expanded().spec)
         return with_centre(sc, self.spec, _matrix(A)[0]) if A is not None else sc
 
     def show(self, path: str | Path, **kw: Any):
-        """Draw :meth:`scene` to a PNG (needs matplotlib); returns the scene.
+        """Draw :meth:`scene` to a PNG (needs matplotlib).
 
         Args:
             path: the PNG to write.
-            **kw: as for :meth:`scene`.
+            **kw: as for :meth:`scene` (``guarantee``, ``A``).
+
+        Returns:
+            (Scene): The scene drawn.
 
         Raises:
             MissingExtra: matplotlib is not installed.
+            SpecError: as for :meth:`scene`.
+            UsageError: as for :meth:`scene`.
         """
         sc = self.scene(**kw)
         render_scene(sc, path)
@@ -594,11 +673,16 @@ class Problem:
         """The MuJoCo scene of ``admsel export`` (one part at the initial set's centre, a keyframe to start).
 
         Args:
-            A: the admittance (an array or a file; default the identity).
+            A (np.ndarray | str | Path | None): the admittance of eq. (1) (an array or a file; default
+                the identity).
             mu: the friction coefficient.
 
         Returns:
             The MJCF text.
+
+        Raises:
+            SpecError: a bad A (array, file or report).
+            UsageError: a bad mu.
         """
         a = np.eye(3) if A is None else _matrix(A)[0]
         ini = self.initial_set()
@@ -611,16 +695,19 @@ class Problem:
         """Solve at every point of a theta_M x delta_M grid (:mod:`admsel.sweep`); journaled in ``output``.
 
         Args:
-            theta_max: the theta_M values in degrees (default: the spec's).
-            delta_max: the delta_M values (a generator or ``contact_states: auto`` spec).
+            theta_max (Sequence[float] | None): the theta_M values in degrees (default: the spec's).
+            delta_max (Sequence[float] | None): the delta_M values, in the spec's length unit (a
+                generator or ``contact_states: auto`` spec).
             output: the sweep JSON (its journal and CSV beside it).
             workers: worker processes (default 1).
             starts: multistart size of a chain's first point.
             seed: seed of the random starts.
             chain_length: points per warm-start chain.
-            exact_grid: the sampled check of each point.
-            dask: a Dask scheduler address or ``distributed.Client``.
-            progress: called with ``(point, n_done, n_all)`` after each point.
+            exact_grid (tuple[int, int, int]): the sampled check of each point (``n_theta``,
+                ``n_delta``, ``n_mu``).
+            dask (str | distributed.Client | None): a Dask scheduler address or ``distributed.Client``.
+            progress (Callable[[dict, int, int], None] | None): called with ``(point, n_done, n_all)``
+                after each point.
             guarantee: :class:`Instant` or :class:`Printed` (the paper's rows at every point).
 
         Returns:
@@ -709,7 +796,8 @@ def verify(target: str | Path, *, spec: str | Path | None = None, A=None, mu: fl
     Args:
         target: a solve report (its spec, A and mu_M; the spec's hash must match) or a spec.
         spec: a spec to use instead of the report's ``spec_file``.
-        A: the admittance (an array or a file); required for a spec target.
+        A (np.ndarray | str | Path | None): the admittance of eq. (1) (an array or a file);
+            required for a spec target.
         mu: the friction bound (default: the report's mu_M); required for a spec target.
         guarantee: what to check (default: the report's guarantee with its Theta, instant for a spec).
         model: ``rigid`` or ``sliding`` (instant).

@@ -368,8 +368,7 @@ def _sweep(args) -> int:
             bar.close()
     if args.plot:
         res.plot(args.plot)
-    extra = f" and {args.plot}" if args.plot else ""
-    _say(args, f"sweep      {len(res['points'])} points -> {out} and {out.with_suffix('.csv')}{extra}")
+    _say(args, res.summary(str(out)) + (f" and {args.plot}" if args.plot else ""))
     return EXIT_OK if all(pt["status"] == "optimal" for pt in res["points"]) else EXIT_NOT_OPTIMAL
 
 

@@ -229,7 +229,7 @@ def prop1_edge_vertex(spec: Spec, state: StateSpec):
     remain.
 
     Returns:
-        ``(blocks, geometric_checks)``.
+        (tuple[list[RowBlock], list[GeometricCheck]]): ``(blocks, geometric_checks)``.
     """
     return _one_point(spec, state, "prop1", deg_f1=(3, 1), deg_den=(2, 0), deg_slide=(3, 0))
 

@@ -43,12 +43,18 @@ def transfer(a: np.ndarray, p) -> np.ndarray:
 
 @dataclass(frozen=True)
 class ComplianceCenter:
-    """An admittance read as a remote-centre compliance.
+    """An admittance read as a remote-centre compliance (:func:`compliance_center`; :func:`rcc` builds A back).
 
-    ``point``: the compliance centre (body frame). ``axes_deg``: the angle of the first principal
-    translational axis from the body x axis, in (-90, 90]. ``compliances``: the translational
-    compliances along the first and second axis (first >= second) and the rotational one, all
-    about the centre (``A_p`` is ``diag`` of them in those axes).
+    About the centre and in its principal axes, ``A_p = T A T^T`` (:func:`transfer`) is ``diag`` of
+    the three compliances. ``admsel.ComplianceCentre`` is the same class (the first API's spelling).
+
+    Attributes:
+        point: the compliance centre ``p = (-A23 / A33, A13 / A33)``, in the body frame (the part's
+            length unit).
+        axes_deg: the angle of the first principal translational axis from the body x axis, in
+            degrees, in (-90, 90].
+        compliances: the translational compliances along the first and second axis (first >= second)
+            and the rotational one, all about the centre (in the units of A).
     """
 
     point: tuple[float, float]
@@ -56,11 +62,25 @@ class ComplianceCenter:
     compliances: tuple[float, float, float]
 
     def as_dict(self) -> dict:
+        """The report's ``compliance_center`` keys of the centre itself.
+
+        Returns:
+            ``point``, ``axes_deg`` and ``compliances``, as plain lists and floats.
+        """
         return {"point": list(self.point), "axes_deg": self.axes_deg, "compliances": list(self.compliances)}
 
 
 def compliance_center(a: np.ndarray) -> ComplianceCenter:
-    """The compliance centre, principal axes and compliances of a planar SPD admittance."""
+    """The compliance centre, principal axes and compliances of a planar SPD admittance.
+
+    ``admsel.compliance_centre`` is the same function (the first API's spelling).
+
+    Args:
+        a: the admittance A of eq. (1) (3x3 SPD; wrench and twist about the body origin, body frame).
+
+    Returns:
+        The remote-centre compliance; its scale is that of ``a``.
+    """
     a = np.asarray(a, float)
     p = (-a[1, 2] / a[2, 2], a[0, 2] / a[2, 2])
     ap = transfer(a, p)
@@ -72,7 +92,16 @@ def compliance_center(a: np.ndarray) -> ComplianceCenter:
 
 
 def rcc(centre: ComplianceCenter) -> np.ndarray:
-    """The admittance about the body origin of a remote-centre compliance (the inverse of :func:`compliance_center`)."""
+    """The admittance about the body origin of a remote-centre compliance (the inverse of :func:`compliance_center`).
+
+    ``A = T^-1 A_p T^-T`` with ``A_p`` the compliances in the principal axes about the centre.
+
+    Args:
+        centre: the centre, principal axes and compliances.
+
+    Returns:
+        The 3x3 SPD admittance A of eq. (1), about the body origin.
+    """
     c, s = math.cos(math.radians(centre.axes_deg)), math.sin(math.radians(centre.axes_deg))
     r = np.array([[c, -s], [s, c]])
     ap = np.zeros((3, 3))

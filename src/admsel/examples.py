@@ -108,15 +108,28 @@ def peg_in_hole(depth: float = 3.0, chamfer: float = 0.25, cut: float = 0.3,
                 name: str = "peg", lateral_max: float | None = None) -> dict:
     """A spec document (plain dict) for the Section VI peg under the given readings.
 
+    The peg is 2 wide and 3 long (``HALF_W``, ``HALF_L``), the hole 2.2 wide (``HOLE_HALF``); every
+    length is in that unit. At the defaults the document is ``problems/peg.yaml`` (boxes rounded
+    outward there). Pass it to :func:`admsel.from_document`.
+
     Args:
         depth: hole depth (R1); the hole bottom is at y = -1.5 (seated flush), its top at
             ``-1.5 + depth``.
         chamfer: length of the 45-degree chamfer face (R2).
         cut: insertion cut-off, height of the contact vertex above the hole bottom (R4).
-        theta_max_deg: theta_M.
-        two_point_delta_box: option R7.
+        theta_max_deg: theta_M in degrees (the paper's 5).
+        two_point_delta_box: option R7: ``geometric`` (the two-point states' delta boxes from the
+            geometry) or ``paper`` (Section VI's width-1 box).
+        name: the spec's ``name`` (the stem of its reports).
         lateral_max: delta_M, the largest lateral offset of the peg centre from the hole axis at
             first touch (:func:`chamfer_landing_range`); None: reading R3, the whole face.
+
+    Returns:
+        The spec document (``schema_version`` 1), contact states included.
+
+    Raises:
+        GeometryError: ``lateral_max`` lets a bottom vertex land on the fixture's top surface
+            (which the spec does not model); a generator spec reports it as a SpecError.
     """
     tm = math.radians(theta_max_deg)
     w = chamfer / math.sqrt(2.0)

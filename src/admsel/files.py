@@ -55,13 +55,36 @@ def write_atomic(path: str | Path, text: str | bytes) -> None:
 
 
 def write_text(path: str | Path, text: str) -> Path:
-    """Write a text file atomically (:func:`write_atomic`); returns the path."""
+    """Write a text file atomically (:func:`write_atomic`: a temporary file, fsync, rename).
+
+    Args:
+        path: the file to write (its folder is created).
+        text: the text (UTF-8).
+
+    Returns:
+        The path written.
+    """
     write_atomic(path, text)
     return Path(path)
 
 
 def write_json(path: str | Path, data: dict) -> Path:
-    """Write a report as canonical JSON (:func:`to_json`), atomically; returns the path."""
+    """Write a report as canonical JSON (:func:`to_json`), atomically.
+
+    Canonical: sorted keys, two-space indent, a trailing newline; numpy scalars and arrays become
+    plain numbers and lists.
+
+    Args:
+        path: the file to write (its folder is created).
+        data: the report (plain types and numpy values).
+
+    Returns:
+        The path written.
+
+    Raises:
+        ValueError: a NaN or infinite number in ``data``.
+        TypeError: a value that is not JSON serialisable.
+    """
     write_atomic(path, to_json(data))
     return Path(path)
 

@@ -95,7 +95,21 @@ class Check:
 
 
 class Guarantee:
-    """The protocol; see the module docstring. Subclasses are frozen dataclasses."""
+    """The protocol every guarantee implements (see the module docstring).
+
+    Subclasses (:class:`Instant`, :class:`Insertion`, :class:`Printed`) are frozen dataclasses:
+    a guarantee is an immutable option object, passed as ``guarantee=`` to :meth:`admsel.Problem.solve`,
+    :meth:`admsel.Problem.verify` and :func:`admsel.verify` (which also accept the names ``"instant"``,
+    ``"insertion"`` and ``"printed"``). The solve skeleton (:func:`admsel.pipeline.run_solve`) calls
+    :meth:`validate`, :meth:`build`, :meth:`solve`, :meth:`report_keys`, then :meth:`check` and
+    :meth:`solved_keys` (a solution) or :meth:`unsolved_keys` (none), then :meth:`census_keys` and
+    :meth:`finish`; :func:`admsel.pipeline.run_verify` calls :meth:`verify`.
+
+    Attributes:
+        name: the report's ``guarantee`` key, ``instant`` or ``insertion`` (a class variable).
+        conditions: ``sound`` or ``printed`` (a class variable).
+        solvers: the solvers this guarantee is solved with (a class variable).
+    """
 
     name: ClassVar[str] = ""
     conditions: ClassVar[str] = "sound"
@@ -109,6 +123,10 @@ class Guarantee:
     def validate(self, spec: Spec, settings: Settings) -> None:
         """Refuse a spec or settings this guarantee cannot solve.
 
+        Args:
+            spec: the spec (its states expanded).
+            settings: the multistart and the solver.
+
         Raises:
             SpecError: the spec's options do not fit.
             UsageError: the settings do not fit (e.g. a solver this guarantee does not use).
@@ -118,38 +136,108 @@ class Guarantee:
                              + " or ".join(self.solvers))
 
     def label(self) -> str:
-        """A short description for messages."""
+        """A short description for messages.
+
+        Returns:
+            The description, e.g. ``instant guarantee``.
+        """
         return f"{self.name} guarantee"
 
     def build(self, spec: Spec) -> Built:
-        """The rows, the NLP and the geometric checks."""
+        """The rows, the NLP and the geometric checks of a spec, before any solve.
+
+        Args:
+            spec: the spec (its states expanded).
+
+        Returns:
+            What the solve, the check and the report keys need.
+
+        Raises:
+            SpecError: a spec this guarantee cannot build rows for.
+            ConditionError: a state whose conditions can never hold.
+        """
         raise NotImplementedError
 
     def build_from(self, spec: Spec, blocks: list[RowBlock], checks: list[GeometricCheck]) -> Built:
-        """A :class:`Built` around rows built elsewhere (a sweep's parametric NLP), for :meth:`check`."""
+        """A :class:`Built` around rows built elsewhere (a sweep's parametric NLP), for :meth:`check`.
+
+        Args:
+            spec: the spec the rows are for.
+            blocks: the rows.
+            checks: the geometric checks.
+
+        Returns:
+            The built rows, without an NLP.
+        """
         return Built(spec, blocks, checks, None)
 
     def solve(self, built: Built, settings: Settings) -> tuple[Solution, list[dict]]:
-        """The multistart on the built NLP; returns the solution and per-start extra keys."""
+        """The multistart on the built NLP (:func:`admsel.solve.solve`).
+
+        Args:
+            built: what :meth:`build` returned.
+            settings: the multistart and the solver.
+
+        Returns:
+            The solution and, per start, the extra keys of its ``starts`` entry (empty: none).
+        """
         sol = solve(built.nlp, built.blocks, n_starts=settings.starts, seed=settings.seed,
                     ipopt_options=settings.ipopt_options, eps=built.spec.options.epsilon_diag,
                     method=settings.solver)
         return sol, []
 
     def report_keys(self, spec: Spec, built: Built) -> dict:
-        """The report keys of this guarantee known before the solve (``paper`` included)."""
+        """The report keys of this guarantee known before the solve (``paper`` included).
+
+        Args:
+            spec: the spec.
+            built: what :meth:`build` returned.
+
+        Returns:
+            The keys.
+        """
         raise NotImplementedError
 
     def check(self, built: Built, a: np.ndarray, mu: float, grid: dict, status: str) -> Check:
-        """Sample the exact conditions of the answer; a failed sound certificate is status ``error``."""
+        """Sample the exact conditions of the answer; a failed sound certificate is status ``error``.
+
+        Args:
+            built: what :meth:`build` returned.
+            a: the admittance as solved (3x3, trace 1).
+            mu: the certified friction coefficient mu_M.
+            grid: the sampled check's grid (``n_theta``, ``n_delta``, ``n_mu``).
+            status: the solve's status so far.
+
+        Returns:
+            The check: its report keys, whether it passed and the status it leaves.
+        """
         raise NotImplementedError
 
     def solved_keys(self, built: Built, sol: Solution, a: np.ndarray, mu: float) -> dict:
-        """The ``constraints`` key (and others) of a solved report."""
+        """The ``constraints`` key (and others) of a solved report.
+
+        Args:
+            built: what :meth:`build` returned.
+            sol: the multistart's solution.
+            a: the admittance as solved (3x3, trace 1).
+            mu: the certified friction coefficient mu_M.
+
+        Returns:
+            The keys.
+        """
         raise NotImplementedError
 
     def unsolved_keys(self, built: Built, sol: Solution, settings: Settings) -> dict:
-        """The keys of a report without a solution (``constraints``, ``diagnosis``)."""
+        """The keys of a report without a solution (``constraints``, ``diagnosis``).
+
+        Args:
+            built: what :meth:`build` returned.
+            sol: the multistart's solution (none verified).
+            settings: the multistart and the solver (the diagnosis re-solves with its IPOPT options).
+
+        Returns:
+            The keys.
+        """
         c = census(built.blocks, built.checks)
         out: dict[str, Any] = {"constraints": {"total": c["total"], "by_family": c["by_family"]}}
         if sol.status == "infeasible" and not built.geo_bad and built.nlp is not None:
@@ -158,15 +246,44 @@ class Guarantee:
         return out
 
     def census_keys(self, spec: Spec, built: Built) -> dict:
-        """``constraints.census``."""
+        """``constraints.census``: the rows as solved, by family and kind.
+
+        Args:
+            spec: the spec.
+            built: what :meth:`build` returned.
+
+        Returns:
+            The census.
+        """
         return {"as_solved": census(built.blocks, built.checks)}
 
     def finish(self, report: dict, built: Built, sol: Solution) -> None:
-        """Last keys (no-jam counts)."""
+        """Add the last keys (no-jam counts) to the report, in place.
+
+        Args:
+            report: the report so far.
+            built: what :meth:`build` returned.
+            sol: the multistart's solution.
+        """
 
     def verify(self, spec: Spec, a: np.ndarray, mu: float, *, model: str | None, grid: tuple[int, int, int],
                largest_mu: bool) -> dict:
-        """The verify report's own keys: sample the exact conditions of ``a`` at ``mu`` (see :mod:`admsel.verify`)."""
+        """The verify report's own keys: sample the exact conditions of ``a`` at ``mu`` (see :mod:`admsel.verify`).
+
+        Args:
+            spec: the spec (its states expanded).
+            a: the admittance (3x3 SPD; its scale does not matter).
+            mu: the friction bound.
+            model: ``rigid`` or ``sliding`` (None: the guarantee's own).
+            grid: points per theta, delta and mu axis.
+            largest_mu: also bisect for the largest mu that passes on the grid.
+
+        Returns:
+            The keys (``passed``, ``samples``, ``states``, ...).
+
+        Raises:
+            UsageError: a model this guarantee is not checked under.
+        """
         raise NotImplementedError
 
 
@@ -208,6 +325,9 @@ class Instant(Guarantee):
         no_jam: also certify that no two-point state jams (a Farkas certificate at sampled
             configurations); the guarantee is then for the rigid model, jams counted.
         no_jam_grid: values per variable of the no-jam samples of each two-point state.
+
+    Raises:
+        UsageError: ``no_jam_grid`` is not an integer >= 1.
     """
 
     no_jam: bool = False
@@ -220,9 +340,21 @@ class Instant(Guarantee):
 
     @property
     def model(self) -> str:
+        """``rigid`` with ``no_jam``, else ``sliding`` (the paper's eq. (7) only)."""
         return "rigid" if self.no_jam else "sliding"
 
     def build(self, spec: Spec) -> Built:
+        """The sound rows of Propositions 1-5 and (8) (:func:`admsel.conditions.solved_rows`), the no-jam samples.
+
+        Args:
+            spec: the spec (its states expanded).
+
+        Returns:
+            The rows, the NLP, the geometric checks and their warnings.
+
+        Raises:
+            ConditionError: a state whose conditions can never hold.
+        """
         all_blocks, blocks, checks = solved_rows(spec)  # blocks: the rows imposed (objective margin: mu = 0)
         nojam = nojam_samples(spec, self.no_jam_grid) if self.no_jam else None
         warnings, geo_bad = _geo_warnings(
@@ -232,12 +364,45 @@ class Instant(Guarantee):
                      {"all_blocks": all_blocks, "n_nojam": len(nojam or [])})
 
     def report_keys(self, spec: Spec, built: Built) -> dict:
+        """``objective`` and ``paper`` (the paper's A in these rows, :func:`admsel.paper.paper_comparison`).
+
+        Args:
+            spec: the spec.
+            built: what :meth:`build` returned.
+
+        Returns:
+            The keys.
+        """
         return {"objective": spec.options.objective, "paper": paper_comparison(built.extra["all_blocks"])}
 
     def exact_grid(self, spec: Spec, grid: dict) -> dict:
+        """The sampled check's grid for this spec: one friction (mu = 0) for the margin objective.
+
+        Args:
+            spec: the spec.
+            grid: the grid (``n_theta``, ``n_delta``, ``n_mu``).
+
+        Returns:
+            The grid to check on.
+        """
         return {**grid, "n_mu": 1} if spec.options.objective == "margin" else grid  # mu_M = 0: one friction
 
     def check(self, built: Built, a: np.ndarray, mu: float, grid: dict, status: str) -> Check:
+        """The exact eq. (7) check on every state's box (:func:`admsel.exact.check_all`), under :attr:`model`.
+
+        A violated sound certificate leaves status ``error``; with ``no_jam`` a jam between the
+        sampled no-jam configurations leaves ``inaccurate``.
+
+        Args:
+            built: what :meth:`build` returned.
+            a: the admittance as solved (3x3, trace 1).
+            mu: the certified friction coefficient mu_M.
+            grid: the sampled check's grid (``n_theta``, ``n_delta``, ``n_mu``).
+            status: the solve's status so far.
+
+        Returns:
+            The check (``exact_check``).
+        """
         grid = self.exact_grid(built.spec, grid)
         ex = exact.check_all(built.spec, a, mu, **grid, model=self.model)
         passed = all(e.violations == 0 for e in ex)
@@ -254,6 +419,17 @@ class Instant(Guarantee):
         return Check(passed, keys, status, warnings)
 
     def solved_keys(self, built: Built, sol: Solution, a: np.ndarray, mu: float) -> dict:
+        """``constraints`` (and, for the margin objective, ``margin_M`` and the frictionless keys).
+
+        Args:
+            built: what :meth:`build` returned.
+            sol: the multistart's solution.
+            a: the admittance as solved (3x3, trace 1).
+            mu: the certified friction coefficient mu_M.
+
+        Returns:
+            The keys.
+        """
         spec = built.spec
         margin_obj = spec.options.objective == "margin"
         out = {"constraints": constraint_summary(built.blocks, built.checks, a, mu, spec.options.margin,
@@ -263,21 +439,60 @@ class Instant(Guarantee):
         return out
 
     def unsolved_keys(self, built: Built, sol: Solution, settings: Settings) -> dict:
+        """As :meth:`Guarantee.unsolved_keys`, with ``margin_M`` and ``largest_mu_satisfied`` None (margin objective).
+
+        Args:
+            built: what :meth:`build` returned.
+            sol: the multistart's solution (none verified).
+            settings: the multistart and the solver.
+
+        Returns:
+            The keys.
+        """
         out = super().unsolved_keys(built, sol, settings)
         if built.spec.options.objective == "margin":
             out.update({"margin_M": None, "largest_mu_satisfied": None})
         return out
 
     def census_keys(self, spec: Spec, built: Built) -> dict:
+        """``constraints.census``: the rows as solved and as they would be without sub-boxes.
+
+        Args:
+            spec: the spec.
+            built: what :meth:`build` returned.
+
+        Returns:
+            The census.
+        """
         return {**super().census_keys(spec, built), "without_sub_boxes": census_without_sub_boxes(spec)}
 
     def finish(self, report: dict, built: Built, sol: Solution) -> None:
+        """With ``no_jam``: the report's ``no_jam``, ``no_jam_grid`` and no-jam counts, in place.
+
+        Args:
+            report: the report so far.
+            built: what :meth:`build` returned.
+            sol: the multistart's solution.
+        """
         if self.no_jam:
             report["no_jam"] = "sampled"
             report["no_jam_grid"] = self.no_jam_grid
             nojam_keys(report, built.nlp, sol.x, built.spec.options.margin, built.extra["n_nojam"])
 
     def verify(self, spec, a, mu, *, model, grid, largest_mu):
+        """Sample eq. (7) (and, under the rigid model, sticks and jams) of ``a`` on every state's box.
+
+        Args:
+            spec (Spec): the spec (its states expanded).
+            a (np.ndarray): the admittance (3x3 SPD; its scale does not matter).
+            mu (float): the friction bound.
+            model (str | None): ``rigid`` or ``sliding`` (None: :attr:`model`).
+            grid (tuple[int, int, int]): points per theta, delta and mu axis.
+            largest_mu (bool): also bisect for the largest mu that passes on the grid, per model.
+
+        Returns:
+            (dict): The keys ``model``, ``samples``, ``passed``, ``not_judged``, ``states``, ``timing``, ...
+        """
         return _verify_instant(spec, a, mu, model or self.model, grid, largest_mu)
 
 
@@ -302,6 +517,9 @@ class Insertion(Guarantee):
     Attributes:
         tilt_max: Theta in degrees, the largest tilt of the certified set (default: the spec's
             ``insertion.tilt_max_deg``, else the initial tilts + 1.5 deg).
+
+    Raises:
+        UsageError: ``tilt_max`` is not in (0, 90) degrees.
     """
 
     tilt_max: float | None = None
@@ -313,20 +531,54 @@ class Insertion(Guarantee):
 
     @property
     def model(self) -> str:
+        """``rigid``: every contact mode, jams counted."""
         return "rigid"
 
     def validate(self, spec: Spec, settings: Settings) -> None:
+        """Refuse the margin objective and a solver other than ``ipopt`` or ``sqp``.
+
+        Args:
+            spec: the spec.
+            settings: the multistart and the solver.
+
+        Raises:
+            SpecError: ``options.objective`` is not ``mu``.
+            UsageError: an unknown solver.
+        """
         super().validate(spec, settings)
         if spec.options.objective != "mu":
             raise SpecError(spec.file, "options.objective", f"is {spec.options.objective!r}",
                             "'mu' with --guarantee insertion (the margin objective is the frictionless instant case)")
 
     def certified(self, spec: Spec) -> insertion.Certified:
-        """The certified set (:func:`admsel.insertion.prepare`) with this Theta."""
+        """The certified set (:func:`admsel.insertion.prepare`) with this Theta.
+
+        Args:
+            spec: the spec (with its ``initial`` and ``enumeration`` blocks).
+
+        Returns:
+            The initial set, the states enumerated up to Theta and cut to the funnel, the measure.
+
+        Raises:
+            SpecError: no ``enumeration`` block; an initial set whose free fall lands outside every
+                state; an initial tilt beyond Theta; v0 with a rotation.
+        """
         return insertion.prepare(spec if self.tilt_max is None else
                                  replace(spec, insertion=replace(spec.insertion, tilt_max_deg=self.tilt_max)))
 
     def build(self, spec: Spec) -> Built:
+        """The certified set's rows (:func:`admsel.insertion.insertion_rows`) and the no-jam pieces.
+
+        Args:
+            spec: the spec.
+
+        Returns:
+            The rows (on the certified set's spec), the NLP, the geometric checks and their warnings.
+
+        Raises:
+            SpecError: as for :meth:`certified`.
+            ConditionError: a state whose conditions can never hold.
+        """
         cert = self.certified(spec)
         blocks, checks, pieces = insertion.insertion_rows(cert.spec, cert.measure)
         warnings, geo_bad = _geo_warnings(
@@ -336,6 +588,15 @@ class Insertion(Guarantee):
         return Built(cert.spec, blocks, checks, nlp, warnings, geo_bad, {"cert": cert, "n_pieces": len(pieces)})
 
     def report_keys(self, spec: Spec, built: Built) -> dict:
+        """``objective``, ``no_jam``, ``insertion``, the certified set's keys and ``paper``.
+
+        Args:
+            spec: the spec.
+            built: what :meth:`build` returned.
+
+        Returns:
+            The keys.
+        """
         cert = built.extra["cert"]
         return {"objective": "mu", "no_jam": "certified",
                 "insertion": {"tilt_max_deg": float(np.degrees(cert.measure.tilt_max)),
@@ -343,6 +604,18 @@ class Insertion(Guarantee):
                 **cert.as_dict(), "paper": paper_comparison(built.blocks)}
 
     def check(self, built: Built, a: np.ndarray, mu: float, grid: dict, status: str) -> Check:
+        """The exact insertion check over the certified set (:func:`admsel.insertion.check_insertion`).
+
+        Args:
+            built: what :meth:`build` returned.
+            a: the admittance as solved (3x3, trace 1).
+            mu: the certified friction coefficient mu_M.
+            grid: the sampled check's grid (``n_theta``, ``n_delta``, ``n_mu``).
+            status: the solve's status so far.
+
+        Returns:
+            The check (``exact_check``); status ``error`` if it failed.
+        """
         ex = insertion.check_insertion(built.spec, built.extra["cert"].measure, a, mu, **grid)
         passed = all(e.violations == 0 for e in ex)
         keys = {"exact_check": {"model": "rigid", "guarantee": "insertion", "grid": grid, "passed": passed,
@@ -350,9 +623,27 @@ class Insertion(Guarantee):
         return Check(passed, keys, status if passed else "error")
 
     def solved_keys(self, built: Built, sol: Solution, a: np.ndarray, mu: float) -> dict:
+        """``constraints``: the rows' census, slacks and binding rows at the answer.
+
+        Args:
+            built: what :meth:`build` returned.
+            sol: the multistart's solution.
+            a: the admittance as solved (3x3, trace 1).
+            mu: the certified friction coefficient mu_M.
+
+        Returns:
+            The keys.
+        """
         return {"constraints": constraint_summary(built.blocks, built.checks, a, mu, built.spec.options.margin)}
 
     def finish(self, report: dict, built: Built, sol: Solution) -> None:
+        """The no-jam counts of the report, in place.
+
+        Args:
+            report: the report so far.
+            built: what :meth:`build` returned.
+            sol: the multistart's solution.
+        """
         nojam_keys(report, built.nlp, sol.x, built.spec.options.margin, built.extra["n_pieces"])
 
     def verify(self, spec, a, mu, *, model, grid, largest_mu):
@@ -361,6 +652,21 @@ class Insertion(Guarantee):
         ``passed``: at every sample of every state, under the rigid model, the motion is unique
         (or a separation), nothing jams or sticks, and the measure decreases while the part
         descends at least as fast as certified.
+
+        Args:
+            spec (Spec): the spec.
+            a (np.ndarray): the admittance (3x3 SPD; its scale does not matter).
+            mu (float): the friction bound.
+            model (str | None): ``rigid`` or None.
+            grid (tuple[int, int, int]): points per theta, delta and mu axis.
+            largest_mu (bool): also bisect for the largest mu that passes on the grid.
+
+        Returns:
+            (dict): The keys ``guarantee``, ``model``, ``samples``, ``passed``, ``states``, the certified set's, ...
+
+        Raises:
+            UsageError: a model other than ``rigid``.
+            SpecError: as for :meth:`certified`.
         """
         if model not in (None, "rigid"):
             raise UsageError(f"--model {model}: the insertion guarantee is checked under the rigid model")
@@ -460,6 +766,9 @@ class Printed(Guarantee):
         f2p: ``eq13`` (F2p as printed in (13)) or ``eq11`` (derived from eq. (11)).
         rule29: ``point`` ((29) at each boundary point) or ``global`` (once over all of them).
         repair: ``none`` or ``sub-boxes`` (:func:`printed_repair`, the sub-box reading of III-D).
+
+    Raises:
+        UsageError: a value not among those above.
     """
 
     f2p: str = "eq13"
@@ -476,23 +785,54 @@ class Printed(Guarantee):
                 raise UsageError(f"{key} {val!r}: expected " + " or ".join(repr(o) for o in ok))
 
     def label(self) -> str:
+        """A short description for messages.
+
+        Returns:
+            The description.
+        """
         return "paper's pipeline as printed (the instant guarantee under the sliding model)"
 
     @property
     def model(self) -> str:
+        """``sliding``: the paper's eq. (7) only."""
         return "sliding"
 
     def options(self) -> dict:
-        """``f2p``, ``rule29``, ``repair``."""
+        """The readings as the report's ``printed`` key gives them.
+
+        Returns:
+            ``f2p``, ``rule29`` and ``repair``.
+        """
         return {"f2p": self.f2p, "rule29": self.rule29, "repair": self.repair}
 
     def validate(self, spec: Spec, settings: Settings) -> None:
+        """Refuse the margin objective and a solver other than ``ipopt``.
+
+        Args:
+            spec: the spec.
+            settings: the multistart and the solver.
+
+        Raises:
+            SpecError: ``options.objective`` is not ``mu``.
+            UsageError: a solver other than ``ipopt``.
+        """
         super().validate(spec, settings)
         if spec.options.objective != "mu":
             raise SpecError(spec.file, "options.objective", f"is {spec.options.objective!r}",
                             "'mu' with --conditions printed")
 
     def build(self, spec: Spec) -> Built:
+        """The printed rows (:func:`admsel.printed.printed_rows`), after the repair if one is asked for.
+
+        Args:
+            spec: the spec.
+
+        Returns:
+            The printed rows (no NLP: :meth:`solve` builds one per branch round).
+
+        Raises:
+            SpecError: a state the printed conditions do not cover.
+        """
         repaired, repair_notes = printed_repair(spec) if self.repair == "sub-boxes" else (spec, [])
         try:
             rows, notes = printed_rows(repaired, f2p=self.f2p, rule29=self.rule29)
@@ -505,6 +845,18 @@ class Printed(Guarantee):
                       "census": printed_census(rows), "repaired": repaired})
 
     def report_keys(self, spec: Spec, built: Built) -> dict:
+        """``objective``, ``conditions``, ``printed``, ``paper``, ``paper_in_sound_rows`` and ``diagnosis``.
+
+        ``diagnosis.never_hold`` names the printed rows that can never hold (and a warning is added to
+        ``built``).
+
+        Args:
+            spec: the spec.
+            built: what :meth:`build` returned.
+
+        Returns:
+            The keys.
+        """
         rows, cen = built.extra["rows"], built.extra["census"]
         _, sound_blocks, _ = solved_rows(spec)
         keys = {"objective": "mu", "conditions": "printed",
@@ -525,6 +877,17 @@ class Printed(Guarantee):
         return keys
 
     def solve(self, built: Built, settings: Settings) -> tuple[Solution, list[dict]]:
+        """The branch rounds of the printed max terms (:func:`admsel.solve.solve_branches`).
+
+        No solve where a printed row can never hold: the problem is infeasible by construction.
+
+        Args:
+            built: what :meth:`build` returned.
+            settings: the multistart (the solver is IPOPT).
+
+        Returns:
+            The solution and, per start, its ``branch_rounds``.
+        """
         if built.extra["never"]:
             return Solution("infeasible", None, [], {}, 0.0, 0.0), []
         sol, rounds = solve_branches(built.extra["repaired"], built.extra["rows"], n_starts=settings.starts,
@@ -532,6 +895,19 @@ class Printed(Guarantee):
         return sol, [{"branch_rounds": k} for k in rounds]
 
     def check(self, built: Built, a: np.ndarray, mu: float, grid: dict, status: str, rigid: bool = True) -> Check:
+        """The exact check under the sliding (and rigid) model; a failure is the finding, not a status.
+
+        Args:
+            built: what :meth:`build` returned.
+            a: the admittance as solved (3x3, trace 1).
+            mu: the friction coefficient mu_M.
+            grid: the sampled check's grid (``n_theta``, ``n_delta``, ``n_mu``).
+            status: the solve's status (left as it is).
+            rigid: also check under the rigid model (``exact_check_rigid``).
+
+        Returns:
+            The check (``exact_check``, ``exact_check_rigid``) and its warnings.
+        """
         spec = built.spec
         checks = {}
         for model in ("sliding", "rigid") if rigid else ("sliding",):
@@ -552,6 +928,17 @@ class Printed(Guarantee):
         return Check(checks["sliding"]["passed"], keys, status, warnings)  # the finding, not a status
 
     def solved_keys(self, built: Built, sol: Solution, a: np.ndarray, mu: float) -> dict:
+        """``constraints``: the printed rows' census, slacks (by family) and binding rows at the answer.
+
+        Args:
+            built: what :meth:`build` returned.
+            sol: the solution.
+            a: the admittance as solved (3x3, trace 1).
+            mu: the friction coefficient mu_M.
+
+        Returns:
+            The keys.
+        """
         rows, cen, margin = built.extra["rows"], built.extra["census"], built.extra["repaired"].options.margin
         vals, _, scale = active_forms(rows, z_of(a, mu))
         slack = -vals / scale
@@ -563,19 +950,57 @@ class Printed(Guarantee):
                                 "binding": [r.label for r, s in zip(rows, slack) if s <= margin + BINDING_TOL]}}
 
     def unsolved_keys(self, built: Built, sol: Solution, settings: Settings) -> dict:
+        """``constraints``: the printed rows' census (no diagnosis solve).
+
+        Args:
+            built: what :meth:`build` returned.
+            sol: the solution (none verified).
+            settings: the multistart.
+
+        Returns:
+            The keys.
+        """
         cen = built.extra["census"]
         return {"constraints": {"total": cen["total"], "by_family": cen["by_family"]}}
 
     def census_keys(self, spec: Spec, built: Built) -> dict:
+        """``constraints.census``: the printed rows by family.
+
+        Args:
+            spec: the spec.
+            built: what :meth:`build` returned.
+
+        Returns:
+            The census.
+        """
         cen = built.extra["census"]
         return {"as_solved": {"total": cen["total"], "by_family": cen["by_family"], "geometric_checks": 0}}
 
     def verify(self, spec, a, mu, *, model, grid, largest_mu):
+        """Sample eq. (7) (and, under the rigid model, sticks and jams) of ``a`` on every state's box.
+
+        Args:
+            spec (Spec): the spec (its states expanded).
+            a (np.ndarray): the admittance (3x3 SPD; its scale does not matter).
+            mu (float): the friction bound.
+            model (str | None): ``rigid`` or ``sliding`` (None: ``sliding``).
+            grid (tuple[int, int, int]): points per theta, delta and mu axis.
+            largest_mu (bool): also bisect for the largest mu that passes on the grid, per model.
+
+        Returns:
+            (dict): The keys ``model``, ``samples``, ``passed``, ``not_judged``, ``states``, ``timing``, ...
+        """
         return _verify_instant(spec, a, mu, model or self.model, grid, largest_mu)
 
 
 def as_guarantee(g: Guarantee | str | None) -> Guarantee:
     """A guarantee object from itself, ``"instant"``, ``"insertion"``, ``"printed"`` or None (instant).
+
+    Args:
+        g: the guarantee, its name or None.
+
+    Returns:
+        The guarantee (a name gives its defaults).
 
     Raises:
         UsageError: an unknown name or type.
@@ -599,11 +1024,15 @@ def from_flags(guarantee: str = "instant", *, no_jam: bool = False, no_jam_grid:
                rule29: str | None = None, repair: str | None = None, solver: str = "ipopt") -> Guarantee:
     """The guarantee that the command line's flags describe; every rule about which flags go together.
 
+    ``--conditions printed`` gives :class:`Printed` (only with the instant guarantee, without
+    ``--no-jam``, ``--tilt-max`` or ``--solver sqp``); ``--guarantee insertion`` gives
+    :class:`Insertion` (without ``--no-jam``); else :class:`Instant`.
+
     Args:
         guarantee: ``--guarantee`` (``instant`` or ``insertion``).
         no_jam: ``--no-jam``.
         no_jam_grid: ``--no-jam-grid``.
-        tilt_max: ``--tilt-max`` in degrees.
+        tilt_max: ``--tilt-max``, Theta in degrees (insertion only; None: the spec's).
         conditions: ``--conditions`` (``sound`` or ``printed``).
         f2p: ``--printed-f2p`` (None: not given).
         rule29: ``--printed-29`` (None: not given).

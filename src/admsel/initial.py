@@ -42,13 +42,29 @@ _LAT_STEP = 1e-3  # resolution of the default lateral interval
 
 @dataclass(frozen=True)
 class InitialSet:
-    """Tilt range (rad), lateral range of the body origin (length), start height of the lowest point."""
+    """The initial set of an insertion: where the part starts, above the fixture (docs/spec.md, ``initial:``).
+
+    Every pose of the set is a tilt ``theta0`` in ``theta`` and a lateral offset ``x0`` in ``lateral``,
+    with the part's lowest point ``height`` above the fixture's highest point (:func:`start_poses`).
+
+    Attributes:
+        theta: the tilt range ``(lo, hi)`` of theta0, in radians.
+        lateral: the range ``(lo, hi)`` of the body origin's offset from its mated position along the
+            lateral axis (the direction of insertion turned +90 degrees), in the spec's length unit.
+        height: the start height of the part's lowest point above the fixture's highest point, against
+            the direction of insertion, in the spec's length unit.
+    """
 
     theta: tuple[float, float]
     lateral: tuple[float, float]
     height: float
 
     def as_dict(self) -> dict:
+        """The report's ``initial_set`` (tilts in degrees).
+
+        Returns:
+            ``theta_deg``, ``lateral`` and ``height``, as plain lists and floats.
+        """
         return {"theta_deg": [math.degrees(t) for t in self.theta], "lateral": list(self.lateral),
                 "height": self.height}
 

@@ -136,8 +136,14 @@ def f2p(a: np.ndarray, v0: np.ndarray, wn: np.ndarray, wt: np.ndarray, mu: np.nd
     ``mu1**2`` or ``mu2**2`` term, unlike the printed (13) and the paper's eq. (54).
 
     Args:
-        wn, wt: (..., 2, 3) unit wrenches of the two contacts (friction sign applied).
-        mu: (..., 2) friction coefficients.
+        a: admittance, (3, 3).
+        v0: nominal twist, (3,).
+        wn: unit normal wrenches of the two contacts, (..., 2, 3).
+        wt: unit friction wrenches of the two contacts with the friction sign applied, (..., 2, 3).
+        mu: friction coefficients, (..., 2).
+
+    Returns:
+        F2p, of shape (...,).
     """
     m, det, nv, aw = _f2p_terms(a, v0, wn, wt, mu)
     return (det * v0[2] - nv[..., 0] * aw[..., 0] * m[..., 1, 1] + nv[..., 1] * aw[..., 0] * m[..., 0, 1]

@@ -64,38 +64,56 @@ def mujoco_module():
 
 @dataclass(frozen=True)
 class MujocoSettings:
-    """What the MuJoCo scene and loop use; each chosen so that the outcomes do not depend on it (README)."""
+    """What the MuJoCo scene and loop use; each chosen so that the outcomes do not depend on it (README).
+
+    The defaults are those of ``admsel simulate --engine mujoco``; docs/device.md shows how the
+    outcomes move when each is changed. Lengths are in the spec's length unit.
+
+    Attributes:
+        timestep: integration step (s), the part moving at ``|v0| = 1`` per second.
+        solref: contact time constant (s, at least two steps) and damping ratio.
+        solimp: contact impedance: its value at zero and full penetration, and the penetration width.
+        impratio: frictional to normal constraint impedance (elliptic cones: larger follows Coulomb
+            more closely).
+        cone: friction cone: ``elliptic`` or ``pyramidal``.
+        scale: c in ``A = c A_normalized`` (the A of eq. (1) from the solve's trace-1 one).
+        min_eig: eigenvalues of A_normalized below this fraction of its trace are raised to it (0.01
+            changed the peg's insertion optimum enough to tilt 30 of 100 trials in both engines: the
+            rotational stiffness is its point).
+        armature: joint inertia, as a fraction of the joint's damping: the time constant of every
+            direction (s).
+        margin: contact margin (must stay well below the clearance).
+        thickness: extrusion of the polygons along z.
+        batch: trials per model (parts that do not collide with each other, stepped together).
+        max_time: simulated time of a trial before it ends as ``timeout`` (s).
+        window: a trial ends as ``no_progress`` when its body origin has not descended by
+            ``progress`` within this time (s).
+        progress: the descent that counts as progress within ``window``.
+        v0: the nominal twist ``[vx, vy, omega]`` (set from the spec).
+    """
 
     timestep: float = 2.5e-4
-    """Integration step (s), the part moving at |v0| = 1 per second."""
     solref: tuple[float, float] = (5e-4, 1.0)
-    """Contact time constant (s, at least two steps) and damping ratio."""
     solimp: tuple[float, float, float] = (0.95, 0.99, 0.001)
-    """Contact impedance: its value at zero and full penetration, and the penetration width."""
     impratio: float = 10.0
-    """Frictional to normal constraint impedance (elliptic cones: larger follows Coulomb more closely)."""
     cone: str = "elliptic"
-    """Friction cone: ``elliptic`` or ``pyramidal``."""
     scale: float = 1.0
-    """c in ``A = c A_normalized``."""
     min_eig: float = 1e-4
-    """Eigenvalues of A_normalized below this fraction of its trace are raised to it (0.01 changed the peg's
-    insertion optimum enough to tilt 30 of 100 trials in both engines: the rotational stiffness is its point)."""
     armature: float = 1e-4
-    """Joint inertia, as a fraction of the joint's damping: the time constant of every direction (s)."""
     margin: float = 0.0
-    """Contact margin (must stay well below the clearance)."""
     thickness: float = 1.0
-    """Extrusion of the polygons along z."""
     batch: int = 100
-    """Trials per model."""
     max_time: float = 20.0
     window: float = 0.5
     progress: float = 1e-3
     v0: tuple[float, float, float] = (0.0, -1.0, 0.0)
-    """The nominal twist (set from the spec)."""
 
     def as_dict(self) -> dict:
+        """The report's ``settings`` (tuples as lists).
+
+        Returns:
+            Every field by name.
+        """
         return {k: (list(v) if isinstance(v, tuple) else v) for k, v in asdict(self).items()}
 
 

@@ -12,11 +12,12 @@ import numpy as np
 from admsel.rows import RowBlock, labels, max_mu_satisfied, rows_numpy
 
 PAPER_MU = 0.8314
-"""The paper's certified friction coefficient (Section VI)."""
+"""The paper's certified friction coefficient mu_M for the Section VI peg-in-hole (dimensionless)."""
 PAPER_A = [[24.2029, -1.6472, -2.6031], [-1.6472, 35.7328, 0.0004], [-2.6031, 0.0004, 0.5331]]
-"""The paper's admittance as printed (four decimals)."""
+"""The paper's admittance A (eq. (1)) for the Section VI peg-in-hole, as printed (four decimals; rows and columns
+``[vx, vy, omega]``). Its scale is arbitrary: compare it normalised to trace 1 (:func:`paper_a_normalized`)."""
 PAPER_ROWS = 296
-"""The paper's count of constraints."""
+"""The paper's count of constraints for the Section VI peg-in-hole (what a report's ``paper.rows`` gives)."""
 
 
 def paper_a_normalized() -> np.ndarray:

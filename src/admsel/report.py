@@ -14,7 +14,7 @@ import numpy as np
 from admsel.conditions import solved_rows
 from admsel.device import centre_dict
 from admsel.files import header
-from admsel.nlp import MU, l_to_a, nojam_rows_numpy
+from admsel.nlp import MU, nojam_rows_numpy
 from admsel.rows import RowBlock, census, labels, max_mu_satisfied, rows_numpy
 from admsel.solve import SQP_OPTIONS
 from admsel.spec import Spec
@@ -139,8 +139,3 @@ def mu_max_warning(report: dict, spec: Spec) -> list[str]:
         return [f"mu_M reached options.mu_max = {spec.options.mu_max}: these "
                 "conditions do not bound mu_M; the true optimum is larger"]
     return []
-
-
-def a_of(x: np.ndarray, spec: Spec) -> np.ndarray:
-    """The admittance of a decision vector (``A = L L^T + kappa I``, kappa the spec's ``min_eigenvalue``)."""
-    return l_to_a(x, spec.options.min_eigenvalue)

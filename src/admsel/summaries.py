@@ -11,7 +11,15 @@ from admsel.version import __version__
 
 
 def solve_summary(report: dict, out_path: str) -> str:
-    """The terminal summary of a solve report."""
+    """The terminal summary of a solve report.
+
+    Args:
+        report: the solve report (a plain dict, as written to JSON).
+        out_path: the path the report was written to (printed last; empty: no path line).
+
+    Returns:
+        The text.
+    """
     lines = [f"admsel {__version__}  {report['name']}  ({report['spec_file']})"]
     n_opt = sum(s["status"] == "optimal" for s in report["starts"])
     lines.append(f"status     {report['status']}  (model: {report['model']}; "
@@ -115,7 +123,15 @@ def solve_summary(report: dict, out_path: str) -> str:
 
 
 def verify_insertion_summary(rep: dict, out_path: str) -> str:
-    """The terminal table of an insertion check."""
+    """The terminal table of an insertion check.
+
+    Args:
+        rep: the verify report of the insertion guarantee.
+        out_path: the path the report was written to (printed last; empty: no path line).
+
+    Returns:
+        The text.
+    """
     g = rep["grid"]
     lines = [f"admsel verify  {rep['name']}  guarantee insertion (rigid model)  mu_M = {rep['mu_M']:.6g}  "
              f"grid {g['n_theta']}x{g['n_delta']}x{g['n_mu']}  Theta = {rep['certified_set']['tilt_max_deg']:.4g} deg"]
@@ -145,7 +161,15 @@ def _g(x) -> str:
 
 
 def verify_instant_summary(rep: dict, out_path: str) -> str:
-    """The terminal table of an instant check."""
+    """The terminal table of an instant check.
+
+    Args:
+        rep: the verify report of an instant guarantee.
+        out_path: the path the report was written to (printed last; empty: no path line).
+
+    Returns:
+        The text.
+    """
     lines = [f"admsel verify  {rep['name']}  model {rep['model']}  mu_M = {rep['mu_M']:.6g}  "
              f"grid {rep['grid']['n_theta']}x{rep['grid']['n_delta']}x{rep['grid']['n_mu']}"]
     lines.append(f"{'state':<22} {'samples':>8} {'violations':>10} {'not judged':>10} {'worst margin':>13}"
@@ -182,7 +206,15 @@ def verify_instant_summary(rep: dict, out_path: str) -> str:
 
 
 def simulate_summary(rep: dict, out_path: str) -> str:
-    """The terminal summary of a simulate report."""
+    """The terminal summary of a simulate report.
+
+    Args:
+        rep: the simulate report.
+        out_path: the path the report was written to (printed last; empty: no path line).
+
+    Returns:
+        The text.
+    """
     fails = ", ".join(f"{k} {v}" for k, v in rep["failures"].items()) or "none"
     ini = rep["initial_set"]
     lines = [f"admsel simulate  {rep['name']}  mu = {rep['mu']:g}"
@@ -208,12 +240,28 @@ def simulate_summary(rep: dict, out_path: str) -> str:
 
 
 def verify_summary(rep: dict, out_path: str) -> str:
-    """The terminal table of a verify report (instant or insertion)."""
+    """The terminal table of a verify report (instant or insertion).
+
+    Args:
+        rep: the verify report.
+        out_path: the path the report was written to (printed last; empty: no path line).
+
+    Returns:
+        The text.
+    """
     return (verify_insertion_summary if rep.get("guarantee") == "insertion" else verify_instant_summary)(rep, out_path)
 
 
 def bound_summary(rep: dict, out_path: str) -> str:
-    """The terminal summary of a bound report."""
+    """The terminal summary of a bound report.
+
+    Args:
+        rep: the bound report.
+        out_path: the path the report was written to (printed last; empty: no path line).
+
+    Returns:
+        The text.
+    """
     mb = "none" if rep["mu_bound"] is None else f"{rep['mu_bound']:.6f}"
     ms = "none" if rep["mu_bound_sliding"] is None else f"{rep['mu_bound_sliding']:.6f}"
     lines = [f"admsel bound  {rep['name']}  policy {rep['policy']}  grid {rep['grid']} per variable "
@@ -226,7 +274,15 @@ def bound_summary(rep: dict, out_path: str) -> str:
 
 
 def enumerate_summary(en, out_path: str) -> str:
-    """The terminal summary of an enumeration (:class:`admsel.enumerate.Enumeration`)."""
+    """The terminal summary of an enumeration.
+
+    Args:
+        en (Enumeration): the enumeration (:class:`admsel.enumerate.Enumeration`).
+        out_path: the states file written (empty: no path line).
+
+    Returns:
+        The text.
+    """
     types = sorted({s.type() for s in en.states})
     lines = [f"admsel enumerate  {en.spec_name}  ({en.spec_file})",
              f"states     {len(en.states)}: " + ", ".join(f"{sum(s.type() == t for s in en.states)} {t}"
@@ -242,9 +298,33 @@ def enumerate_summary(en, out_path: str) -> str:
 
 
 def show_summary(name: str, sc, out_path: str) -> str:
-    """The terminal summary of ``admsel show`` (:class:`admsel.show.Scene`)."""
+    """The terminal summary of ``admsel show``.
+
+    Args:
+        name: the problem's name.
+        sc (Scene): the scene drawn (:class:`admsel.show.Scene`).
+        out_path: the picture written.
+
+    Returns:
+        The text.
+    """
     n = sum(len(r) for r in sc.rows)
     lines = [f"admsel show  {name}  {len(sc.rows)} contact states, {n} boundary configurations"]
     lines += [f"note       {note}" for note in sc.notes]
     lines.append(f"picture    {out_path}")
     return "\n".join(lines)
+
+
+def sweep_summary(rep: dict, out_path: str) -> str:
+    """The terminal summary of a sweep report.
+
+    Args:
+        rep: the sweep report.
+        out_path: where it was written (its CSV beside it).
+
+    Returns:
+        The text.
+    """
+    csv = out_path[:-5] + ".csv" if out_path.endswith(".json") else out_path + ".csv"
+    return f"sweep      {len(rep['points'])} points -> {out_path} and {csv}" if out_path else \
+        f"sweep      {len(rep['points'])} points"

@@ -135,8 +135,8 @@ def theta_end(ctx: Context, f: Feature, inside: float, outside: float, dlo: floa
     beyond the state.
 
     Returns:
-        ``(theta, intervals)``: the last theta whose row (deltas in [dlo, dhi]) has an interval
-        that is not a MIN_WIDTH sliver, and those intervals.
+        (tuple[float, list[tuple[float, float]]]): ``(theta, intervals)``, the last theta whose row
+            (deltas in [dlo, dhi]) has an interval that is not a MIN_WIDTH sliver, and those intervals.
     """
     ds = np.linspace(dlo, dhi, N_DELTA)
     best = one_point_rows(ctx, f, np.array([inside]), ds)[0]

@@ -163,13 +163,13 @@ def enumeration_problem(pverts, order, fverts, fedges, v0, theta_max_deg: float,
     """The :class:`EnumerationProblem` of a geometry and its ``enumeration`` block.
 
     Args:
-        pverts: part vertices, name -> body coordinates.
-        order: the part polygon's vertex names in order.
-        fverts: fixture vertices, name -> world coordinates.
-        fedges: fixture edges, name -> (first vertex, second vertex).
-        v0: the nominal twist ``[vx, vy, omega]``.
+        pverts (dict[str, Sequence[float]]): part vertices, name -> body coordinates.
+        order (Sequence[str]): the part polygon's vertex names in order.
+        fverts (dict[str, Sequence[float]]): fixture vertices, name -> world coordinates.
+        fedges (dict[str, Sequence[str]]): fixture edges, name -> (first vertex, second vertex).
+        v0 (Sequence[float]): the nominal twist ``[vx, vy, omega]``.
         theta_max_deg: theta_M in degrees.
-        enum: the ``enumeration`` block (:class:`admsel.spec.Enumeration`).
+        enum (Enumeration): the ``enumeration`` block (:class:`admsel.spec.Enumeration`).
 
     Returns:
         The problem, theta_M in radians.
@@ -183,9 +183,12 @@ def problem_of(spec, theta_max_deg: float | None = None, enum=None) -> Enumerati
     """The :class:`EnumerationProblem` of a spec (its geometry, theta_M and ``enumeration`` block).
 
     Args:
-        spec: the spec (:class:`admsel.spec.Spec`).
+        spec (Spec): the spec (:class:`admsel.spec.Spec`).
         theta_max_deg: theta_M in degrees instead of the spec's.
-        enum: an ``enumeration`` block instead of the spec's.
+        enum (Enumeration | None): an ``enumeration`` block instead of the spec's.
+
+    Returns:
+        The problem, theta_M in radians.
     """
     tmd = math.degrees(spec.theta_max) if theta_max_deg is None else theta_max_deg
     return enumeration_problem(spec.part_vertices, spec.part_order, spec.fixture_vertices, spec.fixture_edges,

@@ -144,7 +144,7 @@ def two_point_state(ctx: Context, f1: Feature, f2: Feature, theta: np.ndarray):
     """Reachability of the two-point state at ``theta`` and both deltas.
 
     Returns:
-        ``(ok, delta1, delta2)``, each of theta's shape.
+        (tuple[np.ndarray, np.ndarray, np.ndarray]): ``(ok, delta1, delta2)``, each of theta's shape.
     """
     theta = np.asarray(theta, float)
     p, ok = two_point_pose(f1, f2, theta)

@@ -44,7 +44,7 @@ def state_samples(ctx: Context, fs: tuple[Feature, ...], box: Box, n: int = 21):
     """Reachable sample poses of a raw box: an n x n grid (one-point) or n * n thetas (two-point).
 
     Returns:
-        ``(theta, [deltas per contact])``, the reachable samples only.
+        (tuple[np.ndarray, list[np.ndarray]]): ``(theta, [deltas per contact])``, the reachable samples only.
     """
     if len(fs) == 1:
         th, d = np.meshgrid(np.linspace(*box.theta, n), np.linspace(*box.deltas[0], n))
