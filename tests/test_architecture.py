@@ -149,6 +149,7 @@ def test_simulate_with_mujoco_missing_exits_2_with_the_install_hint(monkeypatch,
     assert "internal error" not in err and not out.exists()
 
 
+@pytest.mark.slow
 def test_simulation_reports_carry_their_header():
     p = admsel.load(PEG)
     sim = p.simulate(np.eye(3) / 3, 0.2, trials=2, seed=1)

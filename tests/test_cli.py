@@ -18,6 +18,7 @@ def _run(*args, cwd=None):
                           text=True, cwd=cwd)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("spec", PROBLEMS, ids=lambda p: p.name)
 def test_every_problem_solves(spec, tmp_path):
     out = tmp_path / "r.json"
@@ -69,6 +70,7 @@ def test_not_optimal_exits_1_and_writes_the_report(tmp_path):
     assert json.loads(out.read_text())["status"] in ("limit", "inaccurate", "error")
 
 
+@pytest.mark.slow
 def test_solve_with_the_sqp_backend_reaches_the_reference_optimum(tmp_path):
     """--solver sqp (CasADi sqpmethod + qpOASES, BFGS) finds the committed optimum, and its answer
     is re-checked exactly like IPOPT's (numpy rows and the sampled eq. (7))."""

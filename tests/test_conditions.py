@@ -20,7 +20,7 @@ def _aa_vec(a):
 
 
 @pytest.mark.parametrize("family", ["e-v", "v-e"])
-def testf1p_forms_equal_eq10_and_eq9(family):
+def test_f1p_forms_equal_eq10_and_eq9(family):
     spec = synthetic(family)
     st = spec.states[0]
     con = spec.contact(st, st.contacts[0])
@@ -40,7 +40,7 @@ def testf1p_forms_equal_eq10_and_eq9(family):
 
 
 @pytest.mark.parametrize("family", [f for f in FAMILIES if "," in f])
-def testf2p_forms_equal_det_times_omega(family):
+def test_f2p_forms_equal_det_times_omega(family):
     spec = synthetic(family)
     st = spec.states[0]
     c1, c2 = (spec.contact(st, c) for c in st.contacts)

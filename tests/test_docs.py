@@ -57,6 +57,7 @@ def _pages(site: Path) -> dict[Path, _Page]:
     return pages
 
 
+@pytest.mark.slow
 def test_every_link_and_image_of_the_site_resolves(site):
     """Relative links and images point at files of the built site, and #anchors at ids on the page.
     (404.html is served from the site root with absolute links; external links are not followed.)"""
@@ -122,6 +123,7 @@ def _docs_tables():
     return mod
 
 
+@pytest.mark.slow
 def test_the_generated_tables_are_current():
     """Every generated block of README and docs/ equals what scripts/docs_tables.py builds from the
     committed reports (run it after regenerating results/)."""

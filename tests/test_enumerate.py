@@ -135,6 +135,7 @@ def test_two_point_threshold_matches_the_generator():
 # The peg: the same states as problems/peg.yaml, the same mu_M
 
 
+@pytest.mark.slow
 def test_peg_states_agree_with_the_hand_written_ones(auto):
     hand = {_key(s): s for s in peg().states}
     got = {_key(s): s for s in auto.states}
@@ -148,6 +149,7 @@ def test_peg_states_agree_with_the_hand_written_ones(auto):
             assert np.sign(np.dot(ca.slide, [0, -1])) == np.sign(np.dot(ch.slide, [0, -1]))
 
 
+@pytest.mark.slow
 def test_peg_flags_the_forceless_side_contacts(tmp_path):
     out = tmp_path / "s.yaml"
     subprocess.run([sys.executable, "-m", "admsel.cli", "enumerate", str(PEG_AUTO), "-o", str(out), "--quiet"],
@@ -158,6 +160,7 @@ def test_peg_flags_the_forceless_side_contacts(tmp_path):
     assert "carries no force" not in notes["B4_on_left_chamfer"]
 
 
+@pytest.mark.slow
 def test_peg_enumeration_verifies(enumerated):
     states, info = enumerated
     assert len(states) == 8 and info["outside"] == 0 and info["verify_samples"] > 30_000
@@ -176,6 +179,7 @@ def test_peg_auto_gives_the_same_mu(auto):
 # Properties
 
 
+@pytest.mark.slow
 def test_mirror_image_mirrors_the_states():
     doc = _auto_doc()
     mirrored = copy.deepcopy(doc)
@@ -193,6 +197,7 @@ def test_mirror_image_mirrors_the_states():
     np.testing.assert_allclose(ta, tb, atol=1e-7)
 
 
+@pytest.mark.slow
 def test_asymmetric_lateral_cuts_one_chamfer():
     """lateral >= -0.2: B4 lands on the left chamfer only where x >= -1.2, i.e. delta >= 0.0768 sqrt 2."""
     doc = _auto_doc()
@@ -226,6 +231,7 @@ def test_bad_enumeration_fields(edit, message):
     assert message in str(err.value) and str(err.value).startswith("F.yaml: ") and "\n" not in str(err.value)
 
 
+@pytest.mark.slow
 def test_cli_enumerate_writes_a_spec_that_loads_to_the_same_states(tmp_path, auto):
     out = tmp_path / "states.yaml"
     res = subprocess.run([sys.executable, "-m", "admsel.cli", "enumerate", str(PEG_AUTO), "-o", str(out)],
@@ -254,6 +260,7 @@ def test_cli_enumerate_bad_input(tmp_path):
     assert not out.exists()
 
 
+@pytest.mark.slow
 def test_hexagon_side_contacts_carry_force():
     """v0 is parallel to no edge of the tapered hexagon: no {e-v} state is flagged forceless."""
     spec = expand(load_spec(ROOT / "problems" / "hexagon.yaml"))
@@ -286,6 +293,7 @@ def _with_top_surfaces() -> dict:
     return doc
 
 
+@pytest.mark.slow
 def test_a_horizontal_edge_is_split_where_the_sliding_turns():
     """B4 on the top surface slides left for theta < 0 and right for theta > 0 (v0 across the edge)."""
     states, info = enumerate_states(_problem(_with_top_surfaces()))
@@ -298,6 +306,7 @@ def test_a_horizontal_edge_is_split_where_the_sliding_turns():
     assert sorted(s.features[0].label() for s in stuck) == ["B4B1_on_TL", "B4B1_on_TR"]
 
 
+@pytest.mark.slow
 def test_auto_refuses_a_state_without_a_friction_sign_and_enumerate_writes_it(tmp_path):
     doc = _with_top_surfaces()
     with pytest.raises(SpecError) as err:
@@ -316,6 +325,7 @@ def test_auto_refuses_a_state_without_a_friction_sign_and_enumerate_writes_it(tm
     assert len(written["contact_states"]) == 12
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("chamfer, cut, theta_max, exact", [(0.25, 0.3, 5.0, True), (0.35, 0.2, 7.0, True),
                                                             (0.15, 0.5, 3.0, True), (0.3, 0.4, 8.0, False)])
 def test_enumeration_reproduces_the_generator(chamfer, cut, theta_max, exact):
@@ -383,6 +393,7 @@ def test_the_other_two_point_families(part, fixture, lateral, family, pair):
     assert [s.rotation for s in two] == [1, -1]  # ccw for theta < 0, cw for theta > 0
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["peg-auto", "peg-asymmetric", "hexagon"])
 def test_committed_enumerations_are_current(name, tmp_path, monkeypatch):
     """results/NAME.states.yaml is what `admsel enumerate problems/NAME.yaml` writes today."""

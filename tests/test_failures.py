@@ -15,6 +15,7 @@ from admsel.examples import peg_in_hole
 from problems import PEG
 
 
+@pytest.mark.slow
 def test_infeasible_spec_is_diagnosed(tmp_path, capsys):
     """Cut-off 0.1 above the bottom: the wall states near seating cannot be certified by any A."""
     spec = tmp_path / "cut.yaml"
@@ -42,6 +43,7 @@ def test_solver_exception_writes_an_error_report(tmp_path, monkeypatch, capsys):
     assert rep["status"] == "error" and "IpoptInterface" in rep["error"]
 
 
+@pytest.mark.slow
 def test_killed_runs_leave_the_old_or_the_new_report(tmp_path):
     """SIGKILL at several moments: the report is always the old one or a complete new one."""
     out = tmp_path / "peg.json"

@@ -102,6 +102,7 @@ def test_verify_at_mu_0_on_its_report(tmp_path):
     assert ver["passed"] and ver["mu_M"] == 0.0
 
 
+@pytest.mark.slow
 def test_infeasible_even_without_friction_exits_1(tmp_path):
     """theta_M = 10 deg: the wall states near the cut-off conflict for every A, even at mu = 0."""
     spec = tmp_path / "steep.yaml"

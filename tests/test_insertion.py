@@ -55,7 +55,8 @@ def _one(spec, st):
 # the forms against eqs. (5)-(7) and the exact modes
 
 
-def testf1p_forms_are_the_sliding_motion(cert):
+@pytest.mark.slow
+def test_one_point_forms_are_the_sliding_motion(cert):
     """D, N, h'D and omega D against the slide+ motion of admsel.exact at random A, mu, configurations."""
     rng = np.random.default_rng(3)
     spec = cert.spec
@@ -130,6 +131,7 @@ def test_two_point_phi_and_direction_are_eq6_and_the_constraint(cert):
 # soundness: rows hold => the sampled exact condition holds
 
 
+@pytest.mark.slow
 def test_one_point_rows_are_sound(cert, solved):
     """Admittances near the optimum: at the largest mu where every row of a one-point state holds,
     every sample of its box has one motion (the state's sliding), descending and decreasing V."""
@@ -160,6 +162,7 @@ def test_one_point_check_fails_where_the_rows_fail(cert, solved):
     assert res[0].violations > 0
 
 
+@pytest.mark.slow
 def test_two_point_rows_are_sound(cert, solved):
     """At the largest mu where a two-point state's rows (motion, (8), phi) hold, every sample along
     the state has the forward sliding motion as its only sliding solution, descending and decreasing
@@ -273,6 +276,7 @@ def test_funnel_keeps_every_pose_a_motion_can_reach(cert):
         assert np.all((t[inside] >= lo - 1e-12) & (t[inside] <= hi + 1e-12)), st.name
 
 
+@pytest.mark.slow
 def test_simulated_insertions_never_let_the_measure_grow(cert, solved):
     from admsel.simulate import simulate
 
@@ -354,6 +358,7 @@ def test_the_papers_a_fails_the_insertion_check(cert):
     assert sum(r.violations for r in res) > 0
 
 
+@pytest.mark.slow
 def test_bad_inputs_are_one_line_errors(tmp_path, capsys):
     import yaml
 

@@ -49,6 +49,7 @@ def test_the_joints_realise_the_damper_in_the_body_frame():
         np.testing.assert_allclose(wrench, big_b @ (np.array(st.v0) - v), rtol=1e-8, atol=1e-8)
 
 
+@pytest.mark.slow
 def test_a_few_insertions_succeed_and_follow_the_law():
     from admsel.insertion import report_initial_set
     from admsel.mujoco_engine import simulate_mujoco
@@ -73,6 +74,7 @@ def test_the_exported_scene_loads(tmp_path):
     assert m.nv == 3 and m.nu == 3 and m.ngeom == 1 + len(fixture_pieces(peg()))
 
 
+@pytest.mark.slow
 def test_a_twist_that_barely_rotates_is_a_slide_not_a_far_hinge():
     """The --no-jam optimum's insertion-axis eigen-twist rotates by 1e-11: as a hinge it sat 1e11 away
     and every MuJoCo trial tilted; as a slide the trials at mu = 0.2 succeed, as in the quasi-static engine."""

@@ -3,6 +3,7 @@
 import json
 
 import numpy as np
+import pytest
 
 from admsel.cli import main
 from admsel.conditions import nojam_samples
@@ -36,6 +37,7 @@ def test_certificate_excludes_a_jam_exactly():
     assert tested > 50
 
 
+@pytest.mark.slow
 def test_solve_no_jam_passes_the_rigid_verification(tmp_path, capsys):
     out = tmp_path / "nj.json"
     assert main(["solve", str(PEG), "--no-jam", "--starts", "4", "-o", str(out)]) == 0

@@ -44,6 +44,7 @@ def test_peg_census_literal_and_repaired():
     assert census(rows_11)["by_equation"].get("(57)") is None and census(rows_11)["total"] == 324
 
 
+@pytest.mark.slow
 def test_literal_printed_pipeline_is_infeasible_and_says_why(tmp_path):
     out = tmp_path / "p.json"
     r = _cli("solve", PEG, "--conditions", "printed", "-o", out)
@@ -69,6 +70,7 @@ def repaired(tmp_path_factory):
     return out, json.loads(out.read_text())
 
 
+@pytest.mark.slow
 def test_repaired_printed_optimum_is_pinned_and_checked(repaired):
     """The sub-box reading with the printed (13): mu_M = 0.878035 (from the paper's A as a start;
     other starts settle at 0.516, 0.610), A with a rigid y axis; eq. (7) holds under both models."""
@@ -86,6 +88,7 @@ def test_repaired_printed_optimum_is_pinned_and_checked(repaired):
     assert rep["paper_in_sound_rows"]["largest_mu_satisfied"] == pytest.approx(0.8457, abs=1e-4)
 
 
+@pytest.mark.slow
 def test_corrected_f2p_optimum_jams_and_verify_shows_it(tmp_path):
     """With eq. (11) the printed rows admit mu_M = 1.9125, error-reducing while the part slides
     but far beyond where the two-point states wedge: verify (rigid) finds the jams."""
@@ -130,6 +133,7 @@ def test_printed_pipeline_refuses_states_it_does_not_build(tmp_path):
     assert "Proposition 4" in str(err.value)
 
 
+@pytest.mark.slow
 def test_sweep_with_printed_conditions(tmp_path):
     out = tmp_path / "s.json"
     r = _cli("sweep", PEG, "--theta-max", "4.5:5:2", "--conditions", "printed", "--printed-repair", "sub-boxes",
@@ -141,6 +145,7 @@ def test_sweep_with_printed_conditions(tmp_path):
     assert all(p["mu_M"] is not None and p["mu_M"] > 0 for p in rep["points"])
 
 
+@pytest.mark.slow
 def test_the_printed_13_admits_an_admittance_that_jams_and_verify_shows_it(tmp_path):
     """The sense-of-rotation slip of the printed (13), shown by verify: an A (found by an IPOPT
     adversary) satisfies every printed (13) row of the peg's two-point states at mu = 1, the same

@@ -59,6 +59,7 @@ def test_the_tutorial_uses_public_names_only():
     _check_public("docs/tutorial.ipynb", code, {"admsel"})
 
 
+@pytest.mark.slow
 def test_load_parses_and_does_not_enumerate():
     p = admsel.load(ROOT / "problems" / "peg-auto.yaml")
     assert p.auto and p.states == ()

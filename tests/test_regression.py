@@ -25,6 +25,7 @@ def fresh(tmp_path_factory):
     return json.loads(out.read_text())
 
 
+@pytest.mark.slow
 def test_optimum_matches_committed(fresh):
     ref = json.loads(COMMITTED.read_text())
     assert fresh["status"] == ref["status"] == "optimal"
@@ -41,6 +42,7 @@ def test_paper_comparison_is_stable(fresh):
     assert abs(p["largest_mu_satisfied"] - 0.8314) / 0.8314 < 0.02
 
 
+@pytest.mark.slow
 def test_report_is_deterministic():
     spec = peg()
     a = to_json(strip_timing(run_solve(spec, Instant(), Settings(starts=2))))

@@ -53,6 +53,7 @@ def _check_touching(spec, sc, segment: bool = True):
                     assert c.fixture in {m.label for m in panel.markers if m.role == "contact_vertex"}
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("path", PROBLEMS, ids=lambda p: p.name)
 def test_every_problem_is_drawn_touching_and_unclipped(path, tmp_path):
     from admsel.plot import render_scene
@@ -123,6 +124,7 @@ def _run(*args, cwd=None):
                           cwd=cwd)
 
 
+@pytest.mark.slow
 def test_cli_default_path_and_bad_input(tmp_path):
     res = _run("show", PEG, cwd=tmp_path)
     assert res.returncode == 0, res.stderr

@@ -3,6 +3,7 @@
 import json
 
 import numpy as np
+import pytest
 
 from admsel.cli import main
 from admsel.simulate import simulate
@@ -10,6 +11,7 @@ from admsel.geometry import rot
 from problems import PEG, ROOT, peg
 
 
+@pytest.mark.slow
 def test_frictionless_chamfer_slide_succeeds_without_growing_error():
     spec = peg()
     a = np.array(json.loads((ROOT / "results" / "peg.json").read_text())["A"])
@@ -18,6 +20,7 @@ def test_frictionless_chamfer_slide_succeeds_without_growing_error():
     assert r["failures"] == {}
 
 
+@pytest.mark.slow
 def test_large_friction_with_a_bad_admittance_wedges():
     spec = peg()
     r = simulate(spec, np.eye(3) / 3, 1.5, trials=40, seed=3)
@@ -29,6 +32,7 @@ def test_large_friction_with_a_bad_admittance_wedges():
     assert replay["outcomes"] == [w["outcome"]]
 
 
+@pytest.mark.slow
 def test_error_never_grows_for_a_verified_case_and_results_are_seeded():
     spec = peg()
     a = np.array(json.loads((ROOT / "results" / "peg-nojam.json").read_text())["A"])
@@ -38,6 +42,7 @@ def test_error_never_grows_for_a_verified_case_and_results_are_seeded():
     assert r1["error_grew"] == 0
 
 
+@pytest.mark.slow
 def test_cli_simulate(tmp_path, capsys):
     out = tmp_path / "s.json"
     assert main(["simulate", str(PEG), "--A", str(ROOT / "results" / "peg.json"), "--mu", "0.1",
@@ -48,6 +53,7 @@ def test_cli_simulate(tmp_path, capsys):
     assert main(["simulate", str(PEG), "--A", "/nonexistent", "--mu", "0.1"]) == 2
 
 
+@pytest.mark.slow
 def test_plot_draws_the_fixture_and_the_trajectories(tmp_path):
     from admsel.plot import plot_simulation
 
@@ -119,6 +125,7 @@ def _depth_inside(poly, pts):
     return np.maximum(np.min(d, axis=0), 0.0)
 
 
+@pytest.mark.slow
 def test_no_trajectory_penetrates_the_fixture():
     """Independent of the contact search: no part vertex inside the fixture's solids and no fixture
     corner inside the part, deeper than a few steps' motion, at any recorded pose of any trial."""
@@ -182,6 +189,7 @@ def test_simulation_jams_exactly_where_the_exact_rigid_check_finds_a_jam():
     assert [o == "jam" for o in r["outcomes"]] == jam.tolist()
 
 
+@pytest.mark.slow
 def test_vectorised_contact_search_equals_the_plain_loop():
     """The vectorised search gives the same candidates, in the same order, with the same values as
     a candidate-by-candidate loop (tests/contacts_reference.py), at poses of real trajectories
@@ -221,6 +229,7 @@ PINNED = {(0.5, False): "sjjjssjsjsssssssjjssjssjssssssssjsssjjsjsjsssssssjssjsj
           (1.0, True): "sjssssjsjssjsssstjsjjssjssssssjsjjsssjsjsjsjssssssssjsjssjss"}
 
 
+@pytest.mark.slow
 def test_seeded_outcomes_are_pinned():
     code = {"success": "s", "jam": "j", "no_solution": "n", "no_progress": "p", "tilted": "t", "timeout": "o"}
     spec = peg()
@@ -230,6 +239,7 @@ def test_seeded_outcomes_are_pinned():
         assert "".join(code[o] for o in r["outcomes"]) == want
 
 
+@pytest.mark.slow
 def test_mu_spread_draws_each_feature_its_own_friction_and_keeps_the_poses():
     spec = peg()
     a = np.eye(3) / 3

@@ -35,6 +35,7 @@ def _cases(spec, n_a, seed):
                 yield one, a, mu
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("mirror", [False, True])
 @pytest.mark.parametrize("family", FAMILIES)
 def test_synthetic_family_is_sound(family, mirror):
@@ -71,6 +72,7 @@ def test_mirror_image_gives_the_same_mu():
             assert (np.isnan(mu0) and np.isnan(mu1)) or mu0 == pytest.approx(mu1, abs=1e-7), family
 
 
+@pytest.mark.slow
 def test_peg_states_are_sound_for_random_a():
     spec = peg()
     per_state = {}

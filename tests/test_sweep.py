@@ -42,6 +42,7 @@ def test_hand_written_spec_is_not_swept_beyond_its_theta_max(tmp_path, capsys):
     assert "theta_max_deg" in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_workers_do_not_change_the_result(tmp_path):
     a, b = tmp_path / "a" / "s.json", tmp_path / "b" / "s.json"
     assert main(["sweep", str(FAMILY), *ARGS, "--workers", "1", "-o", str(a)]) == 0
@@ -54,6 +55,7 @@ def test_workers_do_not_change_the_result(tmp_path):
     assert a.with_suffix(".csv").read_text().count("\n") == 4
 
 
+@pytest.mark.slow
 def test_killed_sweep_resumes_to_the_same_result(tmp_path):
     # 8 points in chains of 4: the kill lands inside a chain, whose next point must warm-start
     # from the journal's copy of its predecessor to end byte-identical
@@ -91,6 +93,7 @@ def test_chains_are_fixed_runs_within_a_row():
     assert chains(3, 1, 1) == [[0], [1], [2]]
 
 
+@pytest.mark.slow
 def test_warm_start_gives_the_multistart_answer(tmp_path):
     warm, cold = tmp_path / "w.json", tmp_path / "c.json"
     grid = ["--theta-max", "4.6:7.6:4", "--starts", "3", "--quiet", "--workers", "1"]
@@ -104,6 +107,7 @@ def test_warm_start_gives_the_multistart_answer(tmp_path):
         assert a["mu_M"] >= b["mu_M"] - 1e-9 * b["mu_M"], (a["theta_M_deg"], a["mu_M"], b["mu_M"])
 
 
+@pytest.mark.slow
 def test_two_axis_grid_order_and_delta(tmp_path):
     out = tmp_path / "g.json"
     assert main(["sweep", str(FAMILY), *GRID2, "--workers", "2", "-o", str(out)]) == 0
@@ -118,6 +122,7 @@ def test_two_axis_grid_order_and_delta(tmp_path):
     assert csv[1].split(",")[:2] == ["5.0", "0.05"]
 
 
+@pytest.mark.slow
 def test_delta_axis_alone_and_refusals(tmp_path, capsys):
     out = tmp_path / "d.json"
     assert main(["sweep", str(FAMILY), "--delta-max", "0:0.1:2", "--starts", "2", "--quiet", "-o", str(out)]) == 0
@@ -135,6 +140,7 @@ def test_delta_axis_alone_and_refusals(tmp_path, capsys):
     assert not bad.exists()
 
 
+@pytest.mark.slow
 def test_plot_lines_and_heat_map(tmp_path):
     pytest.importorskip("matplotlib")
     from admsel.plot import plot_sweep
@@ -150,6 +156,7 @@ def test_plot_lines_and_heat_map(tmp_path):
     assert plot_sweep(json.loads((tmp_path / "h.json").read_text()), tmp_path / "h2.png")["kind"] == "heatmap"
 
 
+@pytest.mark.slow
 def test_dask_gives_the_local_result(tmp_path):
     distributed = pytest.importorskip("distributed")
     local, remote = tmp_path / "l.json", tmp_path / "d.json"
@@ -161,6 +168,7 @@ def test_dask_gives_the_local_result(tmp_path):
     assert _strip(local) == _strip(remote)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("theta, feasible", [(5.0, True), (9.0, False)])
 def test_phase_one_agrees_with_the_multistart(theta, feasible):
     from admsel.conditions import build_rows
@@ -185,6 +193,7 @@ def test_phase_one_agrees_with_the_multistart(theta, feasible):
         assert sol.x is None and sol.status == "infeasible"
 
 
+@pytest.mark.slow
 def test_delta_max_sets_the_lateral_bound_of_an_enumerated_spec():
     from admsel.enumerate import expand
     from admsel.spec import parse_spec

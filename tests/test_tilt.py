@@ -3,12 +3,14 @@ exact motion: wherever a state's rows hold, the sampled sliding motion on the bo
 |theta| = theta_M never makes the tilt grow."""
 
 import numpy as np
+import pytest
 
 from admsel.conditions import build_rows, rows_numpy
 from admsel.exact import check_one_point
 from problems import peg, random_spd
 
 
+@pytest.mark.slow
 def test_tilt_rows_are_sound_against_the_exact_motion():
     spec = peg({"tilt_invariance": "true"})
     blocks, _ = build_rows(spec)

@@ -23,6 +23,7 @@ def _rand_pair(rng):
     return mc.unit_wrench(r, n), mc.unit_wrench(r, t)
 
 
+@pytest.mark.slow
 def test_jam_matches_brute_force():
     """u = -A^-1 v0 in the composite friction cone, against a dense scan of the solution line."""
     rng = np.random.default_rng(0)

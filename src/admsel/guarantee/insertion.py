@@ -1,0 +1,213 @@
+"""The whole-insertion guarantee (:mod:`admsel.insertion`, docs/insertion.md) as a guarantee object."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, replace
+from typing import ClassVar
+
+import numpy as np
+
+from admsel import insertion
+from admsel.errors import SpecError, UsageError
+from admsel.guarantee.base import Built, Check, Guarantee, Settings, geo_warnings
+from admsel.nlp import build_nlp
+from admsel.paper import paper_comparison
+from admsel.report import constraint_summary, nojam_keys
+from admsel.rows import largest_mu_where
+from admsel.solve import Solution
+from admsel.spec import Spec
+
+
+INSERTION_CHECKS = {
+    "free_descent": "the free motion v = v0 of a contact without force does not descend fast enough",
+    "free_measure": "the free motion v = v0 of a contact without force lets the measure grow",
+    "descends": "the one-degree-of-freedom motion neither rises nor descends consistently over the box",
+    "turns": "the descending motion does not turn one way over the box",
+    "friction_0": "the descending motion slides contact 1 against its friction direction",
+    "friction_1": "the descending motion slides contact 2 against its friction direction",
+    "measure": "the descending motion lets the measure grow (tilts more than k per unit of descent)",
+}
+
+
+@dataclass(frozen=True)
+class Insertion(Guarantee):
+    """The whole-insertion guarantee (docs/insertion.md), under the rigid model (jams count).
+
+    From every start in the spec's initial set, with any friction up to mu_M, the part stays in
+    the certified set, descends at a certified rate and never jams.
+
+    Attributes:
+        tilt_max: Theta in degrees, the largest tilt of the certified set (default: the spec's
+            ``insertion.tilt_max_deg``, else the initial tilts + 1.5 deg).
+
+    Raises:
+        UsageError: ``tilt_max`` is not in (0, 90) degrees.
+    """
+
+    tilt_max: float | None = None
+    name: ClassVar[str] = "insertion"
+
+    def __post_init__(self):
+        if self.tilt_max is not None and not (isinstance(self.tilt_max, (int, float)) and 0 < self.tilt_max < 90):
+            raise UsageError(f"--tilt-max {self.tilt_max}: expected degrees in (0, 90)")
+
+    @property
+    def model(self) -> str:
+        """``rigid``: every contact mode, jams counted."""
+        return "rigid"
+
+    def validate(self, spec: Spec, settings: Settings) -> None:
+        """Refuse the margin objective and a solver other than ``ipopt`` or ``sqp``.
+
+        Args:
+            spec: the spec.
+            settings: the multistart and the solver.
+
+        Raises:
+            SpecError: ``options.objective`` is not ``mu``.
+            UsageError: an unknown solver.
+        """
+        super().validate(spec, settings)
+        if spec.options.objective != "mu":
+            raise SpecError(spec.file, "options.objective", f"is {spec.options.objective!r}",
+                            "'mu' with --guarantee insertion (the margin objective is the frictionless instant case)")
+
+    def certified(self, spec: Spec) -> insertion.Certified:
+        """The certified set (:func:`admsel.insertion.prepare`) with this Theta.
+
+        Args:
+            spec: the spec (with its ``initial`` and ``enumeration`` blocks).
+
+        Returns:
+            The initial set, the states enumerated up to Theta and cut to the funnel, the measure.
+
+        Raises:
+            SpecError: no ``enumeration`` block; an initial set whose free fall lands outside every
+                state; an initial tilt beyond Theta; v0 with a rotation.
+        """
+        return insertion.prepare(spec if self.tilt_max is None else
+                                 replace(spec, insertion=replace(spec.insertion, tilt_max_deg=self.tilt_max)))
+
+    def build(self, spec: Spec) -> Built:
+        """The certified set's rows (:func:`admsel.insertion.insertion_rows`) and the no-jam pieces.
+
+        Args:
+            spec: the spec.
+
+        Returns:
+            The rows (on the certified set's spec), the NLP, the geometric checks and their warnings.
+
+        Raises:
+            SpecError: as for :meth:`certified`.
+            ConditionError: a state whose conditions can never hold.
+        """
+        cert = self.certified(spec)
+        blocks, checks, pieces = insertion.insertion_rows(cert.spec, cert.measure)
+        warnings, geo_bad = geo_warnings(
+            checks, lambda g: f"state '{g.state}': {INSERTION_CHECKS.get(g.feature, g.feature)} (largest Bernstein "
+            f"coefficient {g.max_value:.3g}): no admittance can be certified with this Theta")
+        nlp = build_nlp(cert.spec, blocks, [(p.label, p.gens) for p in pieces])
+        return Built(cert.spec, blocks, checks, nlp, warnings, geo_bad, {"cert": cert, "n_pieces": len(pieces)})
+
+    def report_keys(self, spec: Spec, built: Built) -> dict:
+        """``objective``, ``no_jam``, ``insertion``, the certified set's keys and ``paper``.
+
+        Args:
+            spec: the spec.
+            built: what :meth:`build` returned.
+
+        Returns:
+            The keys.
+        """
+        cert = built.extra["cert"]
+        return {"objective": "mu", "no_jam": "certified",
+                "insertion": {"tilt_max_deg": float(np.degrees(cert.measure.tilt_max)),
+                              "descent": spec.insertion.descent, "nojam_pieces": spec.insertion.nojam_pieces},
+                **cert.as_dict(), "paper": paper_comparison(built.blocks)}
+
+    def check(self, built: Built, a: np.ndarray, mu: float, grid: dict, status: str) -> Check:
+        """The exact insertion check over the certified set (:func:`admsel.insertion.check_insertion`).
+
+        Args:
+            built: what :meth:`build` returned.
+            a: the admittance as solved (3x3, trace 1).
+            mu: the certified friction coefficient mu_M.
+            grid: the sampled check's grid (``n_theta``, ``n_delta``, ``n_mu``).
+            status: the solve's status so far.
+
+        Returns:
+            The check (``exact_check``); status ``error`` if it failed.
+        """
+        ex = insertion.check_insertion(built.spec, built.extra["cert"].measure, a, mu, **grid)
+        passed = all(e.violations == 0 for e in ex)
+        keys = {"exact_check": {"model": "rigid", "guarantee": "insertion", "grid": grid, "passed": passed,
+                                "samples": int(sum(e.samples for e in ex)), "states": [e.as_dict() for e in ex]}}
+        return Check(passed, keys, status if passed else "error")
+
+    def solved_keys(self, built: Built, sol: Solution, a: np.ndarray, mu: float) -> dict:
+        """``constraints``: the rows' census, slacks and binding rows at the answer.
+
+        Args:
+            built: what :meth:`build` returned.
+            sol: the multistart's solution.
+            a: the admittance as solved (3x3, trace 1).
+            mu: the certified friction coefficient mu_M.
+
+        Returns:
+            The keys.
+        """
+        return {"constraints": constraint_summary(built.blocks, built.checks, a, mu, built.spec.options.margin)}
+
+    def finish(self, report: dict, built: Built, sol: Solution) -> None:
+        """The no-jam counts of the report, in place.
+
+        Args:
+            report: the report so far.
+            built: what :meth:`build` returned.
+            sol: the multistart's solution.
+        """
+        nojam_keys(report, built.nlp, sol.x, built.spec.options.margin, built.extra["n_pieces"])
+
+    def verify(self, spec, a, mu, *, model, grid, largest_mu):
+        """The insertion check of A at mu over the certified set, rebuilt from the spec with this Theta.
+
+        ``passed``: at every sample of every state, under the rigid model, the motion is unique
+        (or a separation), nothing jams or sticks, and the measure decreases while the part
+        descends at least as fast as certified.
+
+        Args:
+            spec (Spec): the spec.
+            a (np.ndarray): the admittance (3x3 SPD; its scale does not matter).
+            mu (float): the friction bound.
+            model (str | None): ``rigid`` or None.
+            grid (tuple[int, int, int]): points per theta, delta and mu axis.
+            largest_mu (bool): also bisect for the largest mu that passes on the grid.
+
+        Returns:
+            (dict): The keys ``guarantee``, ``model``, ``samples``, ``passed``, ``states``, the certified set's, ...
+
+        Raises:
+            UsageError: a model other than ``rigid``.
+            SpecError: as for :meth:`certified`.
+        """
+        if model not in (None, "rigid"):
+            raise UsageError(f"--model {model}: the insertion guarantee is checked under the rigid model")
+        t0 = time.perf_counter()
+        cert = self.certified(spec)
+        states = insertion.check_insertion(cert.spec, cert.measure, a, mu, *grid)
+        t1 = time.perf_counter()
+        out = {"guarantee": "insertion", "model": "rigid", "samples": int(sum(st.samples for st in states)),
+               "passed": all(st.violations == 0 for st in states), "states": [st.as_dict() for st in states],
+               **cert.as_dict()}
+        timing = {"check_s": t1 - t0}
+        if largest_mu:
+            best = largest_mu_where(lambda m: all(st.violations == 0 for st in insertion.check_insertion(
+                cert.spec, cert.measure, a, m, *grid)), 4.0, 1e-3)
+            out["largest_mu"] = {"insertion": best}
+            out["largest_mu_note"] = "bisection on [0, 4] to 1e-3 on the same grid; 4 means no failure up to 4"
+            timing["largest_mu_s"] = time.perf_counter() - t1
+        out["timing"] = timing
+        return out
+
+
