@@ -22,6 +22,7 @@ GRID2 = ["--theta-max", "5:5.6:3", "--delta-max", "0.05:0.13:2", "--starts", "2"
 
 def _strip(path):
     doc = json.loads(path.read_text())
+    doc.pop("versions", None)  # machine-dependent, like time_s
     for p in doc["points"]:
         p.pop("time_s")
     return doc

@@ -36,6 +36,7 @@ from admsel.simulate import initial_poses, simulate
 from admsel.spec import Spec, load_document, parse_spec
 from admsel.sweep import run_sweep
 from admsel.verify import DEFAULT_GRID, check_matrix, load_matrix, load_target, report_guarantee
+from admsel.version import versions
 
 __all__ = ["Problem", "Result", "Report", "Bound", "Verification", "Simulation", "Sweep", "load", "from_document",
            "read_report", "write_json", "verify", "check_extra", "compliance_center", "rcc", "ComplianceCenter",
@@ -589,7 +590,7 @@ class Problem:
             if poses.ndim != 2 or poses.shape[1] != 3 or not np.all(np.isfinite(poses)):
                 raise UsageError(f"poses: shape {poses.shape}: expected finite (trials, 3) rows of x, y, theta")
         initial = initial or report_initial
-        head = {**header(SIMULATE_SCHEMA, self.spec), "A": a.tolist()}
+        head = {**header(SIMULATE_SCHEMA, self.spec), "A": a.tolist(), "versions": versions()}
         if engine == "mujoco":
             if mu_spread or jam_policy != "any":
                 raise UsageError("--mu-spread and --jam-policy are options of the quasi-static engine (MuJoCo has "

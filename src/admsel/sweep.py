@@ -49,12 +49,13 @@ import numpy as np
 from admsel.conditions import build_rows
 from admsel.enumerate import expand
 from admsel.errors import SpecError, UsageError
-from admsel.files import to_json, write_atomic
+from admsel.files import header, to_json, write_atomic
 from admsel.guarantee import Guarantee, Instant, Printed, Settings
 from admsel.nlp import parametric_nlp, parametric_values
 from admsel.report import active_bounds
 from admsel.solve import DEFAULT_IPOPT, make_parametric_solver, phase_one, solve, start_points
 from admsel.spec import parse_spec
+from admsel.version import versions
 
 CSV_FIELDS = ("theta_M_deg", "delta_M", "status", "mu_M", "mu_M_at_bound", "A11", "A22", "A33", "A12", "A13",
               "A23", "time_s", "warm_start", "ipopt_runs")
@@ -368,14 +369,14 @@ def run_sweep(base: dict, file: str, sha: str, thetas: list[float] | None, out: 
     d_axis: list[float | None] = list(deltas) if deltas is not None else [spec_delta(base)]
     grid = grid_points(th_axis, d_axis)
     tasks = []
-    name = None
+    first = None
     for i, (th, d) in enumerate(grid):
         doc, dropped = point_document(base, file, th, d if deltas is not None else None)
         task = {"index": i, "doc": doc, "file": file, "sha": sha, "theta": th, "delta": d, "dropped": dropped,
                 "starts": n_starts, "seed": seed, "exact_grid": list(exact_grid), "warm": None, "guarantee": g,
                 "overrides": overrides}
         spec = point_spec(task)  # every point's spec is valid before anything runs
-        name = spec.name
+        first = first or spec
         if spec.options.objective != "mu":
             raise SpecError(file, "options.objective", f"is {spec.options.objective!r}; a sweep maximises mu_M",
                             "objective: mu (solve the frictionless case point by point with admsel solve)")
@@ -425,10 +426,9 @@ def run_sweep(base: dict, file: str, sha: str, thetas: list[float] | None, out: 
     finally:
         ex.close()
     points = [done[i]["point"] for i in range(len(tasks))]
-    result = {"schema": "admsel.sweep/1", "name": name, "spec_file": file, "spec_sha256": sha,
-              "axis": "theta_M_deg", "axes": {"theta_M_deg": th_axis, "delta_M": d_axis}, "order": ORDER,
-              "starts": n_starts, "seed": seed, "chain_length": chain_length, "exact_grid": list(exact_grid),
-              "points": points}
+    result = {**header("admsel.sweep/1", first), "versions": versions(), "axis": "theta_M_deg",
+              "axes": {"theta_M_deg": th_axis, "delta_M": d_axis}, "order": ORDER, "starts": n_starts,
+              "seed": seed, "chain_length": chain_length, "exact_grid": list(exact_grid), "points": points}
     if printed:
         result.update({"conditions": "printed", "printed": printed})
     if overrides:
