@@ -29,7 +29,7 @@ def contacts_reference(spec, pose):
             r = np.broadcast_to(body[i], (T, 2))
             cands.append((np.where(ok[:, i], g[:, i], np.inf), unit_wrench(r, nb), unit_wrench(r, tb),
                           np.broadcast_to(n, (T, 2))))
-    orient = spec._orientation()
+    orient = spec.orientation()
     part_edges = []
     for j in range(nvert):
         q0, q1 = body[j], body[(j + 1) % nvert]

@@ -183,3 +183,24 @@ def test_a_sweep_of_a_document_keeps_its_overrides(tmp_path):
     # a second override keeps the first
     q = p.with_options(margin=1e-5)
     assert q.spec.options.mu_max == 0.5 and q.spec.options.margin == 1e-5
+
+
+def test_printed_flags_at_their_defaults_are_not_a_misuse():
+    """``--printed-repair none`` without ``--conditions printed`` names the default: accepted, as before."""
+    assert admsel.from_flags(f2p="eq13", rule29="point", repair="none") == admsel.Instant()
+    assert admsel.from_flags(conditions="printed", repair="sub-boxes") == admsel.Printed(repair="sub-boxes")
+
+
+def test_verify_takes_theta_from_the_report_unless_told(tmp_path):
+    from admsel.api import target_guarantee
+
+    rep = tmp_path / "r.json"
+    rep.write_text(json.dumps({"schema": "admsel.report/1", "guarantee": "insertion",
+                               "insertion": {"tilt_max_deg": 6.25}}))
+    assert target_guarantee(rep) == admsel.Insertion(6.25)
+    assert target_guarantee(rep, "insertion") == admsel.Insertion(6.25)  # naming the guarantee keeps Theta
+    assert target_guarantee(rep, None, 7.0) == admsel.Insertion(7.0)
+    assert target_guarantee(rep, "instant") == admsel.Instant()
+    assert target_guarantee(PEG) == admsel.Instant() and target_guarantee(PEG, "insertion") == admsel.Insertion()
+    with pytest.raises(admsel.UsageError):
+        target_guarantee(rep, None, 95.0)

@@ -12,6 +12,7 @@ import copy
 import dataclasses
 import json
 import math
+import numbers
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable
@@ -33,6 +34,7 @@ from admsel.plot import plot_simulation, plot_sweep, pyplot, render_scene
 from admsel.report import error_report
 from admsel.show import certified_scene, scene, with_centre
 from admsel.simulate import initial_poses, simulate
+from admsel.solve import SOLVERS
 from admsel.spec import Spec, load_document, parse_spec
 from admsel.sweep import run_sweep
 from admsel.verify import DEFAULT_GRID, check_matrix, load_matrix, load_target, report_guarantee
@@ -449,12 +451,11 @@ class Problem:
             SolveError: the solver failed (its ``report`` says so).
         """
         g = as_guarantee(guarantee)
-        if isinstance(starts, bool) or not isinstance(starts, int) or starts < 1:
-            raise UsageError(f"starts {starts!r}: expected an integer >= 1")
-        if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
-            raise UsageError(f"seed {seed!r}: expected an integer >= 0")
-        if solver not in ("ipopt", "sqp"):
+        starts, seed = _integer(starts, "starts", 1), _integer(seed, "seed", 0)
+        if solver not in SOLVERS:
             raise UsageError(f"solver {solver!r}: expected 'ipopt' or 'sqp'")
+        if solver not in g.solvers:
+            g.validate(self.spec, Settings(solver=solver))  # the guarantee's own one-line refusal
         p = self.expanded()
         settings = Settings(starts, seed, solver, ipopt_options, exact_grid)
         try:
@@ -581,8 +582,7 @@ class Problem:
         mu = _friction(mu)
         if engine not in ENGINES:
             raise UsageError(f"engine {engine!r}: expected 'quasi-static' or 'mujoco'")
-        if isinstance(trials, bool) or not isinstance(trials, int) or not 1 <= trials <= 1_000_000:
-            raise UsageError(f"trials {trials!r}: expected an integer in [1, 1000000]")
+        trials = _integer(trials, "trials", 1, 1_000_000)
         if jam_policy not in ("any", "if_no_slide"):
             raise UsageError(f"jam_policy {jam_policy!r}: expected 'any' or 'if_no_slide'")
         if poses is not None:
@@ -720,8 +720,6 @@ class Problem:
             MissingExtra: ``dask`` without dask.distributed.
         """
         g = as_guarantee(guarantee)
-        if not isinstance(g, (Instant, Printed)) or (isinstance(g, Instant) and g.no_jam):
-            raise UsageError("a sweep solves the instant guarantee (sound or printed conditions), without no-jam")
         if theta_max is None and delta_max is None:
             raise UsageError("expected --theta-max START:STOP:N, --delta-max START:STOP:N or both")
         if delta_max is not None and min(delta_max) < 0:
@@ -737,14 +735,20 @@ class Problem:
 
 
 def _friction(mu) -> float:
-    if isinstance(mu, bool) or not isinstance(mu, (int, float)) or not 0 <= mu < 1e6:
+    if isinstance(mu, bool) or not isinstance(mu, numbers.Real) or not 0 <= mu < 1e6:
         raise UsageError(f"mu {mu!r}: expected a number in [0, 1e6)")
     return float(mu)
 
 
+def _integer(n, what: str, lo: int, hi: int | None = None) -> int:
+    if isinstance(n, bool) or not isinstance(n, numbers.Integral) or n < lo or (hi is not None and n > hi):
+        raise UsageError(f"{what} {n!r}: expected an integer >= {lo}" + (f" and <= {hi}" if hi else ""))
+    return int(n)
+
+
 def _grid(grid) -> None:
     if (not isinstance(grid, (tuple, list)) or len(grid) != 3
-            or any(isinstance(n, bool) or not isinstance(n, int) or not 2 <= n <= 2001 for n in grid)):
+            or any(isinstance(n, bool) or not isinstance(n, numbers.Integral) or not 2 <= n <= 2001 for n in grid)):
         raise UsageError(f"grid {grid!r}: expected three integers in [2, 2001] (theta, delta, mu)")
 
 
@@ -788,6 +792,33 @@ def from_document(doc: dict, file: str = "<document>", overrides: dict[str, str]
                    dict(overrides) if overrides else None)
 
 
+def target_guarantee(target: str | Path, guarantee: Guarantee | str | None = None,
+                     tilt_max: float | None = None) -> Guarantee:
+    """The guarantee ``admsel verify`` checks: the given one, else the report's (instant for a spec).
+
+    An insertion check takes Theta from ``tilt_max``, else from the report's
+    ``insertion.tilt_max_deg``, else from the spec; ``tilt_max`` does not apply to instant checks.
+
+    Args:
+        target: a solve report or a spec.
+        guarantee: the guarantee asked for (None: the report's).
+        tilt_max: Theta in degrees for an insertion check.
+
+    Returns:
+        The guarantee object.
+
+    Raises:
+        UsageError: ``tilt_max`` out of (0, 90), or an unknown guarantee.
+    """
+    if tilt_max is not None:
+        Insertion(tilt_max)  # checks the range
+    name, tilt = report_guarantee(str(target))
+    g = as_guarantee(guarantee if guarantee is not None else ("insertion" if name == "insertion" else "instant"))
+    if isinstance(g, Insertion) and g.tilt_max is None:  # Theta: the flag's, else the report's, else the spec's
+        g = Insertion(tilt_max if tilt_max is not None else tilt if name == "insertion" else None)
+    return g
+
+
 def verify(target: str | Path, *, spec: str | Path | None = None, A=None, mu: float | None = None,  # noqa: N803
            guarantee: Guarantee | str | None = None, model: str = "rigid",
            grid: tuple[int, int, int] = DEFAULT_GRID, largest_mu: bool = False,
@@ -826,13 +857,5 @@ def verify(target: str | Path, *, spec: str | Path | None = None, A=None, mu: fl
             raise UsageError(f"{target}: a spec: mu is needed (and A)")
         else:
             spec_obj, mu_v = expand(load(spec or target).spec), mu
-    if tilt_max is not None:
-        Insertion(tilt_max)  # checks the range
-    if guarantee is None:
-        name, tilt = report_guarantee(str(target))
-        g = Insertion(tilt_max if tilt_max is not None else tilt) if name == "insertion" else Instant()
-    else:
-        g = as_guarantee(guarantee)
-        if isinstance(g, Insertion) and tilt_max is not None:
-            g = Insertion(tilt_max)
+    g = target_guarantee(target, guarantee, tilt_max)
     return Problem(spec_obj).verify(a, mu_v, guarantee=g, model=model, grid=grid, largest_mu=largest_mu)

@@ -1,8 +1,8 @@
 """Command line: ``admsel solve|verify|bound|sweep|simulate|show ...``.
 
 Exit codes: solve: 0 optimal; 1 solved but not optimal (the report is written with that status) or
-a solver failure; verify: 0 error-reducing everywhere on the grid, 1 not; both: 2 bad input (one
-line on stderr, nothing written).
+a solver failure; verify: 0 error-reducing everywhere on the grid, 1 not; every command: 2 bad input
+(one line on stderr, nothing written), 130 interrupted (:data:`EXIT_CODES`).
 """
 
 from __future__ import annotations
@@ -278,14 +278,12 @@ def parse_options(items: list[str]) -> dict[str, object]:
     return out
 
 
-def _mu(value: float | None, flag: str = "--mu") -> float | None:
-    if value is not None and not (value >= 0 and value < 1e6):
-        raise admsel.UsageError(f"{flag} {value}: expected a number in [0, 1e6)")
-    return value
-
-
-def _guarantee(args, **extra) -> admsel.Guarantee:
-    return admsel.from_flags(args.guarantee, tilt_max=args.tilt_max, **extra)
+def _need(extra: str, flag: str) -> None:
+    """The optional extra a flag needs, checked before any work (the message names the flag)."""
+    try:
+        admsel.check_extra(extra)
+    except admsel.MissingExtra as err:
+        raise admsel.MissingExtra(f"{flag}: {err}") from None
 
 
 def _solve(args) -> int:
@@ -299,7 +297,7 @@ def _solve(args) -> int:
                     ipopt_options=parse_options(args.ipopt_option))
     except admsel.SolveError as err:  # the solver failed: a report that says so
         admsel.write_json(out, err.report)
-        raise
+        raise admsel.SolveError(f"{err} (report: {out})", err.report) from err
     r.write(out)
     _say(args, r.summary(str(out)))
     return EXIT_OK if r.status == "optimal" else EXIT_NOT_OPTIMAL
@@ -308,7 +306,7 @@ def _solve(args) -> int:
 def _verify(args) -> int:
     grid = parse_grid(args.grid)
     g = admsel.from_flags(args.guarantee) if args.guarantee else None
-    v = admsel.verify(args.target, spec=args.spec, A=args.a_file, mu=_mu(args.mu), guarantee=g, model=args.model,
+    v = admsel.verify(args.target, spec=args.spec, A=args.a_file, mu=args.mu, guarantee=g, model=args.model,
                       grid=grid, largest_mu=args.largest_mu, tilt_max=args.tilt_max)
     out = Path(args.output) if args.output else Path("results") / f"{v['name']}.verify.json"
     v.write(out)
@@ -336,7 +334,9 @@ def _sweep(args) -> int:
     deltas = parse_range(args.delta_max, "--delta-max") if args.delta_max else None
     exact_grid = parse_grid(args.exact_grid, "--exact-grid")
     if args.plot:
-        admsel.check_extra("plot")
+        _need("plot", "--plot")
+    if args.dask:
+        _need("dask", "--dask")
     p = admsel.load(args.spec)
     out = Path(args.output) if args.output else Path("results") / f"{p.name}.sweep.json"
     bar = None
@@ -382,11 +382,12 @@ def _enumerate(args) -> int:
 
 
 def _simulate(args) -> int:
-    _mu(args.mu)
     p = admsel.load(args.spec)
     out = Path(args.output) if args.output else Path("results") / f"{p.name}.simulate.json"
     if args.plot:
-        admsel.check_extra("plot")
+        _need("plot", "--plot")
+    if args.engine == "mujoco":
+        _need("mujoco", "--engine mujoco")
     sim = p.simulate(args.a_file, args.mu, args.trials, args.seed, engine=args.engine, mu_spread=args.mu_spread,
                      jam_policy=args.jam_policy)
     sim.write(out)
@@ -397,7 +398,6 @@ def _simulate(args) -> int:
 
 
 def _export(args) -> int:
-    _mu(args.mu)
     p = admsel.load(args.spec)
     head = (f"<!-- admsel export {p.name}: the scene of admsel simulate --engine mujoco (docs/device.md). The "
             f"joints j0_k follow the eigen-twists of the damper B = (cA)^-1 of "
@@ -410,8 +410,9 @@ def _export(args) -> int:
 
 def _show(args) -> int:
     p = admsel.load(args.spec)
-    admsel.check_extra("plot")
-    g = _guarantee(args)
+    _need("plot", "show")
+    tilt = admsel.Insertion(args.tilt_max).tilt_max  # range-checked; Theta of the insertion's certified set only
+    g = admsel.Insertion(tilt) if args.guarantee == "insertion" else admsel.Instant()
     out = Path(args.output) if args.output else Path("results") / f"{p.name}.show.png"
     sc = p.show(out, guarantee=g, A=args.a_file)
     _say(args, admsel.summaries.show_summary(p.name, sc, str(out)))

@@ -130,7 +130,6 @@ def fixture_pieces(spec: Spec) -> list[np.ndarray]:
     """
     import shapely
 
-
     pb = problem_of(spec, 5.0, spec.enumeration or Enumeration((-1e9, 1e9), 0.0))
     fv = np.array(list(spec.fixture_vertices.values()), float)
     pad = pb.scale
@@ -217,7 +216,7 @@ def mjcf(spec: Spec, a: np.ndarray, mu: float, settings: MujocoSettings = Mujoco
     """
     half = 0.5 * settings.thickness
     part = np.array([spec.part_vertices[k] for k in spec.part_order], float)
-    if spec._orientation() < 0:
+    if spec.orientation() < 0:
         part = part[::-1]
     st = dataclasses_replace(settings, v0=tuple(spec.v0))
     e, d, _ = joint_twists(a, st)

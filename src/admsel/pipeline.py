@@ -55,6 +55,7 @@ def run_solve(spec: Spec, guarantee: Guarantee, settings: Settings | None = None
         status = check.status
         report.update({**optimum_keys(spec, sol.x, a), **guarantee.solved_keys(built, sol, a, mu), **check.keys,
                        "force_scale": force_scale(built.spec, a, mu, guarantee.model)})
+        report["warnings"] += check.early_warnings
         report["warnings"] += rigid_axes(a, spec.options.epsilon_diag, spec.options.min_eigenvalue)
         report["warnings"] += check.warnings + mu_max_warning(report, spec)
         report["solver"]["iterations"] = sol.best.iterations

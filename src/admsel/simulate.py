@@ -111,7 +111,7 @@ def _scene(spec: Spec) -> _Scene:
     q1 = np.roll(body, -1, axis=0)
     plen = np.linalg.norm(q1 - body, axis=1)
     re = (q1 - body) / plen[:, None]
-    m = np.stack([-re[:, 1], re[:, 0]], axis=1) * spec._orientation()
+    m = np.stack([-re[:, 1], re[:, 0]], axis=1) * spec.orientation()
     p0, e, n, flen, lo, hi = (np.array(x, float) for x in zip(*edges))
     nc = len(corners)
     cn, ce, cnb = np.zeros((nc, 2, 2)), np.zeros((nc, 2, 2)), np.zeros((nc, 2, 2))

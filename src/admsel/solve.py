@@ -1,7 +1,7 @@
 """IPOPT on the max-mu_M NLP: a deterministic start plus a seeded multistart, every start kept.
 
 A solver's answer is a claim: each start's point is re-checked with plain numpy
-(:func:`admsel.conditions.rows_numpy`, independent of the CasADi graph) before it can be called
+(:func:`admsel.rows.rows_numpy`, independent of the CasADi graph) before it can be called
 feasible, and the best verified point is the answer; :mod:`admsel.exact` then samples eq. (7).
 """
 
@@ -45,7 +45,7 @@ SQP_OPTIONS: dict[str, object] = {
     "print_iteration": False,
     "print_status": False,
 }
-SOLVERS = ("ipopt", "sqp")
+SOLVERS = ("ipopt", "sqp")  # the NLP methods of --solver
 
 _STATUS = {
     "Solve_Succeeded": "optimal",
@@ -133,24 +133,6 @@ def best_of(starts: list[Start], options: dict, build: float, solver_time: float
     best = next((s for s in near if s.status == "optimal"), near[0])
     status = best.status if best.status in ("optimal", "limit") else "inaccurate"
     return Solution(status, best.x, starts, options, build, solver_time, kappa)
-
-
-def parse_ipopt_options(items: list[str]) -> dict[str, object]:
-    """``KEY=VALUE`` strings to a dict (ints and floats converted)."""
-    out: dict[str, object] = {}
-    for it in items:
-        key, sep, val = it.partition("=")
-        if not sep or not key:
-            raise ValueError(f"--ipopt-option {it!r}: expected KEY=VALUE")
-        for conv in (int, float):
-            try:
-                out[key] = conv(val)
-                break
-            except ValueError:
-                continue
-        else:
-            out[key] = val
-    return out
 
 
 def start_points(n: int, seed: int, mu0: float = 0.0, kappa: float = 0.0) -> list[tuple[str, np.ndarray]]:

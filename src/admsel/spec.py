@@ -161,12 +161,12 @@ class Spec:
         qa, qb = c.part.split("-")
         a, b = np.array(self.part_vertices[qa]), np.array(self.part_vertices[qb])
         re = (b - a) / np.linalg.norm(b - a)
-        n = np.array([-re[1], re[0]]) * self._orientation()
+        n = np.array([-re[1], re[0]]) * self.orientation()
         sgn = np.sign(slide @ rot(mid, re))
         return EdgeVertex(q0=tuple(a), re=tuple(re), n=tuple(n), t=tuple(-sgn * re),
                           v=tuple(self.fixture_vertices[c.fixture]))
 
-    def _orientation(self) -> float:
+    def orientation(self) -> float:
         """+1 if the part polygon is counter-clockwise (inward normal = left normal), else -1."""
         p = np.array([self.part_vertices[k] for k in self.part_order])
         area = 0.5 * np.sum(p[:, 0] * np.roll(p[:, 1], -1) - np.roll(p[:, 0], -1) * p[:, 1])

@@ -6,6 +6,8 @@ Each function takes a report (a plain dict, as written to JSON) and the path it 
 
 from __future__ import annotations
 
+from pathlib import Path
+
 from admsel.device import ComplianceCenter, summary_line_from
 from admsel.version import __version__
 
@@ -325,6 +327,6 @@ def sweep_summary(rep: dict, out_path: str) -> str:
     Returns:
         The text.
     """
-    csv = out_path[:-5] + ".csv" if out_path.endswith(".json") else out_path + ".csv"
+    csv = str(Path(out_path).with_suffix(".csv"))
     return f"sweep      {len(rep['points'])} points -> {out_path} and {csv}" if out_path else \
         f"sweep      {len(rep['points'])} points"

@@ -360,8 +360,8 @@ def run_sweep(base: dict, file: str, sha: str, thetas: list[float] | None, out: 
     says ``"conditions": "printed"``).
     """
     g = guarantee or Instant()
-    if not isinstance(g, (Instant, Printed)):
-        raise UsageError("a sweep solves the instant guarantee (sound or printed conditions)")
+    if not isinstance(g, (Instant, Printed)) or (isinstance(g, Instant) and g.no_jam):
+        raise UsageError("a sweep solves the instant guarantee (sound or printed conditions), without no-jam")
     printed = g.options() if isinstance(g, Printed) else None
     if not isinstance(base, dict):
         parse_spec(base, file, sha)  # raises the one-line error

@@ -21,12 +21,12 @@ certificate is never reported as optimal) is the skeleton's, once for every guar
 from __future__ import annotations
 
 from admsel.errors import UsageError
-from admsel.guarantee.base import MODELS, Built, Check, Guarantee, Settings, geo_warnings, verify_instant
+from admsel.guarantee.base import Built, Check, Guarantee, Settings, geo_warnings, verify_instant
 from admsel.guarantee.insertion import INSERTION_CHECKS, Insertion
 from admsel.guarantee.instant import Instant
 from admsel.guarantee.printed import PRINTED_READINGS, Printed, printed_paper, printed_repair
 
-__all__ = ["INSERTION_CHECKS", "MODELS", "PRINTED_READINGS", "Built", "Check", "Guarantee", "Insertion", "Instant",
+__all__ = ["INSERTION_CHECKS", "PRINTED_READINGS", "Built", "Check", "Guarantee", "Insertion", "Instant",
            "Printed", "Settings", "as_guarantee", "from_flags", "geo_warnings", "printed_paper", "printed_repair",
            "verify_instant"]
 
@@ -83,8 +83,8 @@ def from_flags(guarantee: str = "instant", *, no_jam: bool = False, no_jam_grid:
     Raises:
         UsageError: flags that cannot go together, named as the user wrote them.
     """
-    given = [flag for flag, v in (("--printed-f2p", f2p), ("--printed-29", rule29), ("--printed-repair", repair))
-             if v is not None]
+    given = [flag for flag, v, default in (("--printed-f2p", f2p, "eq13"), ("--printed-29", rule29, "point"),
+                                           ("--printed-repair", repair, "none")) if v not in (None, default)]
     if conditions not in ("sound", "printed"):
         raise UsageError(f"--conditions {conditions}: expected sound or printed")
     if conditions != "printed" and given:

@@ -16,7 +16,6 @@ from admsel.rows import GeometricCheck, RowBlock, census, largest_mu_where
 from admsel.solve import Solution, diagnose_infeasible, solve
 from admsel.spec import Spec
 
-MODELS = ("rigid", "sliding")
 
 
 @dataclass(frozen=True)
@@ -63,12 +62,21 @@ class Built:
 
 @dataclass
 class Check:
-    """The exact check of an answer: the report keys, whether it passed, and the status it leaves."""
+    """The exact check of an answer: the report keys, whether it passed, and the status it leaves.
+
+    Attributes:
+        passed: the sampled check passed.
+        keys: its report keys (``exact_check``, ...).
+        status: the status after the check (a violated sound certificate is ``error``).
+        warnings: what the check found, placed after the rigid-axes warnings in the report.
+        early_warnings: the same, placed before them (the no-jam sampling limitation).
+    """
 
     passed: bool
     keys: dict
     status: str
     warnings: list[str] = field(default_factory=list)
+    early_warnings: list[str] = field(default_factory=list)
 
 
 class Guarantee:
@@ -84,12 +92,10 @@ class Guarantee:
 
     Attributes:
         name: the report's ``guarantee`` key, ``instant`` or ``insertion`` (a class variable).
-        conditions: ``sound`` or ``printed`` (a class variable).
         solvers: the solvers this guarantee is solved with (a class variable).
     """
 
     name: ClassVar[str] = ""
-    conditions: ClassVar[str] = "sound"
     solvers: ClassVar[tuple[str, ...]] = ("ipopt", "sqp")
 
     @property
@@ -283,7 +289,7 @@ def verify_instant(spec: Spec, a: np.ndarray, mu: float, model: str, grid: tuple
     if find_largest:
         out["largest_mu"] = {m: largest_mu_where(
             lambda mu_, m=m: all(r.violations == 0 for r in exact.check_all(spec, a, mu_, *grid, model=m)), 4.0, 1e-3)
-            for m in MODELS[::-1]}
+            for m in exact.MODELS}
         out["largest_mu_note"] = ("bisection on [0, 4] to 1e-3 on the same grid; 4 means no failure up to 4; "
                                   "the sliding model does not judge sticking or jamming samples")
         timing["largest_mu_s"] = time.perf_counter() - t1

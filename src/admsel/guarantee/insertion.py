@@ -180,7 +180,7 @@ class Insertion(Guarantee):
             spec (Spec): the spec.
             a (np.ndarray): the admittance (3x3 SPD; its scale does not matter).
             mu (float): the friction bound.
-            model (str | None): ``rigid`` or None.
+            model (str | None): ignored: the insertion guarantee is always checked under the rigid model.
             grid (tuple[int, int, int]): points per theta, delta and mu axis.
             largest_mu (bool): also bisect for the largest mu that passes on the grid.
 
@@ -188,11 +188,8 @@ class Insertion(Guarantee):
             (dict): The keys ``guarantee``, ``model``, ``samples``, ``passed``, ``states``, the certified set's, ...
 
         Raises:
-            UsageError: a model other than ``rigid``.
             SpecError: as for :meth:`certified`.
         """
-        if model not in (None, "rigid"):
-            raise UsageError(f"--model {model}: the insertion guarantee is checked under the rigid model")
         t0 = time.perf_counter()
         cert = self.certified(spec)
         states = insertion.check_insertion(cert.spec, cert.measure, a, mu, *grid)

@@ -120,7 +120,7 @@ class Instant(Guarantee):
             status = "error"  # a sound certificate cannot be violated: never report it as optimal
         keys = {"exact_check": {"model": self.model, "grid": grid, "passed": passed,
                                 "samples": int(sum(e.samples for e in ex)), "states": [e.as_dict() for e in ex]}}
-        return Check(passed, keys, status, warnings)
+        return Check(passed, keys, status, early_warnings=warnings)
 
     def solved_keys(self, built: Built, sol: Solution, a: np.ndarray, mu: float) -> dict:
         """``constraints`` (and, for the margin objective, ``margin_M`` and the frictionless keys).

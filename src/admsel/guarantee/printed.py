@@ -107,7 +107,6 @@ class Printed(Guarantee):
     rule29: str = "point"
     repair: str = "none"
     name: ClassVar[str] = "instant"
-    conditions: ClassVar[str] = "printed"
     solvers: ClassVar[tuple[str, ...]] = ("ipopt",)
 
     def __post_init__(self):
@@ -172,15 +171,20 @@ class Printed(Guarantee):
             raise SpecError(spec.file, "contact_states", str(err),
                             "{e-v}, {v-e} and {e-v, v-e} states with --conditions printed") from None
         never = [r for r in rows if r.never]
-        return Built(spec, [], [], None, [], [],
+        warnings = []
+        if never:
+            reasons = sorted({r.never for r in never})
+            warnings.append(f"{len(never)} printed inequalities can never hold for any A ({reasons[0]}"
+                            + (", ..." if len(reasons) > 1 else "") + "): the printed pipeline is "
+                            "infeasible here; --printed-repair sub-boxes applies the sub-box reading")
+        return Built(spec, [], [], None, warnings, [],
                      {"rows": rows, "notes": notes, "repair_notes": repair_notes, "never": never,
                       "census": printed_census(rows), "repaired": repaired})
 
     def report_keys(self, spec: Spec, built: Built) -> dict:
         """``objective``, ``conditions``, ``printed``, ``paper``, ``paper_in_sound_rows`` and ``diagnosis``.
 
-        ``diagnosis.never_hold`` names the printed rows that can never hold (and a warning is added to
-        ``built``).
+        ``diagnosis.never_hold`` names the printed rows that can never hold.
 
         Args:
             spec: the spec.
@@ -203,9 +207,6 @@ class Printed(Guarantee):
             keys["diagnosis"] = {"never_hold": [r.label for r in never], "reasons": reasons,
                                  "families": sorted({r.family for r in never}),
                                  "repair": "--printed-repair sub-boxes (the sub-box reading of Section III-D)"}
-            built.warnings.append(f"{len(never)} printed inequalities can never hold for any A ({reasons[0]}"
-                                  + (", ..." if len(reasons) > 1 else "") + "): the printed pipeline is "
-                                  "infeasible here; --printed-repair sub-boxes applies the sub-box reading")
         return keys
 
     def solve(self, built: Built, settings: Settings) -> tuple[Solution, list[dict]]:
