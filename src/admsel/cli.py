@@ -278,6 +278,13 @@ def parse_options(items: list[str]) -> dict[str, object]:
     return out
 
 
+def _mu(value: float | None) -> float | None:
+    """``--mu`` checked with the flag's name in the message (the API checks it again, as ``mu``)."""
+    if value is not None and not (value >= 0 and value < 1e6):
+        raise admsel.UsageError(f"--mu {value}: expected a number in [0, 1e6)")
+    return value
+
+
 def _need(extra: str, flag: str) -> None:
     """The optional extra a flag needs, checked before any work (the message names the flag)."""
     try:
@@ -306,7 +313,7 @@ def _solve(args) -> int:
 def _verify(args) -> int:
     grid = parse_grid(args.grid)
     g = admsel.from_flags(args.guarantee) if args.guarantee else None
-    v = admsel.verify(args.target, spec=args.spec, A=args.a_file, mu=args.mu, guarantee=g, model=args.model,
+    v = admsel.verify(args.target, spec=args.spec, A=args.a_file, mu=_mu(args.mu), guarantee=g, model=args.model,
                       grid=grid, largest_mu=args.largest_mu, tilt_max=args.tilt_max)
     out = Path(args.output) if args.output else Path("results") / f"{v['name']}.verify.json"
     v.write(out)
@@ -382,6 +389,7 @@ def _enumerate(args) -> int:
 
 
 def _simulate(args) -> int:
+    _mu(args.mu)
     p = admsel.load(args.spec)
     out = Path(args.output) if args.output else Path("results") / f"{p.name}.simulate.json"
     if args.plot:
@@ -398,6 +406,7 @@ def _simulate(args) -> int:
 
 
 def _export(args) -> int:
+    _mu(args.mu)
     p = admsel.load(args.spec)
     head = (f"<!-- admsel export {p.name}: the scene of admsel simulate --engine mujoco (docs/device.md). The "
             f"joints j0_k follow the eigen-twists of the damper B = (cA)^-1 of "
