@@ -204,3 +204,12 @@ def test_verify_takes_theta_from_the_report_unless_told(tmp_path):
     assert target_guarantee(PEG) == admsel.Instant() and target_guarantee(PEG, "insertion") == admsel.Insertion()
     with pytest.raises(admsel.UsageError):
         target_guarantee(rep, None, 95.0)
+
+
+def test_the_bound_report_prints_its_summary_not_its_json():
+    """``admsel bound`` printed the report as JSON: its summary was set on the instance, not the class."""
+    rep = admsel.Bound({"name": "peg", "policy": "rigid", "grid": 3, "rows": 10, "no_jam_samples": 2,
+                        "status": "optimal", "mu_bound": 1.5, "mu_bound_sliding": 1.9, "note": "n"})
+    text = rep.summary("out.json")
+    assert text.startswith("admsel bound  peg") and "mu_bound   1.500000 (optimal)" in text
+    assert text.endswith("report     out.json") and rep.mu_bound == 1.5
