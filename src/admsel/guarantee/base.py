@@ -270,6 +270,22 @@ class Guarantee:
         raise NotImplementedError
 
 
+def exact_check_keys(model: str, grid: dict, states: list, **extra) -> dict:
+    """A report's ``exact_check``: the model, the grid, whether every sampled state passed, the samples, the states.
+
+    Args:
+        model: ``sliding`` or ``rigid``.
+        grid: the sample grid (``n_theta``, ``n_delta``, ``n_mu``).
+        states: the per-state check results (each with ``samples``, ``violations`` and ``as_dict()``).
+        **extra: more keys (e.g. ``guarantee``).
+
+    Returns:
+        The dict.
+    """
+    return {"model": model, **extra, "grid": grid, "passed": all(s.violations == 0 for s in states),
+            "samples": int(sum(s.samples for s in states)), "states": [s.as_dict() for s in states]}
+
+
 def geo_warnings(checks: list[GeometricCheck], what) -> tuple[list[str], list[GeometricCheck]]:
     geo_bad = [g for g in checks if g.kind == "no_force" and not g.ok]
     return press_warnings(checks) + [what(g) for g in geo_bad], geo_bad

@@ -10,7 +10,7 @@ import numpy as np
 
 from admsel import insertion
 from admsel.errors import SpecError, UsageError
-from admsel.guarantee.base import Built, Check, Guarantee, Settings, geo_warnings
+from admsel.guarantee.base import Built, Check, Guarantee, Settings, exact_check_keys, geo_warnings
 from admsel.nlp import build_nlp
 from admsel.paper import paper_comparison
 from admsel.report import constraint_summary, nojam_keys
@@ -141,8 +141,7 @@ class Insertion(Guarantee):
         """
         ex = insertion.check_insertion(built.spec, built.extra["cert"].measure, a, mu, **grid)
         passed = all(e.violations == 0 for e in ex)
-        keys = {"exact_check": {"model": "rigid", "guarantee": "insertion", "grid": grid, "passed": passed,
-                                "samples": int(sum(e.samples for e in ex)), "states": [e.as_dict() for e in ex]}}
+        keys = {"exact_check": exact_check_keys("rigid", grid, ex, guarantee="insertion")}
         return Check(passed, keys, status if passed else "error")
 
     def solved_keys(self, built: Built, sol: Solution, a: np.ndarray, mu: float) -> dict:

@@ -10,7 +10,8 @@ import numpy as np
 from admsel import exact
 from admsel.conditions import nojam_samples, solved_rows
 from admsel.errors import UsageError
-from admsel.guarantee.base import Built, Check, Guarantee, Settings, geo_warnings, verify_instant
+from admsel.guarantee.base import (Built, Check, Guarantee, Settings, exact_check_keys, geo_warnings,
+                                   verify_instant)
 from admsel.nlp import build_nlp
 from admsel.paper import paper_comparison
 from admsel.report import census_without_sub_boxes, constraint_summary, frictionless_summary, nojam_keys
@@ -118,8 +119,7 @@ class Instant(Guarantee):
                             "increase --no-jam-grid")
         elif not passed:
             status = "error"  # a sound certificate cannot be violated: never report it as optimal
-        keys = {"exact_check": {"model": self.model, "grid": grid, "passed": passed,
-                                "samples": int(sum(e.samples for e in ex)), "states": [e.as_dict() for e in ex]}}
+        keys = {"exact_check": exact_check_keys(self.model, grid, ex)}
         return Check(passed, keys, status, early_warnings=warnings)
 
     def solved_keys(self, built: Built, sol: Solution, a: np.ndarray, mu: float) -> dict:

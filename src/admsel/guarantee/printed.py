@@ -10,7 +10,7 @@ import numpy as np
 from admsel import exact
 from admsel.conditions import solved_rows
 from admsel.errors import SpecError, UsageError
-from admsel.guarantee.base import Built, Check, Guarantee, Settings, verify_instant
+from admsel.guarantee.base import Built, Check, Guarantee, Settings, exact_check_keys, verify_instant
 from admsel.paper import PAPER_A, PAPER_MU, PAPER_ROWS, paper_a_normalized, paper_comparison
 from admsel.printed import PrintedError, active_forms, printed_rows, printed_values
 from admsel.printed import census as printed_census
@@ -245,8 +245,7 @@ class Printed(Guarantee):
         checks = {}
         for model in ("sliding", "rigid") if rigid else ("sliding",):
             ex = exact.check_all(spec, a, mu, **grid, model=model)
-            checks[model] = {"model": model, "grid": grid, "passed": all(e.violations == 0 for e in ex),
-                             "samples": int(sum(e.samples for e in ex)), "states": [e.as_dict() for e in ex]}
+            checks[model] = exact_check_keys(model, grid, ex)
         warnings = []
         for model, e in checks.items():
             if not e["passed"]:
