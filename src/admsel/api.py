@@ -454,8 +454,7 @@ class Problem:
         starts, seed = _integer(starts, "starts", 1), _integer(seed, "seed", 0)
         if solver not in SOLVERS:
             raise UsageError(f"solver {solver!r}: expected 'ipopt' or 'sqp'")
-        if solver not in g.solvers:
-            g.validate(self.spec, Settings(solver=solver))  # the guarantee's own one-line refusal
+        g.validate(self.spec, Settings(solver=solver))  # before the enumeration: the guarantee's own refusals
         p = self.expanded()
         settings = Settings(starts, seed, solver, ipopt_options, exact_grid)
         try:
