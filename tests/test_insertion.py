@@ -26,7 +26,7 @@ MIN_CASES = 5  # each soundness test must exercise the check this often
 
 @pytest.fixture(scope="module")
 def cert():
-    return ins.prepare(peg())
+    return ins.prepare(peg(), funnel="measure")
 
 
 @pytest.fixture(scope="module")
@@ -332,8 +332,8 @@ def test_solve_verify_simulate_insertion_end_to_end(tmp_path):
     from admsel.cli import main
 
     out = tmp_path / "peg-insertion.json"
-    assert main(["solve", str(ROOT / "problems" / "peg.yaml"), "--guarantee", "insertion", "-o", str(out),
-                 "--quiet"]) == 0
+    assert main(["solve", str(ROOT / "problems" / "peg.yaml"), "--guarantee", "insertion", "--funnel", "measure",
+                 "-o", str(out), "--quiet"]) == 0
     rep = json.loads(out.read_text())
     assert rep["status"] == "optimal" and rep["guarantee"] == "insertion" and rep["model"] == "rigid"
     assert rep["mu_M"] == pytest.approx(0.825849, abs=1e-6)

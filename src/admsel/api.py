@@ -37,7 +37,7 @@ from admsel.simulate import initial_poses, simulate
 from admsel.solve import SOLVERS
 from admsel.spec import Spec, load_document, parse_spec
 from admsel.sweep import run_sweep
-from admsel.verify import DEFAULT_GRID, check_matrix, load_matrix, load_target, report_guarantee
+from admsel.verify import DEFAULT_GRID, check_matrix, load_matrix, load_target, report_funnel, report_guarantee
 from admsel.version import versions
 
 __all__ = ["Problem", "Result", "Report", "Bound", "Verification", "Simulation", "Sweep", "load", "from_document",
@@ -814,7 +814,9 @@ def target_guarantee(target: str | Path, guarantee: Guarantee | str | None = Non
     name, tilt = report_guarantee(str(target))
     g = as_guarantee(guarantee if guarantee is not None else ("insertion" if name == "insertion" else "instant"))
     if isinstance(g, Insertion) and g.tilt_max is None:  # Theta: the flag's, else the report's, else the spec's
-        g = Insertion(tilt_max if tilt_max is not None else tilt if name == "insertion" else None)
+        funnel, knots = report_funnel(str(target)) if name == "insertion" else (None, None)
+        g = Insertion(tilt_max if tilt_max is not None else tilt if name == "insertion" else None,
+                      g.funnel or funnel, g.tube or knots)
     return g
 
 

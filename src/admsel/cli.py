@@ -105,6 +105,10 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--tilt-max", type=float, default=None, metavar="DEG",
                    help="--guarantee insertion: Theta, the largest tilt of the certified set (default: "
                    "insertion.tilt_max_deg of the spec, else the initial tilts + 1.5 deg)")
+    s.add_argument("--funnel", choices=("tube", "measure"), default=None,
+                   help="--guarantee insertion: what bounds the tilt: tube (a tilt bound widening with depth, "
+                   "checked on its boundary) or measure (V = |theta| + k h never grows); default: the spec's "
+                   "insertion.funnel, tube")
     _add_conditions(s)
     _add_output(s, "results/<name>.json")
 
@@ -296,7 +300,7 @@ def _need(extra: str, flag: str) -> None:
 def _solve(args) -> int:
     g = admsel.from_flags(args.guarantee, no_jam=args.no_jam, no_jam_grid=args.no_jam_grid, tilt_max=args.tilt_max,
                           conditions=args.conditions, f2p=args.printed_f2p, rule29=args.printed_29,
-                          repair=args.printed_repair, solver=args.solver)
+                          repair=args.printed_repair, solver=args.solver, funnel=args.funnel)
     p = admsel.load(args.spec, dict(kv.split("=", 1) for kv in args.set_))
     out = Path(args.output) if args.output else Path("results") / f"{p.name}.json"
     try:

@@ -30,7 +30,7 @@ K = 2 * N_LIN + 3 * N_QUAD
 SL_A, SL_MUA = slice(0, 6), slice(6, 12)
 SL_AA, SL_MUAA, SL_MU2AA = slice(12, 33), slice(33, 54), slice(54, 75)
 
-FAMILIES = ("prop1", "prop2", "prop3", "prop4", "prop5", "cond8", "slide", "tilt", "descent", "measure", "phi")
+FAMILIES = ("prop1", "prop2", "prop3", "prop4", "prop5", "cond8", "slide", "tilt", "descent", "measure", "tube", "phi")
 
 
 @dataclass(frozen=True)

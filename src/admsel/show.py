@@ -242,7 +242,13 @@ def certified_scene(cert) -> Scene:
     lines = ov.polylines + tuple(Polyline("initial", part_outline(cert.spec, float(c[2]), c[:2]), closed=True,
                                           label="initial set corner") for c in corners)
     tilt = math.degrees(cert.measure.tilt_max)
-    title = f"certified set: |\u03b8| \u2264 {tilt:.3g}\u00b0, V = |\u03b8| + {cert.measure.k:.3g} h decreasing"
-    heading = ("right: every certified state at the corners of its box\n(cut to the funnel |\u03b8| \u2264 "
-               "V_max \u2212 k h); dotted: the part\nat the corners of the initial set")
+    if cert.tube is None:
+        title = f"certified set: |\u03b8| \u2264 {tilt:.3g}\u00b0, V = |\u03b8| + {cert.measure.k:.3g} h decreasing"
+        cut = "the funnel |\u03b8| \u2264 V_max \u2212 k h"
+    else:
+        knots = ", ".join(f"{math.degrees(t):.3g}\u00b0" for t in cert.tube.tilts)
+        title = f"certified set: |\u03b8| \u2264 \u0398(h), the tube through {knots}"
+        cut = "the tube's widest tilt over the state"
+    heading = (f"right: every certified state at the corners of its box\n(cut to {cut}); dotted: the part\n"
+               "at the corners of the initial set")
     return Scene(base.name, Panel(title, lines, ov.markers), base.rows, base.notes, heading)

@@ -95,6 +95,13 @@ class InsertionSpec:
     """Certified lower bound on the descent speed of the body origin, as a fraction of ``|v0|``."""
     nojam_pieces: int = 8
     """Pieces of each two-point state's theta range, each with its own no-jam certificate."""
+    funnel: str = "tube"
+    """What bounds the tilt: ``tube`` (a tilt bound that may widen with depth, checked on its
+    boundary only; :mod:`admsel.insertion.tube`) or ``measure`` (``V = |theta| + k h`` never grows)."""
+    tube: tuple[tuple[float, float], ...] | None = None
+    """The tube's knots ``(depth, theta_deg)``: depth of the body origin below its highest pose in a
+    certified state (length), and the tilt bound there; depths increasing, tilts nondecreasing.
+    Default: :data:`admsel.insertion.certified.DEFAULT_TUBE` scaled to the states' depth."""
 
 
 @dataclass(frozen=True)
@@ -449,7 +456,7 @@ def _initial(v: _V, x: Any, theta_max_deg: float) -> InitialSpec:
 
 
 def _insertion(v: _V, x: Any) -> InsertionSpec:
-    e = v.mapping(x or {}, "insertion", set(), {"tilt_max_deg", "descent", "nojam_pieces"})
+    e = v.mapping(x or {}, "insertion", set(), {"tilt_max_deg", "descent", "nojam_pieces", "funnel", "tube"})
     out: dict[str, Any] = {}
     if "tilt_max_deg" in e:
         out["tilt_max_deg"] = v.number(e["tilt_max_deg"], "insertion.tilt_max_deg", positive=True)
@@ -461,7 +468,30 @@ def _insertion(v: _V, x: Any) -> InsertionSpec:
             v.fail("insertion.descent", f"is {out['descent']}", "a fraction of |v0| in (0, 1)")
     if "nojam_pieces" in e:
         out["nojam_pieces"] = v.integer(e["nojam_pieces"], "insertion.nojam_pieces", 1, 256)
+    if "funnel" in e:
+        if e["funnel"] not in FUNNELS:
+            v.fail("insertion.funnel", f"is {e['funnel']!r}", f"one of {', '.join(FUNNELS)}")
+        out["funnel"] = e["funnel"]
+    if "tube" in e:
+        out["tube"] = _tube_knots(v, e["tube"])
     return InsertionSpec(**out)
+
+
+FUNNELS = ("tube", "measure")
+
+
+def _tube_knots(v: _V, x: Any) -> tuple[tuple[float, float], ...]:
+    """``insertion.tube``: a list of ``[depth, theta_deg]``, depths increasing from 0, tilts nondecreasing."""
+    expected = "a list of [depth, theta_deg] pairs: depths increasing from 0, tilts nondecreasing in (0, 90)"
+    if not isinstance(x, list) or not x or not all(isinstance(k, list) and len(k) == 2 for k in x):
+        v.fail("insertion.tube", "is not a list of pairs", expected)
+    knots = tuple((v.number(d, f"insertion.tube[{i}][0]"), v.number(t, f"insertion.tube[{i}][1]", positive=True))
+                  for i, (d, t) in enumerate(x))
+    if knots[0][0] != 0 or any(b[0] <= a[0] for a, b in zip(knots, knots[1:])):
+        v.fail("insertion.tube", "has depths that do not increase from 0", expected)
+    if any(b[1] < a[1] for a, b in zip(knots, knots[1:])) or knots[-1][1] >= 90:
+        v.fail("insertion.tube", "has tilts that decrease or reach 90", expected)
+    return knots
 
 
 GENERATOR_PARAMETERS = {"depth", "chamfer", "cut", "two_point_delta_box", "lateral_max"}

@@ -66,13 +66,12 @@ def solve_summary(report: dict, out_path: str) -> str:
         lines.append(f"no-jam     {report['no_jam']}: a Farkas certificate at {c['no_jam_samples']} two-point "
                      f"configurations ({report['no_jam_grid']} per variable); checked on the finer exact grid")
     if report.get("guarantee") == "insertion":
-        ini, cs, me = report["initial_set"], report["certified_set"], report["measure"]
+        ini, cs = report["initial_set"], report["certified_set"]
         lines.append(f"initial    tilt [{ini['theta_deg'][0]:.4g}, {ini['theta_deg'][1]:.4g}] deg, lateral "
                      f"[{ini['lateral'][0]:.4g}, {ini['lateral'][1]:.4g}], {ini['height']:.4g} above the fixture")
         lines.append(f"certified  {len(cs['states'])} states up to |theta| <= {cs['tilt_max_deg']:.4g} deg"
                      + (f" ({len(cs['dropped_by_funnel'])} cut away by the funnel)" if cs["dropped_by_funnel"] else ""))
-        lines.append(f"measure    V = |theta| + k h decreases, k = {me['k_rad_per_length']:.4g} rad per length; "
-                     f"descent >= {me['descent_min']:.3g} |v0|, inserted within {me['time_bound']:.4g} time units")
+        lines.append(funnel_line(report))
     at = p["at_paper_mu"]
     held = ("fails even at mu = 0" if p["largest_mu_satisfied"] is None
             else f"holds up to mu = {p['largest_mu_satisfied']:.4f}")
@@ -149,7 +148,7 @@ def verify_insertion_summary(rep: dict, out_path: str) -> str:
         lines.append(f"{st['state']:<30} {st['samples']:>8} {st['violations']:>10} {wv:>11} {wh:>11}  {fails}{where}")
     lines.append(f"result     {'PASSED' if rep['passed'] else 'FAILED'}: {rep['samples']} samples, "
                  f"{sum(st['violations'] for st in rep['states'])} violating (rates per unit |v0|; certified: "
-                 f"dV/dt < 0, dh/dt <= -{rep['measure']['descent_min']:g})")
+                 f"{_rate_words(rep)}, dh/dt <= -{_funnel(rep)['descent_min']:g})")
     if "largest_mu" in rep:
         v = rep["largest_mu"]["insertion"]
         lines.append(f"largest mu for the insertion guarantee on the grid: {'fails at 0' if v is None else f'{v:.4f}'}")
@@ -330,3 +329,23 @@ def sweep_summary(rep: dict, out_path: str) -> str:
     csv = str(Path(out_path).with_suffix(".csv"))
     return f"sweep      {len(rep['points'])} points -> {out_path} and {csv}" if out_path else \
         f"sweep      {len(rep['points'])} points"
+
+
+def _funnel(report: dict) -> dict:
+    """The report's funnel: ``certified_set.tube`` for the tube, ``measure`` for the V-measure."""
+    return report["certified_set"]["tube"] if "tube" in report.get("certified_set", {}) else report["measure"]
+
+
+def _rate_words(report: dict) -> str:
+    return ("the tilt stays in the tube at its boundary" if "tube" in report.get("certified_set", {})
+            else "dV/dt < 0")
+
+
+def funnel_line(report: dict) -> str:
+    """One summary line: what bounds the tilt (the tube's knots, or the measure's k) and the time bound."""
+    f = _funnel(report)
+    tail = f"descent >= {f['descent_min']:.3g} |v0|, inserted within {f['time_bound']:.4g} time units"
+    if "tube" in report["certified_set"]:
+        knots = ", ".join(f"{k['theta_deg']:.3g} deg at h = {k['h']:.4g}" for k in f["knots"])
+        return f"tube       |theta| <= Theta(h) through {knots}; {tail}"
+    return f"measure    V = |theta| + k h decreases, k = {f['k_rad_per_length']:.4g} rad per length; {tail}"

@@ -62,6 +62,27 @@ def report_guarantee(arg: str) -> tuple[str | None, float | None]:
     return g, (ins.get("tilt_max_deg") if isinstance(ins, dict) and g == "insertion" else None)
 
 
+def report_funnel(arg: str) -> tuple[str | None, tuple[tuple[float, float], ...] | None]:
+    """``(funnel, tube knots (depth, theta_deg))`` of an insertion report; ``(None, None)`` otherwise.
+
+    A report written before the tube existed has no ``insertion.funnel``: its funnel is ``measure``.
+    """
+    if not arg.endswith(".json"):
+        return None, None
+    try:
+        rep = json.loads(Path(arg).read_text())
+    except (OSError, ValueError):
+        return None, None
+    if not isinstance(rep, dict) or rep.get("guarantee") != "insertion" or not isinstance(rep.get("insertion"), dict):
+        return None, None
+    funnel = rep["insertion"].get("funnel", "measure")
+    try:
+        knots = tuple((float(k["depth"]), float(k["theta_deg"])) for k in rep["certified_set"]["tube"]["knots"])
+    except (KeyError, TypeError, ValueError):
+        knots = None
+    return funnel, knots if funnel == "tube" else None
+
+
 def load_target(arg: str, spec_path: str | None, a_path: str | None,
                 mu: float | None) -> tuple[Spec, np.ndarray, float]:
     """Resolve ``(spec, A, mu_M)`` from the command line."""

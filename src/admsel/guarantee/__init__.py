@@ -59,7 +59,8 @@ PRINTED_ONLY = "the paper's pipeline is the instant guarantee under the sliding 
 
 def from_flags(guarantee: str = "instant", *, no_jam: bool = False, no_jam_grid: int = 5,
                tilt_max: float | None = None, conditions: str = "sound", f2p: str | None = None,
-               rule29: str | None = None, repair: str | None = None, solver: str = "ipopt") -> Guarantee:
+               rule29: str | None = None, repair: str | None = None, solver: str = "ipopt",
+               funnel: str | None = None) -> Guarantee:
     """The guarantee that the command line's flags describe; every rule about which flags go together.
 
     ``--conditions printed`` gives :class:`Printed` (only with the instant guarantee, without
@@ -76,6 +77,7 @@ def from_flags(guarantee: str = "instant", *, no_jam: bool = False, no_jam_grid:
         rule29: ``--printed-29`` (None: not given).
         repair: ``--printed-repair`` (None: not given).
         solver: ``--solver``.
+        funnel: ``--funnel`` (``tube`` or ``measure``; insertion only; None: the spec's).
 
     Returns:
         The guarantee object.
@@ -94,16 +96,16 @@ def from_flags(guarantee: str = "instant", *, no_jam: bool = False, no_jam_grid:
                else "--solver sqp" if solver != "ipopt" else None)
         if bad:
             raise UsageError(f"{bad}: not with --conditions printed ({PRINTED_ONLY})")
-        if tilt_max is not None:
-            raise UsageError("--tilt-max: only with --guarantee insertion")
+        if tilt_max is not None or funnel is not None:
+            raise UsageError(f"{'--tilt-max' if tilt_max is not None else '--funnel'}: only with --guarantee insertion")
         return Printed(f2p or "eq13", rule29 or "point", repair or "none")
     if guarantee == "insertion":
         if no_jam:
             raise UsageError("--no-jam: the insertion guarantee certifies no jam itself, over every two-point state "
                              "(drop --no-jam)")
-        return Insertion(tilt_max)
+        return Insertion(tilt_max, funnel)
     if guarantee != "instant":
         raise UsageError(f"--guarantee {guarantee}: expected instant or insertion")
-    if tilt_max is not None:
-        raise UsageError("--tilt-max: only with --guarantee insertion")
+    if tilt_max is not None or funnel is not None:
+        raise UsageError(f"{'--tilt-max' if tilt_max is not None else '--funnel'}: only with --guarantee insertion")
     return Instant(no_jam, no_jam_grid)

@@ -16,7 +16,7 @@ from admsel.paper import paper_comparison
 from admsel.report import constraint_summary, nojam_keys
 from admsel.rows import largest_mu_where
 from admsel.solve import Solution
-from admsel.spec import Spec
+from admsel.spec import FUNNELS, Spec
 
 
 INSERTION_CHECKS = {
@@ -27,6 +27,7 @@ INSERTION_CHECKS = {
     "friction_0": "the descending motion slides contact 1 against its friction direction",
     "friction_1": "the descending motion slides contact 2 against its friction direction",
     "measure": "the descending motion lets the measure grow (tilts more than k per unit of descent)",
+    "tube": "the descending motion tilts out of the tube where the state's curve meets its boundary",
 }
 
 
@@ -40,17 +41,26 @@ class Insertion(Guarantee):
     Attributes:
         tilt_max: Theta in degrees, the largest tilt of the certified set (default: the spec's
             ``insertion.tilt_max_deg``, else the initial tilts + 1.5 deg).
+        funnel: what bounds the tilt: ``tube`` (a tilt bound widening with depth, checked on its
+            boundary; :mod:`admsel.insertion.tube`) or ``measure`` (``V = |theta| + k h`` never
+            grows); default the spec's ``insertion.funnel`` (``tube``).
+        tube: the tube's knots ``(depth, theta_deg)`` (default: the spec's ``insertion.tube``, else
+            :data:`admsel.insertion.DEFAULT_TUBE`).
 
     Raises:
-        UsageError: ``tilt_max`` is not in (0, 90) degrees.
+        UsageError: ``tilt_max`` is not in (0, 90) degrees, or an unknown funnel.
     """
 
     tilt_max: float | None = None
+    funnel: str | None = None
+    tube: tuple[tuple[float, float], ...] | None = None
     name: ClassVar[str] = "insertion"
 
     def __post_init__(self):
         if self.tilt_max is not None and not (isinstance(self.tilt_max, (int, float)) and 0 < self.tilt_max < 90):
             raise UsageError(f"--tilt-max {self.tilt_max}: expected degrees in (0, 90)")
+        if self.funnel is not None and self.funnel not in FUNNELS:
+            raise UsageError(f"--funnel {self.funnel}: expected one of {', '.join(FUNNELS)}")
 
     @property
     def model(self) -> str:
@@ -87,7 +97,8 @@ class Insertion(Guarantee):
                 state; an initial tilt beyond Theta; v0 with a rotation.
         """
         return insertion.prepare(spec if self.tilt_max is None else
-                                 replace(spec, insertion=replace(spec.insertion, tilt_max_deg=self.tilt_max)))
+                                 replace(spec, insertion=replace(spec.insertion, tilt_max_deg=self.tilt_max)),
+                                 funnel=self.funnel, tube=self.tube)
 
     def build(self, spec: Spec) -> Built:
         """The certified set's rows (:func:`admsel.insertion.insertion_rows`) and the no-jam pieces.
@@ -103,7 +114,7 @@ class Insertion(Guarantee):
             ConditionError: a state whose conditions can never hold.
         """
         cert = self.certified(spec)
-        blocks, checks, pieces = insertion.insertion_rows(cert.spec, cert.measure)
+        blocks, checks, pieces = insertion.insertion_rows(cert.spec, cert.funnel)
         warnings, geo_bad = geo_warnings(
             checks, lambda g: f"state '{g.state}': {INSERTION_CHECKS.get(g.feature, g.feature)} (largest Bernstein "
             f"coefficient {g.max_value:.3g}): no admittance can be certified with this Theta")
@@ -123,7 +134,8 @@ class Insertion(Guarantee):
         cert = built.extra["cert"]
         return {"objective": "mu", "no_jam": "certified",
                 "insertion": {"tilt_max_deg": float(np.degrees(cert.measure.tilt_max)),
-                              "descent": spec.insertion.descent, "nojam_pieces": spec.insertion.nojam_pieces},
+                              "descent": spec.insertion.descent, "nojam_pieces": spec.insertion.nojam_pieces,
+                              "funnel": "tube" if cert.tube is not None else "measure"},
                 **cert.as_dict(), "paper": paper_comparison(built.blocks)}
 
     def check(self, built: Built, a: np.ndarray, mu: float, grid: dict, status: str) -> Check:
@@ -139,7 +151,7 @@ class Insertion(Guarantee):
         Returns:
             The check (``exact_check``); status ``error`` if it failed.
         """
-        ex = insertion.check_insertion(built.spec, built.extra["cert"].measure, a, mu, **grid)
+        ex = insertion.check_insertion(built.spec, built.extra["cert"].funnel, a, mu, **grid)
         passed = all(e.violations == 0 for e in ex)
         keys = {"exact_check": exact_check_keys("rigid", grid, ex, guarantee="insertion")}
         return Check(passed, keys, status if passed else "error")
@@ -191,7 +203,7 @@ class Insertion(Guarantee):
         """
         t0 = time.perf_counter()
         cert = self.certified(spec)
-        states = insertion.check_insertion(cert.spec, cert.measure, a, mu, *grid)
+        states = insertion.check_insertion(cert.spec, cert.funnel, a, mu, *grid)
         t1 = time.perf_counter()
         out = {"guarantee": "insertion", "model": "rigid", "samples": int(sum(st.samples for st in states)),
                "passed": all(st.violations == 0 for st in states), "states": [st.as_dict() for st in states],
@@ -199,7 +211,7 @@ class Insertion(Guarantee):
         timing = {"check_s": t1 - t0}
         if largest_mu:
             best = largest_mu_where(lambda m: all(st.violations == 0 for st in insertion.check_insertion(
-                cert.spec, cert.measure, a, m, *grid)), 4.0, 1e-3)
+                cert.spec, cert.funnel, a, m, *grid)), 4.0, 1e-3)
             out["largest_mu"] = {"insertion": best}
             out["largest_mu_note"] = "bisection on [0, 4] to 1e-3 on the same grid; 4 means no failure up to 4"
             timing["largest_mu_s"] = time.perf_counter() - t1

@@ -22,6 +22,7 @@ from admsel.enumerate import auto_entries
 from admsel.errors import SpecError
 from admsel.geometry import rot, two_point_pose
 from admsel.initial import DEFAULT_HEIGHT, InitialSet, default_lateral, height, landing_problems, start_poses
+from admsel.insertion.tube import Tube, tube_spec
 from admsel.spec import Spec, StateSpec, with_states
 
 DEFAULT_TILT_MARGIN_DEG = 1.5  # default Theta: this much above the largest initial tilt
@@ -229,17 +230,60 @@ class Certified:
     enumerated: Spec  # the states enumerated up to Theta
     measure: Measure
     spec: Spec  # the states cut to the funnel: what the rows certify
+    tube: Tube | None = None  # the tilt tube when the funnel is the tube
+
+    @property
+    def funnel(self):
+        """What bounds the tilt: the tube, or else the measure."""
+        return self.tube if self.tube is not None else self.measure
 
     def as_dict(self) -> dict:
-        """``initial_set``, ``certified_set`` and ``measure`` of a report."""
-        return {"initial_set": {**self.initial.as_dict(),
-                                "landing_checked": "first touch of the free fall on a 41 x 41 grid of the set, "
-                                "corners included: every one on a state"},
-                "certified_set": certified_set_dict(self.spec, self.enumerated),
-                "measure": self.measure.as_dict()}
+        """``initial_set``, ``certified_set`` and ``measure`` (the V-measure) or ``tube`` of a report."""
+        cs = certified_set_dict(self.spec, self.enumerated)
+        out = {"initial_set": {**self.initial.as_dict(),
+                               "landing_checked": "first touch of the free fall on a 41 x 41 grid of the set, "
+                               "corners included: every one on a state"},
+               "certified_set": cs}
+        if self.tube is None:
+            out["measure"] = self.measure.as_dict()
+        else:
+            cs["tube"] = self.tube.as_dict()
+            cs["free"] = "every pose with |theta| <= Theta(h) out of contact"
+            cs["dropped_by_funnel"] = cs.pop("dropped_by_funnel")
+        return out
 
 
-def prepare(spec: Spec, tilt_max_deg: float | None = None) -> Certified:
+DEFAULT_TUBE = ((0.0, 0.0), (0.15, 0.4), (1.0, 0.95))
+"""The default tube's knots ``(depth fraction, tilt fraction)``: depth as a fraction of the states'
+whole depth range, tilt from the largest initial tilt (0) to Theta (1)."""
+
+
+def tube_for(spec_e: Spec, init: InitialSet, meas: Measure, knots=None):
+    """The tube of the certified set: knots ``(depth, theta_deg)`` below the highest state pose.
+
+    ``knots`` None: :data:`DEFAULT_TUBE` on the states' depth range. Depth 0 is the highest origin
+    height over the states' boxes (sampled, padded up by ``_H_PAD``); a tube must start at least at
+    the largest initial tilt and stay within Theta (``spec_e.theta_max``).
+
+    Raises:
+        ValueError: a knot tilt below the initial tilts or beyond Theta.
+    """
+    h_top = float(box_heights(spec_e).max()) + _H_PAD
+    th0 = max(abs(init.theta[0]), abs(init.theta[1]))
+    big = spec_e.theta_max
+    if knots is None:
+        depth = h_top - meas.h_min
+        knots = tuple((f * depth, math.degrees(th0 + g * (big - th0))) for f, g in DEFAULT_TUBE)
+    if math.radians(knots[0][1]) < th0 - 1e-12:
+        raise ValueError(f"the tube starts at {knots[0][1]:.4g} deg, below the largest initial tilt "
+                         f"{math.degrees(th0):.4g} deg")
+    if math.radians(knots[-1][1]) > big + 1e-12:
+        raise ValueError(f"the tube reaches {knots[-1][1]:.4g} deg, beyond the certified tilt {math.degrees(big):.4g} deg")
+    return Tube(tuple(h_top - d for d, _ in knots), tuple(math.radians(t) for _, t in knots), big, meas.h_min,
+                meas.h0_max, meas.descent, meas.v0_norm)
+
+
+def prepare(spec: Spec, tilt_max_deg: float | None = None, funnel: str | None = None, tube=None) -> Certified:
     """The certified set of a spec: initial set (landing checked), states up to Theta, measure, funnel.
 
     ``tilt_max_deg`` overrides ``insertion.tilt_max_deg`` (and its default).
@@ -265,7 +309,14 @@ def prepare(spec: Spec, tilt_max_deg: float | None = None) -> Certified:
     except ValueError as err:
         raise SpecError(spec.file, "insertion.tilt_max_deg", str(err),
                         "a certified tilt at least the largest initial tilt") from None
-    return Certified(init, spec_e, meas, funnel_spec(spec_e, meas))
+    if (funnel or spec.insertion.funnel) == "measure":
+        return Certified(init, spec_e, meas, funnel_spec(spec_e, meas))
+    try:
+        tb = tube_for(spec_e, init, meas, tube if tube is not None else spec.insertion.tube)
+    except ValueError as err:
+        raise SpecError(spec.file, "insertion.tube", str(err),
+                        "knots from the largest initial tilt up to the certified tilt") from None
+    return Certified(init, spec_e, meas, tube_spec(spec_e, tb), tb)
 
 
 

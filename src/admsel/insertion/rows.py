@@ -22,6 +22,7 @@ from admsel.errors import SpecError
 from admsel.geometry import Contact, two_point_pose, wrenches
 from admsel.initial import motion_axes
 from admsel.insertion.certified import Measure
+from admsel.insertion.tube import Tube, classify_boxes, two_point_cut
 from admsel.rows import SL_A, SL_AA, SL_MU2AA, SL_MUA, SL_MUAA, K, GeometricCheck, RowBlock, block, flatten, lin, mesh
 from admsel.spec import Spec, StateSpec
 
@@ -120,14 +121,30 @@ class _Rows:
         return [block(fam, state, r, lab) for fam, (r, lab) in self.rows.items() if r]
 
 
-def one_point_rows(spec: Spec, state: StateSpec, meas: Measure) -> tuple[list[RowBlock], list[GeometricCheck]]:
-    """Rows of a one-point state: cond8 and slide at ``lam = +-mu_M``; descent and measure at ``lam = 0, mu_M``.
+def _one_point_boxes(spec: Spec, state: StateSpec, funnel: Measure | Tube):
+    """``(tag, theta box, delta boxes, slope)``: the state's sub-boxes and the slope of their rate row.
 
-    Sub-boxes are split at theta = 0 (``sign(theta)`` of the measure is constant on each). Axes:
+    The measure: every sub-box (split at theta = 0), slope k. The tube: the sub-boxes refined and
+    classified by :func:`admsel.insertion.tube.classify_boxes` (slope None: no rate row).
+    """
+    boxes = _sub_boxes_split_at_zero(state, True)
+    if isinstance(funnel, Tube):
+        yield from classify_boxes(spec, state, funnel, boxes)
+    else:
+        for tag, tb, dbs in boxes:
+            yield tag, tb, dbs, funnel.k
+
+
+def one_point_rows(spec: Spec, state: StateSpec, meas: Measure | Tube) -> tuple[list[RowBlock], list[GeometricCheck]]:
+    """Rows of a one-point state: cond8 and slide at ``lam = +-mu_M``; descent and the rate at ``lam = 0, mu_M``.
+
+    Sub-boxes are split at theta = 0 (``sign(theta)`` of the rate is constant on each). Axes:
     ``{v-e}`` (wrenches depend on theta only): theta of degree 3 (``h' D``); ``{e-v}`` (the point
     moves with delta): delta of degree 2, theta of degree 1. A contact that carries no force
     (``wn . v0 = 0`` everywhere) moves with ``v = v0``: only cond8 (which excludes sticking, see
-    docs/insertion.md) and the geometric checks of the free motion remain.
+    docs/insertion.md) and the geometric checks of the free motion remain. The rate row
+    ``(sign(theta) omega + s h') D < 0`` is family ``measure`` (``s = k`` on every sub-box) for the
+    V-measure and ``tube`` (the tube's slope, on the sub-boxes at its boundary only) for the tube.
     """
     con = spec.contact(state, state.contacts[0])
     v0 = np.array(spec.v0)
@@ -135,7 +152,8 @@ def one_point_rows(spec: Spec, state: StateSpec, meas: Measure) -> tuple[list[Ro
     acc = _Rows()
     checks: list[GeometricCheck] = []
     cvel = meas.descent * meas.v0_norm
-    for tag, tb, dbs in _sub_boxes_split_at_zero(state, True):
+    rate_family = "tube" if isinstance(meas, Tube) else "measure"
+    for tag, tb, dbs, slope in _one_point_boxes(spec, state, meas):
         sgn = 1.0 if tb[0] >= 0.0 else -1.0
         if con.kind == "v-e":
             axes = [bz.PolyAxis(*dbs[0], 0), bz.TrigAxis(*tb, 3)]
@@ -153,15 +171,18 @@ def one_point_rows(spec: Spec, state: StateSpec, meas: Measure) -> tuple[list[Ro
             acc.add("cond8", state.name, f"-|{tag}", z, axes, mu_tag)
         if forceless:  # v = v0
             hv = _height_rate(m, tg, np.full(tg.shape + (1,), v0[0]), np.full(tg.shape + (1,), v0[1]))[..., 0]
-            for nm, val in (("free_descent", hv + cvel), ("free_measure", sgn * v0[2] + meas.k * hv)):
-                checks.append(GeometricCheck(state.name, nm, float(np.max(bz.certificate(val, axes)))))
+            checks.append(GeometricCheck(state.name, "free_descent", float(np.max(bz.certificate(hv + cvel, axes)))))
+            if slope is not None and rate_family == "measure":  # the tube: omega0 = 0 keeps |theta|
+                checks.append(GeometricCheck(state.name, "free_measure", float(np.max(bz.certificate(
+                    sgn * v0[2] + slope * hv, axes)))))
             continue
         for mu_tag, z in _affine_rows(n0, n1, (1.0, -1.0)):
             acc.add("slide", state.name, f"-|{tag}", z, axes, mu_tag)
         for mu_tag, z in _affine_rows(h0 + cvel * d0, h1 + cvel * d1, (0.0, 1.0)):
             acc.add("descent", state.name, f"-|{tag}", z, axes, mu_tag)
-        for mu_tag, z in _affine_rows(sgn * w0 + meas.k * h0, sgn * w1 + meas.k * h1, (0.0, 1.0)):
-            acc.add("measure", state.name, f"-|{tag}", z, axes, mu_tag)
+        if slope is not None:
+            for mu_tag, z in _affine_rows(sgn * w0 + slope * h0, sgn * w1 + slope * h1, (0.0, 1.0)):
+                acc.add(rate_family, state.name, f"-|{tag}", z, axes, mu_tag)
     return acc.blocks(state.name), checks
 
 
@@ -184,7 +205,8 @@ def _two_point_axes(spec: Spec, state: StateSpec, tb, dbs, kinds, deg_ev: int, d
     return axes, theta, dvals
 
 
-def two_point_geometry(spec: Spec, state: StateSpec, c1: Contact, c2: Contact, tb, dbs, kinds, meas: Measure):
+def two_point_geometry(spec: Spec, state: StateSpec, c1: Contact, c2: Contact, tb, dbs, kinds, meas: Measure | Tube,
+                       k: float | None = None, rate_name: str = "measure"):
     """Geometric facts of a two-point sub-box: the descending direction and what the rows need of it.
 
     Returns ``(sigma, c_omega, checks)``: ``sigma`` the sign of omega along the descending
@@ -192,8 +214,12 @@ def two_point_geometry(spec: Spec, state: StateSpec, c1: Contact, c2: Contact, t
     ``|h'| / |omega|`` along ``t_d`` (so ``sigma omega >= c_omega`` gives ``h' <= -c |v0|``); and
     the checks (max Bernstein coefficient must be negative): ``descends`` (``h'(t_d) < 0``),
     ``turns`` (``sigma t_d,omega > 0``), ``friction_i`` (``wt_i . t_d < 0``: the contact slides the way
-    its friction opposes) and ``measure`` (``sign(theta) omega + k h' < 0`` along ``t_d``).
+    its friction opposes) and ``measure`` (``sign(theta) omega + k h' < 0`` along ``t_d``; with
+    ``k`` None, ``meas.k``; for the tube, ``rate_name`` ``tube`` and the tube's slope, only at its
+    boundary, :func:`two_point_rows`).
     """
+    if k is None and not isinstance(meas, Tube):
+        k = meas.k
     n_ve = sum(k == "v-e" for k in kinds)
     axes, theta, dv = _two_point_axes(spec, state, tb, dbs, kinds, 2, n_ve + 1)
     m, _ = motion_axes(spec)
@@ -214,8 +240,9 @@ def two_point_geometry(spec: Spec, state: StateSpec, c1: Contact, c2: Contact, t
         checks.append(GeometricCheck(state.name, f"friction_{i}", float(np.max(bz.certificate(
             np.sum(wt * td, axis=-1), axes)))))
     sgn_t = 1.0 if tb[0] >= 0 else -1.0
-    checks.append(GeometricCheck(state.name, "measure", float(np.max(bz.certificate(
-        sgn_t * td[..., 2] + meas.k * yd, axes)))))
+    if k is not None:
+        checks.append(GeometricCheck(state.name, rate_name, float(np.max(bz.certificate(
+            sgn_t * td[..., 2] + k * yd, axes)))))
     rho = float(np.min(-bz.certificate(yd, axes))) / max(float(np.max(np.abs(bw))), 1e-300)
     c_omega = meas.descent * meas.v0_norm / rho if rho > 0 else np.inf
     return (sigma or 1.0), c_omega, checks
@@ -246,7 +273,34 @@ FORWARD = ((0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0))  # friction of the de
 BACKWARD = ((-1.0, 0.0), (0.0, -1.0), (-1.0, -1.0))  # both frictions reversed: the rising motion's
 
 
-def two_point_rows(spec: Spec, state: StateSpec, meas: Measure) -> tuple[list[RowBlock], list[GeometricCheck]]:
+TUBE_CROSSING_BOX = 1e-4  # half-width (rad) of the theta box around a tube crossing of a two-point curve
+
+
+def tube_crossing_checks(spec: Spec, state: StateSpec, tube: Tube) -> list[GeometricCheck]:
+    """The tube's rate check where a two-point state's curve crosses the tube's boundary.
+
+    Along the curve the motion is geometric (``t_d``), so the rate ``sign(theta) omega + s h' < 0``
+    is a geometric check, certified by Bernstein over a theta box of half-width TUBE_CROSSING_BOX
+    around each crossing (:func:`admsel.insertion.tube.two_point_cut`) with the state's delta
+    boxes, and ``s`` the tube's smallest slope over the heights of the curve in that box (sampled
+    at 21 thetas and padded by 1e-6 of the height scale).
+    """
+    c1, c2 = (spec.contact(state, c) for c in state.contacts)
+    kinds = tuple(c.kind for c in state.contacts)
+    m, _ = motion_axes(spec)
+    out = []
+    for t in two_point_cut(spec, state, tube)[2]:
+        tb = (t - TUBE_CROSSING_BOX, t + TUBE_CROSSING_BOX)
+        hs = [float(-(two_point_pose(c1, c2, float(x))[0] @ m)) for x in np.linspace(*tb, 21)]
+        pad = 1e-6 * max(1.0, abs(tube.h0_max))
+        slope = tube.slope_min(min(hs) - pad, max(hs) + pad)
+        dbs = [c.delta for c in state.contacts]
+        geo = two_point_geometry(spec, state, c1, c2, tb, dbs, kinds, tube, slope, "tube")[2]
+        out += [g for g in geo if g.feature in ("tube", "descends", "turns")]
+    return out
+
+
+def two_point_rows(spec: Spec, state: StateSpec, meas: Measure | Tube) -> tuple[list[RowBlock], list[GeometricCheck]]:
     """Rows of a two-point state (see the module docstring); family ``prop3/4/5`` for the motion."""
     c1, c2 = (spec.contact(state, c) for c in state.contacts)
     kinds = tuple(c.kind for c in state.contacts)
@@ -278,6 +332,8 @@ def two_point_rows(spec: Spec, state: StateSpec, meas: Measure) -> tuple[list[Ro
         for i in range(2):
             for mu_tag, z in _affine_rows(-p0[i], -p1[i], (0.0, 1.0)):
                 acc.add("phi", state.name, f"phi{i + 1}|{tag}", z, axes, mu_tag)
+    if isinstance(meas, Tube):
+        checks += tube_crossing_checks(spec, state, meas)
     return acc.blocks(state.name), checks
 
 
@@ -340,7 +396,7 @@ def nojam_pieces(spec: Spec, n_pieces: int, n_along: int = 65) -> list[NoJamPiec
     return out
 
 
-def insertion_rows(spec_c: Spec, meas: Measure) -> tuple[list[RowBlock], list[GeometricCheck], list[NoJamPiece]]:
+def insertion_rows(spec_c: Spec, meas: Measure | Tube) -> tuple[list[RowBlock], list[GeometricCheck], list[NoJamPiece]]:
     """Every row, geometric check and no-jam piece of the insertion guarantee for the certified set."""
     blocks: list[RowBlock] = []
     checks: list[GeometricCheck] = []
