@@ -25,7 +25,8 @@ from admsel.initial import DEFAULT_HEIGHT, InitialSet, default_lateral, height, 
 from admsel.insertion.tube import Tube, tube_spec
 from admsel.spec import Spec, StateSpec, with_states
 
-DEFAULT_TILT_MARGIN_DEG = 1.5  # default Theta: this much above the largest initial tilt
+DEFAULT_TILT_MARGIN_DEG = 1.5  # default Theta of the measure: this much above the largest initial tilt
+DEFAULT_TUBE_MARGIN_DEG = 2.0  # default Theta of the tube (its cap): this much above the largest initial tilt
 _H_PAD = 1e-4  # safety on sampled heights (length units; makes k smaller, never larger)
 
 
@@ -86,11 +87,15 @@ def report_initial_set(path: str) -> InitialSet | None:
     return InitialSet(th, lat, h)
 
 
-def tilt_max(spec: Spec, init: InitialSet) -> float:
-    """Theta in radians: ``insertion.tilt_max_deg``, or DEFAULT_TILT_MARGIN_DEG above the initial tilts."""
+def tilt_max(spec: Spec, init: InitialSet, funnel: str = "measure") -> float:
+    """Theta in radians: ``insertion.tilt_max_deg``, or a default margin above the initial tilts.
+
+    The margin is DEFAULT_TILT_MARGIN_DEG for the measure and DEFAULT_TUBE_MARGIN_DEG for the tube.
+    """
     if spec.insertion.tilt_max_deg is not None:
         return math.radians(spec.insertion.tilt_max_deg)
-    return max(abs(init.theta[0]), abs(init.theta[1])) + math.radians(DEFAULT_TILT_MARGIN_DEG)
+    margin = DEFAULT_TUBE_MARGIN_DEG if funnel == "tube" else DEFAULT_TILT_MARGIN_DEG
+    return max(abs(init.theta[0]), abs(init.theta[1])) + math.radians(margin)
 
 
 @dataclass(frozen=True)
@@ -253,7 +258,7 @@ class Certified:
         return out
 
 
-DEFAULT_TUBE = ((0.0, 0.0), (0.15, 0.4), (1.0, 0.95))
+DEFAULT_TUBE = ((0.0, 0.0), (0.06, 0.025), (0.16, 0.5), (1.0, 0.95))
 """The default tube's knots ``(depth fraction, tilt fraction)``: depth as a fraction of the states'
 whole depth range, tilt from the largest initial tilt (0) to Theta (1)."""
 
@@ -302,14 +307,15 @@ def prepare(spec: Spec, tilt_max_deg: float | None = None, funnel: str | None = 
         raise SpecError(spec.file, "initial", f"{landing[0]} ({len(landing)} of the checked start poses)",
                         "an initial set whose free fall first touches a listed fixture edge inside "
                         "enumeration.lateral, away from the ends of the edge chain")
-    big = math.radians(tilt_max_deg) if tilt_max_deg is not None else tilt_max(spec, init)
+    funnel = funnel or spec.insertion.funnel
+    big = math.radians(tilt_max_deg) if tilt_max_deg is not None else tilt_max(spec, init, funnel)
     spec_e = certified_spec(spec, math.degrees(big))
     try:
         meas = measure_for(spec_e, init, spec.insertion.descent)
     except ValueError as err:
         raise SpecError(spec.file, "insertion.tilt_max_deg", str(err),
                         "a certified tilt at least the largest initial tilt") from None
-    if (funnel or spec.insertion.funnel) == "measure":
+    if funnel == "measure":
         return Certified(init, spec_e, meas, funnel_spec(spec_e, meas))
     try:
         tb = tube_for(spec_e, init, meas, tube if tube is not None else spec.insertion.tube)
