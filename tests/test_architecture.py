@@ -197,9 +197,16 @@ def test_verify_takes_theta_from_the_report_unless_told(tmp_path):
     rep = tmp_path / "r.json"
     rep.write_text(json.dumps({"schema": "admsel.report/1", "guarantee": "insertion",
                                "insertion": {"tilt_max_deg": 6.25}}))
-    assert target_guarantee(rep) == admsel.Insertion(6.25)
-    assert target_guarantee(rep, "insertion") == admsel.Insertion(6.25)  # naming the guarantee keeps Theta
-    assert target_guarantee(rep, None, 7.0) == admsel.Insertion(7.0)
+    # a report from before the tube has no insertion.funnel: its funnel is the measure
+    assert target_guarantee(rep) == admsel.Insertion(6.25, "measure")
+    assert target_guarantee(rep, "insertion") == admsel.Insertion(6.25, "measure")  # naming it keeps Theta
+    assert target_guarantee(rep, None, 7.0) == admsel.Insertion(7.0, "measure")
+    tube = tmp_path / "t.json"
+    tube.write_text(json.dumps({"schema": "admsel.report/1", "guarantee": "insertion",
+                                "insertion": {"tilt_max_deg": 7.0, "funnel": "tube"},
+                                "certified_set": {"tube": {"knots": [{"depth": 0.0, "theta_deg": 5.0},
+                                                                     {"depth": 2.0, "theta_deg": 6.0}]}}}))
+    assert target_guarantee(tube) == admsel.Insertion(7.0, "tube", ((0.0, 5.0), (2.0, 6.0)))
     assert target_guarantee(rep, "instant") == admsel.Instant()
     assert target_guarantee(PEG) == admsel.Instant() and target_guarantee(PEG, "insertion") == admsel.Insertion()
     with pytest.raises(admsel.UsageError):

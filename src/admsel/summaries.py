@@ -342,7 +342,14 @@ def _rate_words(report: dict) -> str:
 
 
 def funnel_line(report: dict) -> str:
-    """One summary line: what bounds the tilt (the tube's knots, or the measure's k) and the time bound."""
+    """One summary line: what bounds the tilt (the tube's knots, or the measure's k) and the time bound.
+
+    Args:
+        report: an insertion solve report (``certified_set`` with ``tube``, or ``measure``).
+
+    Returns:
+        The line.
+    """
     f = _funnel(report)
     tail = f"descent >= {f['descent_min']:.3g} |v0|, inserted within {f['time_bound']:.4g} time units"
     if "tube" in report["certified_set"]:
