@@ -82,8 +82,9 @@ def solve_summary(report: dict, out_path: str) -> str:
         wm = max((s["worst_measure_rate"] for s in e["states"] if s["worst_measure_rate"] is not None),
                  default=None)
         lines.append(f"exact      {'passed' if e['passed'] else 'FAILED'}: every contact mode (rigid model) sampled at "
-                     f"{e['samples']} points: one motion, no jam, dV/dt <= "
-                     + ("-" if wm is None else f"{wm:+.2e}") + " |v0|")
+                     f"{e['samples']} points: one motion, no jam, "
+                     + ("tilt rate at the tube's boundary" if "tube" in report.get("certified_set", {}) else "dV/dt")
+                     + " <= " + ("-" if wm is None else f"{wm:+.2e}") + " |v0|")
     elif "exact_check" in report:
         e = report["exact_check"]
         judged = [s for s in e["states"] if s["worst_margin"] is not None]  # None: no sample judged
@@ -136,7 +137,8 @@ def verify_insertion_summary(rep: dict, out_path: str) -> str:
     g = rep["grid"]
     lines = [f"admsel verify  {rep['name']}  guarantee insertion (rigid model)  mu_M = {rep['mu_M']:.6g}  "
              f"grid {g['n_theta']}x{g['n_delta']}x{g['n_mu']}  Theta = {rep['certified_set']['tilt_max_deg']:.4g} deg"]
-    lines.append(f"{'state':<30} {'samples':>8} {'violations':>10} {'dV/dt max':>11} {'dh/dt max':>11}"
+    rate = "rate max" if "tube" in rep.get("certified_set", {}) else "dV/dt max"
+    lines.append(f"{'state':<30} {'samples':>8} {'violations':>10} {rate:>11} {'dh/dt max':>11}"
                  "  failures / first violation")
     for st in rep["states"]:
         fails = ", ".join(f"{k} {v}" for k, v in st["failures"].items())

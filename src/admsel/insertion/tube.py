@@ -322,20 +322,21 @@ def one_point_boundary(spec: Spec, state: StateSpec, tube: Tube, deltas: np.ndar
     """The tube's boundary in a one-point state: ``(theta, delta)`` with ``|theta| = Theta(h)``.
 
     For each delta, the sign changes of ``g = |theta| - Theta(h(theta, delta))`` on ``n`` thetas of
-    the state's box are bisected (60 halvings). Returns two flat arrays.
+    the state's box are bisected (60 halvings, all brackets at once). Returns two flat arrays.
     """
     con = spec.contact(state, state.contacts[0])
     ths = np.linspace(*state.theta, n)
-    out_t, out_d = [], []
-    for d in deltas:
-        g = np.abs(ths) - tube.bound(origin_height_at(spec, con, ths, np.full(n, d)))
-        for i in np.flatnonzero(np.sign(g[:-1]) * np.sign(g[1:]) < 0):
-            a, b = ths[i], ths[i + 1]
-            ga = g[i]
-            for _ in range(60):
-                mid = 0.5 * (a + b)
-                gm = abs(mid) - float(tube.bound(origin_height_at(spec, con, np.array(mid), np.array(d))))
-                a, b, ga = (mid, b, gm) if np.sign(gm) == np.sign(ga) else (a, mid, ga)
-            out_t.append(0.5 * (a + b))
-            out_d.append(float(d))
-    return np.array(out_t), np.array(out_d)
+    tg, dg = np.meshgrid(ths, np.asarray(deltas, float), indexing="ij")  # (n, n_delta)
+
+    def g(t, d):
+        return np.abs(t) - tube.bound(origin_height_at(spec, con, t, d))
+
+    gv = g(tg, dg)
+    i, j = np.nonzero(np.sign(gv[:-1]) * np.sign(gv[1:]) < 0)
+    a, b, d = ths[i], ths[i + 1], dg[0, j]
+    ga = gv[i, j]
+    for _ in range(60):
+        mid = 0.5 * (a + b)
+        same = np.sign(g(mid, d)) == np.sign(ga)
+        a, b = np.where(same, mid, a), np.where(same, b, mid)
+    return 0.5 * (a + b), d
