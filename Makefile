@@ -15,9 +15,10 @@ $(STAMP): pyproject.toml
 solve: $(STAMP)
 	$(BIN)/admsel solve problems/peg.yaml
 
-# the whole suite (CI), on two worker processes, each test file on one worker (the site is built once)
+# the whole suite (CI), on two worker processes, each test file on one worker (the site is built once);
+# files in collection order, so that the longest (tests/test_docs.py, conftest.FIRST) starts first
 test: $(STAMP)
-	OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 $(BIN)/python -m pytest -n 2 --dist loadfile
+	OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 $(BIN)/python -m pytest -n 2 --dist loadfile --no-loadscope-reorder
 
 # the quick tier while working: every test but the slow ones (under 2 minutes on 2 cores)
 test-fast: $(STAMP)

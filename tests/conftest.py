@@ -24,7 +24,15 @@ SLOW_FIXTURES = {
 tier (``pytest -m "not slow"``) never pays for a fixture through the one test of it that it keeps."""
 
 
+FIRST = ("test_docs.py",)
+"""Files that run first: the site build takes minutes on one worker, so under ``make test`` (whose
+``--no-loadscope-reorder`` keeps this order) it starts at once, beside the rest of the suite on the
+other worker, instead of where xdist's order by test count would put it (15th of 28 files,
+behind most of the slow ones, so that its minutes came at the end of the run)."""
+
+
 def pytest_collection_modifyitems(config, items):
     for item in items:
         if any((item.path.name, name) in SLOW_FIXTURES for name in getattr(item, "fixturenames", ())):
             item.add_marker(pytest.mark.slow)
+    items.sort(key=lambda item: item.path.name not in FIRST)  # stable: the order within each file is kept
