@@ -88,3 +88,37 @@ def test_state_that_can_never_hold_is_bad_input(tmp_path, capsys):
     assert cli.main(["solve", str(spec), "-o", str(out)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "identically zero" in err and not out.exists()
+
+
+@pytest.mark.slow
+def test_a_failed_sampled_check_names_itself_in_the_error_key(monkeypatch):
+    """Status ``error`` from a violated sound certificate carries ``error``: the failing states and the first sample."""
+    from admsel import exact
+    from admsel.exact import StateCheck
+    from admsel.guarantee import Instant, Settings
+    from admsel.pipeline import run_solve
+    from admsel.spec import load_spec
+    from admsel.summaries import solve_summary
+
+    def failing(spec, a, mu, *args, **kwargs):
+        return [StateCheck("right_wall", 10, 3, 0.1, failures={"not_reducing": 3},
+                           first_violation={"theta_deg": 1.0, "delta": 0.5, "mu": 0.2, "modes": ["slide+"]})]
+
+    monkeypatch.setattr(exact, "check_all", failing)
+    rep = run_solve(load_spec(PEG), Instant(), Settings(starts=1))
+    assert rep["status"] == "error"
+    assert rep["error"].startswith("exact check failed (sliding model): 3 of 10 samples violate")
+    assert "'right_wall' 3 (not_reducing 3)" in rep["error"] and "theta = 1 deg" in rep["error"]
+    assert "\n" not in rep["error"]
+    assert "error      exact check failed" in solve_summary(rep, "")
+
+
+def test_no_verified_start_names_itself_in_the_error_key():
+    from admsel.pipeline import error_of
+
+    starts = [{"status": "optimal", "max_row": 3e-4}, {"status": "optimal", "max_row": 2e-5},
+              {"status": "inaccurate", "max_row": None}]
+    msg = error_of({"A": None, "starts": starts})
+    assert msg == ("no start ended with an answer that passes the numpy re-check of its rows (1 inaccurate, "
+                   "2 optimal); the smallest largest row was 2e-05 (expected <= -margin)")
+    assert error_of({"A": None, "starts": []}).startswith("no start was run")

@@ -68,10 +68,72 @@ def run_solve(spec: Spec, guarantee: Guarantee, settings: Settings | None = None
     report["constraints"]["census"] = guarantee.census_keys(spec, built)
     guarantee.finish(report, built, sol)
     report["status"] = status
+    if status == "error" and "error" not in report:
+        report["error"] = error_of(report)
     report["timing"] = {"build_s": t_build, "solver_build_s": sol.build_time_s, "ipopt_s": sol.solver_time_s,
                         "per_start_s": [s.time_s for s in sol.starts], "exact_check_s": t_exact}
     report["versions"] = versions()
     return report
+
+
+def failed_check(exact_check: dict) -> str:
+    """The report's ``error`` for a failed sampled check: how many samples failed, where, and how.
+
+    Args:
+        exact_check: the report's ``exact_check`` (:func:`admsel.guarantee.base.exact_check_keys`).
+
+    Returns:
+        One line: the model, the failing samples of all, each failing state with its failure
+        counts, and the first failing sample of the first such state.
+    """
+    bad = [st for st in exact_check["states"] if st["violations"]]
+    per_state = "; ".join(f"'{st['state']}' {st['violations']} ("
+                          + ", ".join(f"{k} {v}" for k, v in sorted(st["failures"].items())) + ")" for st in bad)
+    first = bad[0].get("first_violation") if bad else None
+    at = (f"; first at theta = {first['theta_deg']:.6g} deg, delta {first['delta']}, mu {first['mu']}, "
+          f"modes {first['modes']}" if first else "")
+    return (f"exact check failed ({exact_check['model']} model): {sum(st['violations'] for st in bad)} of "
+            f"{exact_check['samples']} samples violate the certified conditions, in state {per_state}{at}")
+
+
+def no_start_verified(starts: list[dict]) -> str:
+    """The report's ``error`` when no start gave an answer: the starts' outcomes.
+
+    Args:
+        starts: the report's ``starts``.
+
+    Returns:
+        One line: the counts of the starts' statuses and why none was taken.
+    """
+    if not starts:
+        return "no start was run (--starts 0?)"
+    counts: dict[str, int] = {}
+    for st in starts:
+        counts[st["status"]] = counts.get(st["status"], 0) + 1
+    told = ", ".join(f"{n} {k}" for k, n in sorted(counts.items()))
+    rows = [st["max_row"] for st in starts if st.get("max_row") is not None]
+    best = f"; the smallest largest row was {min(rows):.3g} (expected <= -margin)" if rows else ""
+    return f"no start ended with an answer that passes the numpy re-check of its rows ({told}){best}"
+
+
+def error_of(report: dict) -> str:
+    """Which check failed, for a report of status ``error`` (its ``error`` key).
+
+    A failed sampled check of a sound certificate (``exact_check.passed`` false) or, without an
+    answer, the multistart in which no start ended verified.
+
+    Args:
+        report: the report so far (with ``exact_check`` where an answer was checked, and ``starts``).
+
+    Returns:
+        One line.
+    """
+    ex = report.get("exact_check")
+    if isinstance(ex, dict) and not ex.get("passed", True):
+        return failed_check(ex)
+    if report.get("A") is None:
+        return no_start_verified(report.get("starts") or [])
+    return "a check of the answer failed (no sampled check reports a failure)"
 
 
 VERIFY_SCHEMA = "admsel.verify/1"

@@ -26,6 +26,8 @@ def solve_summary(report: dict, out_path: str) -> str:
     n_opt = sum(s["status"] == "optimal" for s in report["starts"])
     lines.append(f"status     {report['status']}  (model: {report['model']}; "
                  f"{n_opt}/{len(report['starts'])} starts optimal)")
+    if report.get("error"):
+        lines.append(f"error      {report['error']}")
     p = report["paper"]
     if report.get("margin_M") is not None:
         lm = report["largest_mu_satisfied"]
