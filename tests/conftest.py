@@ -19,6 +19,7 @@ SLOW_FIXTURES = {
     ("test_enumerate.py", "auto"),
     ("test_insertion.py", "cert"),  # the peg's certified set
     ("test_insertion.py", "solved"),
+    ("test_vslot.py", "cert"),  # the V-slot's certified set
 }
 """Module-scoped fixtures that take seconds: every test using one is ``slow`` too, so that the quick
 tier (``pytest -m "not slow"``) never pays for a fixture through the one test of it that it keeps."""

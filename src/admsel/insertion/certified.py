@@ -21,7 +21,8 @@ import numpy as np
 from admsel.enumerate import auto_entries
 from admsel.errors import SpecError
 from admsel.geometry import rot, two_point_pose
-from admsel.initial import DEFAULT_HEIGHT, InitialSet, default_lateral, height, landing_problems, start_poses
+from admsel.initial import (DEFAULT_HEIGHT, InitialSet, corner_boxes, corner_limited, default_lateral, height,
+                            landing_problems, start_poses)
 from admsel.insertion.tube import Tube, tube_spec
 from admsel.spec import Spec, StateSpec, with_states
 
@@ -51,12 +52,40 @@ def certified_spec(spec: Spec, tilt_max_deg: float) -> Spec:
     return dataclasses.replace(out, auto_states=True)
 
 
-def initial_set(spec: Spec) -> InitialSet:
-    """The spec's ``initial:`` block with its defaults resolved (:mod:`admsel.initial`)."""
+def _initial_tilts(spec: Spec) -> tuple[float, float]:
+    """The initial tilt range in radians: ``initial.theta_deg``, default ``+-theta_max``."""
     ini = spec.initial
-    th = tuple(math.radians(t) for t in ini.theta_deg) if ini.theta_deg else (-spec.theta_max, spec.theta_max)
+    return tuple(math.radians(t) for t in ini.theta_deg) if ini.theta_deg else (-spec.theta_max, spec.theta_max)
+
+
+def initial_set(spec: Spec, spec_e: Spec | None = None) -> InitialSet:
+    """The spec's ``initial:`` block with its defaults resolved (:mod:`admsel.initial`).
+
+    The default lateral range (:func:`admsel.initial.default_lateral`) counts a part edge that
+    first touches a fixture vertex inside an ``{e-v}`` state's box as covered, also at the end of
+    the edge chain. The states are ``spec_e``'s (the certified set's, enumerated up to Theta);
+    without ``spec_e`` they are enumerated here (:func:`certified_spec` at :func:`tilt_max`), and
+    only if the range without them ends at such a touch (:func:`admsel.initial.corner_limited`).
+
+    Args:
+        spec: the spec.
+        spec_e: the spec with its states enumerated up to Theta, if the caller has it.
+
+    Returns:
+        The initial set.
+
+    Raises:
+        SpecError: the enumeration fails (as for :func:`certified_spec`), where it is needed.
+    """
+    ini = spec.initial
+    th = _initial_tilts(spec)
     h = ini.height if ini.height is not None else DEFAULT_HEIGHT
-    lat = ini.lateral if ini.lateral is not None else default_lateral(spec, th, h)
+    if ini.lateral is not None:
+        return InitialSet(th, ini.lateral, h)
+    lat = default_lateral(spec, th, h, corners=corner_boxes(spec_e) if spec_e is not None else ())
+    if spec_e is None and spec.enumeration is not None and corner_limited(spec, th, h, lat):
+        spec_e = certified_spec(spec, math.degrees(tilt_max(spec, InitialSet(th, lat, h))))
+        lat = default_lateral(spec, th, h, corners=corner_boxes(spec_e))
     return InitialSet(th, lat, h)
 
 
@@ -296,14 +325,16 @@ def prepare(spec: Spec, tilt_max_deg: float | None = None, funnel: str | None = 
         raise SpecError(spec.file, "enumeration", "is missing",
                         "lateral and cut_off, which --guarantee insertion needs to enumerate the states "
                         "up to the certified tilt")
-    init = initial_set(spec)
-    landing = landing_problems(spec, init)
+    tilts = InitialSet(_initial_tilts(spec), (0.0, 0.0), DEFAULT_HEIGHT)  # Theta depends on the tilts only
+    big = math.radians(tilt_max_deg) if tilt_max_deg is not None else tilt_max(spec, tilts)
+    spec_e = certified_spec(spec, math.degrees(big))
+    init = initial_set(spec, spec_e)
+    landing = landing_problems(spec, init, corners=corner_boxes(spec_e))
     if landing:
         raise SpecError(spec.file, "initial", f"{landing[0]} ({len(landing)} of the checked start poses)",
                         "an initial set whose free fall first touches a listed fixture edge inside "
-                        "enumeration.lateral, away from the ends of the edge chain")
-    big = math.radians(tilt_max_deg) if tilt_max_deg is not None else tilt_max(spec, init)
-    spec_e = certified_spec(spec, math.degrees(big))
+                        "enumeration.lateral, away from the ends of the edge chain, or a part edge on a "
+                        "fixture vertex inside a state's box")
     try:
         meas = measure_for(spec_e, init, spec.insertion.descent)
     except ValueError as err:
