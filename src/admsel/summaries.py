@@ -72,7 +72,9 @@ def solve_summary(report: dict, out_path: str) -> str:
         lines.append(f"initial    tilt [{ini['theta_deg'][0]:.4g}, {ini['theta_deg'][1]:.4g}] deg, lateral "
                      f"[{ini['lateral'][0]:.4g}, {ini['lateral'][1]:.4g}], {ini['height']:.4g} above the fixture")
         lines.append(f"certified  {len(cs['states'])} states up to |theta| <= {cs['tilt_max_deg']:.4g} deg"
-                     + (f" ({len(cs['dropped_by_funnel'])} cut away by the funnel)" if cs["dropped_by_funnel"] else ""))
+                     + (f" ({len(cs['dropped_by_funnel'])} cut away by the funnel)" if cs["dropped_by_funnel"] else "")
+                     + (f"; face contacts: {', '.join(f['name'] for f in cs['face_contacts'])}"
+                        if cs.get("face_contacts") else ""))
         lines.append(funnel_line(report))
     at = p["at_paper_mu"]
     held = ("fails even at mu = 0" if p["largest_mu_satisfied"] is None

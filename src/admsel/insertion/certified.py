@@ -24,6 +24,7 @@ from admsel.geometry import rot, two_point_pose
 from admsel.initial import (DEFAULT_HEIGHT, InitialSet, corner_boxes, corner_limited, default_lateral, height,
                             landing_problems, start_poses)
 from admsel.insertion.tube import Tube, tube_spec
+from admsel.insertion.face import face_contacts
 from admsel.spec import Spec, StateSpec, with_states
 
 DEFAULT_TILT_MARGIN_DEG = 1.5  # default Theta: this much above the largest initial tilt
@@ -355,7 +356,9 @@ def certified_set_dict(spec_c: Spec, spec_e: Spec) -> dict:
     """The certified set for the report: Theta, every state with its box, what the funnel cut away.
 
     ``spec_e``: the states as enumerated up to Theta; ``spec_c``: the same cut to the funnel
-    (:func:`funnel_spec`), the boxes the rows certify.
+    (:func:`funnel_spec`), the boxes the rows certify. ``face_contacts``, only where there are
+    any: the part edges flush on loaded fixture edges, each certified as a state of its own
+    (:mod:`admsel.insertion.face`).
     """
     cut = {st.name: st for st in spec_c.states}
     states, dropped = [], []
@@ -368,5 +371,7 @@ def certified_set_dict(spec_c: Spec, spec_e: Spec) -> dict:
                        "enumerated_theta_deg": [math.degrees(t) for t in st.theta],
                        "contacts": [{"part": x.part, "fixture": x.fixture, "delta": list(x.delta)}
                                     for x in c.contacts]})
+    faces = face_contacts(spec_c)
     return {"tilt_max_deg": math.degrees(spec_c.theta_max), "states": states, "dropped_by_funnel": dropped,
+            **({"face_contacts": [fc.as_dict() for fc in faces]} if faces else {}),
             "free": f"every pose with |theta| <= {math.degrees(spec_c.theta_max):.6g} deg out of contact"}

@@ -18,6 +18,7 @@ from admsel.insertion.certified import Measure
 from admsel.geometry import two_point_pose
 from admsel.insertion.tube import (Tube, fixture_inside_part, one_point_boundary, origin_height_at, two_point_cut,
                                     two_point_slack)
+from admsel.insertion.face import face_contacts, face_samples, off_face
 from admsel.spec import Spec
 
 
@@ -137,14 +138,17 @@ def check_insertion(spec_c: Spec, meas: Measure, a: np.ndarray, mu_m: float, n_t
     configurations along the state (both contacts held; the rows certify the wider box in (theta,
     delta1, delta2), the no-jam pieces the curve itself) and (mu1, mu2) independent: both
     contacts sliding the spec's way, or one contact separating (the part leaves for a one-point
-    state); a jam, a sticking contact or any other sliding combination fails. Every consistent
-    motion must have ``dV/dt <= 0`` and ``dh/dt <= -descent |v0|`` (the rows certify both strictly).
+    state); a jam, a sticking contact or any other sliding combination fails. A face contact
+    (:mod:`admsel.insertion.face`) is sampled as a two-point state along its segment, and its
+    poses are left out of its two one-point states. Every consistent motion must have ``dV/dt <=
+    0`` and ``dh/dt <= -descent |v0|`` (the rows certify both strictly).
     """
     v0 = np.array(spec_c.v0)
     out = []
     mus = np.linspace(0.0, mu_m, n_mu) if n_mu > 1 else np.array([mu_m])
     tube = meas if isinstance(meas, Tube) else None
-    for st in spec_c.states:
+    faces = {fc.state.name: fc for fc in face_contacts(spec_c)}  # each a state too (admsel.insertion.face)
+    for st in spec_c.states + tuple(fc.state for fc in faces.values()):
         if len(st.contacts) == 1:
             con = spec_c.contact(st, st.contacts[0])
             th1, de1 = (x.ravel() for x in np.meshgrid(np.linspace(*st.theta, n_theta),
@@ -152,6 +156,7 @@ def check_insertion(spec_c: Spec, meas: Measure, a: np.ndarray, mu_m: float, n_t
             slope1, edge1 = np.full(th1.shape, getattr(meas, "k", 0.0)), np.ones(th1.shape, bool)
             if tube is not None:
                 th1, de1, slope1, edge1 = _tube_samples(spec_c, st, tube, th1, de1, n_delta)
+            th1, de1, slope1, edge1 = off_face(tuple(faces.values()), st, th1, de1, slope1, edge1)
             th, mu = np.meshgrid(th1, mus, indexing="ij")
             de, slope, edge = (np.broadcast_to(x[:, None], th.shape) for x in (de1, slope1, edge1))
             wn, wt, _ = wrenches(con, th, de)
@@ -163,19 +168,22 @@ def check_insertion(spec_c: Spec, meas: Measure, a: np.ndarray, mu_m: float, n_t
             grid = (th, de, mu)
         else:
             c1, c2 = (spec_c.contact(st, c) for c in st.contacts)
-            # the state's configurations: both contacts held, so theta fixes both deltas
-            ths = np.linspace(*st.theta, n_theta * n_delta)
-            slope_t, edge_t = None, None
-            if tube is not None:
-                ths, slope_t, edge_t = _tube_curve_samples(spec_c, st, tube, ths)
-            th, (g1, g2), (m1, m2), (wn1, wt1), (wn2, wt2) = two_point_samples(c1, c2, ths, mus)
+            if st.name in faces:  # a face contact: its segment at the flush tilt (admsel.insertion.face)
+                th, (g1, g2), (m1, m2), (wn1, wt1), (wn2, wt2), kw = face_samples(
+                    spec_c, faces[st.name], n_theta * n_delta, mus, tube)
+            else:  # the state's configurations: both contacts held, so theta fixes both deltas
+                ths = np.linspace(*st.theta, n_theta * n_delta)
+                slope_t, edge_t = None, None
+                if tube is not None:
+                    ths, slope_t, edge_t = _tube_curve_samples(spec_c, st, tube, ths)
+                th, (g1, g2), (m1, m2), (wn1, wt1), (wn2, wt2) = two_point_samples(c1, c2, ths, mus)
+                kw = {}
+                if tube is not None:
+                    idx = np.searchsorted(ths, th[:, 0, 0])  # two_point_samples keeps thetas in order
+                    kw = {"slope": np.broadcast_to(slope_t[idx][:, None, None], th.shape),
+                          "rate_mask": np.broadcast_to(edge_t[idx][:, None, None], th.shape)}
             modes = two_point_modes(a, v0, wn1, wt1, wn2, wt2, m1, m2)
             good = {"slide+/slide+"} | {nm for nm, _, _ in modes if "free" in nm and nm != "free/free"}
-            kw = {}
-            if tube is not None:
-                idx = np.searchsorted(ths, th[:, 0, 0])  # two_point_samples keeps thetas in order
-                kw = {"slope": np.broadcast_to(slope_t[idx][:, None, None], th.shape),
-                      "rate_mask": np.broadcast_to(edge_t[idx][:, None, None], th.shape)}
             bad, fails, wv, wh = _judge(spec_c, meas, th, modes, good, **kw)
             grid = (th, g1, g2, m1, m2)
         res = InsertionCheck(st.name, int(th.size), int(bad.sum()), fails,

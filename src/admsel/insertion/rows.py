@@ -23,6 +23,7 @@ from admsel.geometry import Contact, two_point_pose, wrenches
 from admsel.initial import motion_axes
 from admsel.insertion.certified import Measure
 from admsel.insertion.tube import Tube, classify_boxes, two_point_cut
+from admsel.insertion.face import face_rows
 from admsel.rows import SL_A, SL_AA, SL_MU2AA, SL_MUA, SL_MUAA, K, GeometricCheck, RowBlock, block, flatten, lin, mesh
 from admsel.spec import Spec, StateSpec
 
@@ -404,4 +405,5 @@ def insertion_rows(spec_c: Spec, meas: Measure | Tube) -> tuple[list[RowBlock], 
         b, c = (one_point_rows if len(st.contacts) == 1 else two_point_rows)(spec_c, st, meas)
         blocks += b
         checks += c
-    return blocks, checks, nojam_pieces(spec_c, spec_c.insertion.nojam_pieces)
+    fb, fc, fp = face_rows(spec_c, meas)  # the face contacts (admsel.insertion.face)
+    return blocks + fb, checks + fc, nojam_pieces(spec_c, spec_c.insertion.nojam_pieces) + [NoJamPiece(*p) for p in fp]
