@@ -7,19 +7,23 @@ key's bottom vertex on the wall (a ``{v-e}`` state) and the wall's top corner on
 (an ``{e-v}`` state). The enumerator finds the two one-point states, each on its side of
 ``theta*``, and drops the two-point curve between them (its theta range is a single point); the
 one-point rows at ``theta*`` certify a single contact's motion, which there may rotate the part
-into the other contact. What happens at such a pose (docs/insertion.md, "Face contact"):
+into the other contact. What the rigid model allows at such a pose, and what certifies it
+(docs/insertion.md, "Face contact", Lemma 5):
 
-* both contacts slide: keeping both on one line leaves a translation along it, ``v = xi t``,
-  ``t = wn1 x wn2`` (no rotation). The rows certify, for ``(lam1, lam2)`` in ``[0, mu_M]^2``,
-  ``det M > 0`` (``cond8``), positive contact forces (``phi``, eq. (6)) and ``(h' + c |v0|) det M
-  < 0`` (``descent``); for ``(lam1, lam2)`` in ``[-mu_M, 0]^2`` that the motion still descends
-  (``descent``), so reversed friction is not consistent; the geometric checks that ``t_d`` (the
-  descending sense of ``t``) slides both contacts against their friction (``friction_i``), so a
-  mixed combination is never consistent; and no jam (a Farkas piece over the segment). With no
-  rotation the measure falls at ``k h' < 0``.
-* one contact slides and the other separates: that is the one-point state's motion at
-  ``theta*``, certified by its own rows (every face pose of the range lies in both states'
-  boxes up to their rounding).
+* with forward friction ``(lam1, lam2)`` in ``[0, mu_M]^2``, ``M = Wn^T A W`` is a P-matrix
+  (``cond8``: ``det M > 0``, ``M11 = D1 > 0``, ``M22 = D2 > 0``), so the normal forces have
+  exactly one complementary solution: both contacts held, or one of them alone;
+* both held leaves a translation along the line, ``v = xi t``, ``t = wn1 x wn2`` (no rotation):
+  ``(h' + c |v0|) det M < 0`` (``descent``) makes it descend at the certified rate, and the
+  geometric checks that its descending sense ``t_d`` slides both contacts against their friction
+  (``friction_i``) make it consistent; with no rotation the measure falls at ``k h' < 0`` and
+  the tilt stays inside the tube;
+* one contact alone, the other separating, is the one-point state's motion at ``theta*``,
+  certified by that state's rows (a reachable face pose lies in both states' boxes); at
+  ``theta* = 0`` it turns the part into that state's side (``separates_i``);
+* reversed friction is inconsistent (``h' det M < 0`` with ``det M > 0`` on ``[-mu_M, 0]^2``:
+  the motion still descends), mixed friction is (both contacts slide the same way), and no jam
+  (a Farkas piece over the segment).
 
 :func:`face_contacts` finds the face contacts of a certified set geometrically (a pair of
 one-point states whose contacts lie on one part edge and one fixture edge, parallel at a tilt
