@@ -4,7 +4,6 @@ mechanics, the boundary samples, and the sampled check of a tube-certified admit
 
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import numpy as np

@@ -21,8 +21,10 @@ import numpy as np
 from admsel.enumerate import auto_entries
 from admsel.errors import SpecError
 from admsel.geometry import rot, two_point_pose
-from admsel.initial import DEFAULT_HEIGHT, InitialSet, default_lateral, height, landing_problems, start_poses
+from admsel.initial import (DEFAULT_HEIGHT, InitialSet, corner_boxes, corner_limited, default_lateral, height,
+                            landing_problems, start_poses)
 from admsel.insertion.tube import Tube, tube_spec
+from admsel.insertion.face import face_contacts
 from admsel.spec import Spec, StateSpec, with_states
 
 DEFAULT_TILT_MARGIN_DEG = 1.5  # default Theta of the measure: this much above the largest initial tilt
@@ -52,12 +54,40 @@ def certified_spec(spec: Spec, tilt_max_deg: float) -> Spec:
     return dataclasses.replace(out, auto_states=True)
 
 
-def initial_set(spec: Spec) -> InitialSet:
-    """The spec's ``initial:`` block with its defaults resolved (:mod:`admsel.initial`)."""
+def _initial_tilts(spec: Spec) -> tuple[float, float]:
+    """The initial tilt range in radians: ``initial.theta_deg``, default ``+-theta_max``."""
     ini = spec.initial
-    th = tuple(math.radians(t) for t in ini.theta_deg) if ini.theta_deg else (-spec.theta_max, spec.theta_max)
+    return tuple(math.radians(t) for t in ini.theta_deg) if ini.theta_deg else (-spec.theta_max, spec.theta_max)
+
+
+def initial_set(spec: Spec, spec_e: Spec | None = None) -> InitialSet:
+    """The spec's ``initial:`` block with its defaults resolved (:mod:`admsel.initial`).
+
+    The default lateral range (:func:`admsel.initial.default_lateral`) counts a part edge that
+    first touches a fixture vertex inside an ``{e-v}`` state's box as covered, also at the end of
+    the edge chain. The states are ``spec_e``'s (the certified set's, enumerated up to Theta);
+    without ``spec_e`` they are enumerated here (:func:`certified_spec` at :func:`tilt_max`), and
+    only if the range without them ends at such a touch (:func:`admsel.initial.corner_limited`).
+
+    Args:
+        spec: the spec.
+        spec_e: the spec with its states enumerated up to Theta, if the caller has it.
+
+    Returns:
+        The initial set.
+
+    Raises:
+        SpecError: the enumeration fails (as for :func:`certified_spec`), where it is needed.
+    """
+    ini = spec.initial
+    th = _initial_tilts(spec)
     h = ini.height if ini.height is not None else DEFAULT_HEIGHT
-    lat = ini.lateral if ini.lateral is not None else default_lateral(spec, th, h)
+    if ini.lateral is not None:
+        return InitialSet(th, ini.lateral, h)
+    lat = default_lateral(spec, th, h, corners=corner_boxes(spec_e) if spec_e is not None else ())
+    if spec_e is None and spec.enumeration is not None and corner_limited(spec, th, h, lat):
+        spec_e = certified_spec(spec, math.degrees(tilt_max(spec, InitialSet(th, lat, h))))
+        lat = default_lateral(spec, th, h, corners=corner_boxes(spec_e))
     return InitialSet(th, lat, h)
 
 
@@ -283,7 +313,8 @@ def tube_for(spec_e: Spec, init: InitialSet, meas: Measure, knots=None):
         raise ValueError(f"the tube starts at {knots[0][1]:.4g} deg, below the largest initial tilt "
                          f"{math.degrees(th0):.4g} deg")
     if math.radians(knots[-1][1]) > big + 1e-12:
-        raise ValueError(f"the tube reaches {knots[-1][1]:.4g} deg, beyond the certified tilt {math.degrees(big):.4g} deg")
+        raise ValueError(f"the tube reaches {knots[-1][1]:.4g} deg, beyond the certified tilt "
+                         f"{math.degrees(big):.4g} deg")
     return Tube(tuple(h_top - d for d, _ in knots), tuple(math.radians(t) for _, t in knots), big, meas.h_min,
                 meas.h0_max, meas.descent, meas.v0_norm)
 
@@ -301,15 +332,17 @@ def prepare(spec: Spec, tilt_max_deg: float | None = None, funnel: str | None = 
         raise SpecError(spec.file, "enumeration", "is missing",
                         "lateral and cut_off, which --guarantee insertion needs to enumerate the states "
                         "up to the certified tilt")
-    init = initial_set(spec)
-    landing = landing_problems(spec, init)
+    tilts = InitialSet(_initial_tilts(spec), (0.0, 0.0), DEFAULT_HEIGHT)  # Theta depends on the tilts only
+    funnel = funnel or spec.insertion.funnel
+    big = math.radians(tilt_max_deg) if tilt_max_deg is not None else tilt_max(spec, tilts, funnel)
+    spec_e = certified_spec(spec, math.degrees(big))
+    init = initial_set(spec, spec_e)
+    landing = landing_problems(spec, init, corners=corner_boxes(spec_e))
     if landing:
         raise SpecError(spec.file, "initial", f"{landing[0]} ({len(landing)} of the checked start poses)",
                         "an initial set whose free fall first touches a listed fixture edge inside "
-                        "enumeration.lateral, away from the ends of the edge chain")
-    funnel = funnel or spec.insertion.funnel
-    big = math.radians(tilt_max_deg) if tilt_max_deg is not None else tilt_max(spec, init, funnel)
-    spec_e = certified_spec(spec, math.degrees(big))
+                        "enumeration.lateral, away from the ends of the edge chain, or a part edge on a "
+                        "fixture vertex inside a state's box")
     try:
         meas = measure_for(spec_e, init, spec.insertion.descent)
     except ValueError as err:
@@ -330,7 +363,9 @@ def certified_set_dict(spec_c: Spec, spec_e: Spec) -> dict:
     """The certified set for the report: Theta, every state with its box, what the funnel cut away.
 
     ``spec_e``: the states as enumerated up to Theta; ``spec_c``: the same cut to the funnel
-    (:func:`funnel_spec`), the boxes the rows certify.
+    (:func:`funnel_spec`), the boxes the rows certify. ``face_contacts``, only where there are
+    any: the part edges flush on loaded fixture edges, each certified as a state of its own
+    (:mod:`admsel.insertion.face`).
     """
     cut = {st.name: st for st in spec_c.states}
     states, dropped = [], []
@@ -343,5 +378,7 @@ def certified_set_dict(spec_c: Spec, spec_e: Spec) -> dict:
                        "enumerated_theta_deg": [math.degrees(t) for t in st.theta],
                        "contacts": [{"part": x.part, "fixture": x.fixture, "delta": list(x.delta)}
                                     for x in c.contacts]})
+    faces = face_contacts(spec_c)
     return {"tilt_max_deg": math.degrees(spec_c.theta_max), "states": states, "dropped_by_funnel": dropped,
+            **({"face_contacts": [fc.as_dict() for fc in faces]} if faces else {}),
             "free": f"every pose with |theta| <= {math.degrees(spec_c.theta_max):.6g} deg out of contact"}
