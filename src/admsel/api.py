@@ -35,7 +35,7 @@ from admsel.report import error_report
 from admsel.show import certified_scene, scene, with_centre
 from admsel.simulate import initial_poses, simulate
 from admsel.solve import SOLVERS
-from admsel.spec import Spec, load_document, parse_spec
+from admsel.spec import DEVICE_BOUNDS, Spec, device_limit, load_document, parse_spec
 from admsel.sweep import run_sweep
 from admsel.verify import DEFAULT_GRID, check_matrix, load_matrix, load_target, report_guarantee
 from admsel.version import versions
@@ -424,6 +424,33 @@ class Problem:
         return dataclasses.replace(self, spec=dataclasses.replace(
             self.spec, insertion=dataclasses.replace(self.spec.insertion, **fields)))
 
+    def with_device(self, **limits: Any) -> Problem:
+        """The problem with ``device:`` limits overridden (``--max-condition``, ``--max-force``).
+
+        Args:
+            **limits: ``max_condition`` (the condition number of the trace-1 A, >= 1) and/or ``max_force``
+                (the contact force per unit speed of the trace-1 A, > 0); a number, ``"none"`` or
+                ``math.inf`` for no limit (which also lifts the default of ``--guarantee insertion``),
+                or None to keep the spec's.
+
+        Returns:
+            A new problem.
+
+        Raises:
+            UsageError: an unknown limit or a bad value.
+        """
+        given = {}
+        for k, v in limits.items():
+            if k not in DEVICE_BOUNDS:
+                raise UsageError(f"{k}: unknown device limit (expected max_condition or max_force)")
+            try:
+                given[k] = device_limit(k, v)
+            except ValueError as err:
+                raise UsageError(f"{k} {v!r}: expected {err}") from None
+        kept = {k: v for k, v in given.items() if v is not None}
+        return dataclasses.replace(self, spec=dataclasses.replace(
+            self.spec, device=dataclasses.replace(self.spec.device, **kept)))
+
     # -- the pipeline
     def solve(self, starts: int = 8, seed: int = 0, *, guarantee: Guarantee | str | None = None,
               solver: str = "ipopt", ipopt_options: dict | None = None, exact_grid: dict | None = None) -> Result:
@@ -715,10 +742,15 @@ class Problem:
 
         Raises:
             SpecError: a point the spec cannot be swept to.
-            UsageError: no axis, a negative delta_M, an unsupported guarantee.
+            UsageError: no axis, a negative delta_M, an unsupported guarantee, device limits (the sweep's
+                parametric NLP has none: :meth:`front` solves along a condition limit).
             MissingExtra: ``dask`` without dask.distributed.
         """
         g = as_guarantee(guarantee)
+        if self.spec.device.limits():
+            raise UsageError("sweep: the device limits (device: max_condition, max_force) are not imposed by the "
+                             "sweep's parametric NLP; solve each point with admsel solve, or along a condition "
+                             "limit with admsel front")
         if theta_max is None and delta_max is None:
             raise UsageError("expected --theta-max START:STOP:N, --delta-max START:STOP:N or both")
         if delta_max is not None and min(delta_max) < 0:

@@ -75,6 +75,38 @@ def _add_conditions(p: argparse.ArgumentParser) -> None:
                    "states' delta boxes (the sub-box reading; default none: the problem is then infeasible)")
 
 
+def _add_limits(p: argparse.ArgumentParser, condition: bool = True) -> None:
+    if condition:
+        p.add_argument("--max-condition", metavar="C", default=None,
+                       help="bound the condition number of the trace-1 A by C >= 1, or none (overrides the spec's "
+                       "device.max_condition; --guarantee insertion defaults to 1000)")
+    p.add_argument("--max-force", metavar="F", default=None,
+                   help="bound the largest contact force per unit speed of the trace-1 A (the report's "
+                   "force_scale) of the certified motion by F > 0, or none (overrides device.max_force)")
+
+
+def _limit(text: str | None, flag: str) -> float | str | None:
+    """A ``--max-condition``/``--max-force`` value: a number, ``none``, or None (not given)."""
+    if text is None or text.strip().lower() == "none":
+        return text
+    try:
+        return float(text)
+    except ValueError:
+        raise admsel.UsageError(f"{flag} {text!r}: expected a number or none") from None
+
+
+def _limits(p, args):
+    """The problem with the ``--max-condition``/``--max-force`` flags over its ``device:`` block."""
+    try:
+        return p.with_device(max_condition=_limit(getattr(args, "max_condition", None), "--max-condition"),
+                             max_force=_limit(args.max_force, "--max-force"))
+    except admsel.UsageError as err:  # name the flag, not the API's argument
+        msg = str(err)
+        for arg, flag in (("max_condition", "--max-condition"), ("max_force", "--max-force")):
+            msg = msg.replace(arg, flag, 1) if msg.startswith(arg) else msg
+        raise admsel.UsageError(msg) from None
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="admsel", description="Admittance selection for force-guided assembly of "
                 "polygonal parts despite friction (Huang & Schimmels 2004), with sound conditions.")
@@ -105,6 +137,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--tilt-max", type=float, default=None, metavar="DEG",
                    help="--guarantee insertion: Theta, the largest tilt of the certified set (default: "
                    "insertion.tilt_max_deg of the spec, else the initial tilts + 1.5 deg)")
+    _add_limits(s)
     _add_conditions(s)
     _add_output(s, "results/<name>.json")
 
@@ -297,7 +330,7 @@ def _solve(args) -> int:
     g = admsel.from_flags(args.guarantee, no_jam=args.no_jam, no_jam_grid=args.no_jam_grid, tilt_max=args.tilt_max,
                           conditions=args.conditions, f2p=args.printed_f2p, rule29=args.printed_29,
                           repair=args.printed_repair, solver=args.solver)
-    p = admsel.load(args.spec, dict(kv.split("=", 1) for kv in args.set_))
+    p = _limits(admsel.load(args.spec, dict(kv.split("=", 1) for kv in args.set_)), args)
     out = Path(args.output) if args.output else Path("results") / f"{p.name}.json"
     try:
         r = p.solve(args.starts, args.seed, guarantee=g, solver=args.solver,

@@ -213,6 +213,44 @@ def force_scale(spec, a: np.ndarray, mu: float, model: str = "rigid") -> dict:
                        "if c >= |v0| * max_force / F_max"}
 
 
+CONDITION_WARNING = 1000.0
+"""Above this condition number of A_normalized a solve warns: stiffness ratios a device can hardly realise."""
+
+
+def condition_number(a: np.ndarray) -> float:
+    """``lambda_max / lambda_min`` of a symmetric positive definite A (scale-free; ``inf`` if not positive definite).
+
+    Args:
+        a: the admittance (3x3 symmetric).
+
+    Returns:
+        The condition number (>= 1).
+    """
+    lam = np.linalg.eigvalsh(np.asarray(a, float))
+    return float(lam[-1] / lam[0]) if lam[0] > 0 else float("inf")
+
+
+def limit_warnings(cond: float, force: float, device) -> list[str]:
+    """Warnings on the device figures of a solution: a condition number above :data:`CONDITION_WARNING`
+    (naming the flag that bounds it), and a ``force_scale`` above the force limit (motions not certified).
+
+    Args:
+        cond: the condition number of A_normalized.
+        force: ``force_scale.max_force``.
+        device: the limits solved with (:class:`admsel.spec.Device`).
+    """
+    out = []
+    if cond > CONDITION_WARNING:
+        out.append(f"A_normalized has condition number {cond:.3g} (above {CONDITION_WARNING:g}): stiffness ratios a "
+                   "device can hardly realise; --max-condition C (or device.max_condition) bounds it")
+    f_max = device.limits().get("max_force")
+    if f_max is not None and force > f_max:
+        out.append(f"force_scale.max_force {force:.4g} exceeds the force limit {f_max:g} in motions the guarantee "
+                   "does not certify (a reverse sliding or a stick that it leaves consistent); the certified "
+                   "sliding stays within it")
+    return out
+
+
 def dataclasses_replace_v0(spec, v0: tuple):
     import dataclasses
 

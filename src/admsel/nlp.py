@@ -13,6 +13,15 @@ Decision variables ``x = (L11, L21, L22, L31, L32, L33, mu_M)`` with ``A = L L^T
   frictionless special case (Huang & Schimmels 2003): ``mu_M`` is fixed to 0 and a last decision
   variable ``t >= margin`` is maximised subject to every row ``C z(A, 0) <= -t``, i.e. the smallest
   distance of any certificate row from 0 (rows scaled to unit largest coefficient, trace(A) = 1).
+
+Device limits (the spec's ``device:`` block, ``--max-condition``, ``--max-force``) add, after every
+variable above (x: L, mu_M, the no-jam certificates, the margin variable, then these):
+
+* ``max_condition = C``: 13 variables ``(t, N1, N2)`` (two lower-triangular factors) and 12 equality
+  rows ``A - t I = N1 N1^T``, ``t I - A / C' = N2 N2^T`` with ``C' = C (1 - CONDITION_SAFETY)``
+  (:func:`condition_rows`): exactly ``cond(A) <= C'``;
+* ``max_force = F``: the second-order cone certificates of :mod:`admsel.force_rows` (each ``|G z|^2 -
+  (c . z)^2 + margin (c . z) <= 0``, with ``c . z >= margin`` among the certificate rows).
 """
 
 from __future__ import annotations
@@ -23,12 +32,16 @@ import casadi as ca
 import numpy as np
 
 from admsel.conditions import RowBlock, monomials, sym_vec
+from admsel.device import condition_number
+from admsel.rows import ConeBlock
 from admsel.spec import Spec
 
 L_INDEX = ((0, 0), (1, 0), (1, 1), (2, 0), (2, 1), (2, 2))
 Z_MAX = 10.0  # bound on each entry of a no-jam certificate z (with v0 . z >= 1: a scale for the margin)
 N_X = len(L_INDEX) + 1
 MU = N_X - 1  # index of mu_M in x; no-jam variables (u, y) follow it
+N_CONDITION = 1 + 2 * len(L_INDEX)  # t, N1, N2 of the condition limit
+CONDITION_SAFETY = 1e-6  # the NLP bounds cond(A) by C (1 - CONDITION_SAFETY); the numpy re-check by C itself
 
 
 @dataclass(frozen=True)
@@ -50,14 +63,15 @@ class NLP:
     v0: tuple[float, float, float] = (0.0, -1.0, 0.0)
     nojam_gens: tuple[np.ndarray, ...] | None = None  # per certificate (n_gen, 3, 2): cone generators (base, slope)
     objective: str = "mu"  # "mu": maximise mu_M; "margin": mu_M = 0, maximise the row margin t
-    i_obj: int = MU  # index in x of the maximised variable (mu_M, or t: the last variable)
+    i_obj: int = MU  # index in x of the maximised variable (mu_M, or the margin variable t)
+    max_condition: float | None = None  # the device's condition limit C (None: none)
+    i_condition: int = -1  # index in x of the condition limit's t (N1, N2 follow it); -1: none
+    cones: tuple[ConeBlock, ...] = ()  # the force limit's cone certificates
 
 
 def l_to_a(x: np.ndarray, kappa: float = 0.0) -> np.ndarray:
     """``A = L L^T + kappa I`` from the first six decision variables (numpy)."""
-    lm = np.zeros((3, 3))
-    for k, (i, j) in enumerate(L_INDEX):
-        lm[i, j] = x[k]
+    lm = lower_np(x[:len(L_INDEX)])
     return lm @ lm.T + kappa * np.eye(3)
 
 
@@ -88,6 +102,103 @@ def nojam_rows_numpy(nlp: NLP, x: np.ndarray) -> np.ndarray:
     return np.concatenate(out)
 
 
+def lower_sx(v) -> ca.SX:
+    """The lower-triangular 3x3 matrix of six entries in :data:`L_INDEX` order (CasADi)."""
+    m = ca.SX.zeros(3, 3)
+    for k, (i, j) in enumerate(L_INDEX):
+        m[i, j] = v[k]
+    return m
+
+
+def lower_np(v: np.ndarray) -> np.ndarray:
+    """The lower-triangular 3x3 matrix of six entries in :data:`L_INDEX` order (numpy)."""
+    m = np.zeros((3, 3))
+    for k, (i, j) in enumerate(L_INDEX):
+        m[i, j] = v[k]
+    return m
+
+
+def condition_rows(a_sym: ca.SX, y: ca.SX, c: float) -> list:
+    """The 12 equality rows (each ``= 0``) of ``cond(A) <= c``: ``A - t I = N1 N1^T``, ``t I - A / c = N2 N2^T``.
+
+    ``y = (t, N1, N2)``, each factor lower triangular (:data:`L_INDEX` order). Exact: if the rows
+    hold, ``A - t I`` and ``t I - A / c`` are positive semidefinite, so every eigenvalue of A lies
+    in ``[t, c t]`` and ``t >= lambda_max / c > 0`` (trace(A) = 1): ``cond(A) <= c``. Conversely,
+    if ``cond(A) <= c``, ``t = lambda_min`` makes both matrices positive semidefinite, and every
+    positive semidefinite matrix is ``N N^T`` with N lower triangular (:func:`psd_factor`): the
+    rows have a solution. Every row is a quadratic polynomial, so the limit is smooth; written
+    with ``A / c`` (not ``c t I - A``) so that both sides are of the size of A for any c.
+    """
+    t = y[0]
+    n1, n2 = lower_sx(y[1:7]), lower_sx(y[7:13])
+    eye = ca.SX.eye(3)
+    lo = a_sym - t * eye - ca.mtimes(n1, n1.T)
+    hi = t * eye - a_sym / c - ca.mtimes(n2, n2.T)
+    return sym_vec(lo) + sym_vec(hi)
+
+
+def psd_factor(m: np.ndarray) -> np.ndarray:
+    """A lower-triangular N with ``N N^T = m`` for a symmetric positive semidefinite m (negative eigenvalues clipped).
+
+    From ``m = B B^T`` (``B = V diag(sqrt(lambda))``) and ``B^T = Q R``: ``N = R^T``, diagonal made >= 0.
+    """
+    lam, vec = np.linalg.eigh(0.5 * (m + m.T))
+    b = vec * np.sqrt(np.clip(lam, 0.0, None))
+    r = np.linalg.qr(b.T, mode="r")
+    n = r.T * np.where(np.diag(r) < 0, -1.0, 1.0)[None, :]
+    return n
+
+
+def blend_to_condition(a: np.ndarray, target: float) -> np.ndarray:
+    """``(1 - beta) A + beta trace(A) I / 3`` with the smallest ``beta`` in [0, 1] whose condition is ``<= target``.
+
+    The eigenvalues move linearly toward ``trace(A) / 3``, keeping the trace; ``target >= 1``.
+    """
+    lam = np.linalg.eigvalsh(a)
+    if lam[0] > 0 and lam[-1] <= target * lam[0]:
+        return a
+    m = np.trace(a) / 3.0
+    gap = lam[-1] - target * lam[0]  # > 0
+    beta = min(1.0, gap / (gap + (target - 1.0) * m)) if target > 1.0 else 1.0
+    return (1.0 - beta) * a + beta * m * np.eye(3)
+
+
+def condition_start(a: np.ndarray, c: float) -> np.ndarray:
+    """Start values ``(t, N1, N2)`` of :func:`condition_rows` for an A with ``cond(A) <= c``.
+
+    ``t`` is the geometric mean of the interval ``[lambda_max / c, lambda_min]`` of feasible t,
+    so both factors are nonsingular when ``cond(A) < c``.
+    """
+    lam = np.linalg.eigvalsh(a)
+    lo, hi = lam[-1] / c, lam[0]
+    t = float(np.sqrt(lo * hi)) if lo <= hi else 0.5 * (lo + hi)
+    n1 = psd_factor(a - t * np.eye(3))
+    n2 = psd_factor(t * np.eye(3) - a / c)
+    return np.concatenate([[t], [n1[i, j] for i, j in L_INDEX], [n2[i, j] for i, j in L_INDEX]])
+
+
+def cone_rows_sx(cones: tuple[ConeBlock, ...], z: ca.SX, margin: float) -> list:
+    """``|G z|^2 - (c . z)^2 + margin (c . z)`` of every cone row (each must be ``<= 0``)."""
+    out = []
+    for cb in cones:
+        r = ca.mtimes(ca.DM(cb.c), z)
+        gx, gy = ca.mtimes(ca.DM(cb.g[:, 0, :]), z), ca.mtimes(ca.DM(cb.g[:, 1, :]), z)
+        out.append(gx * gx + gy * gy - r * r + margin * r)
+    return out
+
+
+def device_ok(nlp: NLP, x: np.ndarray) -> bool:
+    """The numpy re-check of the device limits at a point: ``cond(A) <= C`` and every force cone strictly inside."""
+    a = l_to_a(x, nlp.kappa)
+    if nlp.max_condition is not None and not condition_number(a) <= nlp.max_condition:
+        return False
+    for cb in nlp.cones:
+        r, gap = cb.values(a, float(x[MU]))
+        if not (np.all(r > 0) and np.all(gap < 0)):
+            return False
+    return True
+
+
 def rows_sx(blocks: list[RowBlock], a_sym: ca.SX, mu: ca.SX) -> ca.SX:
     """The certificate rows as one SX column: ``C z(A, mu)``."""
     z = ca.vertcat(*monomials(sym_vec(a_sym), mu))
@@ -95,10 +206,17 @@ def rows_sx(blocks: list[RowBlock], a_sym: ca.SX, mu: ca.SX) -> ca.SX:
     return ca.mtimes(ca.DM(c), z)
 
 
-def build_nlp(spec: Spec, blocks: list[RowBlock], nojam: list | None = None) -> NLP:
+def build_nlp(spec: Spec, blocks: list[RowBlock], nojam: list | None = None,
+              cones: list[ConeBlock] | None = None) -> NLP:
     """Assemble the NLP of the module docstring from a spec's certificate rows.
 
+    The device limits of ``spec.device`` are imposed too: the condition limit here
+    (:func:`condition_rows`), the force limit by ``cones`` (:func:`admsel.force_rows.force_rows`).
+
     Args:
+        spec: the spec (its options, v0 and device limits).
+        blocks: the certificate rows (each ``<= -margin``).
+        cones: the force limit's cone certificates (:class:`admsel.rows.ConeBlock`).
         nojam: optional no-jam samples ``(label, g)`` with ``g`` of shape (n_gen, 3, 2): at one
             two-point configuration (n_gen = 4), or at the corners of a piece of a two-point state
             (:class:`admsel.insertion.NoJamPiece`), the friction-cone generators ``wn_i + s mu wt_i``
@@ -116,20 +234,22 @@ def build_nlp(spec: Spec, blocks: list[RowBlock], nojam: list | None = None) -> 
             solver's tolerance even when A is nearly singular.
     """
     nojam = nojam or []
+    cones = tuple(cones or ())
     ns = len(nojam)
     opt = spec.options
     margin_obj = opt.objective == "margin"
-    x = ca.SX.sym("x", N_X + 3 * ns + int(margin_obj))
-    lm = ca.SX.zeros(3, 3)
-    for k, (i, j) in enumerate(L_INDEX):
-        lm[i, j] = x[k]
+    cond = spec.device.limits().get("max_condition")
+    i_margin = N_X + 3 * ns
+    i_cond = i_margin + int(margin_obj)
+    x = ca.SX.sym("x", i_cond + (N_CONDITION if cond else 0))
+    lm = lower_sx(x[:len(L_INDEX)])
     kappa = spec.options.min_eigenvalue
     a_sym = ca.mtimes(lm, lm.T) + kappa * ca.SX.eye(3)
     mu = x[MU]
     rows = rows_sx(blocks, a_sym, mu)
     n = rows.shape[0]
     if margin_obj:  # rows + t <= 0 with t >= margin: the same bound as below when t = margin
-        rows = rows + x[-1]
+        rows = rows + x[i_margin]
     labels = [lab for b in blocks for lab in b.labels]
     families = [b.family for b in blocks for _ in b.labels]
     extra, lb_extra, ub_extra = [], [], []
@@ -149,6 +269,23 @@ def build_nlp(spec: Spec, blocks: list[RowBlock], nojam: list | None = None) -> 
             ub_extra.append(0.0)
             labels.append(f"nojam|{label}|separation")
             families.append("nojam")
+    if cond:
+        c_nlp = cond * (1.0 - CONDITION_SAFETY)
+        eq = condition_rows(a_sym, x[i_cond:i_cond + N_CONDITION], c_nlp)
+        extra += eq
+        lb_extra += [0.0] * len(eq)
+        ub_extra += [0.0] * len(eq)
+        labels += [f"condition|{side}|A{i + 1}{j + 1}" for side in ("A-tI", "tI-A/C") for i, j in L_INDEX]
+        families += ["condition"] * len(eq)
+    if cones:
+        z = ca.vertcat(*monomials(sym_vec(a_sym), mu))
+        cr = cone_rows_sx(cones, z, opt.margin)
+        extra += cr
+        n_c = sum(len(cb.labels) for cb in cones)
+        lb_extra += [-np.inf] * n_c
+        ub_extra += [0.0] * n_c
+        labels += [f"{lab}|cone" for cb in cones for lab in cb.labels]
+        families += [cb.family for cb in cones for _ in cb.labels]
     g = ca.vertcat(rows, *extra, ca.trace(a_sym))
     lbx, ubx = decision_bounds(spec, 3 * ns)
     lbg = np.concatenate([np.full(n, -np.inf), lb_extra, [1.0]])
@@ -158,11 +295,15 @@ def build_nlp(spec: Spec, blocks: list[RowBlock], nojam: list | None = None) -> 
         ubx[MU] = 0.0  # mu_M = 0: frictionless
         lbx, ubx = np.append(lbx, opt.margin), np.append(ubx, np.inf)
         ubg[:n] = 0.0
-        i_obj = x.shape[0] - 1
+        i_obj = i_margin
+    if cond:  # t in [1 / (3 C'), 1 / 3] (lambda_min <= 1/3 <= lambda_max for trace 1); |N_ij| <= 1
+        lbx = np.concatenate([lbx, [1.0 / (3.0 * cond)], -np.ones(N_CONDITION - 1)])
+        ubx = np.concatenate([ubx, [1.0 / 3.0], np.ones(N_CONDITION - 1)])
     return NLP(x=x, f=-x[i_obj], g=g, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg, labels=tuple(labels),
                families=tuple(families), n_rows=n, kappa=kappa, n_nojam=ns, v0=spec.v0,
                nojam_gens=tuple(np.asarray(g) for _, g in nojam) if ns else None,
-               objective=opt.objective, i_obj=i_obj)
+               objective=opt.objective, i_obj=i_obj, max_condition=cond, i_condition=i_cond if cond else -1,
+               cones=cones)
 
 
 def decision_bounds(spec: Spec, n_extra: int = 0) -> tuple[np.ndarray, np.ndarray]:

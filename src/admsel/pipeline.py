@@ -14,10 +14,10 @@ import time
 
 import numpy as np
 
-from admsel.device import force_scale, rigid_axes
+from admsel.device import condition_number, force_scale, limit_warnings, rigid_axes
 from admsel.files import header
 from admsel.guarantee import Guarantee, Settings
-from admsel.report import EXACT_GRID, SCHEMA, UNSOLVED, mu_max_warning, optimum_keys, solver_keys
+from admsel.report import EXACT_GRID, SCHEMA, UNSOLVED, device_keys, mu_max_warning, optimum_keys, solver_keys
 from admsel.spec import Spec
 from admsel.version import versions
 
@@ -41,7 +41,7 @@ def run_solve(spec: Spec, guarantee: Guarantee, settings: Settings | None = None
     grid = {**EXACT_GRID, **(settings.exact_grid or {})}
     report: dict = {**header(SCHEMA, spec), "guarantee": guarantee.name, "model": guarantee.model,
                     "options": {k: getattr(spec.options, k) for k in spec.options.field_names()},
-                    **guarantee.report_keys(spec, built),
+                    **guarantee.report_keys(spec, built), "device": device_keys(spec.device, built),
                     **solver_keys(sol, settings.solver, settings.starts, settings.seed)}
     report["warnings"] = list(built.warnings)
     for s, extra in zip(report["starts"], start_extra):
@@ -54,9 +54,12 @@ def run_solve(spec: Spec, guarantee: Guarantee, settings: Settings | None = None
         t_exact = time.perf_counter() - t1
         status = check.status
         report.update({**optimum_keys(spec, sol.x, a), **guarantee.solved_keys(built, sol, a, mu), **check.keys,
-                       "force_scale": force_scale(built.spec, a, mu, guarantee.model)})
+                       "force_scale": force_scale(built.spec, a, mu, guarantee.model),
+                       "condition_number": condition_number(a)})
         report["warnings"] += check.early_warnings
         report["warnings"] += rigid_axes(a, spec.options.epsilon_diag, spec.options.min_eigenvalue)
+        report["warnings"] += limit_warnings(report["condition_number"], report["force_scale"]["max_force"],
+                                             built.spec.device)
         report["warnings"] += check.warnings + mu_max_warning(report, spec)
         report["solver"]["iterations"] = sol.best.iterations
         report["solver"]["best_start"] = sol.best.index

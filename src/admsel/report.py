@@ -71,7 +71,8 @@ def frictionless_summary(blocks: list[RowBlock], a: np.ndarray, margin_m: float)
 def error_report(spec: Spec, message: str, model: str = "sliding") -> dict:
     """The report of a run that failed with an exception: status ``error`` and the message."""
     return {**header(SCHEMA, spec), "model": model, "status": "error", "error": message,
-            "mu_M": None, "A": None, "A_normalized": None, "eigenvalues": None, "timing": {}, "versions": versions()}
+            "mu_M": None, "A": None, "A_normalized": None, "eigenvalues": None, "condition_number": None, "timing": {},
+            "versions": versions()}
 
 
 def active_bounds(x: np.ndarray, eps: float, mu_max: float) -> list[str]:
@@ -107,8 +108,24 @@ def optimum_keys(spec: Spec, x: np.ndarray, a: np.ndarray) -> dict:
             "compliance_center": centre_dict(spec, a / np.trace(a))}
 
 
-UNSOLVED = {"mu_M": None, "A": None, "A_normalized": None, "eigenvalues": None}
+UNSOLVED = {"mu_M": None, "A": None, "A_normalized": None, "eigenvalues": None, "condition_number": None}
 """The optimum keys of a report without a solution."""
+
+
+def device_keys(asked, built) -> dict:
+    """The report's ``device``: the limits solved with (None: no limit) and where the condition limit came from.
+
+    Args:
+        asked: the spec's ``device`` as given (:class:`admsel.spec.Device`: the ``device:`` block and
+            the flags over it).
+        built: what the guarantee built (its spec's ``device`` is what the NLP imposed; its NLP the
+            cones of the force limit).
+    """
+    lim = built.spec.device.limits()
+    cones = built.nlp.cones if built.nlp is not None else ()
+    return {"max_condition": lim.get("max_condition"), "max_force": lim.get("max_force"),
+            "max_condition_default": asked.max_condition is None and "max_condition" in lim,
+            "force_cones": int(sum(len(c.labels) for c in cones))}
 
 
 def nojam_keys(report: dict, nlp, x: np.ndarray | None, margin: float, n_certificates: int) -> None:

@@ -30,7 +30,8 @@ K = 2 * N_LIN + 3 * N_QUAD
 SL_A, SL_MUA = slice(0, 6), slice(6, 12)
 SL_AA, SL_MUAA, SL_MU2AA = slice(12, 33), slice(33, 54), slice(54, 75)
 
-FAMILIES = ("prop1", "prop2", "prop3", "prop4", "prop5", "cond8", "slide", "tilt", "descent", "measure", "phi")
+FAMILIES = ("prop1", "prop2", "prop3", "prop4", "prop5", "cond8", "slide", "tilt", "descent", "measure", "phi",
+            "force")
 
 
 @dataclass(frozen=True)
@@ -46,6 +47,43 @@ class RowBlock:
     coeffs: np.ndarray
     labels: tuple[str, ...]
     scale: np.ndarray  # the positive divisor applied to each row
+
+
+@dataclass(frozen=True)
+class ConeBlock:
+    """Second-order cone certificates of one family for one state: ``|G z(A, mu_M)| < c . z(A, mu_M)``.
+
+    Row ``i`` says that the 2-vector ``G[i] @ z`` lies inside the disc of radius ``c[i] @ z``
+    (so ``c[i] @ z > 0``). Each row is scaled to unit largest coefficient of ``(c[i], G[i])``
+    together; ``labels[i]`` reads like a :class:`RowBlock` label.
+    """
+
+    family: str
+    state: str
+    c: np.ndarray  # (n, K)
+    g: np.ndarray  # (n, 2, K)
+    labels: tuple[str, ...]
+
+    def values(self, a_mat: np.ndarray, mu: float) -> tuple[np.ndarray, np.ndarray]:
+        """``(c . z, |G z|^2 - (c . z)^2)`` at a numeric A: the cone holds where the first is > 0 and the second < 0."""
+        z = z_of(a_mat, mu)
+        r = self.c @ z
+        gz = self.g @ z
+        return r, np.sum(gz * gz, axis=-1) - r * r
+
+
+def cone_block(family: str, state: str, c: np.ndarray, g: np.ndarray, labels: list[str]) -> ConeBlock:
+    """A :class:`ConeBlock` with every row scaled to unit largest coefficient of its ``(c, G)``.
+
+    Raises:
+        ConditionError: a row whose radius ``c`` is identically zero (the cone can never hold).
+    """
+    s = np.maximum(np.max(np.abs(c), axis=1), np.max(np.abs(g), axis=(1, 2)))
+    bad = np.flatnonzero(np.max(np.abs(c), axis=1) == 0)
+    if bad.size:
+        raise ConditionError(f"state '{state}': {family} cone {labels[bad[0]]} has radius identically zero, "
+                             "so it can never hold")
+    return ConeBlock(family, state, c / s[:, None], g / s[:, None, None], tuple(labels))
 
 
 @dataclass(frozen=True)

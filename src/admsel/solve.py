@@ -13,7 +13,9 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
-from admsel.nlp import L_INDEX, MU, NLP, Z_MAX, a_to_x, build_parametric, decision_bounds, l_to_a, nojam_rows_numpy
+from admsel.device import condition_number
+from admsel.nlp import (CONDITION_SAFETY, L_INDEX, MU, NLP, Z_MAX, a_to_x, blend_to_condition, build_parametric,
+                        condition_start, decision_bounds, device_ok, l_to_a, nojam_rows_numpy)
 from admsel.paper import paper_a_normalized
 from admsel.printed import expanded_forms, printed_values
 from admsel.rows import RowBlock, monomials, rows_numpy, sym_vec
@@ -198,26 +200,44 @@ def phase_one(nlp: NLP, solver: ca.Function, p: np.ndarray, starts: list[tuple[s
     return out
 
 
-def _extend_start(nlp: NLP, x0: np.ndarray) -> np.ndarray:
-    """Append a no-jam certificate per sample, feasible at ``mu = 0``.
+def _nojam_start(nlp: NLP, a: np.ndarray) -> np.ndarray:
+    """A no-jam certificate per sample, feasible at ``mu = 0``.
 
     At mu = 0 the friction cone is spanned by ``wn1, wn2``; ``q = +-(wn1 x wn2)`` is orthogonal
     to it, so ``z = A^-1 q`` scaled to ``v0 . z = 1`` satisfies every row of the certificate.
     """
-    if nlp.objective == "margin":  # the margin variable t, last, at its lower bound
-        x0 = np.append(x0, nlp.lbx[-1])
-    if not nlp.n_nojam:
-        return x0
-    a = l_to_a(x0, nlp.kappa)
     v0 = np.array(nlp.v0)
     q = np.cross([g[0, :, 0] for g in nlp.nojam_gens], [g[-1, :, 0] for g in nlp.nojam_gens])
     z = np.linalg.solve(a, q.T).T
     s = z @ v0
     z = z / np.where(np.abs(s) > 1e-12, s, 1.0)[:, None]
-    z = np.clip(z, -Z_MAX, Z_MAX).ravel()
-    if nlp.objective == "margin":
-        return np.concatenate([x0[:-1], z, x0[-1:]])
-    return np.concatenate([x0, z])
+    return np.clip(z, -Z_MAX, Z_MAX).ravel()
+
+
+def _extend_start(nlp: NLP, x0: np.ndarray) -> np.ndarray:
+    """A start of the whole x from a start ``(L, mu_M)``, or from a warm start that carries its no-jam certificates.
+
+    Appends, in the layout of :func:`admsel.nlp.build_nlp`: the no-jam certificates (the warm
+    start's, else :func:`_nojam_start`), the margin variable at its lower bound, and the
+    condition limit's ``(t, N1, N2)`` (:func:`admsel.nlp.condition_start`). Under a condition limit
+    C, an A with ``cond(A) > C / 2`` is first blended toward ``I / 3`` to condition ``C / 2``
+    (:func:`admsel.nlp.blend_to_condition`; its no-jam certificates are then recomputed).
+    """
+    base, n_z = np.array(x0[:MU + 1], float), 3 * nlp.n_nojam
+    z = np.asarray(x0[MU + 1:MU + 1 + n_z], float) if len(x0) >= MU + 1 + n_z else None
+    a = l_to_a(base, nlp.kappa)
+    if nlp.max_condition is not None and condition_number(a) > nlp.max_condition / 2:
+        a = blend_to_condition(a, max(1.0, nlp.max_condition / 2))
+        base = a_to_x(a, float(base[MU]), nlp.kappa)
+        a, z = l_to_a(base, nlp.kappa), None
+    parts = [base]
+    if n_z:
+        parts.append(z if z is not None else _nojam_start(nlp, a))
+    if nlp.objective == "margin":  # the margin variable t at its lower bound
+        parts.append(nlp.lbx[nlp.i_obj:nlp.i_obj + 1])
+    if nlp.max_condition is not None:
+        parts.append(condition_start(a, nlp.max_condition * (1.0 - CONDITION_SAFETY)))
+    return np.concatenate(parts)
 
 
 def verify_point(blocks: list[RowBlock], x: np.ndarray, eps: float, kappa: float = 0.0) -> tuple[bool, float]:
@@ -266,6 +286,8 @@ def solve(nlp: NLP, blocks: list[RowBlock], *, n_starts: int = 8, seed: int = 0,
         ok, worst = verify_point(blocks, x, eps, nlp.kappa)
         if ok and nlp.n_nojam:
             ok = bool(nojam_rows_numpy(nlp, x).max() <= 0.0)
+        if ok:
+            ok = device_ok(nlp, x)
         if status == "optimal" and not ok:
             status = "inaccurate"
         starts.append(Start(i, kind, status, ipst, float(x[MU]), iters,

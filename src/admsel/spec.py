@@ -98,6 +98,59 @@ class InsertionSpec:
 
 
 @dataclass(frozen=True)
+class Device:
+    """The ``device:`` block: limits on the admittance a device can realise (``--max-condition``, ``--max-force``).
+
+    ``None``: not given (``--guarantee insertion`` then bounds the condition number by its default,
+    :data:`admsel.guarantee.insertion.DEFAULT_MAX_CONDITION`); ``math.inf``: no limit, said explicitly
+    (``none`` in the spec or on the command line).
+    """
+
+    max_condition: float | None = None
+    """Largest condition number of the trace-1 A (largest over smallest eigenvalue), >= 1."""
+    max_force: float | None = None
+    """Largest contact force per unit nominal speed of the trace-1 A (the report's ``force_scale``), > 0."""
+
+    def limits(self) -> dict[str, float]:
+        """The finite limits, by field name (what the NLP imposes)."""
+        return {k: v for k, v in (("max_condition", self.max_condition), ("max_force", self.max_force))
+                if v is not None and math.isfinite(v)}
+
+
+DEVICE_BOUNDS = {"max_condition": (1.0, "a number >= 1 (largest over smallest eigenvalue of the trace-1 A)"),
+                 "max_force": (0.0, "a number > 0 (force per unit speed of the trace-1 A)")}
+"""Per ``device:`` field: the value it must exceed (``max_condition``: or equal) and what is expected."""
+
+
+def device_limit(field_name: str, value: Any) -> float | None:
+    """A ``device:`` value checked: a number in range, ``none`` (no limit: ``math.inf``) or None (not given).
+
+    Args:
+        field_name: ``max_condition`` or ``max_force``.
+        value: the value as written (a number, ``none``/``null``, or None).
+
+    Returns:
+        The limit (``math.inf``: none), or None.
+
+    Raises:
+        ValueError: the value is out of range or not a number; the message says what is expected.
+    """
+    lo, expected = DEVICE_BOUNDS[field_name]
+    if value is None:
+        return None
+    if isinstance(value, str) and value.strip().lower() in ("none", "inf"):
+        return math.inf
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or math.isnan(value):
+        raise ValueError(f"{expected}, or none for no limit")
+    val = float(value)
+    if val == math.inf:
+        return val
+    if not (val >= lo if field_name == "max_condition" else val > lo) or val > _MAX_ABS:
+        raise ValueError(f"{expected}, at most {_MAX_ABS:g}, or none for no limit")
+    return val
+
+
+@dataclass(frozen=True)
 class ContactSpec:
     """One contact of a state: a part vertex on a fixture edge or a part edge on a fixture vertex."""
 
@@ -140,6 +193,7 @@ class Spec:
     enumeration: Enumeration | None = None
     initial: InitialSpec = field(default_factory=InitialSpec)
     insertion: InsertionSpec = field(default_factory=InsertionSpec)
+    device: Device = field(default_factory=Device)
     auto_states: bool = False
     """True if ``contact_states: auto``: the states were enumerated at load time."""
 
@@ -317,7 +371,7 @@ def parse_spec(doc: Any, file: str, sha256: str = "", overrides: dict[str, str] 
         doc = _expand_generator(v, doc)
     top = v.mapping(doc, "", {"schema_version", "name", "part", "fixture", "v0", "theta_max_deg",
                               "contact_states"}, {"description", "options", "enumeration", "initial",
-                                                               "insertion"})
+                                                               "insertion", "device"})
     if top["schema_version"] not in SCHEMA_VERSIONS or isinstance(top["schema_version"], bool):
         v.fail("schema_version", f"is {top['schema_version']!r}",
                "one of " + ", ".join(map(str, SCHEMA_VERSIONS)))
@@ -363,6 +417,7 @@ def parse_spec(doc: Any, file: str, sha256: str = "", overrides: dict[str, str] 
     enum = _enumeration(v, top["enumeration"], v0) if "enumeration" in top else None
     initial = _initial(v, top["initial"], theta_max) if "initial" in top else InitialSpec()
     insertion = _insertion(v, top["insertion"]) if "insertion" in top else InsertionSpec()
+    device = _device(v, top["device"]) if "device" in top else Device()
 
     states_raw = top["contact_states"] if with_states else []
     where = "contact_states"
@@ -385,7 +440,7 @@ def parse_spec(doc: Any, file: str, sha256: str = "", overrides: dict[str, str] 
     spec = Spec(name=name, file=file, sha256=sha256, part_vertices=pverts, part_order=order,
                 feature_points=fps, fixture_vertices=fverts, fixture_edges=fedges,
                 v0=v0, theta_max=math.radians(theta_max), states=tuple(states), options=opts,
-                enumeration=enum, initial=initial, insertion=insertion, auto_states=auto)
+                enumeration=enum, initial=initial, insertion=insertion, device=device, auto_states=auto)
     for i, st in enumerate(spec.states):
         for j, c in enumerate(st.contacts):
             _check_slide(v, spec, st, c, f"{where}[{i}].contacts[{j}]")
@@ -464,12 +519,23 @@ def _insertion(v: _V, x: Any) -> InsertionSpec:
     return InsertionSpec(**out)
 
 
+def _device(v: _V, x: Any) -> Device:
+    e = v.mapping(x or {}, "device", set(), set(DEVICE_BOUNDS))
+    out: dict[str, float | None] = {}
+    for k, val in e.items():
+        try:
+            out[k] = device_limit(k, val)
+        except ValueError as err:
+            v.fail(f"device.{k}", f"is {_kind(val)}", str(err))
+    return Device(**out)
+
+
 GENERATOR_PARAMETERS = {"depth", "chamfer", "cut", "two_point_delta_box", "lateral_max"}
 
 
 def _expand_generator(v: _V, doc: dict) -> dict:
     top = v.mapping(doc, "", {"schema_version", "name", "generator", "theta_max_deg"},
-                    {"description", "parameters", "options"})
+                    {"description", "parameters", "options", "device"})
     if top["generator"] != "peg_in_hole":
         v.fail("generator", f"is {_kind(top['generator'])}", "'peg_in_hole'")
     params = v.mapping(top.get("parameters") or {}, "parameters", set(), GENERATOR_PARAMETERS)
@@ -496,6 +562,8 @@ def _expand_generator(v: _V, doc: dict) -> dict:
     out["schema_version"] = top["schema_version"]
     if top.get("options"):
         out["options"] = {**out.get("options", {}), **top["options"]}
+    if "device" in top:
+        out["device"] = top["device"]
     return out
 
 

@@ -49,7 +49,11 @@ def solve_summary(report: dict, out_path: str) -> str:
         if "compliance_center" in report:
             cc = report["compliance_center"]
             c = ComplianceCenter(tuple(cc["point"]), cc["axes_deg"], tuple(cc["compliances"]))
-            lines.append("device     " + summary_line_from(cc["below_tip"], cc["lateral"], c))
+            cond = report.get("condition_number")
+            lines.append("device     " + summary_line_from(cc["below_tip"], cc["lateral"], c)
+                         + ("" if cond is None else f"; condition number {cond:.4g}"))
+    if report.get("device") is not None and limits_line(report["device"]):
+        lines.append("limits     " + limits_line(report["device"]))
     c = report["constraints"]
     fam = " + ".join(f"{k} {v}" for k, v in c["by_family"].items())
     cen = c["census"]
@@ -122,6 +126,25 @@ def solve_summary(report: dict, out_path: str) -> str:
     if out_path:
         lines.append(f"report     {out_path}")
     return "\n".join(lines)
+
+
+def limits_line(device: dict) -> str:
+    """What a report's ``device`` limits say, e.g. ``condition <= 1000 (the default of --guarantee insertion)``.
+
+    Args:
+        device: the report's ``device`` key.
+
+    Returns:
+        The text (empty: no limit).
+    """
+    parts = []
+    if device.get("max_condition") is not None:
+        parts.append(f"condition <= {device['max_condition']:g}" + (
+            " (the default of --guarantee insertion; --max-condition C to change it, none to lift it)"
+            if device.get("max_condition_default") else ""))
+    if device.get("max_force") is not None:
+        parts.append(f"force <= {device['max_force']:g} per unit speed ({device['force_cones']} cone certificates)")
+    return ", ".join(parts)
 
 
 def verify_insertion_summary(rep: dict, out_path: str) -> str:

@@ -10,6 +10,7 @@ import numpy as np
 
 from admsel import insertion
 from admsel.errors import SpecError, UsageError
+from admsel.force_rows import with_force_limit
 from admsel.guarantee.base import Built, Check, Guarantee, Settings, exact_check_keys, geo_warnings
 from admsel.nlp import build_nlp
 from admsel.paper import paper_comparison
@@ -17,6 +18,25 @@ from admsel.report import constraint_summary, nojam_keys
 from admsel.rows import largest_mu_where
 from admsel.solve import Solution
 from admsel.spec import Spec
+
+
+DEFAULT_MAX_CONDITION = 1000.0
+"""The condition limit of ``--guarantee insertion`` where neither ``--max-condition`` nor ``device.max_condition``
+gives one: an admittance a device can realise (stiffness ratios up to 1000)."""
+
+
+def with_default_condition(spec: Spec) -> Spec:
+    """The spec with ``device.max_condition`` set to :data:`DEFAULT_MAX_CONDITION` where it is not given.
+
+    Args:
+        spec: the spec.
+
+    Returns:
+        The spec (itself if its ``device`` gives a condition limit, or ``none``).
+    """
+    if spec.device.max_condition is not None:
+        return spec
+    return replace(spec, device=replace(spec.device, max_condition=DEFAULT_MAX_CONDITION))
 
 
 INSERTION_CHECKS = {
@@ -92,6 +112,9 @@ class Insertion(Guarantee):
     def build(self, spec: Spec) -> Built:
         """The certified set's rows (:func:`admsel.insertion.insertion_rows`) and the no-jam pieces.
 
+        The condition number of A is bounded by the spec's ``device.max_condition``, else by
+        :data:`DEFAULT_MAX_CONDITION` (:func:`with_default_condition`).
+
         Args:
             spec: the spec.
 
@@ -102,12 +125,13 @@ class Insertion(Guarantee):
             SpecError: as for :meth:`certified`.
             ConditionError: a state whose conditions can never hold.
         """
-        cert = self.certified(spec)
+        cert = self.certified(with_default_condition(spec))
         blocks, checks, pieces = insertion.insertion_rows(cert.spec, cert.measure)
+        blocks, cones = with_force_limit(cert.spec, blocks)
         warnings, geo_bad = geo_warnings(
             checks, lambda g: f"state '{g.state}': {INSERTION_CHECKS.get(g.feature, g.feature)} (largest Bernstein "
             f"coefficient {g.max_value:.3g}): no admittance can be certified with this Theta")
-        nlp = build_nlp(cert.spec, blocks, [(p.label, p.gens) for p in pieces])
+        nlp = build_nlp(cert.spec, blocks, [(p.label, p.gens) for p in pieces], cones)
         return Built(cert.spec, blocks, checks, nlp, warnings, geo_bad, {"cert": cert, "n_pieces": len(pieces)})
 
     def report_keys(self, spec: Spec, built: Built) -> dict:

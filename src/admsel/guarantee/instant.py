@@ -9,6 +9,7 @@ import numpy as np
 
 from admsel import exact
 from admsel.conditions import nojam_samples, solved_rows
+from admsel.force_rows import with_force_limit
 from admsel.errors import UsageError
 from admsel.guarantee.base import (Built, Check, Guarantee, Settings, exact_check_keys, geo_warnings,
                                    verify_instant)
@@ -62,10 +63,11 @@ class Instant(Guarantee):
         """
         all_blocks, blocks, checks = solved_rows(spec)  # blocks: the rows imposed (objective margin: mu = 0)
         nojam = nojam_samples(spec, self.no_jam_grid) if self.no_jam else None
+        blocks, cones = with_force_limit(spec, blocks)
         warnings, geo_bad = geo_warnings(
             checks, lambda g: f"state '{g.state}': feature {g.feature}: the contact carries no force and d.v0 >= 0 "
             f"somewhere on the box (max {g.max_value:.3g}): no admittance can be certified")
-        return Built(spec, blocks, checks, build_nlp(spec, blocks, nojam), warnings, geo_bad,
+        return Built(spec, blocks, checks, build_nlp(spec, blocks, nojam, cones), warnings, geo_bad,
                      {"all_blocks": all_blocks, "n_nojam": len(nojam or [])})
 
     def report_keys(self, spec: Spec, built: Built) -> dict:

@@ -137,7 +137,7 @@ class Printed(Guarantee):
         return {"f2p": self.f2p, "rule29": self.rule29, "repair": self.repair}
 
     def validate(self, spec: Spec, settings: Settings) -> None:
-        """Refuse the margin objective and a solver other than ``ipopt``.
+        """Refuse the margin objective, device limits and a solver other than ``ipopt``.
 
         Args:
             spec: the spec.
@@ -145,12 +145,16 @@ class Printed(Guarantee):
 
         Raises:
             SpecError: ``options.objective`` is not ``mu``.
-            UsageError: a solver other than ``ipopt``.
+            UsageError: a solver other than ``ipopt``, or device limits (the printed rows are solved in
+                branch rounds on a parametric NLP that has none).
         """
         super().validate(spec, settings)
         if spec.options.objective != "mu":
             raise SpecError(spec.file, "options.objective", f"is {spec.options.objective!r}",
                             "'mu' with --conditions printed")
+        if spec.device.limits():
+            raise UsageError("--max-condition/--max-force (or device:): not with --conditions printed (the paper's "
+                             "rows are solved as printed, without device limits)")
 
     def build(self, spec: Spec) -> Built:
         """The printed rows (:func:`admsel.printed.printed_rows`), after the repair if one is asked for.
