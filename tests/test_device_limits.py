@@ -198,3 +198,15 @@ def test_solve_with_both_limits_meets_them():
     assert r["device"] == {"max_condition": 100.0, "max_force": 20.0, "max_condition_default": False,
                            "force_cones": r["device"]["force_cones"]} and r["device"]["force_cones"] > 0
     assert r.mu_M > 1.8  # the peg's instant optimum (1.8433) costs almost nothing to make buildable
+
+
+@pytest.mark.slow
+def test_insertion_solve_bounds_the_condition_by_its_default_and_says_so():
+    r = admsel.load(PEG).solve(starts=2, guarantee="insertion")
+    assert r.status == "optimal" and r["exact_check"]["passed"]
+    assert r["device"]["max_condition"] == 1000.0 and r["device"]["max_condition_default"]
+    assert r["condition_number"] <= 1000.0
+    assert r["force_scale"]["max_force"] < 100  # the unlimited optimum's is 19,385
+    text = r.summary()
+    assert "condition <= 1000 (the default of --guarantee insertion" in text
+    assert not any("condition number" in w for w in r["warnings"])

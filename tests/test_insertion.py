@@ -333,7 +333,7 @@ def test_solve_verify_simulate_insertion_end_to_end(tmp_path):
 
     out = tmp_path / "peg-insertion.json"
     assert main(["solve", str(ROOT / "problems" / "peg.yaml"), "--guarantee", "insertion", "-o", str(out),
-                 "--quiet"]) == 0
+                 "--max-condition", "none", "--quiet"]) == 0  # the committed optimum: no condition limit
     rep = json.loads(out.read_text())
     assert rep["status"] == "optimal" and rep["guarantee"] == "insertion" and rep["model"] == "rigid"
     assert rep["mu_M"] == pytest.approx(0.825849, abs=1e-6)

@@ -39,7 +39,7 @@ codes.
 
 from admsel.version import __version__
 from admsel import summaries
-from admsel.api import (Bound, ComplianceCenter, Problem, Report, Result, Simulation, Sweep, Verification, check_extra,
+from admsel.api import (Bound, ComplianceCenter, Front, Problem, Report, Result, Simulation, Sweep, Verification, check_extra,
                         compliance_center, from_document, load, rcc, read_report, verify)
 from admsel.device import ComplianceCentre, compliance_centre  # noqa: F401 (the first API's spellings)
 from admsel.errors import ConditionError, MissingExtra, SolveError, SpecError, UsageError
@@ -50,7 +50,7 @@ from admsel.initial import InitialSet
 from admsel.mujoco_engine import MujocoSettings
 from admsel.paper import PAPER_A, PAPER_MU, PAPER_ROWS
 
-__all__ = ["Bound", "ComplianceCenter", "ConditionError", "Guarantee", "InitialSet", "Insertion", "Instant",
+__all__ = ["Bound", "ComplianceCenter", "ConditionError", "Front", "Guarantee", "InitialSet", "Insertion", "Instant",
            "MissingExtra", "MujocoSettings", "PAPER_A", "PAPER_MU", "PAPER_ROWS", "Printed", "Problem", "Report",
            "Result", "Simulation", "SolveError", "SpecError", "Sweep", "UsageError", "Verification", "__version__",
            "check_extra", "compliance_center", "from_document", "from_flags", "load", "peg_in_hole", "rcc",

@@ -30,7 +30,9 @@ from admsel.initial import InitialSet, start_poses
 from admsel.insertion import initial_set, report_initial_set
 from admsel.mujoco_engine import MujocoSettings, mjcf, mujoco_module, simulate_mujoco
 from admsel.pipeline import run_solve, run_verify
-from admsel.plot import plot_simulation, plot_sweep, pyplot, render_scene
+from admsel.front import ORDERS, FRONT_EXACT_GRID, run_front
+from admsel.front import csv_text as front_csv
+from admsel.plot import plot_front, plot_simulation, plot_sweep, pyplot, render_scene
 from admsel.report import error_report
 from admsel.show import certified_scene, scene, with_centre
 from admsel.simulate import initial_poses, simulate
@@ -40,7 +42,7 @@ from admsel.sweep import run_sweep
 from admsel.verify import DEFAULT_GRID, check_matrix, load_matrix, load_target, report_guarantee
 from admsel.version import versions
 
-__all__ = ["Problem", "Result", "Report", "Bound", "Verification", "Simulation", "Sweep", "load", "from_document",
+__all__ = ["Problem", "Result", "Report", "Bound", "Verification", "Simulation", "Sweep", "Front", "load", "from_document",
            "read_report", "write_json", "verify", "check_extra", "compliance_center", "rcc", "ComplianceCenter",
            "InitialSet", "Instant", "Insertion", "Printed", "Guarantee", "SolveError", "SpecError",
            "ConditionError", "UsageError", "MissingExtra"]
@@ -266,24 +268,22 @@ class Bound(Report):
         return self._data["mu_bound"]
 
 
-class Sweep(Report):
-    """A sweep report: ``points`` in grid order, each with ``theta_M_deg``, ``delta_M``, ``status``, ``mu_M``.
-
-    What :meth:`Problem.sweep` returns.
+class PointsReport(Report):
+    """A report of many solves (a sweep, a front): ``points``, and a picture of them.
 
     Args:
-        data: the sweep report.
+        data: the report.
     """
 
-    _summary = staticmethod(summaries.sweep_summary)
+    _plotter: Callable[[dict, str | Path], Any] | None = None
 
     @property
     def points(self) -> list[dict]:
-        """The grid points (copies), in grid order."""
+        """The points (copies), in the report's order."""
         return copy.deepcopy(self._data["points"])
 
     def plot(self, path: str | Path) -> Path:
-        """mu_M against theta_M (one line per delta_M), or a heat map for a 2-D grid (``sweep --plot``).
+        """Draw the points (``sweep --plot``, the front's picture; :mod:`admsel.plot`).
 
         Args:
             path: the PNG to write.
@@ -294,8 +294,45 @@ class Sweep(Report):
         Raises:
             MissingExtra: matplotlib is not installed.
         """
-        plot_sweep(self._data, path)
+        type(self)._plotter(self._data, path)
         return Path(path)
+
+
+class Sweep(PointsReport):
+    """A sweep report: ``points`` in grid order, each with ``theta_M_deg``, ``delta_M``, ``status``, ``mu_M``.
+
+    What :meth:`Problem.sweep` returns; :meth:`plot` draws mu_M against theta_M (one line per
+    delta_M), or a heat map for a 2-D grid.
+
+    Args:
+        data: the sweep report.
+    """
+
+    _summary = staticmethod(summaries.sweep_summary)
+    _plotter = staticmethod(plot_sweep)
+
+
+class Front(PointsReport):
+    """A front report: ``points``, one per condition limit (ascending).
+
+    Each point has ``max_condition``, ``mu_M``, ``condition_number``, ``force_scale``, ``status`` and
+    ``exact_check_passed``. What :meth:`Problem.front` returns; :meth:`plot` draws mu_M against the
+    condition limit, the force scale on a second axis, the paper's A where it applies.
+
+    Args:
+        data: the front report (schema ``admsel.front/1``).
+    """
+
+    _summary = staticmethod(summaries.front_summary)
+    _plotter = staticmethod(plot_front)
+
+    def csv(self) -> str:
+        """The points as CSV (``admsel front`` writes it beside the JSON).
+
+        Returns:
+            The text, one row per point.
+        """
+        return front_csv(self._data)
 
 
 def check_extra(name: str) -> None:
@@ -493,6 +530,48 @@ class Problem:
             raise SolveError(f"{type(err).__name__}: {msg}", error_report(p.spec, f"{type(err).__name__}: {msg}",
                                                                            g.model)) from err
         return Result(data)
+
+    def front(self, max_condition, *, guarantee: Guarantee | str | None = None, starts: int = 8, seed: int = 0,
+              exact_grid=FRONT_EXACT_GRID, order: str = "tight-first", progress=None) -> Front:
+        """mu_M against the condition limit of A: one warm-started chain of solves (:mod:`admsel.front`).
+
+        The spec's other device limit (``max_force``, :meth:`with_device`) holds at every point.
+
+        Args:
+            max_condition (Sequence[float]): the condition limits, each >= 1 (e.g.
+                :func:`admsel.front.condition_grid`).
+            guarantee: :class:`Instant` (default) or :class:`Insertion`, or their names.
+            starts: the multistart size of the chain's first point and of any point whose warm start fails.
+            seed: seed of the random starts.
+            exact_grid (tuple[int, int, int]): the sampled check of each point (``n_theta``, ``n_delta``,
+                ``n_mu``).
+            order: ``tight-first`` (warm starts feasible for the next, looser limit) or ``loose-first``.
+            progress (Callable[[dict, int, int], None] | None): called with ``(point, n_done, n_all)``
+                after each point.
+
+        Returns:
+            The front report (``points`` by ascending limit).
+
+        Raises:
+            UsageError: bad arguments (no limit, a limit below 1, an unknown order, the printed guarantee).
+            SpecError: as for :meth:`solve`.
+            ConditionError: as for :meth:`solve`.
+        """
+        g = as_guarantee(guarantee)
+        if isinstance(g, Printed):
+            raise UsageError("front: not with --conditions printed (the paper's rows have no device limits)")
+        limits = list(max_condition)
+        if not limits or any(isinstance(c, bool) or not isinstance(c, numbers.Real) or not 1 <= c < 1e9
+                             for c in limits):
+            raise UsageError(f"--max-condition {limits}: expected condition limits in [1, 1e9)")
+        if order not in ORDERS:
+            raise UsageError(f"order {order!r}: expected 'tight-first' or 'loose-first'")
+        starts, seed = _integer(starts, "starts", 1), _integer(seed, "seed", 0)
+        _grid(exact_grid)
+        g.validate(self.spec, Settings())
+        grid = dict(zip(("n_theta", "n_delta", "n_mu"), exact_grid))
+        return Front(run_front(self.expanded().spec, g, [float(c) for c in limits],
+                               Settings(starts, seed, exact_grid=grid), order, progress))
 
     def verify(self, A, mu: float, *, guarantee: Guarantee | str | None = None, model: str = "rigid",  # noqa: N803
                grid: tuple[int, int, int] = DEFAULT_GRID, largest_mu: bool = False,

@@ -95,10 +95,10 @@ def _limit(text: str | None, flag: str) -> float | str | None:
         raise admsel.UsageError(f"{flag} {text!r}: expected a number or none") from None
 
 
-def _limits(p, args):
-    """The problem with the ``--max-condition``/``--max-force`` flags over its ``device:`` block."""
+def _limits(p, args, condition: bool = True):
+    """The problem with the ``--max-condition`` (``condition``) and ``--max-force`` flags over its ``device:`` block."""
     try:
-        return p.with_device(max_condition=_limit(getattr(args, "max_condition", None), "--max-condition"),
+        return p.with_device(max_condition=_limit(args.max_condition, "--max-condition") if condition else None,
                              max_force=_limit(args.max_force, "--max-force"))
     except admsel.UsageError as err:  # name the flag, not the API's argument
         msg = str(err)
@@ -208,6 +208,30 @@ def build_parser() -> argparse.ArgumentParser:
     _add_starts(w, 8, "starts per multistart")
     _add_conditions(w)
     _add_output(w, "results/<name>.sweep.json")
+
+    fr = sub.add_parser("front", help="mu_M against the condition limit of A: a warm-started chain of solves",
+                        description="Solve the max-mu_M problem at log-spaced condition limits of the trace-1 A "
+                        "(--max-condition LO:HI:N), each point warm-started from its neighbour's solution (the "
+                        "multistart where that fails), with the numpy re-check and a sampled exact check per point. "
+                        "Writes results/<name>.front.json, .front.csv and a picture (.front.png, if matplotlib is "
+                        "installed).")
+    fr.add_argument("spec", help="problem spec (YAML)")
+    fr.add_argument("--max-condition", required=True, metavar="LO:HI:N",
+                    help="N condition limits, log-spaced from LO to HI (each >= 1)")
+    fr.add_argument("--guarantee", choices=("instant", "insertion"), default="instant",
+                    help="instant (default) or insertion, as for solve")
+    fr.add_argument("--no-jam", action="store_true", help="instant: also exclude jams (rigid model), as for solve")
+    fr.add_argument("--tilt-max", type=float, default=None, metavar="DEG", help="insertion: Theta, as for solve")
+    _add_limits(fr, condition=False)
+    fr.add_argument("--order", choices=("tight-first", "loose-first"), default="tight-first",
+                    help="which end of the chain is solved first (default tight-first: every warm start is "
+                    "feasible for the next, looser limit)")
+    fr.add_argument("--exact-grid", default="21,21,6", metavar="NT,ND,NMU",
+                    help="sampled exact check of each point (default 21,21,6)")
+    fr.add_argument("--plot", metavar="PNG", help="picture path (default: results/<name>.front.png when matplotlib "
+                    "is installed; given, it is required: pip install 'admsel[plot]')")
+    _add_starts(fr, 8, "starts of the first point and of any point whose warm start fails")
+    _add_output(fr, "results/<name>.front.json")
 
     x = sub.add_parser("export", help="write the MuJoCo scene (MJCF) of a spec: fixture, part, damper actuators",
                        description="Write the scene admsel simulate --engine mujoco uses, for one part at its mated "
@@ -412,6 +436,52 @@ def _sweep(args) -> int:
     return EXIT_OK if all(pt["status"] == "optimal" for pt in res["points"]) else EXIT_NOT_OPTIMAL
 
 
+def parse_log_range(text: str, flag: str) -> list[float]:
+    """``LO:HI:N`` -> N log-spaced values from LO to HI (both >= 1)."""
+    parts = text.split(":")
+    try:
+        lo, hi, n = float(parts[0]), float(parts[1]), int(parts[2])
+        if len(parts) != 3 or not (1 <= lo <= hi < 1e9) or not 1 <= n <= 1000:
+            raise ValueError
+    except (ValueError, IndexError):
+        raise admsel.UsageError(f"{flag} {text!r}: expected LO:HI:N with 1 <= LO <= HI < 1e9 and N in [1, 1000]") \
+            from None
+    return [float(v) for v in np.geomspace(lo, hi, n)] if n > 1 else [lo]
+
+
+def _front(args) -> int:
+    g = admsel.from_flags(args.guarantee, no_jam=args.no_jam, tilt_max=args.tilt_max)
+    limits = parse_log_range(args.max_condition, "--max-condition")
+    grid = parse_grid(args.exact_grid, "--exact-grid")
+    plot = args.plot
+    if plot:
+        _need("plot", "--plot")
+    p = _limits(admsel.load(args.spec), args, condition=False)
+    out = Path(args.output) if args.output else Path("results") / f"{p.name}.front.json"
+    if plot is None:
+        try:
+            admsel.check_extra("plot")
+            plot = str(out.with_suffix(".png"))
+        except admsel.MissingExtra:
+            plot = None
+
+    def progress(point, n_done, n_all):
+        if not args.quiet:
+            mu = "-" if point["mu_M"] is None else f"{point['mu_M']:.6f}"
+            print(f"[{n_done}/{n_all}] max_condition {point['max_condition']:.4g}: {point['status']}, mu_M = {mu} "
+                  f"({point['time_s']:.1f} s)", file=sys.stderr, flush=True)
+
+    res = p.front(limits, guarantee=g, starts=args.starts, seed=args.seed, exact_grid=grid, order=args.order,
+                  progress=progress)
+    res.write(out)
+    admsel.write_text(out.with_suffix(".csv"), res.csv())
+    if plot:
+        res.plot(plot)
+    _say(args, res.summary(str(out)) + (f"\npicture    {plot}" if plot else
+                                        "\npicture    none (pip install 'admsel[plot]')"))
+    return EXIT_OK if all(pt["status"] == "optimal" for pt in res["points"]) else EXIT_NOT_OPTIMAL
+
+
 def _enumerate(args) -> int:
     p = admsel.load(args.spec, states=False)
     en = p.enumerate()
@@ -467,7 +537,7 @@ def _say(args, text: str) -> None:
 
 
 COMMANDS = {"solve": _solve, "verify": _verify, "bound": _bound, "sweep": _sweep, "simulate": _simulate,
-            "show": _show, "enumerate": _enumerate, "export": _export}
+            "show": _show, "enumerate": _enumerate, "export": _export, "front": _front}
 
 
 def _message(err: BaseException, args) -> str:

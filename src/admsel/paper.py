@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from admsel.examples import peg_in_hole
 from admsel.rows import RowBlock, labels, max_mu_satisfied, rows_numpy
 
 PAPER_MU = 0.8314
@@ -46,3 +47,17 @@ def paper_comparison(blocks: list[RowBlock]) -> dict:
         "largest_mu_satisfied": mu_star if np.isfinite(mu_star) else None,  # None: fails at mu = 0
         "limited_by": labs[int(np.argmax(at))],
     }
+
+
+def is_paper_example(spec) -> bool:
+    """Whether a spec is Section VI's peg-in-hole: its part, fixture and v0 those of :func:`admsel.peg_in_hole`.
+
+    (Vertices compared by name to 1e-8, the precision of ``problems/peg.yaml``; boxes and options may differ.)
+    """
+    doc = peg_in_hole()
+
+    def same(ours: dict, theirs: dict) -> bool:
+        return ours.keys() == theirs.keys() and all(np.allclose(ours[k], theirs[k], atol=1e-8) for k in ours)
+
+    return (same(spec.part_vertices, doc["part"]["vertices"]) and same(spec.fixture_vertices, doc["fixture"]["vertices"])
+            and np.allclose(spec.v0, doc["v0"]))

@@ -17,6 +17,7 @@ import numpy as np
 from admsel.device import condition_number, force_scale, limit_warnings, rigid_axes
 from admsel.files import header
 from admsel.guarantee import Guarantee, Settings
+from admsel.solve import Solution
 from admsel.report import EXACT_GRID, SCHEMA, UNSOLVED, device_keys, mu_max_warning, optimum_keys, solver_keys
 from admsel.spec import Spec
 from admsel.version import versions
@@ -30,6 +31,17 @@ def run_solve(spec: Spec, guarantee: Guarantee, settings: Settings | None = None
             every state, for the insertion).
         UsageError: the settings do not fit the guarantee.
         ConditionError: a state whose conditions can never hold.
+    """
+    return solve_report(spec, guarantee, settings)[0]
+
+
+def solve_report(spec: Spec, guarantee: Guarantee, settings: Settings | None = None) -> tuple[dict, Solution]:
+    """:func:`run_solve`, and the solution itself (its ``x`` is what a neighbouring solve warm-starts from).
+
+    Raises:
+        SpecError: as for :func:`run_solve`.
+        UsageError: as for :func:`run_solve`.
+        ConditionError: as for :func:`run_solve`.
     """
     settings = settings or Settings()
     guarantee.validate(spec, settings)
@@ -74,7 +86,7 @@ def run_solve(spec: Spec, guarantee: Guarantee, settings: Settings | None = None
     report["timing"] = {"build_s": t_build, "solver_build_s": sol.build_time_s, "ipopt_s": sol.solver_time_s,
                         "per_start_s": [s.time_s for s in sol.starts], "exact_check_s": t_exact}
     report["versions"] = versions()
-    return report
+    return report, sol
 
 
 VERIFY_SCHEMA = "admsel.verify/1"

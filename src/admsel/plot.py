@@ -268,3 +268,43 @@ def plot_sweep(result: dict, path: str | Path) -> dict:
     save_figure(fig, path, dpi=110)
     plt.close(fig)
     return {"kind": kind, "mu_M": [float(v) for v in mu.ravel()]}
+
+
+def plot_front(front: dict, path: str | Path) -> dict:
+    """A front: mu_M against the condition number of A (log), the force scale on a second axis.
+
+    Each point is drawn at its limit ``max_condition`` (the answer's condition number is at or below
+    it); points without an answer are marked x on the axis. The paper's A is marked where the front
+    has it (the spec is Section VI's peg). Returns what was drawn: the limits, mu_M and force values
+    (NaN for no answer).
+    """
+    plt = pyplot()
+    pts = front["points"]
+    xs = np.array([p["max_condition"] for p in pts], float)
+    mu = np.array([np.nan if p["mu_M"] is None else p["mu_M"] for p in pts], float)
+    fs = np.array([np.nan if p["force_scale"] is None else p["force_scale"] for p in pts], float)
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    ax.plot(xs, mu, "o-", color="C0", label="certified mu_M")
+    if np.isnan(mu).any():
+        ax.plot(xs[np.isnan(mu)], np.zeros(int(np.isnan(mu).sum())), "x", color="C0", label="no answer")
+    ax2 = ax.twinx()
+    ax2.plot(xs, fs, "s--", color="C3", ms=4, label="force_scale (largest force per unit speed)")
+    paper = front.get("paper")
+    if paper and paper.get("mu") is not None:
+        ax.plot([paper["condition_number"]], [paper["mu"]], "*", color="k", ms=12, label="the paper's A: mu")
+        ax2.plot([paper["condition_number"]], [paper["force_scale"]], "*", mfc="none", color="C3", ms=12,
+                 label="the paper's A: force")
+    ax.set_xscale("log")
+    ax2.set_yscale("log")
+    ax.set_xlabel("condition limit of A_normalized (--max-condition)")
+    ax.set_ylabel("mu_M")
+    ax2.set_ylabel("force_scale of A_normalized")
+    ax.set_ylim(bottom=0)
+    lines = ax.get_legend_handles_labels()
+    lines2 = ax2.get_legend_handles_labels()
+    ax.legend(lines[0] + lines2[0], lines[1] + lines2[1], fontsize=7, loc="lower right")
+    ax.set_title(f"{front['name']}: mu_M against the condition of A ({front['guarantee']} guarantee)")
+    fig.tight_layout()
+    save_figure(fig, path, dpi=110)
+    plt.close(fig)
+    return {"max_condition": xs.tolist(), "mu_M": mu.tolist(), "force_scale": fs.tolist()}

@@ -353,3 +353,37 @@ def sweep_summary(rep: dict, out_path: str) -> str:
     csv = str(Path(out_path).with_suffix(".csv"))
     return f"sweep      {len(rep['points'])} points -> {out_path} and {csv}" if out_path else \
         f"sweep      {len(rep['points'])} points"
+
+
+def front_summary(rep: dict, out_path: str) -> str:
+    """The terminal summary of a front report: one line per condition limit, the paper's A, the files.
+
+    Args:
+        rep: the front report.
+        out_path: where it was written (its CSV beside it; empty: no path line).
+
+    Returns:
+        The text.
+    """
+    lines = [f"admsel {__version__}  {rep['name']}  front of the {rep['guarantee']} guarantee ({rep['order']}"
+             + (f", force <= {rep['max_force']:g}" if rep.get("max_force") is not None else "") + ")",
+             f"{'limit':>10} {'status':<11} {'mu_M':>9} {'condition':>10} {'force':>10} {'exact':>7} {'warm':>5}"
+             f" {'time':>7}"]
+
+    def num(v, fmt):
+        return "-" if v is None else format(v, fmt)
+
+    for p in rep["points"]:
+        ex = "-" if p["exact_check_passed"] is None else ("passed" if p["exact_check_passed"] else "FAILED")
+        lines.append(f"{p['max_condition']:>10.4g} {p['status']:<11} {num(p['mu_M'], '9.6f')} "
+                     f"{num(p['condition_number'], '10.4g')} {num(p['force_scale'], '10.4g')} {ex:>7} "
+                     f"{'yes' if p['warm_start'] else 'no':>5} {p['time_s']:>6.1f}s")
+    pa = rep.get("paper")
+    if pa:
+        lines.append(f"paper's A  condition {pa['condition_number']:.4g}, satisfies these rows up to mu = "
+                     + ("none" if pa["mu"] is None else f"{pa['mu']:.4f}")
+                     + ("" if pa["force_scale"] is None else f", force {pa['force_scale']:.4g}"))
+    lines.append(f"time       {rep['timing']['total_s']:.1f} s")
+    if out_path:
+        lines.append(f"report     {out_path} and {Path(out_path).with_suffix('.csv')}")
+    return "\n".join(lines)

@@ -35,6 +35,7 @@ class Settings:
     solver: str = "ipopt"
     ipopt_options: dict | None = None
     exact_grid: dict | None = None
+    warm: tuple = ()
 
 
 @dataclass
@@ -166,7 +167,7 @@ class Guarantee:
         """
         sol = solve(built.nlp, built.blocks, n_starts=settings.starts, seed=settings.seed,
                     ipopt_options=settings.ipopt_options, eps=built.spec.options.epsilon_diag,
-                    method=settings.solver)
+                    extra_starts=list(settings.warm), method=settings.solver)
         return sol, []
 
     def report_keys(self, spec: Spec, built: Built) -> dict:
