@@ -15,7 +15,8 @@ from admsel.exact import one_point_modes, sample_axis, two_point_modes
 from admsel.force_rows import force_rows, unit_speed_v0
 from admsel.geometry import two_point_samples, wrenches
 from admsel.guarantee.insertion import DEFAULT_MAX_CONDITION, with_default_condition
-from admsel.nlp import N_CONDITION, blend_to_condition, build_nlp, condition_rows, condition_start, psd_factor
+from admsel.nlp import (N_CONDITION, blend_to_condition, build_nlp, condition_rows, condition_start, psd_factor,
+                        with_max_condition)
 from admsel.spec import Device
 from problems import PEG, peg
 
@@ -28,26 +29,32 @@ def _random_a(rng, spread: float) -> np.ndarray:
     return a / np.trace(a)
 
 
-def _condition_residual(a: np.ndarray, y: np.ndarray, c: float) -> float:
+def _condition_residual(a: np.ndarray, y: np.ndarray) -> float:
     a_s, y_s = ca.SX.sym("a", 3, 3), ca.SX.sym("y", N_CONDITION)
-    f = ca.Function("f", [a_s, y_s], [ca.vertcat(*condition_rows(a_s, y_s, c))])
+    f = ca.Function("f", [a_s, y_s], [ca.vertcat(*condition_rows(a_s, y_s))])
     return float(np.max(np.abs(np.array(f(a, y)))))
 
 
-def test_condition_rows_have_a_solution_exactly_when_the_condition_is_within_the_limit():
+def test_condition_rows_hold_within_the_bound_exactly_when_the_condition_is_within_the_limit():
+    """The rows put A's spectrum in [t, s] with s = w t; the limit is the bound w <= C."""
     rng = np.random.default_rng(0)
     for _ in range(40):
         a = _random_a(rng, 3.0)
+        lam = np.linalg.eigvalsh(a)
         k = condition_number(a)
         for c in (0.5 * k, 0.999 * k, 1.001 * k, 3.0 * k):
             y = condition_start(a, c)
-            res = _condition_residual(a, y, c)
-            if k <= c:
-                assert res < 1e-12, (k, c, res)
-                assert y[0] * (1 - 1e-12) <= np.linalg.eigvalsh(a)[0] and np.linalg.eigvalsh(a)[-1] <= c * y[0] * (
-                    1 + 1e-12)
-            else:  # no t works: the eigenvalue interval [t, c t] cannot hold lambda_min and lambda_max
-                assert res > 1e-9 * k / c, (k, c, res)
+            t, s, w = y[:3]
+            assert _condition_residual(a, y) < 1e-12
+            assert t <= lam[0] * (1 + 1e-12) and lam[-1] <= s * (1 + 1e-12) and w >= k * (1 - 1e-12)
+            assert (w <= c) == (k <= c), (k, c, w)
+        # any solution of the rows bounds the condition by its w: perturb t, s inward and the rows break
+        y = condition_start(a, 2 * k)
+        for i, f in ((0, 1.01 * lam[0] / y[0]), (1, 0.99 * lam[-1] / y[1])):
+            z = y.copy()
+            z[i] *= f
+            z[2] = z[1] / z[0]
+            assert _condition_residual(a, z) > 1e-6
 
 
 def test_psd_factor_is_lower_triangular_and_exact_also_when_singular():
@@ -146,7 +153,10 @@ def test_the_nlp_carries_the_limits_after_every_other_variable():
     base = build_nlp(peg(), rows)
     nlp = build_nlp(spec, rows, None, cones)
     assert nlp.i_condition == base.x.shape[0] and nlp.x.shape[0] == base.x.shape[0] + N_CONDITION
-    assert nlp.max_condition == 250.0 and nlp.families.count("condition") == 12
+    assert nlp.max_condition == 250.0 and nlp.families.count("condition") == 13
+    moved = with_max_condition(nlp, 1000.0)  # the limit is a bound only: the same graph serves every C
+    assert moved.g is nlp.g and moved.max_condition == 1000.0
+    assert moved.ubx[nlp.i_condition + 2] == pytest.approx(1000.0) and nlp.ubx[nlp.i_condition + 2] == pytest.approx(250)
     n_cones = sum(len(c.labels) for c in cones)
     assert nlp.families.count("force") == sum(len(r.labels) for r in rows) + n_cones
     assert nlp.families[-n_cones:] == ("force",) * n_cones and nlp.labels[-1].endswith("|cone")

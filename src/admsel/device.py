@@ -230,6 +230,27 @@ def condition_number(a: np.ndarray) -> float:
     return float(lam[-1] / lam[0]) if lam[0] > 0 else float("inf")
 
 
+def scaled(a, length: float = 1.0):
+    """``S^-1 A S^-1`` with ``S = diag(L, L, 1)``: A in the twist ``(vx / L, vy / L, omega)``, where its condition is measured.
+
+    Works for numpy arrays and CasADi matrices (an elementwise product). ``L = 1`` (the spec's length
+    unit) until the spec has a characteristic length.
+
+    Args:
+        a: the admittance (3x3).
+        length: the characteristic length L.
+
+    Returns:
+        The scaled admittance, of the type of ``a``.
+    """
+    w = np.outer([1.0 / length, 1.0 / length, 1.0], [1.0 / length, 1.0 / length, 1.0])
+    if isinstance(a, np.ndarray):
+        return a * w
+    import casadi as ca  # only for a symbolic A (the NLP)
+
+    return a * ca.DM(w)
+
+
 def limit_warnings(cond: float, force: float, device) -> list[str]:
     """Warnings on the device figures of a solution: a condition number above :data:`CONDITION_WARNING`
     (naming the flag that bounds it), and a ``force_scale`` above the force limit (motions not certified).

@@ -12,9 +12,10 @@ max-mu_M problem of one guarantee at log-spaced condition limits ``C_1 < ... < C
   blended toward ``I / 3`` (:func:`admsel.solve`'s start extension).
 
 A warm start that does not end optimal and verified is followed by the full multistart (the warm
-start kept as one more candidate), and the best verified start wins, as in :mod:`admsel.sweep`. Every
-point is a whole solve (:func:`admsel.pipeline.solve_report`): rows, numpy re-check and the sampled
-exact check (on ``exact_grid``, coarser than ``admsel solve``'s by default). The report
+start kept as one more candidate), and the best verified start wins, as in :mod:`admsel.sweep`. The
+rows are built once: the condition limit is only a bound of the NLP (:func:`admsel.nlp.with_max_condition`).
+Every point is a whole solve otherwise (:func:`admsel.pipeline.solve_report`): numpy re-check and the
+sampled exact check (on ``exact_grid``, coarser than ``admsel solve``'s by default). The report
 (``admsel.front/1``) keeps per point ``max_condition``, ``mu_M``, ``condition_number``,
 ``force_scale`` (its ``max_force``), ``status``, ``exact_check_passed`` and what it cost.
 """
@@ -29,7 +30,8 @@ import numpy as np
 
 from admsel.device import condition_number, force_scale
 from admsel.files import header
-from admsel.guarantee import Guarantee, Settings
+from admsel.guarantee import Built, Guarantee, Settings
+from admsel.nlp import with_max_condition
 from admsel.paper import is_paper_example, paper_a_normalized
 from admsel.pipeline import solve_report
 from admsel.spec import Spec
@@ -71,18 +73,24 @@ def point_keys(c: float, report: dict, warm_used: bool, runs: int, time_s: float
             "time_s": time_s}
 
 
-def solve_point(spec: Spec, guarantee: Guarantee, settings: Settings, warm: np.ndarray | None):
+def built_at(built: Built, c: float) -> Built:
+    """A guarantee's build with another condition limit: the same rows, the NLP's bound on ``w`` moved."""
+    return dataclasses.replace(built, spec=with_condition(built.spec, c), nlp=with_max_condition(built.nlp, c))
+
+
+def solve_point(spec: Spec, guarantee: Guarantee, settings: Settings, built: Built, warm: np.ndarray | None):
     """One point: the warm start alone, then (unless it ended optimal) the multistart with it as a candidate.
 
     Returns ``(report, solution, warm_used, ipopt_runs)``.
     """
     runs = 0
     if warm is not None:
-        rep, sol = solve_report(spec, guarantee, dataclasses.replace(settings, starts=0, warm=(warm,)))
+        rep, sol = solve_report(spec, guarantee, dataclasses.replace(settings, starts=0, warm=(warm,)), built)
         runs += 1
         if rep["status"] == "optimal":
             return rep, sol, True, runs
-    rep, sol = solve_report(spec, guarantee, dataclasses.replace(settings, warm=() if warm is None else (warm,)))
+    rep, sol = solve_report(spec, guarantee, dataclasses.replace(settings, warm=() if warm is None else (warm,)),
+                            built)
     return rep, sol, False, runs + len(sol.starts)
 
 
@@ -115,9 +123,11 @@ def run_front(spec: Spec, guarantee: Guarantee, limits: list[float], settings: S
     t0 = time.perf_counter()
     points: list[dict | None] = [None] * len(limits)
     warm, last = None, None
+    built = guarantee.build(with_condition(spec, limits[0]))  # the rows, once: only the NLP's bound moves
     for k, i in enumerate(chain_order(limits, order)):
         ts = time.perf_counter()
-        rep, sol, used, runs = solve_point(with_condition(spec, limits[i]), guarantee, settings, warm)
+        rep, sol, used, runs = solve_point(with_condition(spec, limits[i]), guarantee, settings,
+                                           built_at(built, limits[i]), warm)
         points[i] = point_keys(limits[i], rep, used, runs, time.perf_counter() - ts)
         if sol.x is not None:
             warm = sol.x

@@ -17,22 +17,24 @@ Decision variables ``x = (L11, L21, L22, L31, L32, L33, mu_M)`` with ``A = L L^T
 Device limits (the spec's ``device:`` block, ``--max-condition``, ``--max-force``) add, after every
 variable above (x: L, mu_M, the no-jam certificates, the margin variable, then these):
 
-* ``max_condition = C``: 13 variables ``(t, N1, N2)`` (two lower-triangular factors) and 12 equality
-  rows ``A - t I = N1 N1^T``, ``t I - A / C' = N2 N2^T`` with ``C' = C (1 - CONDITION_SAFETY)``
-  (:func:`condition_rows`): exactly ``cond(A) <= C'``;
+* ``max_condition = C``: 15 variables ``(t, s, w, N1, N2)`` (two lower-triangular factors), 13
+  equality rows ``A - t I = N1 N1^T``, ``s I - A = N2 N2^T``, ``s = w t`` and the bound ``w <= C' = C (1 -
+  CONDITION_SAFETY)`` (:func:`condition_rows`): exactly ``cond(A) <= C'``. The limit is only a bound,
+  so one built NLP serves every C (:func:`with_max_condition`, the front);
 * ``max_force = F``: the second-order cone certificates of :mod:`admsel.force_rows` (each ``|G z|^2 -
   (c . z)^2 + margin (c . z) <= 0``, with ``c . z >= margin`` among the certificate rows).
 """
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
 
 from admsel.conditions import RowBlock, monomials, sym_vec
-from admsel.device import condition_number
+from admsel.device import condition_number, scaled
 from admsel.rows import ConeBlock
 from admsel.spec import Spec
 
@@ -40,7 +42,7 @@ L_INDEX = ((0, 0), (1, 0), (1, 1), (2, 0), (2, 1), (2, 2))
 Z_MAX = 10.0  # bound on each entry of a no-jam certificate z (with v0 . z >= 1: a scale for the margin)
 N_X = len(L_INDEX) + 1
 MU = N_X - 1  # index of mu_M in x; no-jam variables (u, y) follow it
-N_CONDITION = 1 + 2 * len(L_INDEX)  # t, N1, N2 of the condition limit
+N_CONDITION = 3 + 2 * len(L_INDEX)  # t, s, w, N1, N2 of the condition limit
 CONDITION_SAFETY = 1e-6  # the NLP bounds cond(A) by C (1 - CONDITION_SAFETY); the numpy re-check by C itself
 
 
@@ -65,7 +67,7 @@ class NLP:
     objective: str = "mu"  # "mu": maximise mu_M; "margin": mu_M = 0, maximise the row margin t
     i_obj: int = MU  # index in x of the maximised variable (mu_M, or the margin variable t)
     max_condition: float | None = None  # the device's condition limit C (None: none)
-    i_condition: int = -1  # index in x of the condition limit's t (N1, N2 follow it); -1: none
+    i_condition: int = -1  # index in x of the condition limit's t (s, w, N1, N2 follow it); -1: none
     cones: tuple[ConeBlock, ...] = ()  # the force limit's cone certificates
 
 
@@ -118,23 +120,25 @@ def lower_np(v: np.ndarray) -> np.ndarray:
     return m
 
 
-def condition_rows(a_sym: ca.SX, y: ca.SX, c: float) -> list:
-    """The 12 equality rows (each ``= 0``) of ``cond(A) <= c``: ``A - t I = N1 N1^T``, ``t I - A / c = N2 N2^T``.
+def condition_rows(a_sym: ca.SX, y: ca.SX) -> list:
+    """The 13 equality rows (each ``= 0``) of a condition limit: ``A - t I = N1 N1^T``, ``s I - A = N2 N2^T``, ``s = w t``.
 
-    ``y = (t, N1, N2)``, each factor lower triangular (:data:`L_INDEX` order). Exact: if the rows
-    hold, ``A - t I`` and ``t I - A / c`` are positive semidefinite, so every eigenvalue of A lies
-    in ``[t, c t]`` and ``t >= lambda_max / c > 0`` (trace(A) = 1): ``cond(A) <= c``. Conversely,
-    if ``cond(A) <= c``, ``t = lambda_min`` makes both matrices positive semidefinite, and every
-    positive semidefinite matrix is ``N N^T`` with N lower triangular (:func:`psd_factor`): the
-    rows have a solution. Every row is a quadratic polynomial, so the limit is smooth; written
-    with ``A / c`` (not ``c t I - A``) so that both sides are of the size of A for any c.
+    ``y = (t, s, w, N1, N2)``, the factors lower triangular (:data:`L_INDEX` order); the limit C is
+    the bound ``w <= C`` (:func:`build_nlp`), so the rows do not depend on it. Exact: if the rows hold,
+    ``A - t I`` and ``s I - A`` are positive semidefinite, so every eigenvalue of A lies in ``[t, s]``;
+    ``s >= lambda_max > 0`` and ``s = w t`` give ``t > 0`` and ``cond(A) <= s / t = w <= C``.
+    Conversely, if ``cond(A) <= C``, ``t = lambda_min``, ``s = lambda_max``, ``w = cond(A)`` make both
+    matrices positive semidefinite, and every positive semidefinite matrix is ``N N^T`` with N lower
+    triangular (:func:`psd_factor`): the rows have a solution within the bound. Every row is a
+    quadratic polynomial (no eigenvalue appears), so the limit is smooth, and every matrix in it is
+    of the size of A whatever C is.
     """
-    t = y[0]
-    n1, n2 = lower_sx(y[1:7]), lower_sx(y[7:13])
+    t, s, w = y[0], y[1], y[2]
+    n1, n2 = lower_sx(y[3:9]), lower_sx(y[9:15])
     eye = ca.SX.eye(3)
     lo = a_sym - t * eye - ca.mtimes(n1, n1.T)
-    hi = t * eye - a_sym / c - ca.mtimes(n2, n2.T)
-    return sym_vec(lo) + sym_vec(hi)
+    hi = s * eye - a_sym - ca.mtimes(n2, n2.T)
+    return sym_vec(lo) + sym_vec(hi) + [s - w * t]
 
 
 def psd_factor(m: np.ndarray) -> np.ndarray:
@@ -164,17 +168,32 @@ def blend_to_condition(a: np.ndarray, target: float) -> np.ndarray:
 
 
 def condition_start(a: np.ndarray, c: float) -> np.ndarray:
-    """Start values ``(t, N1, N2)`` of :func:`condition_rows` for an A with ``cond(A) <= c``.
+    """Start values ``(t, s, w, N1, N2)`` of :func:`condition_rows` for an A with ``cond(A) <= c``.
 
-    ``t`` is the geometric mean of the interval ``[lambda_max / c, lambda_min]`` of feasible t,
-    so both factors are nonsingular when ``cond(A) < c``.
+    ``w`` is the geometric mean of ``cond(A)`` and ``c``, and ``[t, s]`` the eigenvalue interval of A
+    widened by the same factor at both ends, so both factors are nonsingular when ``cond(A) < c``.
     """
     lam = np.linalg.eigvalsh(a)
-    lo, hi = lam[-1] / c, lam[0]
-    t = float(np.sqrt(lo * hi)) if lo <= hi else 0.5 * (lo + hi)
+    k = lam[-1] / lam[0]
+    w = float(np.sqrt(k * c)) if k <= c else k
+    gamma = float(np.sqrt(w / k))
+    t, s = lam[0] / gamma, lam[-1] * gamma
     n1 = psd_factor(a - t * np.eye(3))
-    n2 = psd_factor(t * np.eye(3) - a / c)
-    return np.concatenate([[t], [n1[i, j] for i, j in L_INDEX], [n2[i, j] for i, j in L_INDEX]])
+    n2 = psd_factor(s * np.eye(3) - a)
+    return np.concatenate([[t, s, w], [n1[i, j] for i, j in L_INDEX], [n2[i, j] for i, j in L_INDEX]])
+
+
+def with_max_condition(nlp: NLP, c: float) -> NLP:
+    """The same NLP with another condition limit: only the bound of ``w`` changes (the rows do not depend on C).
+
+    Raises:
+        ValueError: the NLP was built without a condition limit.
+    """
+    if nlp.i_condition < 0:
+        raise ValueError("the NLP has no condition limit to change")
+    ubx = nlp.ubx.copy()
+    ubx[nlp.i_condition + 2] = c * (1.0 - CONDITION_SAFETY)
+    return dataclasses.replace(nlp, ubx=ubx, max_condition=c)
 
 
 def cone_rows_sx(cones: tuple[ConeBlock, ...], z: ca.SX, margin: float) -> list:
@@ -190,7 +209,7 @@ def cone_rows_sx(cones: tuple[ConeBlock, ...], z: ca.SX, margin: float) -> list:
 def device_ok(nlp: NLP, x: np.ndarray) -> bool:
     """The numpy re-check of the device limits at a point: ``cond(A) <= C`` and every force cone strictly inside."""
     a = l_to_a(x, nlp.kappa)
-    if nlp.max_condition is not None and not condition_number(a) <= nlp.max_condition:
+    if nlp.max_condition is not None and not condition_number(scaled(a)) <= nlp.max_condition:
         return False
     for cb in nlp.cones:
         r, gap = cb.values(a, float(x[MU]))
@@ -270,12 +289,12 @@ def build_nlp(spec: Spec, blocks: list[RowBlock], nojam: list | None = None,
             labels.append(f"nojam|{label}|separation")
             families.append("nojam")
     if cond:
-        c_nlp = cond * (1.0 - CONDITION_SAFETY)
-        eq = condition_rows(a_sym, x[i_cond:i_cond + N_CONDITION], c_nlp)
+        eq = condition_rows(scaled(a_sym), x[i_cond:i_cond + N_CONDITION])
         extra += eq
         lb_extra += [0.0] * len(eq)
         ub_extra += [0.0] * len(eq)
-        labels += [f"condition|{side}|A{i + 1}{j + 1}" for side in ("A-tI", "tI-A/C") for i, j in L_INDEX]
+        labels += [f"condition|{side}|A{i + 1}{j + 1}" for side in ("A-tI", "sI-A") for i, j in L_INDEX]
+        labels.append("condition|s=wt")
         families += ["condition"] * len(eq)
     if cones:
         z = ca.vertcat(*monomials(sym_vec(a_sym), mu))
@@ -296,9 +315,10 @@ def build_nlp(spec: Spec, blocks: list[RowBlock], nojam: list | None = None,
         lbx, ubx = np.append(lbx, opt.margin), np.append(ubx, np.inf)
         ubg[:n] = 0.0
         i_obj = i_margin
-    if cond:  # t in [1 / (3 C'), 1 / 3] (lambda_min <= 1/3 <= lambda_max for trace 1); |N_ij| <= 1
-        lbx = np.concatenate([lbx, [1.0 / (3.0 * cond)], -np.ones(N_CONDITION - 1)])
-        ubx = np.concatenate([ubx, [1.0 / 3.0], np.ones(N_CONDITION - 1)])
+    if cond:  # 0 <= t, s <= 1, |N_ij| <= 1 (the scaled A has trace 1 while L = 1); 1 <= w <= C (1 - CONDITION_SAFETY):
+        # the limit is a bound (with_max_condition)
+        lbx = np.concatenate([lbx, [0.0, 0.0, 1.0], -np.ones(N_CONDITION - 3)])
+        ubx = np.concatenate([ubx, [1.0, 1.0, cond * (1.0 - CONDITION_SAFETY)], np.ones(N_CONDITION - 3)])
     return NLP(x=x, f=-x[i_obj], g=g, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg, labels=tuple(labels),
                families=tuple(families), n_rows=n, kappa=kappa, n_nojam=ns, v0=spec.v0,
                nojam_gens=tuple(np.asarray(g) for _, g in nojam) if ns else None,

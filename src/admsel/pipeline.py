@@ -14,9 +14,9 @@ import time
 
 import numpy as np
 
-from admsel.device import condition_number, force_scale, limit_warnings, rigid_axes
+from admsel.device import condition_number, force_scale, limit_warnings, rigid_axes, scaled
 from admsel.files import header
-from admsel.guarantee import Guarantee, Settings
+from admsel.guarantee import Built, Guarantee, Settings
 from admsel.solve import Solution
 from admsel.report import EXACT_GRID, SCHEMA, UNSOLVED, device_keys, mu_max_warning, optimum_keys, solver_keys
 from admsel.spec import Spec
@@ -35,8 +35,12 @@ def run_solve(spec: Spec, guarantee: Guarantee, settings: Settings | None = None
     return solve_report(spec, guarantee, settings)[0]
 
 
-def solve_report(spec: Spec, guarantee: Guarantee, settings: Settings | None = None) -> tuple[dict, Solution]:
+def solve_report(spec: Spec, guarantee: Guarantee, settings: Settings | None = None,
+                 built: Built | None = None) -> tuple[dict, Solution]:
     """:func:`run_solve`, and the solution itself (its ``x`` is what a neighbouring solve warm-starts from).
+
+    ``built``: what ``guarantee.build(spec)`` returns, built already (a front changes only the
+    condition limit of its NLP, :func:`admsel.nlp.with_max_condition`).
 
     Raises:
         SpecError: as for :func:`run_solve`.
@@ -46,7 +50,7 @@ def solve_report(spec: Spec, guarantee: Guarantee, settings: Settings | None = N
     settings = settings or Settings()
     guarantee.validate(spec, settings)
     t0 = time.perf_counter()
-    built = guarantee.build(spec)
+    built = built if built is not None else guarantee.build(spec)
     t_build = time.perf_counter() - t0
     sol, start_extra = guarantee.solve(built, settings)
     status = "infeasible" if built.geo_bad else sol.status
@@ -67,7 +71,7 @@ def solve_report(spec: Spec, guarantee: Guarantee, settings: Settings | None = N
         status = check.status
         report.update({**optimum_keys(spec, sol.x, a), **guarantee.solved_keys(built, sol, a, mu), **check.keys,
                        "force_scale": force_scale(built.spec, a, mu, guarantee.model),
-                       "condition_number": condition_number(a)})
+                       "condition_number": condition_number(scaled(a))})
         report["warnings"] += check.early_warnings
         report["warnings"] += rigid_axes(a, spec.options.epsilon_diag, spec.options.min_eigenvalue)
         report["warnings"] += limit_warnings(report["condition_number"], report["force_scale"]["max_force"],

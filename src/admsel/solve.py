@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
-from admsel.device import condition_number
+from admsel.device import condition_number, scaled
 from admsel.nlp import (CONDITION_SAFETY, L_INDEX, MU, NLP, Z_MAX, a_to_x, blend_to_condition, build_parametric,
                         condition_start, decision_bounds, device_ok, l_to_a, nojam_rows_numpy)
 from admsel.paper import paper_a_normalized
@@ -219,14 +219,14 @@ def _extend_start(nlp: NLP, x0: np.ndarray) -> np.ndarray:
 
     Appends, in the layout of :func:`admsel.nlp.build_nlp`: the no-jam certificates (the warm
     start's, else :func:`_nojam_start`), the margin variable at its lower bound, and the
-    condition limit's ``(t, N1, N2)`` (:func:`admsel.nlp.condition_start`). Under a condition limit
+    condition limit's ``(t, s, w, N1, N2)`` (:func:`admsel.nlp.condition_start`). Under a condition limit
     C, an A with ``cond(A) > C / 2`` is first blended toward ``I / 3`` to condition ``C / 2``
     (:func:`admsel.nlp.blend_to_condition`; its no-jam certificates are then recomputed).
     """
     base, n_z = np.array(x0[:MU + 1], float), 3 * nlp.n_nojam
     z = np.asarray(x0[MU + 1:MU + 1 + n_z], float) if len(x0) >= MU + 1 + n_z else None
     a = l_to_a(base, nlp.kappa)
-    if nlp.max_condition is not None and condition_number(a) > nlp.max_condition / 2:
+    if nlp.max_condition is not None and condition_number(scaled(a)) > nlp.max_condition / 2:
         a = blend_to_condition(a, max(1.0, nlp.max_condition / 2))
         base = a_to_x(a, float(base[MU]), nlp.kappa)
         a, z = l_to_a(base, nlp.kappa), None
@@ -236,7 +236,7 @@ def _extend_start(nlp: NLP, x0: np.ndarray) -> np.ndarray:
     if nlp.objective == "margin":  # the margin variable t at its lower bound
         parts.append(nlp.lbx[nlp.i_obj:nlp.i_obj + 1])
     if nlp.max_condition is not None:
-        parts.append(condition_start(a, nlp.max_condition * (1.0 - CONDITION_SAFETY)))
+        parts.append(condition_start(scaled(a), nlp.max_condition * (1.0 - CONDITION_SAFETY)))
     return np.concatenate(parts)
 
 
