@@ -34,9 +34,10 @@ def test_a_three_point_chain_warm_starts_and_never_loses_friction(tmp_path):
     assert [p["max_condition"] for p in pts] == [1.5, 15.0, 150.0] and all(KEYS <= set(p) for p in pts)
     assert all(p["status"] == "optimal" and p["exact_check_passed"] for p in pts)
     assert all(p["condition_number"] <= p["max_condition"] for p in pts)
-    assert [p["warm_start"] for p in pts] == [False, True, True]
+    assert [p["warm_start"] for p in pts] == [False, True, True] and pts[0]["warm"] is None
+    assert all(p["warm"]["used"] and p["warm"]["status"] == "optimal" for p in pts[1:])
     mus = [p["mu_M"] for p in pts]
-    assert mus == sorted(mus) and mus[0] < mus[-1]
+    assert all(b >= a - 1e-9 for a, b in zip(mus, mus[1:])) and mus[0] < mus[-1]
     assert f["schema"] == "admsel.front/1" and f["spec_sha256"] == "" and f["paper"] is None
     rows = f.csv().splitlines()
     assert rows[0] == ",".join(CSV_FIELDS) and len(rows) == 4 and rows[1].startswith("1.5,optimal,")

@@ -145,6 +145,11 @@ class Result(Report):
         return None if self._data.get("A_normalized") is None else np.array(self._data["A_normalized"])
 
     @property
+    def condition_number(self) -> float | None:
+        """Largest over smallest eigenvalue of ``A_normalized`` (``None`` if no admittance was found)."""
+        return self._data.get("condition_number")
+
+    @property
     def constraints(self) -> dict:
         """The rows: ``total``, ``by_family``, ``binding``, ``min_slack`` and the census."""
         return self._data["constraints"]
@@ -492,6 +497,9 @@ class Problem:
     def solve(self, starts: int = 8, seed: int = 0, *, guarantee: Guarantee | str | None = None,
               solver: str = "ipopt", ipopt_options: dict | None = None, exact_grid: dict | None = None) -> Result:
         """Solve the max-mu_M problem and re-check the answer (:func:`admsel.pipeline.run_solve`).
+
+        The spec's device limits (``device:``, :meth:`with_device`) are imposed by every guarantee's
+        NLP (``Insertion``: a condition limit of 1000 unless they give one).
 
         Args:
             starts: the multistart size: the deterministic start plus ``starts - 1`` seeded random ones.

@@ -62,15 +62,18 @@ def with_condition(spec: Spec, c: float) -> Spec:
     return dataclasses.replace(spec, device=dataclasses.replace(spec.device, max_condition=float(c)))
 
 
-def point_keys(c: float, report: dict, warm_used: bool, runs: int, time_s: float) -> dict:
-    """One point of the front: the limit, the answer, its device figures and what it cost."""
+def point_keys(c: float, report: dict, warm: dict | None, runs: int, time_s: float) -> dict:
+    """One point of the front: the limit, the answer, its device figures and what it cost.
+
+    ``warm``: the warm start's own outcome (``status``, ``ipopt_status``), None without one.
+    """
     ok = report.get("mu_M") is not None
     return {"max_condition": c, "status": report["status"], "mu_M": report.get("mu_M"),
             "condition_number": report.get("condition_number"),
             "force_scale": report["force_scale"]["max_force"] if ok else None,
             "exact_check_passed": report["exact_check"]["passed"] if ok else None,
-            "A_normalized": report.get("A_normalized"), "warm_start": warm_used, "ipopt_runs": runs,
-            "time_s": time_s}
+            "A_normalized": report.get("A_normalized"), "warm_start": bool(warm and warm["used"]),
+            "warm": warm, "ipopt_runs": runs, "time_s": time_s}
 
 
 def built_at(built: Built, c: float) -> Built:
@@ -81,17 +84,19 @@ def built_at(built: Built, c: float) -> Built:
 def solve_point(spec: Spec, guarantee: Guarantee, settings: Settings, built: Built, warm: np.ndarray | None):
     """One point: the warm start alone, then (unless it ended optimal) the multistart with it as a candidate.
 
-    Returns ``(report, solution, warm_used, ipopt_runs)``.
+    Returns ``(report, solution, warm_outcome, ipopt_runs)``; the outcome is None without a warm start.
     """
-    runs = 0
+    outcome = None
     if warm is not None:
         rep, sol = solve_report(spec, guarantee, dataclasses.replace(settings, starts=0, warm=(warm,)), built)
-        runs += 1
-        if rep["status"] == "optimal":
-            return rep, sol, True, runs
+        s = sol.starts[0]
+        outcome = {"used": rep["status"] == "optimal", "status": rep["status"], "ipopt_status": s.ipopt_status,
+                   "iterations": s.iterations}
+        if outcome["used"]:
+            return rep, sol, outcome, 1
     rep, sol = solve_report(spec, guarantee, dataclasses.replace(settings, warm=() if warm is None else (warm,)),
                             built)
-    return rep, sol, False, runs + len(sol.starts)
+    return rep, sol, outcome, len(sol.starts) + (outcome is not None)
 
 
 def paper_point(spec: Spec, guarantee: Guarantee, report: dict) -> dict | None:
@@ -126,9 +131,9 @@ def run_front(spec: Spec, guarantee: Guarantee, limits: list[float], settings: S
     built = guarantee.build(with_condition(spec, limits[0]))  # the rows, once: only the NLP's bound moves
     for k, i in enumerate(chain_order(limits, order)):
         ts = time.perf_counter()
-        rep, sol, used, runs = solve_point(with_condition(spec, limits[i]), guarantee, settings,
-                                           built_at(built, limits[i]), warm)
-        points[i] = point_keys(limits[i], rep, used, runs, time.perf_counter() - ts)
+        rep, sol, outcome, runs = solve_point(with_condition(spec, limits[i]), guarantee, settings,
+                                              built_at(built, limits[i]), warm)
+        points[i] = point_keys(limits[i], rep, outcome, runs, time.perf_counter() - ts)
         if sol.x is not None:
             warm = sol.x
         last = rep

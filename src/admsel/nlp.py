@@ -315,10 +315,10 @@ def build_nlp(spec: Spec, blocks: list[RowBlock], nojam: list | None = None,
         lbx, ubx = np.append(lbx, opt.margin), np.append(ubx, np.inf)
         ubg[:n] = 0.0
         i_obj = i_margin
-    if cond:  # 0 <= t, s <= 1, |N_ij| <= 1 (the scaled A has trace 1 while L = 1); 1 <= w <= C (1 - CONDITION_SAFETY):
-        # the limit is a bound (with_max_condition)
-        lbx = np.concatenate([lbx, [0.0, 0.0, 1.0], -np.ones(N_CONDITION - 3)])
-        ubx = np.concatenate([ubx, [1.0, 1.0, cond * (1.0 - CONDITION_SAFETY)], np.ones(N_CONDITION - 3)])
+    if cond:  # 0 <= t, s <= 2 and |N_ij| <= 2 (loose: the scaled A has trace 1 while L = 1, so t <= 1/3, s >= 1/3
+        # suffice, and s <= 1 for s = lambda_max); 1 <= w <= C (1 - CONDITION_SAFETY): the limit is a bound
+        lbx = np.concatenate([lbx, [0.0, 0.0, 1.0], np.full(N_CONDITION - 3, -2.0)])
+        ubx = np.concatenate([ubx, [2.0, 2.0, cond * (1.0 - CONDITION_SAFETY)], np.full(N_CONDITION - 3, 2.0)])
     return NLP(x=x, f=-x[i_obj], g=g, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg, labels=tuple(labels),
                families=tuple(families), n_rows=n, kappa=kappa, n_nojam=ns, v0=spec.v0,
                nojam_gens=tuple(np.asarray(g) for _, g in nojam) if ns else None,
