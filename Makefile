@@ -43,9 +43,11 @@ results: $(STAMP)
 	$(BIN)/admsel bound problems/peg.yaml --quiet
 	$(BIN)/admsel solve problems/peg-frictionless.yaml --quiet
 	$(BIN)/admsel verify results/peg-frictionless.json --quiet
-	@# the whole-insertion guarantee (docs/insertion.md) of the three problems, and its sampled check
+	@# the whole-insertion guarantee (docs/insertion.md) of the three problems, and its sampled check; the committed
+	@# reports are without the insertion's default condition limit (docs/conditions.md, section 7)
 	for p in peg peg-asymmetric hexagon; do \
-	  $(BIN)/admsel solve problems/$$p.yaml --guarantee insertion -o results/$$p-insertion.json --quiet && \
+	  $(BIN)/admsel solve problems/$$p.yaml --guarantee insertion --max-condition none -o results/$$p-insertion.json \
+	    --quiet && \
 	  $(BIN)/admsel verify results/$$p-insertion.json -o results/$$p-insertion.verify.json --quiet || exit 1; \
 	done
 	@# the paper's pipeline as printed (docs/reproduction.md): literally it is infeasible (exit 1) by design

@@ -170,12 +170,15 @@ def blend_to_condition(a: np.ndarray, target: float) -> np.ndarray:
 def condition_start(a: np.ndarray, c: float) -> np.ndarray:
     """Start values ``(t, s, w, N1, N2)`` of :func:`condition_rows` for an A with ``cond(A) <= c``.
 
-    ``w`` is the geometric mean of ``cond(A)`` and ``c``, and ``[t, s]`` the eigenvalue interval of A
-    widened by the same factor at both ends, so both factors are nonsingular when ``cond(A) < c``.
+    ``w = min(1.1 cond(A), sqrt(cond(A) c))``: just above the start's own condition, within the
+    limit, and ``[t, s]`` the eigenvalue interval of A widened by the same factor at both ends, so both
+    factors are nonsingular when ``cond(A) < c``. (Close to the start's own condition rather than the
+    geometric mean with c: a warm start of the front then needs fewer iterations, 112 + 126 against
+    159 + 500 on the peg's insertion from 6310 to 25119 to 1e5.)
     """
     lam = np.linalg.eigvalsh(a)
     k = lam[-1] / lam[0]
-    w = float(np.sqrt(k * c)) if k <= c else k
+    w = float(min(1.1 * k, np.sqrt(k * c))) if k <= c else k
     gamma = float(np.sqrt(w / k))
     t, s = lam[0] / gamma, lam[-1] * gamma
     n1 = psd_factor(a - t * np.eye(3))

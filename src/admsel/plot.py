@@ -294,6 +294,9 @@ def plot_front(front: dict, path: str | Path) -> dict:
         ax.plot([paper["condition_number"]], [paper["mu"]], "*", color="k", ms=12, label="the paper's A: mu")
         ax2.plot([paper["condition_number"]], [paper["force_scale"]], "*", mfc="none", color="C3", ms=12,
                  label="the paper's A: force")
+    elif paper:
+        ax.plot([paper["condition_number"]], [0.0], "*", mfc="none", color="k", ms=12,
+                label="the paper's A (fails these rows at mu = 0)")
     ax.set_xscale("log")
     ax2.set_yscale("log")
     ax.set_xlabel("condition limit of A_normalized (--max-condition)")
