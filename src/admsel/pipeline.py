@@ -14,10 +14,11 @@ import time
 
 import numpy as np
 
-from admsel.device import force_scale, rigid_axes
+from admsel.device import condition_number, force_scale, limit_warnings, rigid_axes, scaled
 from admsel.files import header
-from admsel.guarantee import Guarantee, Settings
-from admsel.report import EXACT_GRID, SCHEMA, UNSOLVED, mu_max_warning, optimum_keys, solver_keys
+from admsel.guarantee import Built, Guarantee, Settings
+from admsel.solve import Solution
+from admsel.report import EXACT_GRID, SCHEMA, UNSOLVED, device_keys, mu_max_warning, optimum_keys, solver_keys
 from admsel.spec import Spec
 from admsel.version import versions
 
@@ -31,17 +32,32 @@ def run_solve(spec: Spec, guarantee: Guarantee, settings: Settings | None = None
         UsageError: the settings do not fit the guarantee.
         ConditionError: a state whose conditions can never hold.
     """
+    return solve_report(spec, guarantee, settings)[0]
+
+
+def solve_report(spec: Spec, guarantee: Guarantee, settings: Settings | None = None,
+                 built: Built | None = None) -> tuple[dict, Solution]:
+    """:func:`run_solve`, and the solution itself (its ``x`` is what a neighbouring solve warm-starts from).
+
+    ``built``: what ``guarantee.build(spec)`` returns, built already (a front changes only the
+    condition limit of its NLP, :func:`admsel.nlp.with_max_condition`).
+
+    Raises:
+        SpecError: as for :func:`run_solve`.
+        UsageError: as for :func:`run_solve`.
+        ConditionError: as for :func:`run_solve`.
+    """
     settings = settings or Settings()
     guarantee.validate(spec, settings)
     t0 = time.perf_counter()
-    built = guarantee.build(spec)
+    built = built if built is not None else guarantee.build(spec)
     t_build = time.perf_counter() - t0
     sol, start_extra = guarantee.solve(built, settings)
     status = "infeasible" if built.geo_bad else sol.status
     grid = {**EXACT_GRID, **(settings.exact_grid or {})}
     report: dict = {**header(SCHEMA, spec), "guarantee": guarantee.name, "model": guarantee.model,
                     "options": {k: getattr(spec.options, k) for k in spec.options.field_names()},
-                    **guarantee.report_keys(spec, built),
+                    **guarantee.report_keys(spec, built), "device": device_keys(spec.device, built),
                     **solver_keys(sol, settings.solver, settings.starts, settings.seed)}
     report["warnings"] = list(built.warnings)
     for s, extra in zip(report["starts"], start_extra):
@@ -54,9 +70,12 @@ def run_solve(spec: Spec, guarantee: Guarantee, settings: Settings | None = None
         t_exact = time.perf_counter() - t1
         status = check.status
         report.update({**optimum_keys(spec, sol.x, a), **guarantee.solved_keys(built, sol, a, mu), **check.keys,
-                       "force_scale": force_scale(built.spec, a, mu, guarantee.model)})
+                       "force_scale": force_scale(built.spec, a, mu, guarantee.model),
+                       "condition_number": condition_number(scaled(a))})
         report["warnings"] += check.early_warnings
         report["warnings"] += rigid_axes(a, spec.options.epsilon_diag, spec.options.min_eigenvalue)
+        report["warnings"] += limit_warnings(report["condition_number"], report["force_scale"]["max_force"],
+                                             built.spec.device)
         report["warnings"] += check.warnings + mu_max_warning(report, spec)
         report["solver"]["iterations"] = sol.best.iterations
         report["solver"]["best_start"] = sol.best.index
@@ -73,7 +92,7 @@ def run_solve(spec: Spec, guarantee: Guarantee, settings: Settings | None = None
     report["timing"] = {"build_s": t_build, "solver_build_s": sol.build_time_s, "ipopt_s": sol.solver_time_s,
                         "per_start_s": [s.time_s for s in sol.starts], "exact_check_s": t_exact}
     report["versions"] = versions()
-    return report
+    return report, sol
 
 
 def failed_check(exact_check: dict) -> str:

@@ -51,7 +51,11 @@ def solve_summary(report: dict, out_path: str) -> str:
         if "compliance_center" in report:
             cc = report["compliance_center"]
             c = ComplianceCenter(tuple(cc["point"]), cc["axes_deg"], tuple(cc["compliances"]))
-            lines.append("device     " + summary_line_from(cc["below_tip"], cc["lateral"], c))
+            cond = report.get("condition_number")
+            lines.append("device     " + summary_line_from(cc["below_tip"], cc["lateral"], c)
+                         + ("" if cond is None else f"; condition number {cond:.4g}"))
+    if report.get("device") is not None and limits_line(report["device"]):
+        lines.append("limits     " + limits_line(report["device"]))
     c = report["constraints"]
     fam = " + ".join(f"{k} {v}" for k, v in c["by_family"].items())
     cen = c["census"]
@@ -126,6 +130,25 @@ def solve_summary(report: dict, out_path: str) -> str:
     if out_path:
         lines.append(f"report     {out_path}")
     return "\n".join(lines)
+
+
+def limits_line(device: dict) -> str:
+    """What a report's ``device`` limits say, e.g. ``condition <= 1000 (the default of --guarantee insertion)``.
+
+    Args:
+        device: the report's ``device`` key.
+
+    Returns:
+        The text (empty: no limit).
+    """
+    parts = []
+    if device.get("max_condition") is not None:
+        parts.append(f"condition <= {device['max_condition']:g}" + (
+            " (the default of --guarantee insertion; --max-condition C to change it, none to lift it)"
+            if device.get("max_condition_default") else ""))
+    if device.get("max_force") is not None:
+        parts.append(f"force <= {device['max_force']:g} per unit speed ({device['force_cones']} cone certificates)")
+    return ", ".join(parts)
 
 
 def verify_insertion_summary(rep: dict, out_path: str) -> str:
@@ -362,3 +385,37 @@ def funnel_line(report: dict) -> str:
         knots = ", ".join(f"{k['theta_deg']:.3g} deg at h = {k['h']:.4g}" for k in f["knots"])
         return f"tube       |theta| <= Theta(h) through {knots}; {tail}"
     return f"measure    V = |theta| + k h decreases, k = {f['k_rad_per_length']:.4g} rad per length; {tail}"
+
+
+def front_summary(rep: dict, out_path: str) -> str:
+    """The terminal summary of a front report: one line per condition limit, the paper's A, the files.
+
+    Args:
+        rep: the front report.
+        out_path: where it was written (its CSV beside it; empty: no path line).
+
+    Returns:
+        The text.
+    """
+    lines = [f"admsel {__version__}  {rep['name']}  front of the {rep['guarantee']} guarantee ({rep['order']}"
+             + (f", force <= {rep['max_force']:g}" if rep.get("max_force") is not None else "") + ")",
+             f"{'limit':>10} {'status':<11} {'mu_M':>9} {'condition':>10} {'force':>10} {'exact':>7} {'warm':>5}"
+             f" {'time':>7}"]
+
+    def num(v, fmt):
+        return "-" if v is None else format(v, fmt)
+
+    for p in rep["points"]:
+        ex = "-" if p["exact_check_passed"] is None else ("passed" if p["exact_check_passed"] else "FAILED")
+        lines.append(f"{p['max_condition']:>10.4g} {p['status']:<11} {num(p['mu_M'], '9.6f')} "
+                     f"{num(p['condition_number'], '10.4g')} {num(p['force_scale'], '10.4g')} {ex:>7} "
+                     f"{'yes' if p['warm_start'] else 'no':>5} {p['time_s']:>6.1f}s")
+    pa = rep.get("paper")
+    if pa:
+        lines.append(f"paper's A  condition {pa['condition_number']:.4g}, satisfies these rows up to mu = "
+                     + ("none" if pa["mu"] is None else f"{pa['mu']:.4f}")
+                     + ("" if pa["force_scale"] is None else f", force {pa['force_scale']:.4g}"))
+    lines.append(f"time       {rep['timing']['total_s']:.1f} s")
+    if out_path:
+        lines.append(f"report     {out_path} and {Path(out_path).with_suffix('.csv')}")
+    return "\n".join(lines)
