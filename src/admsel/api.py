@@ -134,12 +134,12 @@ class Result(Report):
 
     @property
     def A(self) -> np.ndarray | None:  # noqa: N802
-        """The admittance A of eq. (1) as solved (trace 1; every condition is invariant under ``A -> cA``)."""
+        """The admittance A of eq. (1) as solved (trace(A_s) = 1, :mod:`admsel.units`; invariant under ``A -> cA``)."""
         return None if self._data.get("A") is None else np.array(self._data["A"])
 
     @property
     def A_normalized(self) -> np.ndarray | None:  # noqa: N802
-        """``A / trace(A)``."""
+        """A normalised to ``trace(A_s) = 1`` (:func:`admsel.units.normalized`; ``A / trace(A)`` for length_scale 1)."""
         return None if self._data.get("A_normalized") is None else np.array(self._data["A_normalized"])
 
     @property

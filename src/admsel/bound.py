@@ -24,6 +24,7 @@ from admsel.nlp import a_to_x, build_nlp
 from admsel.rows import census
 from admsel.solve import solve
 from admsel.spec import Spec
+from admsel.units import normalized, scaled
 from admsel.version import versions
 
 POLICIES = ("rigid", "sliding")
@@ -42,7 +43,7 @@ def run_bound(spec: Spec, *, grid: int = 11, policy: str = "rigid", no_jam_grid:
     if policy == "rigid":
         nj = nojam_samples(spec, no_jam_grid)
         nlp = build_nlp(spec, blocks, nj)
-        extra = [a_to_x(sliding.a, 0.0, nlp.kappa)] if sliding.x is not None else []
+        extra = [a_to_x(scaled(sliding.a, spec.length_scale), 0.0, nlp.kappa)] if sliding.x is not None else []
         sol = solve(nlp, blocks, n_starts=n_starts, seed=seed, ipopt_options=ipopt_options,
                     eps=spec.options.epsilon_diag, extra_starts=extra)
     rep = {
@@ -66,5 +67,5 @@ def run_bound(spec: Spec, *, grid: int = 11, policy: str = "rigid", no_jam_grid:
     }
     if rep["A"] is not None:
         a = np.array(rep["A"])
-        rep["A_normalized"] = (a / np.trace(a)).tolist()
+        rep["A_normalized"] = normalized(a, spec.length_scale).tolist()
     return rep

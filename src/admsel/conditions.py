@@ -41,6 +41,7 @@ from admsel.geometry import Contact, error_line_vectors, wrenches
 from admsel.rows import (SL_A, SL_AA, SL_MU2AA, SL_MUA, SL_MUAA, K, GeometricCheck, RowBlock, block, census, flatten,
                          lin, mesh, monomials, quad, rows_numpy, sym_vec)
 from admsel.spec import Spec, StateSpec
+from admsel.units import monomial_scales
 
 E3 = np.array([0.0, 0.0, 1.0])
 
@@ -179,7 +180,8 @@ def _one_point(spec: Spec, state: StateSpec, family: str, deg_f1, deg_den, deg_s
                 out["slide"][1] += [f"{x}|{mu_tag}" for x in labs]
         if spec.options.tilt_invariance and not degenerate:
             _tilt_rows(spec, state, contact, tb, dbs[0], deg_den[0], tag, out)
-    blocks = [block(fam, state.name, r, lab) for fam, (r, lab) in out.items() if r]
+    d = monomial_scales(spec.length_scale)
+    blocks = [block(fam, state.name, r, lab, d) for fam, (r, lab) in out.items() if r]
     return blocks, checks
 
 
@@ -304,8 +306,9 @@ def _two_point(spec: Spec, state: StateSpec, family: str):
                 rows, labs = flatten(bz.certificate(z, axes), axes, f"{fam}|{state.name}|-|{tag}")
                 store_r.append(rows)
                 store_l += [f"{x}|{mu_tag}" for x in labs]
-    return [block(family, state.name, fam_rows, fam_labs),
-            block("cond8", state.name, det_rows, det_labs)], checks
+    d = monomial_scales(spec.length_scale)
+    return [block(family, state.name, fam_rows, fam_labs, d),
+            block("cond8", state.name, det_rows, det_labs, d)], checks
 
 
 def prop3_ev_ve(spec: Spec, state: StateSpec):
@@ -469,7 +472,7 @@ def sampled_rows(spec: Spec, n: int = 21) -> list[RowBlock]:
                         rows.append(z.reshape(-1, K))
                         labs += [f"{family}|{st.name}|{nm}|sample{i}|{mu_tag}" for i in range(d.size)]
                 if rows:
-                    blocks.append(block(family, st.name, rows, labs))
+                    blocks.append(block(family, st.name, rows, labs, monomial_scales(spec.length_scale)))
         else:
             c1, c2 = (spec.contact(st, c) for c in st.contacts)
             kinds = [c.kind for c in st.contacts]
@@ -498,5 +501,5 @@ def sampled_rows(spec: Spec, n: int = 21) -> list[RowBlock]:
                         z[..., SL_MU2AA] = sign * q2
                     rows.append(z.reshape(-1, K))
                     labs += [f"{family}|{st.name}|-|sample{i}|{tag}" for i in range(th.size)]
-                blocks.append(block(family, st.name, rows, labs))
+                blocks.append(block(family, st.name, rows, labs, monomial_scales(spec.length_scale)))
     return blocks

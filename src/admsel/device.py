@@ -28,6 +28,7 @@ import numpy as np
 from admsel.exact import one_point_modes, sample_axis, two_point_modes
 from admsel.geometry import two_point_samples, wrenches
 from admsel.initial import motion_axes
+from admsel.units import normalized, scaled_normalized
 
 def transfer_matrix(p) -> np.ndarray:
     """``T`` with ``v_p = T v``: the twist of the body origin to the twist of the body point ``p``."""
@@ -202,7 +203,7 @@ def force_scale(spec, a: np.ndarray, mu: float, model: str = "rigid") -> dict:
     (the motion does not depend on c), so ``c >= |v0| max_force / F_max`` keeps every contact force
     at or below ``F_max``.
     """
-    an = np.asarray(a, float) / np.trace(a)
+    an = normalized(a, spec.length_scale)
     v0n = np.array(spec.v0, float) / np.linalg.norm(spec.v0[:2])
     unit = dataclasses_replace_v0(spec, tuple(v0n))
     per = state_forces(unit, an, mu, model)
@@ -219,21 +220,24 @@ def dataclasses_replace_v0(spec, v0: tuple):
     return dataclasses.replace(spec, v0=v0)
 
 
-def rigid_axes(a: np.ndarray, epsilon_diag: float, min_eigenvalue: float = 0.0) -> list[str]:
-    """Warnings for eigenvalues of A_normalized at their lower bound: the axis is rigid.
+def rigid_axes(a: np.ndarray, epsilon_diag: float, min_eigenvalue: float = 0.0,
+               length_scale: float = 1.0) -> list[str]:
+    """Warnings for eigenvalues of the trace-1 scaled admittance A_s at their lower bound: the axis is rigid.
 
-    ``A = L L^T`` with ``diag(L) >= epsilon_diag`` lets an eigenvalue fall to about
+    ``A_s = L L^T`` with ``diag(L) >= epsilon_diag`` lets an eigenvalue fall to about
     ``epsilon_diag^2``; one within 10 times that (and no ``min_eigenvalue`` floor set) is taken to
-    sit at the bound: the optimum wants that axis as stiff as the parametrisation allows.
+    sit at the bound: the optimum wants that axis as stiff as the parametrisation allows. The axis
+    is a scaled twist ``[vx/L, vy/L, omega]`` (:mod:`admsel.units`; for L = 1 ``[vx, vy, omega]``).
     """
     if min_eigenvalue > 0:
         return []
-    an = np.asarray(a, float) / np.trace(a)
+    an = scaled_normalized(a, length_scale)
+    axis_name = "[vx, vy, omega]" if length_scale == 1.0 else "[vx/L, vy/L, omega]"
     lam, vec = np.linalg.eigh(an)
     out = []
     for i in np.flatnonzero(lam <= 10 * epsilon_diag**2):
         ax = [round(float(x), 3) + 0.0 for x in vec[:, i] * np.sign(vec[np.argmax(np.abs(vec[:, i])), i])]
-        out.append(f"A_normalized has an eigenvalue at its lower bound ({lam[i]:.2e}, axis [vx, vy, omega] = "
+        out.append(f"A_normalized has an eigenvalue at its lower bound ({lam[i]:.2e}, axis {axis_name} = "
                    f"[{ax[0]:+.3f}, {ax[1]:+.3f}, {ax[2]:+.3f}]): that axis is rigid, and the contact forces "
                    "along it are limited only by the part")
     return out

@@ -1,18 +1,23 @@
 """The max-mu_M nonlinear program, built symbolically once (no solving here).
 
-Decision variables ``x = (L11, L21, L22, L31, L32, L33, mu_M)`` with ``A = L L^T``:
+Decision variables ``x = (L11, L21, L22, L31, L32, L33, mu_M)`` with ``A_s = L L^T``, the admittance in
+the scaled coordinates of :mod:`admsel.units` (``A = S A_s S``, ``S = diag(L, L, 1)`` with the spec's
+``length_scale``; for ``length_scale = 1``, ``A_s = A``):
 
-* ``A`` is symmetric positive definite because ``diag(L) >= epsilon_diag > 0``; with the option
-  ``min_eigenvalue = kappa > 0`` the parametrisation is ``A = L L^T + kappa I``, which bounds
-  every eigenvalue of the trace-1 A below by kappa (a well-conditioned admittance);
-* the scale of A is fixed by ``trace(A) = ||L||_F^2 = 1``: every condition is invariant under
+* ``A_s`` is symmetric positive definite because ``diag(L) >= epsilon_diag > 0``; with the option
+  ``min_eigenvalue = kappa > 0`` the parametrisation is ``A_s = L L^T + kappa I``, which bounds
+  every eigenvalue of the trace-1 A_s below by kappa (a well-conditioned admittance);
+* the scale of A is fixed by ``trace(A_s) = ||L||_F^2 = 1``: every condition is invariant under
   ``A -> cA`` (F1p is linear, F2p and det(M) quadratic in A), so without it the problem has a
   flat direction (math-notes, "Scale invariance");
-* every certificate row of :mod:`admsel.conditions` must be ``<= -margin``;
+* every certificate row of :mod:`admsel.conditions`, scaled to unit largest coefficient as a
+  polynomial in A_s (:func:`admsel.units.normalized_blocks`), must be ``<= -margin``; the rows are
+  imposed over ``z(A_s, mu)`` (:func:`admsel.units.scaled_coeffs`), so a part written in another
+  length unit gives the same NLP;
 * objective (``options.objective``): ``mu`` (default) maximises ``mu_M``; ``margin`` is the
   frictionless special case (Huang & Schimmels 2003): ``mu_M`` is fixed to 0 and a last decision
   variable ``t >= margin`` is maximised subject to every row ``C z(A, 0) <= -t``, i.e. the smallest
-  distance of any certificate row from 0 (rows scaled to unit largest coefficient, trace(A) = 1).
+  distance of any certificate row from 0 (rows scaled to unit largest coefficient, trace(A_s) = 1).
 """
 
 from __future__ import annotations
@@ -24,6 +29,7 @@ import numpy as np
 
 from admsel.conditions import RowBlock, monomials, sym_vec
 from admsel.spec import Spec
+from admsel.units import normalized_blocks, scaled_coeffs, scaled_generators, scaled_v0
 
 L_INDEX = ((0, 0), (1, 0), (1, 1), (2, 0), (2, 1), (2, 2))
 Z_MAX = 10.0  # bound on each entry of a no-jam certificate z (with v0 . z >= 1: a scale for the margin)
@@ -45,16 +51,17 @@ class NLP:
     labels: tuple[str, ...]
     families: tuple[str, ...]
     n_rows: int  # certificate rows (the first n_rows rows of g)
-    kappa: float = 0.0  # A = L L^T + kappa I
+    kappa: float = 0.0  # A_s = L L^T + kappa I
     n_nojam: int = 0  # number of no-jam samples (a certificate z, 3 variables, per sample after mu)
-    v0: tuple[float, float, float] = (0.0, -1.0, 0.0)
-    nojam_gens: tuple[np.ndarray, ...] | None = None  # per certificate (n_gen, 3, 2): cone generators (base, slope)
+    v0: tuple[float, float, float] = (0.0, -1.0, 0.0)  # scaled: (vx, vy, omega L) (admsel.units.scaled_v0)
+    nojam_gens: tuple[np.ndarray, ...] | None = None  # per certificate (n_gen, 3, 2): scaled cone generators
     objective: str = "mu"  # "mu": maximise mu_M; "margin": mu_M = 0, maximise the row margin t
     i_obj: int = MU  # index in x of the maximised variable (mu_M, or t: the last variable)
+    length_scale: float = 1.0  # the spec's L: A = S A_s S (admsel.units)
 
 
 def l_to_a(x: np.ndarray, kappa: float = 0.0) -> np.ndarray:
-    """``A = L L^T + kappa I`` from the first six decision variables (numpy)."""
+    """``A_s = L L^T + kappa I`` from the first six decision variables (numpy): the NLP's scaled admittance."""
     lm = np.zeros((3, 3))
     for k, (i, j) in enumerate(L_INDEX):
         lm[i, j] = x[k]
@@ -62,10 +69,11 @@ def l_to_a(x: np.ndarray, kappa: float = 0.0) -> np.ndarray:
 
 
 def a_to_x(a: np.ndarray, mu: float, kappa: float = 0.0) -> np.ndarray:
-    """Decision vector of a positive definite A (scaled to trace 1) and mu.
+    """Decision vector of a positive definite A_s (the NLP's scaled admittance, brought to trace 1) and mu.
 
-    With ``kappa > 0`` the scaled A is first blended with the identity so that
-    ``A - kappa I`` is positive definite.
+    An admittance in the spec's units is passed as ``admsel.units.scaled(a, length_scale)``. With
+    ``kappa > 0`` the trace-1 matrix is first blended with the identity so that ``A_s - kappa I`` is
+    positive definite.
     """
     an = a / np.trace(a)
     an = (1 - 3 * kappa) * an + kappa * np.eye(3)
@@ -88,18 +96,24 @@ def nojam_rows_numpy(nlp: NLP, x: np.ndarray) -> np.ndarray:
     return np.concatenate(out)
 
 
-def rows_sx(blocks: list[RowBlock], a_sym: ca.SX, mu: ca.SX) -> ca.SX:
-    """The certificate rows as one SX column: ``C z(A, mu)``."""
+def scaled_matrix(blocks: list[RowBlock], length_scale: float) -> np.ndarray:
+    """Every row, normalised as a polynomial in A_s, over ``z(A_s, mu)``: the NLP's coefficient matrix (n, 75)."""
+    blocks = normalized_blocks(blocks, length_scale)
+    return scaled_coeffs(np.concatenate([b.coeffs for b in blocks]), length_scale)
+
+
+def rows_sx(blocks: list[RowBlock], a_sym: ca.SX, mu: ca.SX, length_scale: float = 1.0) -> ca.SX:
+    """The certificate rows as one SX column: ``C_s z(A_s, mu)`` (:func:`scaled_matrix`) for the scaled ``a_sym``."""
     z = ca.vertcat(*monomials(sym_vec(a_sym), mu))
-    c = np.concatenate([b.coeffs for b in blocks])
-    return ca.mtimes(ca.DM(c), z)
+    return ca.mtimes(ca.DM(scaled_matrix(blocks, length_scale)), z)
 
 
 def build_nlp(spec: Spec, blocks: list[RowBlock], nojam: list | None = None) -> NLP:
     """Assemble the NLP of the module docstring from a spec's certificate rows.
 
     Args:
-        nojam: optional no-jam samples ``(label, g)`` with ``g`` of shape (n_gen, 3, 2): at one
+        nojam: optional no-jam samples ``(label, g)`` with ``g`` of shape (n_gen, 3, 2) (in the spec's
+            units; imposed as :func:`admsel.units.scaled_generators` with :func:`admsel.units.scaled_v0`): at one
             two-point configuration (n_gen = 4), or at the corners of a piece of a two-point state
             (:class:`admsel.insertion.NoJamPiece`), the friction-cone generators ``wn_i + s mu wt_i``
             as ``g[k] = (base, slope)`` pairs (``wn_i``, ``s wt_i``), contact 1's first and contact
@@ -124,17 +138,20 @@ def build_nlp(spec: Spec, blocks: list[RowBlock], nojam: list | None = None) -> 
     for k, (i, j) in enumerate(L_INDEX):
         lm[i, j] = x[k]
     kappa = spec.options.min_eigenvalue
+    ell = spec.length_scale
     a_sym = ca.mtimes(lm, lm.T) + kappa * ca.SX.eye(3)
     mu = x[MU]
-    rows = rows_sx(blocks, a_sym, mu)
+    rows = rows_sx(blocks, a_sym, mu, ell)
     n = rows.shape[0]
     if margin_obj:  # rows + t <= 0 with t >= margin: the same bound as below when t = margin
         rows = rows + x[-1]
     labels = [lab for b in blocks for lab in b.labels]
     families = [b.family for b in blocks for _ in b.labels]
     extra, lb_extra, ub_extra = [], [], []
+    v0_s = scaled_v0(spec.v0, ell)
+    nojam = [(label, scaled_generators(gen, ell)) for label, gen in nojam]
     if ns:
-        v0 = ca.DM(list(spec.v0))
+        v0 = ca.DM(list(v0_s))
         for s_i, (label, gen) in enumerate(nojam):
             z = x[N_X + 3 * s_i:N_X + 3 + 3 * s_i]
             az = ca.mtimes(a_sym, z)
@@ -160,9 +177,9 @@ def build_nlp(spec: Spec, blocks: list[RowBlock], nojam: list | None = None) -> 
         ubg[:n] = 0.0
         i_obj = x.shape[0] - 1
     return NLP(x=x, f=-x[i_obj], g=g, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg, labels=tuple(labels),
-               families=tuple(families), n_rows=n, kappa=kappa, n_nojam=ns, v0=spec.v0,
+               families=tuple(families), n_rows=n, kappa=kappa, n_nojam=ns, v0=tuple(float(v) for v in v0_s),
                nojam_gens=tuple(np.asarray(g) for _, g in nojam) if ns else None,
-               objective=opt.objective, i_obj=i_obj)
+               objective=opt.objective, i_obj=i_obj, length_scale=ell)
 
 
 def decision_bounds(spec: Spec, n_extra: int = 0) -> tuple[np.ndarray, np.ndarray]:
@@ -202,9 +219,9 @@ def build_parametric(n_rows: int, slack: bool = False) -> tuple[ca.MX, ca.MX, ca
     return x, p, -x[MU], ca.vertcat(rows, tr)
 
 
-def parametric_values(blocks: list[RowBlock], kappa: float) -> np.ndarray:
-    """The parameter vector ``p`` of :func:`build_parametric` for a problem's rows."""
-    c = np.concatenate([b.coeffs for b in blocks])
+def parametric_values(blocks: list[RowBlock], kappa: float, length_scale: float = 1.0) -> np.ndarray:
+    """The parameter vector ``p`` of :func:`build_parametric` for a problem's rows (:func:`scaled_matrix`)."""
+    c = scaled_matrix(blocks, length_scale)
     return np.concatenate([c.ravel(order="F"), [kappa]])
 
 
@@ -217,4 +234,5 @@ def parametric_nlp(spec: Spec, blocks: list[RowBlock], x: ca.MX, g: ca.MX) -> NL
                ubg=np.concatenate([np.full(n, -opt.margin), [1.0]]),
                labels=tuple(lab for b in blocks for lab in b.labels),
                families=tuple(b.family for b in blocks for _ in b.labels), n_rows=n,
-               kappa=opt.min_eigenvalue, v0=spec.v0)
+               kappa=opt.min_eigenvalue, v0=tuple(float(v) for v in scaled_v0(spec.v0, spec.length_scale)),
+               length_scale=spec.length_scale)

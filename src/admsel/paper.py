@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from admsel.rows import RowBlock, labels, max_mu_satisfied, rows_numpy
+from admsel.units import unscaled
 
 PAPER_MU = 0.8314
 """The paper's certified friction coefficient mu_M for the Section VI peg-in-hole (dimensionless)."""
@@ -26,9 +27,13 @@ def paper_a_normalized() -> np.ndarray:
     return a / np.trace(a)
 
 
-def paper_comparison(blocks: list[RowBlock]) -> dict:
-    """The paper's A (normalised) in our rows at mu = 0.8314, and the largest mu it satisfies."""
-    an = paper_a_normalized()
+def paper_comparison(blocks: list[RowBlock], length_scale: float = 1.0) -> dict:
+    """The paper's A (normalised) in our rows at mu = 0.8314, and the largest mu it satisfies.
+
+    The paper's peg is 2 wide, so its A is read as a scaled admittance (:mod:`admsel.units`): for a
+    spec with ``length_scale`` L it is ``S A S``, the same admittance for the peg written in other units.
+    """
+    an = unscaled(paper_a_normalized(), length_scale)
     rows = rows_numpy(blocks, an, PAPER_MU)
     labs = labels(blocks)
     fail = np.flatnonzero(rows >= 0)

@@ -19,6 +19,7 @@ from admsel.files import header
 from admsel.guarantee import Guarantee, Settings
 from admsel.report import EXACT_GRID, SCHEMA, UNSOLVED, mu_max_warning, optimum_keys, solver_keys
 from admsel.spec import Spec
+from admsel.units import normalized_blocks
 from admsel.version import versions
 
 
@@ -35,12 +36,14 @@ def run_solve(spec: Spec, guarantee: Guarantee, settings: Settings | None = None
     guarantee.validate(spec, settings)
     t0 = time.perf_counter()
     built = guarantee.build(spec)
+    built.blocks = normalized_blocks(built.blocks, built.spec.length_scale)  # rows built without the length scale
     t_build = time.perf_counter() - t0
     sol, start_extra = guarantee.solve(built, settings)
     status = "infeasible" if built.geo_bad else sol.status
     grid = {**EXACT_GRID, **(settings.exact_grid or {})}
     report: dict = {**header(SCHEMA, spec), "guarantee": guarantee.name, "model": guarantee.model,
                     "options": {k: getattr(spec.options, k) for k in spec.options.field_names()},
+                    "length_scale": spec.length_scale,
                     **guarantee.report_keys(spec, built),
                     **solver_keys(sol, settings.solver, settings.starts, settings.seed)}
     report["warnings"] = list(built.warnings)
@@ -56,7 +59,7 @@ def run_solve(spec: Spec, guarantee: Guarantee, settings: Settings | None = None
         report.update({**optimum_keys(spec, sol.x, a), **guarantee.solved_keys(built, sol, a, mu), **check.keys,
                        "force_scale": force_scale(built.spec, a, mu, guarantee.model)})
         report["warnings"] += check.early_warnings
-        report["warnings"] += rigid_axes(a, spec.options.epsilon_diag, spec.options.min_eigenvalue)
+        report["warnings"] += rigid_axes(a, spec.options.epsilon_diag, spec.options.min_eigenvalue, spec.length_scale)
         report["warnings"] += check.warnings + mu_max_warning(report, spec)
         report["solver"]["iterations"] = sol.best.iterations
         report["solver"]["best_start"] = sol.best.index

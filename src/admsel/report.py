@@ -18,6 +18,7 @@ from admsel.nlp import MU, nojam_rows_numpy
 from admsel.rows import RowBlock, census, labels, max_mu_satisfied, rows_numpy
 from admsel.solve import SQP_OPTIONS
 from admsel.spec import Spec
+from admsel.units import normalized, scaled_normalized
 from admsel.version import versions
 
 SCHEMA = "admsel.report/1"
@@ -58,7 +59,7 @@ def frictionless_summary(blocks: list[RowBlock], a: np.ndarray, margin_m: float)
     """The keys of a margin-objective report (the frictionless special case, Huang & Schimmels 2003).
 
     ``margin_M``: the maximised margin, re-checked with numpy: every certificate row at mu = 0 is
-    ``<= -margin_M`` (rows scaled to unit largest coefficient, trace(A) = 1).
+    ``<= -margin_M`` (rows scaled to unit largest coefficient as polynomials in A_s, trace(A_s) = 1).
     ``largest_mu_satisfied``: the largest mu at which the same A still satisfies every row of the
     friction problem (``blocks``: all rows, (8) and the sliding test included), i.e. how much
     friction the frictionless optimum tolerates (bisection to 1e-9; ``None`` if none).
@@ -100,14 +101,20 @@ def solver_keys(sol, method: str, n_starts: int, seed: int) -> dict:
 
 
 def optimum_keys(spec: Spec, x: np.ndarray, a: np.ndarray) -> dict:
-    """``mu_M``, ``A``, ``A_normalized``, ``eigenvalues``, ``active_bounds``, ``compliance_center`` of a solution."""
-    return {"mu_M": float(x[MU]), "A": a.tolist(), "A_normalized": (a / np.trace(a)).tolist(),
+    """``mu_M``, ``A``, ``A_normalized``, ``A_scaled``, ``eigenvalues``, ``active_bounds``, ``compliance_center``.
+
+    ``A`` is the solve's ``S A_s S`` (trace(A_s) = 1), ``A_normalized`` ``S A_s S / L`` and
+    ``A_scaled`` the trace-1 A_s (:mod:`admsel.units`); for ``length_scale`` 1 all three are A / trace(A).
+    """
+    an = normalized(a, spec.length_scale)
+    return {"mu_M": float(x[MU]), "A": a.tolist(), "A_normalized": an.tolist(),
+            "A_scaled": scaled_normalized(a, spec.length_scale).tolist(),
             "eigenvalues": np.linalg.eigvalsh(a).tolist(),
             "active_bounds": active_bounds(x, spec.options.epsilon_diag, spec.options.mu_max),
-            "compliance_center": centre_dict(spec, a / np.trace(a))}
+            "compliance_center": centre_dict(spec, an)}
 
 
-UNSOLVED = {"mu_M": None, "A": None, "A_normalized": None, "eigenvalues": None}
+UNSOLVED = {"mu_M": None, "A": None, "A_normalized": None, "A_scaled": None, "eigenvalues": None}
 """The optimum keys of a report without a solution."""
 
 

@@ -123,20 +123,30 @@ def mesh(axes):
     return np.meshgrid(*nodes, indexing="ij")
 
 
-def block(family: str, state: str, rows: list[np.ndarray], labels: list[str]) -> RowBlock:
+def block(family: str, state: str, rows: list[np.ndarray], labels: list[str],
+          col_scale: np.ndarray | None = None) -> RowBlock:
     """One family's rows of one state, duplicates dropped, each scaled to unit largest coefficient.
+
+    ``col_scale``: the factors ``d`` of the monomials in scaled coordinates
+    (:func:`admsel.units.monomial_scales`; None: all 1, i.e. L = 1). Duplicates are found and the
+    largest coefficient is taken on ``C * d``, the rows as polynomials in the scaled admittance
+    A_s, and duplicates are rounded relative to the block's largest coefficient (the rows of one
+    family and state carry the same power of length), so that neither depends on the unit the
+    lengths are written in; the rows are stored over ``z(A, mu)`` as always.
 
     Raises:
         ConditionError: a row is identically zero (it can never be negative, whatever A).
     """
     c = np.concatenate(rows)
+    cs = c if col_scale is None else c * col_scale
     # rows repeated across sub-boxes of a variable the function does not depend on (e.g. the
     # delta of a v-e contact in (8)) are dropped; the first label is kept
-    _, first = np.unique(np.round(c, 12), axis=0, return_index=True)
+    big = float(np.max(np.abs(cs))) if cs.size else 0.0
+    _, first = np.unique(np.round(cs / (big if big > 0 else 1.0), 12), axis=0, return_index=True)
     keep = np.sort(first)
     c = c[keep]
+    s = np.max(np.abs(cs[keep]), axis=1)
     labels = [labels[i] for i in keep]
-    s = np.max(np.abs(c), axis=1)
     bad = np.flatnonzero(s == 0)
     if bad.size:
         raise ConditionError(f"state '{state}': {family} row {labels[bad[0]]} is identically zero, "

@@ -17,6 +17,7 @@ from admsel.nlp import L_INDEX, MU, NLP, Z_MAX, a_to_x, build_parametric, decisi
 from admsel.paper import paper_a_normalized
 from admsel.printed import expanded_forms, printed_values
 from admsel.rows import RowBlock, monomials, rows_numpy, sym_vec
+from admsel.units import unscaled
 
 DEFAULT_IPOPT: dict[str, object] = {
     "tol": 1e-10,
@@ -96,12 +97,13 @@ class Solution:
     options: dict
     build_time_s: float
     solver_time_s: float
-    kappa: float = 0.0  # A = L L^T + kappa I (the spec's min_eigenvalue)
+    kappa: float = 0.0  # A_s = L L^T + kappa I (the spec's min_eigenvalue)
+    length_scale: float = 1.0  # A = S A_s S (admsel.units)
 
     @property
     def a(self) -> np.ndarray | None:
-        """The admittance of the best point (trace 1), or None."""
-        return None if self.x is None else l_to_a(self.x, self.kappa)
+        """The admittance of the best point in the spec's units (``A = S A_s S``, trace(A_s) = 1), or None."""
+        return None if self.x is None else unscaled(l_to_a(self.x, self.kappa), self.length_scale)
 
     @property
     def mu(self) -> float | None:
@@ -114,7 +116,8 @@ class Solution:
         return next((s for s in self.starts if s.x is self.x), None) if self.x is not None else None
 
 
-def best_of(starts: list[Start], options: dict, build: float, solver_time: float, kappa: float) -> Solution:
+def best_of(starts: list[Start], options: dict, build: float, solver_time: float, kappa: float,
+            length_scale: float = 1.0) -> Solution:
     """The solution of a multistart: the best verified start, or the status that explains why there is none.
 
     The largest verified value (mu_M, or the margin); among starts within 1e-7 of it an optimal
@@ -122,21 +125,21 @@ def best_of(starts: list[Start], options: dict, build: float, solver_time: float
     """
     verified = [s for s in starts if s.verified]
     if not starts:
-        return Solution("error", None, starts, options, build, solver_time, kappa)
+        return Solution("error", None, starts, options, build, solver_time, kappa, length_scale)
     if not verified:
         worst_first = sorted(starts, key=lambda s: STATUSES.index(s.status))
         status = "infeasible" if any(s.status == "infeasible" for s in starts) else worst_first[-1].status
         return Solution("error" if status == "optimal" else status, None, starts, options, build, solver_time,
-                        kappa)
+                        kappa, length_scale)
     top = max(s.value for s in verified)
     near = [s for s in verified if s.value >= top - 1e-7 * max(1.0, abs(top))]
     best = next((s for s in near if s.status == "optimal"), near[0])
     status = best.status if best.status in ("optimal", "limit") else "inaccurate"
-    return Solution(status, best.x, starts, options, build, solver_time, kappa)
+    return Solution(status, best.x, starts, options, build, solver_time, kappa, length_scale)
 
 
 def start_points(n: int, seed: int, mu0: float = 0.0, kappa: float = 0.0) -> list[tuple[str, np.ndarray]]:
-    """The deterministic start ``A = I/3`` then ``n - 1`` seeded random SPD starts (trace 1); none for n = 0."""
+    """The deterministic start ``A_s = I/3`` then ``n - 1`` seeded random SPD starts (trace 1); none for n = 0."""
     if n <= 0:
         return []
     pts = [("default", a_to_x(np.eye(3), mu0, kappa))]
@@ -168,7 +171,7 @@ def make_parametric_solver(n_rows: int, ipopt: dict[str, object],
 def phase_one(nlp: NLP, solver: ca.Function, p: np.ndarray, starts: list[tuple[str, np.ndarray]]) -> list[float]:
     """Phase 1: from each start, until one succeeds, the smallest ``s`` with every row ``<= -margin + s``.
 
-    Over the same variables and bounds as the max-mu_M problem (A = L L^T, trace 1, any mu_M in
+    Over the same variables and bounds as the max-mu_M problem (A_s = L L^T, trace 1, any mu_M in
     ``[0, mu_max]``), with the slack ``s`` in ``[-1, 1e3]``, started at the start's A with ``s``
     = its largest row + margin + 1 (a feasible start). A minimum ``s < margin`` is a point whose
     rows are all negative: the max-mu_M problem has a verifiable point, and the caller runs the
@@ -220,14 +223,15 @@ def _extend_start(nlp: NLP, x0: np.ndarray) -> np.ndarray:
     return np.concatenate([x0, z])
 
 
-def verify_point(blocks: list[RowBlock], x: np.ndarray, eps: float, kappa: float = 0.0) -> tuple[bool, float]:
-    """Numpy re-check of a point: A SPD, trace 1, every certificate row < 0."""
-    a = l_to_a(x, kappa)
-    ok_pd = bool(np.all(np.linalg.eigvalsh(a) > 0)) and all(x[k] >= eps * (1 - 1e-9)
-                                                          for k, (i, j) in enumerate(L_INDEX) if i == j)
-    rows = rows_numpy(blocks, a, float(x[MU]))
+def verify_point(blocks: list[RowBlock], x: np.ndarray, eps: float, kappa: float = 0.0,
+                 length_scale: float = 1.0) -> tuple[bool, float]:
+    """Numpy re-check of a point: A_s SPD, trace(A_s) = 1, every certificate row < 0 at ``A = S A_s S``."""
+    a_s = l_to_a(x, kappa)
+    ok_pd = bool(np.all(np.linalg.eigvalsh(a_s) > 0)) and all(x[k] >= eps * (1 - 1e-9)
+                                                            for k, (i, j) in enumerate(L_INDEX) if i == j)
+    rows = rows_numpy(blocks, unscaled(a_s, length_scale), float(x[MU]))
     worst = float(rows.max()) if rows.size else -np.inf
-    return bool(ok_pd and abs(np.trace(a) - 1.0) < 1e-8 and worst < 0.0), worst
+    return bool(ok_pd and abs(np.trace(a_s) - 1.0) < 1e-8 and worst < 0.0), worst
 
 
 def solve(nlp: NLP, blocks: list[RowBlock], *, n_starts: int = 8, seed: int = 0,
@@ -263,21 +267,21 @@ def solve(nlp: NLP, blocks: list[RowBlock], *, n_starts: int = 8, seed: int = 0,
                                 time.perf_counter() - ts, None))
             continue
         status = _STATUS.get(ipst, "error")
-        ok, worst = verify_point(blocks, x, eps, nlp.kappa)
+        ok, worst = verify_point(blocks, x, eps, nlp.kappa, nlp.length_scale)
         if ok and nlp.n_nojam:
             ok = bool(nojam_rows_numpy(nlp, x).max() <= 0.0)
         if status == "optimal" and not ok:
             status = "inaccurate"
         starts.append(Start(i, kind, status, ipst, float(x[MU]), iters,
                             time.perf_counter() - ts, worst, ok, x, Start.objective_value(nlp, x, worst)))
-    return best_of(starts, ipopt, build, time.perf_counter() - t1, nlp.kappa)
+    return best_of(starts, ipopt, build, time.perf_counter() - t1, nlp.kappa, nlp.length_scale)
 
 
 def diagnose_infeasible(nlp: NLP, blocks: list[RowBlock], ipopt_options: dict[str, object] | None = None,
                         margin: float = 1e-6) -> dict:
     """Which groups of rows conflict: a relaxation with one slack per (family, state).
 
-    Solves ``min sum(s_g)`` over A (trace 1, ``diag(L) >= eps``) at ``mu_M = 0`` subject to every
+    Solves ``min sum(s_g)`` over A_s (trace 1, ``diag(L) >= eps``) at ``mu_M = 0`` subject to every
     row of group ``g`` being ``<= -margin + s_g``, ``s_g >= 0``. The groups whose slack exceeds
     twice the margin (they cannot even reach 0) are reported as needed: together they cannot all
     hold for any admittance, even without friction. Every group's slack is reported too. (A local

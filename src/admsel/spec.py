@@ -19,12 +19,14 @@ import yaml
 from admsel.errors import SpecError
 from admsel.examples import GeometryError, peg_in_hole
 from admsel.geometry import Contact, EdgeVertex, VertexEdge, rot
+from admsel.units import default_length_scale
 
 SCHEMA_VERSIONS = (1,)
 STATE_TYPES = ("e-v", "v-e", "e-v,v-e", "e-v,e-v", "v-e,v-e")
 OBJECTIVES = ("mu", "margin")
 _MAX_BYTES = 1_000_000
 _MAX_ABS = 1e9
+DEFAULT_HEIGHT = 0.02  # default initial.height, relative to length_scale
 
 
 @dataclass(frozen=True)
@@ -80,7 +82,9 @@ class InitialSpec:
 
     Default: the largest that lands inside."""
     height: float | None = None
-    """Gap between the part's lowest point and the fixture's highest point at the start; default 0.02."""
+    """Gap between the part's lowest point and the fixture's highest point at the start.
+
+    Resolved at load: :data:`DEFAULT_HEIGHT` times ``length_scale`` when not written."""
 
 
 @dataclass(frozen=True)
@@ -142,6 +146,8 @@ class Spec:
     insertion: InsertionSpec = field(default_factory=InsertionSpec)
     auto_states: bool = False
     """True if ``contact_states: auto``: the states were enumerated at load time."""
+    length_scale: float = 1.0
+    """L: the characteristic length of the scaled coordinates (:mod:`admsel.units`), in the spec's unit."""
 
     def features(self) -> np.ndarray:
         """Feature points (body frame = their mated world locations), (n, 2)."""
@@ -317,7 +323,7 @@ def parse_spec(doc: Any, file: str, sha256: str = "", overrides: dict[str, str] 
         doc = _expand_generator(v, doc)
     top = v.mapping(doc, "", {"schema_version", "name", "part", "fixture", "v0", "theta_max_deg",
                               "contact_states"}, {"description", "options", "enumeration", "initial",
-                                                               "insertion"})
+                                                               "insertion", "length_scale"})
     if top["schema_version"] not in SCHEMA_VERSIONS or isinstance(top["schema_version"], bool):
         v.fail("schema_version", f"is {top['schema_version']!r}",
                "one of " + ", ".join(map(str, SCHEMA_VERSIONS)))
@@ -359,9 +365,11 @@ def parse_spec(doc: Any, file: str, sha256: str = "", overrides: dict[str, str] 
     if not 0 < theta_max < 90:
         v.fail("theta_max_deg", f"is {theta_max}", "a number in (0, 90)")
 
+    length_scale = (v.number(top["length_scale"], "length_scale", positive=True) if "length_scale" in top
+                    else default_length_scale(np.array(list(pverts.values())), v0))
     opts = _options(v, top.get("options", {}) or {}, overrides or {})
     enum = _enumeration(v, top["enumeration"], v0) if "enumeration" in top else None
-    initial = _initial(v, top["initial"], theta_max) if "initial" in top else InitialSpec()
+    initial = _initial(v, top["initial"] if "initial" in top else {}, theta_max, length_scale)
     insertion = _insertion(v, top["insertion"]) if "insertion" in top else InsertionSpec()
 
     states_raw = top["contact_states"] if with_states else []
@@ -385,7 +393,8 @@ def parse_spec(doc: Any, file: str, sha256: str = "", overrides: dict[str, str] 
     spec = Spec(name=name, file=file, sha256=sha256, part_vertices=pverts, part_order=order,
                 feature_points=fps, fixture_vertices=fverts, fixture_edges=fedges,
                 v0=v0, theta_max=math.radians(theta_max), states=tuple(states), options=opts,
-                enumeration=enum, initial=initial, insertion=insertion, auto_states=auto)
+                enumeration=enum, initial=initial, insertion=insertion, auto_states=auto,
+                length_scale=length_scale)
     for i, st in enumerate(spec.states):
         for j, c in enumerate(st.contacts):
             _check_slide(v, spec, st, c, f"{where}[{i}].contacts[{j}]")
@@ -433,9 +442,10 @@ def _enumeration(v: _V, x: Any, v0: tuple[float, float, float]) -> Enumeration:
     return Enumeration(lateral=lateral, cut_off=cut, round=rnd)
 
 
-def _initial(v: _V, x: Any, theta_max_deg: float) -> InitialSpec:
+def _initial(v: _V, x: Any, theta_max_deg: float, length_scale: float) -> InitialSpec:
     e = v.mapping(x or {}, "initial", set(), {"theta_deg", "lateral", "height"})
-    th = lat = h = None
+    th = lat = None
+    h = DEFAULT_HEIGHT * length_scale
     if "theta_deg" in e:
         th = v.interval(e["theta_deg"], "initial.theta_deg")
         if th[0] < -theta_max_deg - 1e-9 or th[1] > theta_max_deg + 1e-9:

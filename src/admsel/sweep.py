@@ -55,6 +55,7 @@ from admsel.nlp import parametric_nlp, parametric_values
 from admsel.report import active_bounds
 from admsel.solve import DEFAULT_IPOPT, make_parametric_solver, phase_one, solve, start_points
 from admsel.spec import parse_spec
+from admsel.units import normalized
 from admsel.version import versions
 
 CSV_FIELDS = ("theta_M_deg", "delta_M", "status", "mu_M", "mu_M_at_bound", "A11", "A22", "A33", "A12", "A13",
@@ -206,7 +207,7 @@ def solve_point(task: dict) -> dict:
     n_rows = sum(len(b.labels) for b in blocks)
     solver, xs, gs = _parametric_solver(n_rows)
     nlp = parametric_nlp(spec, blocks, xs, gs)
-    p = parametric_values(blocks, nlp.kappa)
+    p = parametric_values(blocks, nlp.kappa, spec.length_scale)
     eps = spec.options.epsilon_diag
     warm = [np.array(task["warm"], float)] if task.get("warm") is not None else []
     runs = 0
@@ -235,7 +236,7 @@ def solve_point(task: dict) -> dict:
         a, mu = sol.a, sol.mu
         built = g.build_from(spec, blocks, checks)
         status = _check(g, built, a, mu, task, status).status  # a violated certificate is never optimal
-        a_norm = (a / np.trace(a)).tolist()
+        a_norm = normalized(a, spec.length_scale).tolist()
         active = active_bounds(sol.x, eps, spec.options.mu_max)
         x_out = [float(v) for v in sol.x]
     point = {"index": task["index"], "theta_M_deg": task["theta"], "delta_M": task["delta"], "status": status,
@@ -261,7 +262,7 @@ def _solve_point_printed(task: dict, g: Printed, spec, t0: float) -> dict:
     if sol.x is not None:
         a, mu = sol.a, sol.mu
         passed = _check(g, built, a, mu, task, status).passed
-        a_norm = (a / np.trace(a)).tolist()
+        a_norm = normalized(a, spec.length_scale).tolist()
         active = active_bounds(sol.x, spec.options.epsilon_diag, spec.options.mu_max)
         x_out = [float(v) for v in sol.x]
     point = {"index": task["index"], "theta_M_deg": task["theta"], "delta_M": task["delta"], "status": status,

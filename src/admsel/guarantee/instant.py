@@ -78,7 +78,8 @@ class Instant(Guarantee):
         Returns:
             The keys.
         """
-        return {"objective": spec.options.objective, "paper": paper_comparison(built.extra["all_blocks"])}
+        return {"objective": spec.options.objective,
+                "paper": paper_comparison(built.extra["all_blocks"], spec.length_scale)}
 
     def exact_grid(self, spec: Spec, grid: dict) -> dict:
         """The sampled check's grid for this spec: one friction (mu = 0) for the margin objective.

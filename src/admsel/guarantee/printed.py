@@ -199,7 +199,7 @@ class Printed(Guarantee):
                 "printed": {**self.options(), "repair_notes": built.extra["repair_notes"],
                             "readings": PRINTED_READINGS, "census": cen, "notes": built.extra["notes"]},
                 "paper": printed_paper(rows, spec.options.mu_max),
-                "paper_in_sound_rows": {k: v for k, v in paper_comparison(sound_blocks).items()
+                "paper_in_sound_rows": {k: v for k, v in paper_comparison(sound_blocks, spec.length_scale).items()
                                         if k in ("largest_mu_satisfied", "limited_by")}}
         never = built.extra["never"]
         if never:
