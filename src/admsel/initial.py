@@ -10,7 +10,8 @@ first touches the fixture.
 What the whole-insertion guarantee needs of the initial set (:func:`landing_problems`): that
 first touch is a contact the certified set covers, i.e. a part vertex on a *listed* fixture edge
 or a listed fixture vertex on a part edge, with the contact point inside the enumeration's
-lateral bound and at least ``LANDING_MARGIN`` away from the ends of the fixture's edge chain
+lateral bound and at least ``LANDING_MARGIN`` (times the spec's ``length_scale``, as every length
+below) away from the ends of the fixture's edge chain
 (beyond them lies the fixture's top surface, which no state covers: a part landing there sits on
 the fixture). The first touch is computed exactly (:func:`first_contact`: ray casting of every
 part vertex against the fixture solid's boundary and of every solid vertex against the part's
@@ -18,7 +19,7 @@ edges), on a grid of the initial set that includes its corners; the landing poin
 continuously with ``x0`` at fixed ``theta0``, so the grid's spacing bounds what it can miss.
 
 The default initial set is what ``admsel simulate`` drew before it had one: ``|theta0| <=
-theta_M``, the lowest point 0.02 above the fixture, and the largest lateral interval whose every
+theta_M``, the lowest point ``DEFAULT_HEIGHT`` (0.02 L) above the fixture, and the largest lateral interval whose every
 pose lands at least ``LANDING_MARGIN`` inside the chain's ends (the old draw allowed offsets whose
 fall drifted a vertex beyond the chamfer's outer end, onto the top surface).
 """
@@ -32,12 +33,16 @@ import numpy as np
 
 from admsel.enumerate import edge_chain, fixture_solid, problem_of
 from admsel.geometry import rot
-from admsel.spec import Enumeration, Spec
+from admsel.spec import DEFAULT_HEIGHT, Enumeration, Spec
 
-LANDING_MARGIN = 0.01  # distance of a first touch from the ends of the fixture's edge chain (length units)
-DEFAULT_HEIGHT = 0.02
+__all__ = ["DEFAULT_HEIGHT", "LANDING_MARGIN", "InitialSet", "covered", "default_lateral", "first_contact", "height",
+           "landing_problems", "motion_axes", "start_poses", "top_height"]
+
+LANDING_MARGIN = 0.01  # distance of a first touch from the ends of the fixture's edge chain (times length_scale)
 N_THETA, N_LATERAL = 41, 41  # landing check grid (the corners included)
-_LAT_STEP = 1e-3  # resolution of the default lateral interval
+_LAT_STEP = 1e-3  # resolution of the default lateral interval (times length_scale)
+_TAU_TOL = 1e-12  # slack of a ray's hit time (times length_scale / |v0|)
+_LATERAL_TOL = 1e-9  # slack of the lateral bound on a first touch (times length_scale)
 
 
 @dataclass(frozen=True)
@@ -116,16 +121,25 @@ def _solid_boundary(spec: Spec):
     return segs, ring, ends
 
 
-def _ray_segment(o: np.ndarray, d: np.ndarray, a: np.ndarray, b: np.ndarray):
-    """Hit time ``tau >= 0`` of rays ``o + tau d`` on segment ab (inf where none) and the segment parameter."""
+def _ray_segment(o: np.ndarray, d: np.ndarray, a: np.ndarray, b: np.ndarray, tau_tol: float = _TAU_TOL):
+    """Hit time ``tau >= 0`` of rays ``o + tau d`` on segment ab (inf where none) and the segment parameter.
+
+    ``tau_tol``: the slack on ``tau >= 0`` (a time: length over speed).
+    """
     e = b - a
     den = d[..., 0] * e[..., 1] - d[..., 1] * e[..., 0]
     w = a - o
     with np.errstate(divide="ignore", invalid="ignore"):
         tau = (w[..., 0] * e[..., 1] - w[..., 1] * e[..., 0]) / den
         s = (w[..., 0] * d[..., 1] - w[..., 1] * d[..., 0]) / den
-    ok = (np.abs(den) > 1e-14) & (tau >= -1e-12) & (s >= -1e-12) & (s <= 1 + 1e-12)
+    big = np.linalg.norm(d, axis=-1) * np.linalg.norm(e, axis=-1)
+    ok = (np.abs(den) > 1e-14 * big) & (tau >= -tau_tol) & (s >= -1e-12) & (s <= 1 + 1e-12)
     return np.where(ok, tau, np.inf), s
+
+
+def _tau_tol(spec: Spec) -> float:
+    """The slack of a fall time: ``_TAU_TOL`` of the time to fall ``length_scale`` at ``|v0|``."""
+    return _TAU_TOL * spec.length_scale / float(np.hypot(spec.v0[0], spec.v0[1]))
 
 
 def first_contact(spec: Spec, poses: np.ndarray) -> dict:
@@ -142,11 +156,12 @@ def first_contact(spec: Spec, poses: np.ndarray) -> dict:
     d = rot(th, np.array(spec.v0[:2], float))  # world velocity of free fall (v0 has no rotation)
     world = poses[:, None, :2] + rot(th[:, None], body[None])  # (P, V, 2)
     n = len(poses)
+    tol = _tau_tol(spec)
     best = np.full(n, np.inf)
     point = np.zeros((n, 2))
     what = np.full(n, -1)  # segment index for v-e, -(1 + vertex index) for e-v
     for k, (a, b, _) in enumerate(segs):
-        tau, _ = _ray_segment(world, d[:, None, :], a, b)
+        tau, _ = _ray_segment(world, d[:, None, :], a, b, tol)
         j = np.argmin(tau, axis=1)
         t = tau[np.arange(n), j]
         take = t < best
@@ -156,9 +171,9 @@ def first_contact(spec: Spec, poses: np.ndarray) -> dict:
         what = np.where(take, k, what)
     nxt = np.roll(world, -1, axis=1)
     for q, c in enumerate(ring):
-        tau, _ = _ray_segment(np.broadcast_to(c, world.shape), -d[:, None, :], world, nxt)
+        tau, _ = _ray_segment(np.broadcast_to(c, world.shape), -d[:, None, :], world, nxt, tol)
         t = tau.min(axis=1)
-        take = t < best - 1e-12
+        take = t < best - tol
         best = np.where(take, t, best)
         point = np.where(take[:, None], np.broadcast_to(c, point.shape), point)
         what = np.where(take, -(1 + q), what)
@@ -173,10 +188,11 @@ def covered(spec: Spec, poses: np.ndarray, margin: float = LANDING_MARGIN) -> li
     """Per start pose, why its first touch is not covered by any state (``""``: it is covered).
 
     A touch is covered if it is a part vertex on a listed fixture edge or a listed fixture vertex
-    on a part edge, its point at least ``margin`` from the ends of the edge chain and the lateral
-    displacement of the part's contact point from its mated location inside
+    on a part edge, its point at least ``margin`` times ``length_scale`` from the ends of the edge
+    chain and the lateral displacement of the part's contact point from its mated location inside
     ``enumeration.lateral``.
     """
+    ell = spec.length_scale
     fc = first_contact(spec, poses)
     _, _, ends = _solid_boundary(spec)
     _, lat = motion_axes(spec)
@@ -198,10 +214,10 @@ def covered(spec: Spec, poses: np.ndarray, margin: float = LANDING_MARGIN) -> li
                        f"({c[i, 0]:.4f}, {c[i, 1]:.4f})")
         elif odd_corner[i]:
             out.append("the part lands on a corner of the solid that is not a fixture vertex")
-        elif d_end[i] < margin:
+        elif d_end[i] < margin * ell:
             out.append(f"the first touch ({c[i, 0]:.4f}, {c[i, 1]:.4f}) is {d_end[i]:.4f} from an end of the "
-                       f"fixture's edge chain (expected at least {margin})")
-        elif not lo - 1e-9 <= s[i] <= hi + 1e-9:
+                       f"fixture's edge chain (expected at least {margin * ell:g})")
+        elif not lo - _LATERAL_TOL * ell <= s[i] <= hi + _LATERAL_TOL * ell:
             out.append(f"the first touch is {s[i]:.4f} off its mated location laterally, outside "
                        f"enumeration.lateral [{lo}, {hi}]")
         else:
@@ -227,18 +243,19 @@ def default_lateral(spec: Spec, theta: tuple[float, float], height_: float,
                     margin: float = LANDING_MARGIN) -> tuple[float, float]:
     """The largest lateral interval around 0 from which every tilt in ``theta`` lands covered.
 
-    Offsets on a ``_LAT_STEP`` grid at ``N_THETA`` tilts (:func:`covered`); the interval of
+    Offsets on a grid of ``_LAT_STEP`` times ``length_scale`` at ``N_THETA`` tilts (:func:`covered`); the interval of
     offsets around 0 that land covered at every tilt. ``(0, 0)`` if even 0 does not. The grid is
     scanned coarsely (10 steps) first and finely only within a coarse step of the interval's ends,
     which finds the same interval unless a gap narrower than a coarse step lies inside it.
     """
     _, lat = motion_axes(spec)
+    step = _LAT_STEP * spec.length_scale
     fv = np.array(list(spec.fixture_vertices.values()), float) @ lat
-    k_lo, k_hi = int(np.floor(fv.min() / _LAT_STEP)), int(np.ceil(fv.max() / _LAT_STEP))
+    k_lo, k_hi = int(np.floor(fv.min() / step)), int(np.ceil(fv.max() / step))
     ths = np.linspace(*theta, N_THETA)
 
     def ok_at(ks: np.ndarray) -> np.ndarray:
-        xs = ks * _LAT_STEP
+        xs = ks * step
         th, x = np.meshgrid(ths, xs, indexing="ij")
         init = InitialSet(theta, (float(xs.min()), float(xs.max())), height_)
         why = covered(spec, start_poses(spec, init, th.ravel(), x.ravel()), margin)
@@ -267,4 +284,4 @@ def default_lateral(spec: Spec, theta: tuple[float, float], height_: float,
     rr = run_from_zero(fine, ok)
     if rr is None:
         return (0.0, 0.0)
-    return (round(float(fine[rr[0]] * _LAT_STEP), 9), round(float(fine[rr[1]] * _LAT_STEP), 9))
+    return tuple(round(float(fine[k] * _LAT_STEP), 9) * spec.length_scale for k in rr)

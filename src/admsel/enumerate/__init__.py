@@ -43,8 +43,9 @@ sampled at ``N_DELTA`` deltas, every change of reachability along a row located 
 too. Two-point states on ``N_THETA_2`` thetas with every change bisected; their delta ranges are
 the extremes over ``N_ALONG`` thetas of each interval. Each component's box (or, where one box
 would be less than ``FILL_MIN`` full, up to ``MAX_SLABS`` theta slabs) is rounded outward to
-``enumeration.round`` and then checked against a second, offset sample of ``N_VERIFY`` points
-per candidate: a reachable sample outside every box is reported (``outside``). A component is
+``enumeration.round`` (degrees for theta, times the spec's ``length_scale`` for delta) and then
+checked against a second, offset sample of ``N_VERIFY`` points per candidate: a reachable sample
+outside every box is reported (``outside``). A component is
 split where a contact's sliding direction under v0 changes sign (the spec fixes one friction
 sign per state); a state without any sliding under v0 is reported (``needs_editing``).
 """
@@ -130,9 +131,12 @@ def enumeration_of(spec, document: dict | None) -> Enumeration:
         raise SpecError(spec.file, "fixture.edges", str(err), "one chain of edges") from None
     elapsed = time.perf_counter() - t0
     entries = state_entries(pb, states)
+    rnd = spec.enumeration.round
+    rounding = (f"{rnd}" if spec.length_scale == 1.0 else
+                f"{rnd} degrees (theta) and {rnd} x length_scale = {rnd * spec.length_scale:g} (delta)")
     header = (f"Contact states of {spec.file} (sha256 {spec.sha256[:16]}), written by admsel enumerate "
               f"{__version__}.\n{len(states)} states from {info['candidates']} candidate contacts; boxes "
-              f"rounded outward to {spec.enumeration.round}.\nVerification: {info['verify_samples']} reachable "
+              f"rounded outward to {rounding}.\nVerification: {info['verify_samples']} reachable "
               f"samples on an independent grid, {info['outside']} outside every box.\n"
               "Each note gives the unrounded box and the state's flags; docs/spec.md describes the enumeration.")
     edit = [entries[k]["name"] for k in info["needs_editing"]]

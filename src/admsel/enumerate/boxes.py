@@ -11,8 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from admsel.enumerate.problem import EnumerationProblem, Feature
-from admsel.enumerate.reach import (BOUND_TOL, Context, admissible, one_point_reachable, slide_direction,
-                                    two_point_state)
+from admsel.enumerate.reach import Context, admissible, one_point_reachable, slide_direction, speed_tol, two_point_state
 
 N_THETA, N_DELTA, N_THETA_2, N_ALONG = 81, 81, 1601, 401
 BISECT_STEPS = 32
@@ -213,7 +212,7 @@ def split_rows_at_slide_changes(ctx: Context, f: Feature, rs: list, dlo: float, 
     def fun(t):
         return slide_direction(ctx, f, t, np.interp(t, th, mid))
 
-    cuts = sign_changes(fun, th, BOUND_TOL * ctx.pb.scale)
+    cuts = sign_changes(fun, th, speed_tol(ctx.pb))
     parts, rest = [], rs
     ds = np.linspace(dlo, dhi, N_DELTA)
     for c in cuts:
@@ -268,7 +267,7 @@ def two_point_boxes(ctx: Context, f1: Feature, f2: Feature) -> list[Box]:
     if not ok.any():
         return []
     out = []
-    tol = BOUND_TOL * ctx.pb.scale
+    tol = speed_tol(ctx.pb)
     for a, b in bisect_changes(lambda th: two_point_state(ctx, f1, f2, th)[0], thetas, ok):
         cuts = [0.0] if a < 0.0 < b else []
         th = np.linspace(a, b, N_ALONG)
@@ -308,15 +307,18 @@ def round_out(lo: float, hi: float, step: float, lo_min: float, hi_max: float) -
 
 
 def rounded(pb: EnumerationProblem, fs: tuple[Feature, ...], box: Box) -> Box:
-    """A box rounded outward: theta to ``round`` degrees, deltas to ``round`` lengths, within their ranges.
+    """A box rounded outward: theta to ``round`` degrees, deltas to ``round`` times ``length_scale``, within range.
 
-    A two-point theta box stays on its side of 0.
+    A delta is rounded in units of ``length_scale`` (and scaled back), so that the part written in
+    another length unit gets the same boxes in its unit. A two-point theta box stays on its side of 0.
     """
     tmd = math.degrees(pb.theta_max)
     lo, hi = round_out(math.degrees(box.theta[0]), math.degrees(box.theta[1]), pb.round_to, -tmd, tmd)
     if len(fs) == 2:
         lo, hi = (max(lo, 0.0), hi) if box.theta[0] >= 0 else (lo, min(hi, 0.0))
-    deltas = tuple(round_out(a, b, pb.round_to, 0.0, f.length) for f, (a, b) in zip(fs, box.deltas))
+    ell = pb.length_scale
+    deltas = tuple(tuple(x * ell for x in round_out(a / ell, b / ell, pb.round_to, 0.0, f.length / ell))
+                   for f, (a, b) in zip(fs, box.deltas))
     return Box((math.radians(lo), math.radians(hi)), deltas, box.fill)
 
 

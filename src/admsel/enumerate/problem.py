@@ -49,6 +49,7 @@ class EnumerationProblem:
     lateral: tuple[float, float]
     cut_off: float
     round_to: float
+    length_scale: float = 1.0  # the spec's L: deltas are rounded to round_to * L
     scale: float = field(init=False)
 
     def __post_init__(self):
@@ -159,7 +160,8 @@ def delta_of_pose(f: Feature, theta: np.ndarray, p: np.ndarray) -> np.ndarray:
     return np.sum((rot_t(theta, np.array(c.v) - p) - np.array(c.q0)) * np.array(c.re), axis=-1)
 
 
-def enumeration_problem(pverts, order, fverts, fedges, v0, theta_max_deg: float, enum) -> EnumerationProblem:
+def enumeration_problem(pverts, order, fverts, fedges, v0, theta_max_deg: float, enum,
+                        length_scale: float = 1.0) -> EnumerationProblem:
     """The :class:`EnumerationProblem` of a geometry and its ``enumeration`` block.
 
     Args:
@@ -170,13 +172,15 @@ def enumeration_problem(pverts, order, fverts, fedges, v0, theta_max_deg: float,
         v0 (Sequence[float]): the nominal twist ``[vx, vy, omega]``.
         theta_max_deg: theta_M in degrees.
         enum (Enumeration): the ``enumeration`` block (:class:`admsel.spec.Enumeration`).
+        length_scale: the spec's L (:mod:`admsel.units`): delta boxes are rounded to ``enum.round * L``.
 
     Returns:
         The problem, theta_M in radians.
     """
     return EnumerationProblem(part=dict(pverts), order=tuple(order), fixture_vertices=dict(fverts),
                               fixture_edges=dict(fedges), v0=tuple(v0), theta_max=math.radians(theta_max_deg),
-                              lateral=enum.lateral, cut_off=enum.cut_off, round_to=enum.round)
+                              lateral=enum.lateral, cut_off=enum.cut_off, round_to=enum.round,
+                              length_scale=length_scale)
 
 
 def problem_of(spec, theta_max_deg: float | None = None, enum=None) -> EnumerationProblem:
@@ -192,4 +196,4 @@ def problem_of(spec, theta_max_deg: float | None = None, enum=None) -> Enumerati
     """
     tmd = math.degrees(spec.theta_max) if theta_max_deg is None else theta_max_deg
     return enumeration_problem(spec.part_vertices, spec.part_order, spec.fixture_vertices, spec.fixture_edges,
-                               spec.v0, tmd, enum or spec.enumeration)
+                               spec.v0, tmd, enum or spec.enumeration, spec.length_scale)

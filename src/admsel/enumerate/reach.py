@@ -19,6 +19,17 @@ PENETRATION_TOL = 1e-11  # shrink of the part polygon, relative to its diameter 
 BOUND_TOL = 1e-9  # slack on the lateral, cut-off, delta and pressing tests, relative to the diameter
 
 
+def speed_tol(pb: EnumerationProblem) -> float:
+    """The slack of a test on a velocity (pressing, sliding direction): ``BOUND_TOL`` of the diameter per time.
+
+    The time is that of moving L (``length_scale``) at the scaled nominal speed ``|(vx, vy, omega L)|``,
+    so the slack is the same for the part written in any length unit (for the paper's peg, L = 1
+    and ``|v0| = 1``: ``BOUND_TOL`` times the diameter).
+    """
+    vx, vy, om = pb.v0
+    return BOUND_TOL * pb.scale * float(np.linalg.norm([vx, vy, om * pb.length_scale])) / pb.length_scale
+
+
 # --------------------------------------------------------------------------------------------
 # The fixture solid and penetration
 
@@ -116,6 +127,7 @@ def admissible(ctx: Context, fs: tuple[Feature, ...], theta: np.ndarray, deltas:
     """Tests 2-5 (everything but penetration) at given thetas and deltas; test 1 too (``|theta| <= theta_M``)."""
     pb, tol = ctx.pb, BOUND_TOL * ctx.pb.scale
     m, lat = pb.motion(), pb.lateral_axis()
+    vtol = speed_tol(pb)
     ok = np.abs(theta) <= pb.theta_max + 1e-12
     for f, d, carries_cut in zip(fs, deltas, depth_features(fs)):
         ok &= (d >= -tol) & (d <= f.length + tol)
@@ -124,7 +136,7 @@ def admissible(ctx: Context, fs: tuple[Feature, ...], theta: np.ndarray, deltas:
         ok &= (s >= pb.lateral[0] - tol) & (s <= pb.lateral[1] + tol)
         if carries_cut:
             ok &= -(disp @ m) >= pb.cut_off - tol
-        ok &= pressing(pb, f, theta, d) <= tol
+        ok &= pressing(pb, f, theta, d) <= vtol
     return ok
 
 

@@ -13,7 +13,7 @@ import yaml
 
 from admsel.enumerate.boxes import Box, degenerate, one_point_boxes, rounded, two_point_boxes
 from admsel.enumerate.problem import EnumerationProblem, Feature, features, pressing
-from admsel.enumerate.reach import (BOUND_TOL, Context, context, one_point_reachable, slide_direction,
+from admsel.enumerate.reach import (Context, context, one_point_reachable, slide_direction, speed_tol,
                                     two_point_state)
 from admsel.files import write_atomic
 from admsel.geometry import rot
@@ -64,7 +64,7 @@ def describe(ctx: Context, fs: tuple[Feature, ...], raw: Box) -> tuple[list[str]
         motion); per contact, its own slide where v0 moves it against (or across) that direction, else None.
     """
     th, ds = state_samples(ctx, fs, raw)
-    tol = BOUND_TOL * ctx.pb.scale
+    tol = speed_tol(ctx.pb)
     flags = []
     m = ctx.pb.motion()
     slide = (round(float(m[0]), 12) + 0.0, round(float(m[1]), 12) + 0.0)
@@ -160,6 +160,7 @@ def verify_boxes(ctx: Context, states: list[State], cands) -> tuple[int, int]:
         ``(outside, samples)`` over all candidates that produced states.
     """
     tm = ctx.pb.theta_max
+    dt = 1e-12 * ctx.pb.length_scale  # slack of a delta bound
     outside = total = 0
     k = int(math.sqrt(N_VERIFY))
     for fs, _ in cands:
@@ -173,15 +174,15 @@ def verify_boxes(ctx: Context, states: list[State], cands) -> tuple[int, int]:
             inside = np.zeros_like(ok)
             for b in mine:
                 inside |= (th >= b.theta[0] - 1e-12) & (th <= b.theta[1] + 1e-12) & \
-                    (ds >= b.deltas[0][0] - 1e-12) & (ds <= b.deltas[0][1] + 1e-12)
+                    (ds >= b.deltas[0][0] - dt) & (ds <= b.deltas[0][1] + dt)
         else:
             th = (np.arange(k * k) + 0.5) / (k * k) * 2 * tm - tm
             ok, d1, d2 = two_point_state(ctx, fs[0], fs[1], th)
             inside = np.zeros_like(ok)
             for b in mine:
                 inside |= (th >= b.theta[0] - 1e-12) & (th <= b.theta[1] + 1e-12) & \
-                    (d1 >= b.deltas[0][0] - 1e-12) & (d1 <= b.deltas[0][1] + 1e-12) & \
-                    (d2 >= b.deltas[1][0] - 1e-12) & (d2 <= b.deltas[1][1] + 1e-12)
+                    (d1 >= b.deltas[0][0] - dt) & (d1 <= b.deltas[0][1] + dt) & \
+                    (d2 >= b.deltas[1][0] - dt) & (d2 <= b.deltas[1][1] + dt)
         total += int(ok.sum())
         outside += int((ok & ~inside).sum())
     return outside, total
@@ -229,18 +230,19 @@ def state_entries(pb: EnumerationProblem, states: list[State]) -> list[dict]:
              "theta_deg": [_theta_entry(lo, tmd), _theta_entry(hi, tmd)], "slide": list(s.slide)}
         if len(s.features) == 2:
             e["rotation"] = "cw" if s.box.theta[0] >= 0 else "ccw"  # error-reducing: |theta| decreases
-        e["note"] = "; ".join((raw_box_text(s),) + s.flags)
+        e["note"] = "; ".join((raw_box_text(s, pb.length_scale),) + s.flags)
         out.append(e)
     return out
 
 
-def raw_box_text(s: State) -> str:
-    """The unrounded box a state's rounded box comes from, for its note."""
-    def fmt(x: float) -> str:
-        return f"{round(x, 5) + 0.0:.5f}"  # no "-0.00000"
+def raw_box_text(s: State, length_scale: float = 1.0) -> str:
+    """The unrounded box a state's rounded box comes from, for its note (deltas to 1e-5 of ``length_scale``)."""
+    def fmt(x: float, digits: int = 5) -> str:
+        return f"{round(x, digits) + 0.0:.{digits}f}"  # no "-0.00000"
 
+    digits = 5 + max(0, round(-math.log10(length_scale)))
     th = ", ".join(fmt(math.degrees(t)) for t in s.raw.theta)
-    ds = "; ".join(f"[{fmt(a)}, {fmt(b)}]" for a, b in s.raw.deltas)
+    ds = "; ".join(f"[{fmt(a, digits)}, {fmt(b, digits)}]" for a, b in s.raw.deltas)
     return f"enumerated box: theta [{th}] deg, delta {ds}"
 
 

@@ -25,7 +25,7 @@ from admsel.initial import DEFAULT_HEIGHT, InitialSet, default_lateral, height, 
 from admsel.spec import Spec, StateSpec, with_states
 
 DEFAULT_TILT_MARGIN_DEG = 1.5  # default Theta: this much above the largest initial tilt
-_H_PAD = 1e-4  # safety on sampled heights (length units; makes k smaller, never larger)
+_H_PAD = 1e-4  # safety on sampled heights (times length_scale; makes k smaller, never larger)
 
 
 # --------------------------------------------------------------------------------------------
@@ -149,9 +149,9 @@ def measure_for(spec_c: Spec, init: InitialSet, descent: float) -> Measure:
     if max(abs(init.theta[0]), abs(init.theta[1])) > big + 1e-12:
         raise ValueError(f"the initial tilts reach {math.degrees(max(map(abs, init.theta))):.4g} deg, beyond "
                          f"the certified tilt {math.degrees(big):.4g} deg")
-    h_min = float(box_heights(spec_c).min()) - _H_PAD
+    h_min = float(box_heights(spec_c).min()) - _H_PAD * spec_c.length_scale
     th0 = np.linspace(*init.theta, 401)
-    h0 = height(spec_c, start_poses(spec_c, init, th0, np.zeros_like(th0))[:, :2]) + _H_PAD
+    h0 = height(spec_c, start_poses(spec_c, init, th0, np.zeros_like(th0))[:, :2]) + _H_PAD * spec_c.length_scale
     lo, hi = 0.0, 1.0
     while np.max(np.abs(th0) + hi * (h0 - h_min)) < big:
         hi *= 2.0
@@ -169,7 +169,7 @@ def state_tilt_bound(spec_c: Spec, st: StateSpec, meas: Measure) -> float:
     V_max - k h``; over the state's box ``h >= h_min(st)`` (sampled, padded by ``_H_PAD``).
     """
     one = dataclasses.replace(spec_c, states=(st,))
-    return float(meas.v_max - meas.k * (box_heights(one).min() - _H_PAD))
+    return float(meas.v_max - meas.k * (box_heights(one).min() - _H_PAD * spec_c.length_scale))
 
 
 def funnel_spec(spec_c: Spec, meas: Measure) -> Spec:
@@ -200,10 +200,11 @@ def _two_point_funnel(spec_c: Spec, st: StateSpec, meas: Measure, lo: float, hi:
     for the sampling of the heights. Returns ``(lo, hi)``; ``lo >= hi`` if nothing is inside.
     """
     c1, c2 = (spec_c.contact(st, c) for c in st.contacts)
+    h_pad = _H_PAD * spec_c.length_scale
 
     def slack(t: float) -> float:  # > 0 inside the funnel
         p = two_point_pose(c1, c2, t)
-        return np.inf if p is None else float(meas.v_max - meas.k * (height(spec_c, p[0]) - _H_PAD) - abs(t))
+        return np.inf if p is None else float(meas.v_max - meas.k * (height(spec_c, p[0]) - h_pad) - abs(t))
 
     ts = np.linspace(lo, hi, n)
     ok = np.array([slack(float(t)) >= 0 for t in ts])
@@ -217,7 +218,7 @@ def _two_point_funnel(spec_c: Spec, st: StateSpec, meas: Measure, lo: float, hi:
     for _ in range(60):
         mid = 0.5 * (a + b)
         a, b = (mid, b) if slack(mid) >= 0 else (a, mid)
-    pad = 1e-9 + _H_PAD * meas.k
+    pad = 1e-9 + h_pad * meas.k
     return (lo, min(hi, b + pad)) if lo >= 0 else (max(lo, b - pad), hi)
 
 
