@@ -32,18 +32,24 @@ from admsel.spec import Spec
 
 OUTCOMES = ("success", "jam", "no_solution", "no_progress", "tilted", "timeout")
 JAM_POLICIES = ("any", "if_no_slide")
-_GAP = 2e-3  # contact tolerance (length units)
+_GAP = 2e-3  # contact tolerance (times the spec's length_scale, as every length here)
 _PEN = 0.05  # deepest penetration that still counts as the same contact (a few steps' motion)
+_STEP = 0.004  # default step: the time to move this many length_scales at the scaled nominal speed
+_ERR_TOL = 1e-9  # growth of the feature-point error that counts
+_PROGRESS = 1e-6  # descent per step that counts as progress
+_DEPTH_CUT = 0.3  # success depth without an enumeration block
 
 
 def _fixture(spec: Spec):
     """The fixture's edges and its convex corners, with what the contact search needs of each.
 
     Edges: ``(p0, e, n, length, lo_end, hi_end)``, ``n`` the free-space normal; ``lo_end``/``hi_end``
-    are how far beyond each end a vertex still counts as on the edge's interior: ``-_GAP`` at a
-    convex corner (there the vertex-vertex contact takes over) and ``+_GAP`` at a concave one (a
-    vertex in a concave corner touches both edges). Corners: ``(c, edge indices, neighbour points)``.
+    are how far beyond each end a vertex still counts as on the edge's interior: ``-gap`` at a
+    convex corner (there the vertex-vertex contact takes over) and ``+gap`` at a concave one (a
+    vertex in a concave corner touches both edges), ``gap = _GAP * length_scale``. Corners: ``(c,
+    edge indices, neighbour points)``.
     """
+    gap = _GAP * spec.length_scale
     names = list(spec.fixture_vertices)
     xy = {k: np.array(spec.fixture_vertices[k], float) for k in names}
     edge_ends = list(spec.fixture_edges.values())
@@ -61,7 +67,7 @@ def _fixture(spec: Spec):
         length = float(np.linalg.norm(xy[b] - xy[a]))
         e = (xy[b] - xy[a]) / length
         edges.append((xy[a], e, np.array([-e[1], e[0]]), length,
-                      -_GAP if convex[a] else _GAP, -_GAP if convex[b] else _GAP))
+                      -gap if convex[a] else gap, -gap if convex[b] else gap))
     corners = []
     for nm in names:
         if convex[nm]:
@@ -80,7 +86,8 @@ class _Scene:
     normal), ``flen``, ``lo``, ``hi`` (the interior window ``-lo < s < flen + hi``, see
     :func:`_fixture`). Convex corners (C), padded to two edges and two neighbours each: ``c``,
     ``cn``, ``ce`` (adjacent edges' normals and directions), ``cstart`` (the edge starts at the
-    corner), ``cmask``, ``cnb`` (neighbour vertices).
+    corner), ``cmask``, ``cnb`` (neighbour vertices). ``gap``, ``pen``: the contact tolerance and the
+    deepest penetration that still counts (``_GAP``, ``_PEN`` times ``length_scale``).
     """
 
     body: np.ndarray
@@ -102,6 +109,8 @@ class _Scene:
     cnb: np.ndarray
     conflicts: np.ndarray  # (n, 2) candidate indices that cannot both be contacts (:func:`_conflicts`)
     feature: np.ndarray  # (n_candidates,) the fixture feature of each candidate: edge e, or E + corner c
+    gap: float = _GAP
+    pen: float = _PEN
 
 
 def _scene(spec: Spec) -> _Scene:
@@ -126,7 +135,7 @@ def _scene(spec: Spec) -> _Scene:
     feature = np.concatenate([np.repeat(np.arange(ne), nv), np.tile(ne + np.arange(nc), nv),
                               np.tile(ne + np.arange(nc), nv)])
     return _Scene(body, body.copy(), re, m, plen, p0, e, n, flen, lo, hi, c, cn, ce, cstart, cmask, cnb, conflicts,
-                  feature)
+                  feature, _GAP * spec.length_scale, _PEN * spec.length_scale)
 
 
 def _conflicts(n_vertices: int, n_edges: int, corner_edges: list[list[int]]) -> np.ndarray:
@@ -181,6 +190,7 @@ def _contacts(sc: _Scene, pose):
     for the active candidates (a few per trial among dozens).
     """
     p, th = pose[:, :2], pose[:, 2]
+    gp_, pen = sc.gap, sc.pen
     T, V, C, E = len(th), len(sc.body), len(sc.c), len(sc.p0)
     t1 = th[:, None]
     cth, sth = np.cos(th), np.sin(th)
@@ -189,19 +199,19 @@ def _contacts(sc: _Scene, pose):
     rel = world[:, None] - sc.p0[None, :, None]
     s_ve = _dot(rel, sc.e[None, :, None])
     g = _dot(rel, sc.n[None, :, None])
-    ok = (s_ve > -sc.lo[None, :, None]) & (s_ve < (sc.flen + sc.hi)[None, :, None]) & (g <= _GAP) & (g >= -_PEN)
+    ok = (s_ve > -sc.lo[None, :, None]) & (s_ve < (sc.flen + sc.hi)[None, :, None]) & (g <= gp_) & (g >= -pen)
     g_ve = np.where(ok, g, np.inf)
     # fixture corner on part edge: (T, V, C)
     vb = rot_t(t1, sc.c[None] - p[:, None])  # corners in the body frame, (T, C, 2)
     rel = vb[:, None] - sc.q0[None, :, None]
     sev = _dot(rel, sc.re[None, :, None])
     g = -_dot(rel, sc.m[None, :, None])  # distance of the corner outside the edge
-    ok = (sev > _GAP) & (sev < sc.plen[None, :, None] - _GAP) & (g <= _GAP) & (g >= -_PEN)
+    ok = (sev > gp_) & (sev < sc.plen[None, :, None] - gp_) & (g <= gp_) & (g >= -pen)
     g_ev = np.where(ok, g, np.inf)
     # part vertex at fixture corner: (T, V, C), four candidate axes each, where within reach
     d = world[:, :, None] - sc.c[None, None]  # (T, V, C, 2)
-    near = np.sqrt(_dot(d, d)) <= _GAP + _PEN
-    near &= (np.roll(sev, 1, axis=1) >= (np.roll(sc.plen, 1) - _GAP)[None, :, None]) & (sev <= _GAP)
+    near = np.sqrt(_dot(d, d)) <= gp_ + pen
+    near &= (np.roll(sev, 1, axis=1) >= (np.roll(sc.plen, 1) - gp_)[None, :, None]) & (sev <= gp_)
     g_vv = np.full((T, V, C), np.inf)
     vv_t, vv_v, vv_c = np.nonzero(near)
     vv_fw = np.zeros((vv_t.size, 2))
@@ -214,7 +224,7 @@ def _contacts(sc: _Scene, pose):
         nbr = [world[vv_t, (vv_v - 1) % V], world[vv_t, (vv_v + 1) % V]]  # the vertex's neighbours
         vf = cmask & np.all([_dot((q - wv)[:, None], cn) >= -1e-12 for q in nbr], axis=0)
         along = _dot(dk, ce)
-        beyond = np.where(sc.cstart[vv_c], along <= _GAP, along >= -_GAP) | ~cmask
+        beyond = np.where(sc.cstart[vv_c], along <= gp_, along >= -gp_) | ~cmask
         inside = np.all(beyond, axis=-1)
         ct, st_ = cth[vv_t][:, None], sth[vv_t][:, None]
 
@@ -231,7 +241,7 @@ def _contacts(sc: _Scene, pose):
         tangents = np.concatenate([ce, world_dir(np.stack([sc.re[(vv_v - 1) % V], sc.re[vv_v]], axis=1))], axis=1)
         rows = np.arange(vv_t.size)
         vv_fw, vv_tw = normals[rows, k], tangents[rows, k]
-        ok = inside & (gap <= _GAP) & (gap >= -_PEN)
+        ok = inside & (gap <= gp_) & (gap >= -pen)
         g_vv[vv_t, vv_v, vv_c] = np.where(ok, gap, np.inf)
     gap = np.concatenate([g_ve.reshape(T, -1), g_ev.reshape(T, -1), g_vv.reshape(T, -1)], axis=1)
     if sc.conflicts.size:  # all pairs judged on the gaps found, then the losers dropped together
@@ -301,7 +311,7 @@ def _pick(modes, prefer):
 
 
 def simulate(spec: Spec, a: np.ndarray, mu: float, trials: int = 100, seed: int = 0, depth_cut: float | None = None,
-             step: float = 0.004, max_steps: int = 4000, record: int = 3, init: np.ndarray | None = None,
+             step: float | None = None, max_steps: int = 4000, record: int = 3, init: np.ndarray | None = None,
              initial: InitialSet | None = None, mu_spread: bool = False,
              feature_mu: np.ndarray | None = None, jam_policy: str = "any") -> dict:
     """Run ``trials`` insertions at friction ``mu``; returns outcome counts and a few trajectories.
@@ -312,7 +322,10 @@ def simulate(spec: Spec, a: np.ndarray, mu: float, trials: int = 100, seed: int 
     to replay a trial). ``mu_spread``: every fixture edge and corner has its own friction
     coefficient in each trial, uniform in ``[0, mu]`` (drawn from a second stream of the seed, so
     the poses are the same). A trial succeeds when the part's lowest point is ``depth_cut``
-    (default: the spec's ``enumeration.cut_off``, else 0.3) above the fixture's lowest point.
+    (default: the spec's ``enumeration.cut_off``, else 0.3 ``length_scale``) above the fixture's
+    lowest point. ``step``: the integration step, a time (default: that of moving 0.004
+    ``length_scale`` at the scaled nominal speed ``|(vx, vy, omega L)|``; 0.004 for the paper's peg).
+    Every tolerance is a multiple of ``length_scale``.
     The worst failure (the failed trial that tilted most) is replayed and its trajectory returned.
     ``feature_mu`` (trials x features): the frictions of each trial's fixture edges then corners
     (used to replay a trial of a ``mu_spread`` run). ``jam_policy``: ``any`` (a consistent jam ends
@@ -325,8 +338,11 @@ def simulate(spec: Spec, a: np.ndarray, mu: float, trials: int = 100, seed: int 
         raise ValueError(f"jam_policy {jam_policy!r}: expected one of {', '.join(JAM_POLICIES)}")
 
     sc = _scene(spec)
+    ell = spec.length_scale
     if depth_cut is None:
-        depth_cut = spec.enumeration.cut_off if spec.enumeration is not None else 0.3
+        depth_cut = spec.enumeration.cut_off if spec.enumeration is not None else _DEPTH_CUT * ell
+    if step is None:
+        step = _STEP * ell / float(np.linalg.norm([spec.v0[0], spec.v0[1], spec.v0[2] * ell]))
     body = np.array([spec.part_vertices[k] for k in spec.part_order])
     fv = np.array(list(spec.fixture_vertices.values()))
     bottom = float(fv[:, 1].min())
@@ -375,7 +391,7 @@ def simulate(spec: Spec, a: np.ndarray, mu: float, trials: int = 100, seed: int 
         # error measure: the largest distance of a feature point from its mated location
         wpts = pz[:, None, :2] + rot(pz[:, 2][:, None], feats[None])
         err = np.max(np.linalg.norm(wpts - feats[None], axis=-1), axis=1)
-        err_grew[live] |= err > err_max[live] + 1e-9
+        err_grew[live] |= err > err_max[live] + _ERR_TOL * ell
         err_max[live] = np.minimum(err_max[live], err)
         gaps, wn, wt, push = _contacts(sc, pz)
         order = np.argsort(gaps, axis=1)
@@ -420,7 +436,7 @@ def simulate(spec: Spec, a: np.ndarray, mu: float, trials: int = 100, seed: int 
         pen = np.where(np.isfinite(gaps2) & (gaps2 < 0), -gaps2, 0.0)
         pose[live, :2] += np.einsum("tc,tcj->tj", pen, push2)
         y = pose[live, 1]
-        improved = y < best_y[live] - 1e-6
+        improved = y < best_y[live] - _PROGRESS * ell
         best_y[live] = np.minimum(best_y[live], y)
         stall[live] = np.where(improved, 0, stall[live] + 1)
         outcome[live[(stall[live] > 200) & (outcome[live] == "")]] = "no_progress"

@@ -317,7 +317,8 @@ def rounded(pb: EnumerationProblem, fs: tuple[Feature, ...], box: Box) -> Box:
     if len(fs) == 2:
         lo, hi = (max(lo, 0.0), hi) if box.theta[0] >= 0 else (lo, min(hi, 0.0))
     ell = pb.length_scale
-    deltas = tuple(tuple(x * ell for x in round_out(a / ell, b / ell, pb.round_to, 0.0, f.length / ell))
+    digits = 12 - math.floor(math.log10(ell))  # round_out's 12 decimals, in units of ell
+    deltas = tuple(tuple(round(x * ell, digits) for x in round_out(a / ell, b / ell, pb.round_to, 0.0, f.length / ell))
                    for f, (a, b) in zip(fs, box.deltas))
     return Box((math.radians(lo), math.radians(hi)), deltas, box.fill)
 
