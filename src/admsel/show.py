@@ -27,7 +27,7 @@ from admsel.geometry import body_pose, rot, two_point_pose
 from admsel.initial import start_poses
 from admsel.spec import Spec, StateSpec
 
-BOX_TOL = 1e-9  # a solved delta this far outside its box still counts as inside
+BOX_TOL = 1e-9  # a solved delta this far (times length_scale) outside its box still counts as inside
 
 
 @dataclass(frozen=True)
@@ -119,8 +119,8 @@ def boundary_configurations(spec: Spec, state: StateSpec) -> list[Configuration]
             sol = two_point_pose(contacts[0], contacts[1], th)
             if sol is not None:
                 p, d1, d2 = sol
-                inside = all(c.delta[0] - BOX_TOL <= d <= c.delta[1] + BOX_TOL
-                             for c, d in zip(state.contacts, (d1, d2)))
+                tol = BOX_TOL * spec.length_scale
+                inside = all(c.delta[0] - tol <= d <= c.delta[1] + tol for c, d in zip(state.contacts, (d1, d2)))
                 out.append(Configuration(math.degrees(th), (d1, d2), (float(p[0]), float(p[1])), inside,
                                          (True, True)))
                 continue
@@ -168,7 +168,7 @@ def state_panels(spec: Spec, state: StateSpec) -> tuple[list[Panel], list[str]]:
         marks += [Marker("contact", xy) for xy in contact_points(spec, state, conf)]
         panels.append(Panel(_label(conf), tuple(lines), tuple(marks), state.name, state.type, conf))
         for k, (c, d) in enumerate(zip(state.contacts, conf.deltas)):
-            if not c.delta[0] - BOX_TOL <= d <= c.delta[1] + BOX_TOL:
+            if not c.delta[0] - BOX_TOL * spec.length_scale <= d <= c.delta[1] + BOX_TOL * spec.length_scale:
                 notes.append(f"state '{state.name}': at theta = {conf.theta_deg:.6g} deg contact {k} ({c.kind}, "
                              f"{c.part} on {c.fixture}) is at delta = {d:.6g}, outside its box "
                              f"[{c.delta[0]:g}, {c.delta[1]:g}]")

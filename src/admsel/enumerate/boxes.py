@@ -289,12 +289,14 @@ def two_point_boxes(ctx: Context, f1: Feature, f2: Feature) -> list[Box]:
     return out
 
 
-def round_out(lo: float, hi: float, step: float, lo_min: float, hi_max: float) -> tuple[float, float]:
+def round_out(lo: float, hi: float, step: float, lo_min: float, hi_max: float,
+              unit: float = 1.0) -> tuple[float, float]:
     """``[lo, hi]`` rounded outward to multiples of step, clipped to ``[lo_min, hi_max]``.
 
     A value within SNAP * step of a multiple snaps to it first: the tolerances of the tests
     (BOUND_TOL, PENETRATION_TOL) move a bound by far less, and a bound such as theta = 0 or a
-    cut-off must not be rounded a whole step out because of them.
+    cut-off must not be rounded a whole step out because of them. The result is written to 12
+    decimals of ``unit`` (the spec's ``length_scale`` for a delta).
     """
     def snap(x):
         k = round(x / step)
@@ -303,23 +305,22 @@ def round_out(lo: float, hi: float, step: float, lo_min: float, hi_max: float) -
     lo2 = math.floor(snap(lo) / step + 1e-12) * step
     hi2 = math.ceil(snap(hi) / step - 1e-12) * step
     lo2, hi2 = max(lo2, lo_min), min(hi2, hi_max)
-    return round(lo2, 12), round(hi2, 12)
+    digits = 12 - math.floor(math.log10(unit))
+    return round(lo2, digits), round(hi2, digits)
 
 
 def rounded(pb: EnumerationProblem, fs: tuple[Feature, ...], box: Box) -> Box:
     """A box rounded outward: theta to ``round`` degrees, deltas to ``round`` times ``length_scale``, within range.
 
-    A delta is rounded in units of ``length_scale`` (and scaled back), so that the part written in
-    another length unit gets the same boxes in its unit. A two-point theta box stays on its side of 0.
+    So the part written in another length unit gets the same boxes in its unit. A two-point theta
+    box stays on its side of 0.
     """
     tmd = math.degrees(pb.theta_max)
     lo, hi = round_out(math.degrees(box.theta[0]), math.degrees(box.theta[1]), pb.round_to, -tmd, tmd)
     if len(fs) == 2:
         lo, hi = (max(lo, 0.0), hi) if box.theta[0] >= 0 else (lo, min(hi, 0.0))
     ell = pb.length_scale
-    digits = 12 - math.floor(math.log10(ell))  # round_out's 12 decimals, in units of ell
-    deltas = tuple(tuple(round(x * ell, digits) for x in round_out(a / ell, b / ell, pb.round_to, 0.0, f.length / ell))
-                   for f, (a, b) in zip(fs, box.deltas))
+    deltas = tuple(round_out(a, b, pb.round_to * ell, 0.0, f.length, ell) for f, (a, b) in zip(fs, box.deltas))
     return Box((math.radians(lo), math.radians(hi)), deltas, box.fill)
 
 
