@@ -15,6 +15,7 @@ import pytest
 import yaml
 
 from admsel.conditions import build_rows
+from admsel.enumerate import auto_entries
 from admsel.guarantee import Insertion, Instant
 from admsel.initial import default_lateral
 from admsel.insertion import initial_set
@@ -115,6 +116,18 @@ def test_default_initial_set_scales(pegs):
     np.testing.assert_allclose(i2.lateral, np.array(i1.lateral) * C, rtol=1e-12)
     assert i1.lateral == (-0.125, 0.125)
     assert default_lateral(big, i1.theta, i2.height) == pytest.approx(tuple(C * x for x in i1.lateral))
+
+
+@pytest.mark.slow
+def test_enumerated_boxes_scale_with_the_part():
+    """The enumerator rounds deltas to ``round`` times L: the x1000 peg's boxes are the peg's times 1000."""
+    doc = yaml.safe_load((ROOT / "problems" / "peg-auto.yaml").read_text())
+    small, big = auto_entries(parse_spec(doc, "peg-auto")), auto_entries(parse_spec(scaled_document(doc, C), "x"))
+    assert [e["name"] for e in small] == [e["name"] for e in big]
+    for e1, e2 in zip(small, big):
+        assert e1["theta_deg"] == e2["theta_deg"]
+        for c1, c2 in zip(e1["contacts"], e2["contacts"]):
+            assert c2["delta"] == pytest.approx([C * x for x in c1["delta"]], rel=1e-12, abs=1e-9)
 
 
 def _same_answer(r1: dict, r2: dict) -> None:
