@@ -232,12 +232,13 @@ def rigid_axes(a: np.ndarray, epsilon_diag: float, min_eigenvalue: float = 0.0,
     if min_eigenvalue > 0:
         return []
     an = scaled_normalized(a, length_scale)
-    axis_name = "[vx, vy, omega]" if length_scale == 1.0 else "[vx/L, vy/L, omega]"
+    unit = length_scale == 1.0
+    name, axis_name = ("A_normalized", "[vx, vy, omega]") if unit else ("A_scaled", "[vx/L, vy/L, omega]")
     lam, vec = np.linalg.eigh(an)
     out = []
     for i in np.flatnonzero(lam <= 10 * epsilon_diag**2):
         ax = [round(float(x), 3) + 0.0 for x in vec[:, i] * np.sign(vec[np.argmax(np.abs(vec[:, i])), i])]
-        out.append(f"A_normalized has an eigenvalue at its lower bound ({lam[i]:.2e}, axis {axis_name} = "
+        out.append(f"{name} has an eigenvalue at its lower bound ({lam[i]:.2e}, axis {axis_name} = "
                    f"[{ax[0]:+.3f}, {ax[1]:+.3f}, {ax[2]:+.3f}]): that axis is rigid, and the contact forces "
                    "along it are limited only by the part")
     return out

@@ -35,8 +35,12 @@ def solve_summary(report: dict, out_path: str) -> str:
     elif report.get("mu_M") is not None:
         lines.append(f"mu_M       {report['mu_M']:.6f}    paper: {p['mu_M']}")
     if report.get("mu_M") is not None:
-        lines.append("A (trace 1)")
-        for row in report["A_normalized"]:
+        ell = report.get("length_scale", 1.0)
+        if ell == 1.0:
+            lines.append("A (trace 1)")
+        else:
+            lines.append(f"A_scaled (trace 1 in the scaled coordinates (vx/L, vy/L, omega), L = {ell:g})")
+        for row in report["A_normalized" if ell == 1.0 else "A_scaled"]:
             lines.append("  [" + "  ".join(f"{v:+.6f}" for v in row) + "]")
         ev = report["eigenvalues"]
         lines.append("eigenvalues " + "  ".join(f"{v:.3e}" for v in ev)
