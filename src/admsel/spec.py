@@ -34,13 +34,13 @@ class Options:
     """Solver and reading options (``options:`` in the spec; ``--set KEY=VALUE`` on the CLI)."""
 
     margin: float = 1e-6
-    """Every certificate row, scaled to unit max coefficient with trace(A) = 1, must be <= -margin."""
+    """Every certificate row, scaled to unit max coefficient in A_s with trace(A_s) = 1, must be <= -margin."""
     epsilon_diag: float = 1e-3
-    """Lower bound on the diagonal of the Cholesky factor L (A = L L^T, trace(A) = 1)."""
+    """Lower bound on the diagonal of the Cholesky factor L (A_s = L L^T, trace(A_s) = 1; :mod:`admsel.units`)."""
     mu_max: float = 5.0
     """Upper bound on mu_M in the NLP (reported as an active bound if reached)."""
     min_eigenvalue: float = 0.0
-    """Lower bound kappa on the eigenvalues of the trace-1 A (A = L L^T + kappa I); 0 = none."""
+    """Lower bound kappa on the eigenvalues of the trace-1 A_s (A_s = L L^T + kappa I); 0 = none."""
     theta_sub_boxes: int = 1
     """Default number of sub-intervals of each state's theta range (a state may override)."""
     delta_sub_boxes: int = 1
