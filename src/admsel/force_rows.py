@@ -1,14 +1,14 @@
 """The force limit (``--max-force F``, ``device.max_force``): every contact force of the certified motion <= F.
 
 The figure bounded is the report's ``force_scale`` (:func:`admsel.device.force_scale`): the magnitude of
-the contact force on the part, ``|f|`` with ``w = A^-1 (v - v0)`` the total contact wrench, for the
-trace-1 A at unit nominal speed (``v0`` scaled to ``|(vx, vy)| = 1``). The motion bounded is the one
+the contact force on the part, ``|f|`` with ``w = A^-1 (v - v0)`` the total contact wrench, for
+``A_normalized`` at unit nominal speed (``v0`` scaled to ``|(vx, vy)| = 1``). The motion bounded is the one
 the guarantee certifies: the state's sliding with friction ``lam`` in ``[0, mu_M]`` (two-point
 states: ``lam1, lam2`` independently).
 
 **One contact.** ``phi = -(wn . v0) / D`` with ``D = wn^T A w``, ``w = wn + lam wt`` (eq. (6)), so
 ``f = g / D`` with ``g = -(wn . v0) (n + lam t)`` (``n, t`` the force parts of ``wn, wt``): a
-geometric vector, homogenised to degree 1 in A by ``trace(A) = 1``.
+geometric vector, homogenised to degree 1 in A by ``trace(A_s) = 1`` (:func:`trace_form`).
 
 **Two contacts.** Eq. (6) in adjugate form (:func:`admsel.insertion.two_point_phi_forms`) gives
 ``phi_i det(M) = P_i``, linear in A, so ``f = g / det(M)`` with ``g = P1 (n1 + lam1 t1) + P2 (n2 +
@@ -44,9 +44,19 @@ from admsel.insertion.rows import two_point_phi_forms
 from admsel.rows import (SL_A, SL_AA, SL_MU2AA, SL_MUA, SL_MUAA, K, ConeBlock, RowBlock, block, cone_block, flatten,
                          lin, mesh, quad)
 from admsel.spec import Spec, StateSpec
+from admsel.units import scaled_coeffs
 
 FAMILY = "force"
-TRACE = np.array([1.0, 1.0, 1.0, 0.0, 0.0, 0.0])  # trace(A) over a = (A11, A22, A33, A12, A13, A23)
+
+
+def trace_form(length_scale: float) -> np.ndarray:
+    """``trace(A_s)`` over ``a = (A11, A22, A33, A12, A13, A23)`` of ``A = S A_s S`` (:mod:`admsel.units`).
+
+    The NLP fixes ``trace(A_s) = 1``, so this linear form is the 1 that homogenises the force's
+    numerator; for L = 1 it is ``trace(A)``.
+    """
+    return np.array([1.0 / length_scale ** 2, 1.0 / length_scale ** 2, 1.0, 0.0, 0.0, 0.0])
+
 ONE_POINT_CORNERS = (0.0, 1.0)  # lam = s mu_M
 TWO_POINT_CORNERS = ((0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0))  # (lam1, lam2) = (s1, s2) mu_M
 
@@ -112,8 +122,9 @@ def one_point_cones(spec: Spec, state: StateSpec, f_max: float):
         if float(np.max(np.abs(nv))) <= 1e-12:
             continue
         d0, d1 = lin(wn, wn), lin(wn, wn + wt)
-        g0 = (-nv[..., None] * wn[..., :2])[..., None] * TRACE  # (mesh, 2, 6): homogenised by trace(A) = 1
-        g1 = (-nv[..., None] * (wn + wt)[..., :2])[..., None] * TRACE
+        tr = trace_form(spec.length_scale)
+        g0 = (-nv[..., None] * wn[..., :2])[..., None] * tr  # (mesh, 2, 6): homogenised by trace(A_s) = 1
+        g1 = (-nv[..., None] * (wn + wt)[..., :2])[..., None] * tr
         for s in ONE_POINT_CORNERS:
             c = affine_corner(f_max * d0, f_max * d1, s, SL_A, SL_MUA)
             g = affine_corner(g0, g1, s, SL_A, SL_MUA)
@@ -147,7 +158,7 @@ def two_point_cones(spec: Spec, state: StateSpec, f_max: float):
             p1, p2 = two_point_phi_forms(c1, c2, theta, dv[0], dv[1], m1, m2, v0)
             vec = (p1[..., None, :] * (f1[0] + m1 * f1[1])[..., None]
                    + p2[..., None, :] * (f2[0] + m2 * f2[1])[..., None])  # (mesh, 2, 6): f det(M)
-            g[int(m1), int(m2)] = quad(vec, np.broadcast_to(TRACE, vec.shape))
+            g[int(m1), int(m2)] = quad(vec, np.broadcast_to(trace_form(spec.length_scale), vec.shape))
             det[int(m1), int(m2)] = f_max * f2p_forms(c1, c2, theta, dv[0], dv[1], m1, m2, v0)[1]
         for s1, s2 in TWO_POINT_CORNERS:
             tag_mu = f"mu=({'M' if s1 else '0'},{'M' if s2 else '0'})"
@@ -161,24 +172,29 @@ def force_rows(spec: Spec, f_max: float | None) -> tuple[list[RowBlock], list[Co
 
     Args:
         spec: the spec whose states carry the certified motion (for the insertion: the certified set's).
-        f_max: the limit F on the contact force per unit speed of the trace-1 A.
+        f_max: the limit F on the contact force per unit speed of ``A_normalized`` (the report's
+            ``force_scale``).
 
     Returns:
-        ``(rows, cones)``: per state, the rows ``-F D_k <= -margin`` (family ``force``) and the cones
-        ``|g_k| < F D_k`` of the module docstring.
+        ``(rows, cones)``: per state, the rows ``-F D_k <= -margin`` (family ``force``, over
+        ``z(A, mu_M)`` of ``A = S A_s S``) and the cones ``|g_k| < F D_k`` of the module docstring,
+        over the NLP's ``z(A_s, mu_M)`` (:func:`admsel.units.scaled_coeffs`). ``A_normalized = A / L``
+        (:func:`admsel.units.normalized`) and a force is of degree -1 in A, so the bound on A itself
+        is ``F / L``.
     """
     if f_max is None:
         return [], []
     rows, cones = [], []
+    ell = spec.length_scale
     for st in spec.states:
-        parts = (one_point_cones if len(st.contacts) == 1 else two_point_cones)(spec, st, f_max)
+        parts = (one_point_cones if len(st.contacts) == 1 else two_point_cones)(spec, st, f_max / ell)
         if not parts:
             continue
         rc = np.concatenate([p[0] for p in parts])
         rg = np.concatenate([p[1] for p in parts])
         labs = [f"{lab}|{p[3]}" for p in parts for lab in p[2]]
         rows.append(block(FAMILY, st.name, [-rc], labs))
-        cones.append(cone_block(FAMILY, st.name, rc, rg, labs))
+        cones.append(cone_block(FAMILY, st.name, scaled_coeffs(rc, ell), scaled_coeffs(rg, ell), labs))
     return rows, cones
 
 

@@ -1,25 +1,31 @@
 """The max-mu_M nonlinear program, built symbolically once (no solving here).
 
-Decision variables ``x = (L11, L21, L22, L31, L32, L33, mu_M)`` with ``A = L L^T``:
+Decision variables ``x = (L11, L21, L22, L31, L32, L33, mu_M)`` with ``A_s = L L^T``, the admittance in
+the scaled coordinates of :mod:`admsel.units` (``A = S A_s S``, ``S = diag(L, L, 1)`` with the spec's
+``length_scale``; for ``length_scale = 1``, ``A_s = A``):
 
-* ``A`` is symmetric positive definite because ``diag(L) >= epsilon_diag > 0``; with the option
-  ``min_eigenvalue = kappa > 0`` the parametrisation is ``A = L L^T + kappa I``, which bounds
-  every eigenvalue of the trace-1 A below by kappa (a well-conditioned admittance);
-* the scale of A is fixed by ``trace(A) = ||L||_F^2 = 1``: every condition is invariant under
+* ``A_s`` is symmetric positive definite because ``diag(L) >= epsilon_diag > 0``; with the option
+  ``min_eigenvalue = kappa > 0`` the parametrisation is ``A_s = L L^T + kappa I``, which bounds
+  every eigenvalue of the trace-1 A_s below by kappa (a well-conditioned admittance);
+* the scale of A is fixed by ``trace(A_s) = ||L||_F^2 = 1``: every condition is invariant under
   ``A -> cA`` (F1p is linear, F2p and det(M) quadratic in A), so without it the problem has a
   flat direction (math-notes, "Scale invariance");
-* every certificate row of :mod:`admsel.conditions` must be ``<= -margin``;
+* every certificate row of :mod:`admsel.conditions`, scaled to unit largest coefficient as a
+  polynomial in A_s (:func:`admsel.units.normalized_blocks`), must be ``<= -margin``; the rows are
+  imposed over ``z(A_s, mu)`` (:func:`admsel.units.scaled_coeffs`), so a part written in another
+  length unit gives the same NLP;
 * objective (``options.objective``): ``mu`` (default) maximises ``mu_M``; ``margin`` is the
   frictionless special case (Huang & Schimmels 2003): ``mu_M`` is fixed to 0 and a last decision
   variable ``t >= margin`` is maximised subject to every row ``C z(A, 0) <= -t``, i.e. the smallest
-  distance of any certificate row from 0 (rows scaled to unit largest coefficient, trace(A) = 1).
+  distance of any certificate row from 0 (rows scaled to unit largest coefficient, trace(A_s) = 1).
 
 Device limits (the spec's ``device:`` block, ``--max-condition``, ``--max-force``) add, after every
 variable above (x: L, mu_M, the no-jam certificates, the margin variable, then these):
 
 * ``max_condition = C``: 15 variables ``(t, s, w, N1, N2)`` (two lower-triangular factors), 13
-  equality rows ``A - t I = N1 N1^T``, ``s I - A = N2 N2^T``, ``s = w t`` and the bound ``w <= C' = C (1 -
-  CONDITION_SAFETY)`` (:func:`condition_rows`): exactly ``cond(A) <= C'``. The limit is only a bound,
+  equality rows ``A_s - t I = N1 N1^T``, ``s I - A_s = N2 N2^T``, ``s = w t`` and the bound ``w <= C' = C (1 -
+  CONDITION_SAFETY)`` (:func:`condition_rows`): exactly ``cond(A_s) <= C'``, the condition in scaled
+  coordinates (:func:`admsel.units.scaled`). The limit is only a bound,
   so one built NLP serves every C (:func:`with_max_condition`, the front);
 * ``max_force = F``: the second-order cone certificates of :mod:`admsel.force_rows` (each ``|G z|^2 -
   (c . z)^2 + margin (c . z) <= 0``, with ``c . z >= margin`` among the certificate rows).
@@ -34,9 +40,10 @@ import casadi as ca
 import numpy as np
 
 from admsel.conditions import RowBlock, monomials, sym_vec
-from admsel.device import condition_number, scaled
+from admsel.device import condition_number
 from admsel.rows import ConeBlock
 from admsel.spec import Spec
+from admsel.units import normalized_blocks, scaled_coeffs, scaled_generators, scaled_v0
 
 L_INDEX = ((0, 0), (1, 0), (1, 1), (2, 0), (2, 1), (2, 2))
 Z_MAX = 10.0  # bound on each entry of a no-jam certificate z (with v0 . z >= 1: a scale for the margin)
@@ -60,28 +67,30 @@ class NLP:
     labels: tuple[str, ...]
     families: tuple[str, ...]
     n_rows: int  # certificate rows (the first n_rows rows of g)
-    kappa: float = 0.0  # A = L L^T + kappa I
+    kappa: float = 0.0  # A_s = L L^T + kappa I
     n_nojam: int = 0  # number of no-jam samples (a certificate z, 3 variables, per sample after mu)
-    v0: tuple[float, float, float] = (0.0, -1.0, 0.0)
-    nojam_gens: tuple[np.ndarray, ...] | None = None  # per certificate (n_gen, 3, 2): cone generators (base, slope)
+    v0: tuple[float, float, float] = (0.0, -1.0, 0.0)  # scaled: (vx, vy, omega L) (admsel.units.scaled_v0)
+    nojam_gens: tuple[np.ndarray, ...] | None = None  # per certificate (n_gen, 3, 2): scaled cone generators
     objective: str = "mu"  # "mu": maximise mu_M; "margin": mu_M = 0, maximise the row margin t
     i_obj: int = MU  # index in x of the maximised variable (mu_M, or the margin variable t)
-    max_condition: float | None = None  # the device's condition limit C (None: none)
+    length_scale: float = 1.0  # the spec's L: A = S A_s S (admsel.units)
+    max_condition: float | None = None  # the device's condition limit C on A_s (None: none)
     i_condition: int = -1  # index in x of the condition limit's t (s, w, N1, N2 follow it); -1: none
-    cones: tuple[ConeBlock, ...] = ()  # the force limit's cone certificates
+    cones: tuple[ConeBlock, ...] = ()  # the force limit's cone certificates, over z(A_s, mu_M)
 
 
 def l_to_a(x: np.ndarray, kappa: float = 0.0) -> np.ndarray:
-    """``A = L L^T + kappa I`` from the first six decision variables (numpy)."""
+    """``A_s = L L^T + kappa I`` from the first six decision variables (numpy): the NLP's scaled admittance."""
     lm = lower_np(x[:len(L_INDEX)])
     return lm @ lm.T + kappa * np.eye(3)
 
 
 def a_to_x(a: np.ndarray, mu: float, kappa: float = 0.0) -> np.ndarray:
-    """Decision vector of a positive definite A (scaled to trace 1) and mu.
+    """Decision vector of a positive definite A_s (the NLP's scaled admittance, brought to trace 1) and mu.
 
-    With ``kappa > 0`` the scaled A is first blended with the identity so that
-    ``A - kappa I`` is positive definite.
+    An admittance in the spec's units is passed as ``admsel.units.scaled(a, length_scale)``. With
+    ``kappa > 0`` the trace-1 matrix is first blended with the identity so that ``A_s - kappa I`` is
+    positive definite.
     """
     an = a / np.trace(a)
     an = (1 - 3 * kappa) * an + kappa * np.eye(3)
@@ -212,7 +221,7 @@ def cone_rows_sx(cones: tuple[ConeBlock, ...], z: ca.SX, margin: float) -> list:
 def device_ok(nlp: NLP, x: np.ndarray) -> bool:
     """The numpy re-check of the device limits at a point: ``cond(A) <= C`` and every force cone strictly inside."""
     a = l_to_a(x, nlp.kappa)
-    if nlp.max_condition is not None and not condition_number(scaled(a)) <= nlp.max_condition:
+    if nlp.max_condition is not None and not condition_number(a) <= nlp.max_condition:
         return False
     for cb in nlp.cones:
         r, gap = cb.values(a, float(x[MU]))
@@ -221,11 +230,16 @@ def device_ok(nlp: NLP, x: np.ndarray) -> bool:
     return True
 
 
-def rows_sx(blocks: list[RowBlock], a_sym: ca.SX, mu: ca.SX) -> ca.SX:
-    """The certificate rows as one SX column: ``C z(A, mu)``."""
+def scaled_matrix(blocks: list[RowBlock], length_scale: float) -> np.ndarray:
+    """Every row, normalised as a polynomial in A_s, over ``z(A_s, mu)``: the NLP's coefficient matrix (n, 75)."""
+    blocks = normalized_blocks(blocks, length_scale)
+    return scaled_coeffs(np.concatenate([b.coeffs for b in blocks]), length_scale)
+
+
+def rows_sx(blocks: list[RowBlock], a_sym: ca.SX, mu: ca.SX, length_scale: float = 1.0) -> ca.SX:
+    """The certificate rows as one SX column: ``C_s z(A_s, mu)`` (:func:`scaled_matrix`) for the scaled ``a_sym``."""
     z = ca.vertcat(*monomials(sym_vec(a_sym), mu))
-    c = np.concatenate([b.coeffs for b in blocks])
-    return ca.mtimes(ca.DM(c), z)
+    return ca.mtimes(ca.DM(scaled_matrix(blocks, length_scale)), z)
 
 
 def build_nlp(spec: Spec, blocks: list[RowBlock], nojam: list | None = None,
@@ -236,10 +250,12 @@ def build_nlp(spec: Spec, blocks: list[RowBlock], nojam: list | None = None,
     (:func:`condition_rows`), the force limit by ``cones`` (:func:`admsel.force_rows.force_rows`).
 
     Args:
-        spec: the spec (its options, v0 and device limits).
-        blocks: the certificate rows (each ``<= -margin``).
-        cones: the force limit's cone certificates (:class:`admsel.rows.ConeBlock`).
-        nojam: optional no-jam samples ``(label, g)`` with ``g`` of shape (n_gen, 3, 2): at one
+        spec: the spec (its options, v0, length scale and device limits).
+        blocks: the certificate rows (each ``<= -margin``), over ``z(A, mu)`` in the spec's units.
+        cones: the force limit's cone certificates (:class:`admsel.rows.ConeBlock`), over ``z(A_s, mu)``
+            (:func:`admsel.force_rows.with_force_limit`).
+        nojam: optional no-jam samples ``(label, g)`` with ``g`` of shape (n_gen, 3, 2) (in the spec's
+            units; imposed as :func:`admsel.units.scaled_generators` with :func:`admsel.units.scaled_v0`): at one
             two-point configuration (n_gen = 4), or at the corners of a piece of a two-point state
             (:class:`admsel.insertion.NoJamPiece`), the friction-cone generators ``wn_i + s mu wt_i``
             as ``g[k] = (base, slope)`` pairs (``wn_i``, ``s wt_i``), contact 1's first and contact
@@ -266,17 +282,20 @@ def build_nlp(spec: Spec, blocks: list[RowBlock], nojam: list | None = None,
     x = ca.SX.sym("x", i_cond + (N_CONDITION if cond else 0))
     lm = lower_sx(x[:len(L_INDEX)])
     kappa = spec.options.min_eigenvalue
+    ell = spec.length_scale
     a_sym = ca.mtimes(lm, lm.T) + kappa * ca.SX.eye(3)
     mu = x[MU]
-    rows = rows_sx(blocks, a_sym, mu)
+    rows = rows_sx(blocks, a_sym, mu, ell)
     n = rows.shape[0]
     if margin_obj:  # rows + t <= 0 with t >= margin: the same bound as below when t = margin
         rows = rows + x[i_margin]
     labels = [lab for b in blocks for lab in b.labels]
     families = [b.family for b in blocks for _ in b.labels]
     extra, lb_extra, ub_extra = [], [], []
+    v0_s = scaled_v0(spec.v0, ell)
+    nojam = [(label, scaled_generators(gen, ell)) for label, gen in nojam]
     if ns:
-        v0 = ca.DM(list(spec.v0))
+        v0 = ca.DM(list(v0_s))
         for s_i, (label, gen) in enumerate(nojam):
             z = x[N_X + 3 * s_i:N_X + 3 + 3 * s_i]
             az = ca.mtimes(a_sym, z)
@@ -292,7 +311,7 @@ def build_nlp(spec: Spec, blocks: list[RowBlock], nojam: list | None = None,
             labels.append(f"nojam|{label}|separation")
             families.append("nojam")
     if cond:
-        eq = condition_rows(scaled(a_sym), x[i_cond:i_cond + N_CONDITION])
+        eq = condition_rows(a_sym, x[i_cond:i_cond + N_CONDITION])
         extra += eq
         lb_extra += [0.0] * len(eq)
         ub_extra += [0.0] * len(eq)
@@ -318,15 +337,15 @@ def build_nlp(spec: Spec, blocks: list[RowBlock], nojam: list | None = None,
         lbx, ubx = np.append(lbx, opt.margin), np.append(ubx, np.inf)
         ubg[:n] = 0.0
         i_obj = i_margin
-    if cond:  # 0 <= t, s <= 2 and |N_ij| <= 2 (loose: the scaled A has trace 1 while L = 1, so t <= 1/3, s >= 1/3
+    if cond:  # 0 <= t, s <= 2 and |N_ij| <= 2 (loose: A_s has trace 1, so t <= 1/3, s >= 1/3
         # suffice, and s <= 1 for s = lambda_max); 1 <= w <= C (1 - CONDITION_SAFETY): the limit is a bound
         lbx = np.concatenate([lbx, [0.0, 0.0, 1.0], np.full(N_CONDITION - 3, -2.0)])
         ubx = np.concatenate([ubx, [2.0, 2.0, cond * (1.0 - CONDITION_SAFETY)], np.full(N_CONDITION - 3, 2.0)])
     return NLP(x=x, f=-x[i_obj], g=g, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg, labels=tuple(labels),
-               families=tuple(families), n_rows=n, kappa=kappa, n_nojam=ns, v0=spec.v0,
+               families=tuple(families), n_rows=n, kappa=kappa, n_nojam=ns, v0=tuple(float(v) for v in v0_s),
                nojam_gens=tuple(np.asarray(g) for _, g in nojam) if ns else None,
-               objective=opt.objective, i_obj=i_obj, max_condition=cond, i_condition=i_cond if cond else -1,
-               cones=cones)
+               objective=opt.objective, i_obj=i_obj, length_scale=ell, max_condition=cond,
+               i_condition=i_cond if cond else -1, cones=cones)
 
 
 def decision_bounds(spec: Spec, n_extra: int = 0) -> tuple[np.ndarray, np.ndarray]:
@@ -366,9 +385,9 @@ def build_parametric(n_rows: int, slack: bool = False) -> tuple[ca.MX, ca.MX, ca
     return x, p, -x[MU], ca.vertcat(rows, tr)
 
 
-def parametric_values(blocks: list[RowBlock], kappa: float) -> np.ndarray:
-    """The parameter vector ``p`` of :func:`build_parametric` for a problem's rows."""
-    c = np.concatenate([b.coeffs for b in blocks])
+def parametric_values(blocks: list[RowBlock], kappa: float, length_scale: float = 1.0) -> np.ndarray:
+    """The parameter vector ``p`` of :func:`build_parametric` for a problem's rows (:func:`scaled_matrix`)."""
+    c = scaled_matrix(blocks, length_scale)
     return np.concatenate([c.ravel(order="F"), [kappa]])
 
 
@@ -381,4 +400,5 @@ def parametric_nlp(spec: Spec, blocks: list[RowBlock], x: ca.MX, g: ca.MX) -> NL
                ubg=np.concatenate([np.full(n, -opt.margin), [1.0]]),
                labels=tuple(lab for b in blocks for lab in b.labels),
                families=tuple(b.family for b in blocks for _ in b.labels), n_rows=n,
-               kappa=opt.min_eigenvalue, v0=spec.v0)
+               kappa=opt.min_eigenvalue, v0=tuple(float(v) for v in scaled_v0(spec.v0, spec.length_scale)),
+               length_scale=spec.length_scale)

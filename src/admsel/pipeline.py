@@ -14,12 +14,13 @@ import time
 
 import numpy as np
 
-from admsel.device import condition_number, force_scale, limit_warnings, rigid_axes, scaled
+from admsel.device import condition_number, force_scale, limit_warnings, rigid_axes
 from admsel.files import header
 from admsel.guarantee import Built, Guarantee, Settings
 from admsel.solve import Solution
 from admsel.report import EXACT_GRID, SCHEMA, UNSOLVED, device_keys, mu_max_warning, optimum_keys, solver_keys
 from admsel.spec import Spec
+from admsel.units import normalized_blocks, scaled
 from admsel.version import versions
 
 
@@ -51,12 +52,14 @@ def solve_report(spec: Spec, guarantee: Guarantee, settings: Settings | None = N
     guarantee.validate(spec, settings)
     t0 = time.perf_counter()
     built = built if built is not None else guarantee.build(spec)
+    built.blocks = normalized_blocks(built.blocks, built.spec.length_scale)  # rows built without the length scale
     t_build = time.perf_counter() - t0
     sol, start_extra = guarantee.solve(built, settings)
     status = "infeasible" if built.geo_bad else sol.status
     grid = {**EXACT_GRID, **(settings.exact_grid or {})}
     report: dict = {**header(SCHEMA, spec), "guarantee": guarantee.name, "model": guarantee.model,
                     "options": {k: getattr(spec.options, k) for k in spec.options.field_names()},
+                    "length_scale": spec.length_scale,
                     **guarantee.report_keys(spec, built), "device": device_keys(spec.device, built),
                     **solver_keys(sol, settings.solver, settings.starts, settings.seed)}
     report["warnings"] = list(built.warnings)
@@ -71,9 +74,9 @@ def solve_report(spec: Spec, guarantee: Guarantee, settings: Settings | None = N
         status = check.status
         report.update({**optimum_keys(spec, sol.x, a), **guarantee.solved_keys(built, sol, a, mu), **check.keys,
                        "force_scale": force_scale(built.spec, a, mu, guarantee.model),
-                       "condition_number": condition_number(scaled(a))})
+                       "condition_number": condition_number(scaled(a, spec.length_scale))})
         report["warnings"] += check.early_warnings
-        report["warnings"] += rigid_axes(a, spec.options.epsilon_diag, spec.options.min_eigenvalue)
+        report["warnings"] += rigid_axes(a, spec.options.epsilon_diag, spec.options.min_eigenvalue, spec.length_scale)
         report["warnings"] += limit_warnings(report["condition_number"], report["force_scale"]["max_force"],
                                              built.spec.device)
         report["warnings"] += check.warnings + mu_max_warning(report, spec)
