@@ -117,6 +117,28 @@ def test_penetrated_boxes_overlap_everywhere(cert):
     assert n_pen >= 3 and n_kept >= 3, (n_pen, n_kept)
 
 
+def test_the_contact_vertex_on_its_edge_is_not_a_penetration():
+    """An {e-v} state's own fixture vertex lies on the part edge (cross product 0 up to rounding): a
+    box is pruned only if some vertex is strictly inside at every pose, corners included. The V-slot
+    key's K3K4_on_LC box at theta [4.877, 5.089] deg, delta [1.1, 1.16] was pruned on a 1e-17 and
+    its tube boundary went uncertified (the sampled check found the tilt outgrowing the tube there)."""
+    from admsel.spec import load_spec
+    from problems import ROOT
+
+    cert = ins.prepare(load_spec(ROOT / "problems" / "vslot-key.yaml"), funnel="measure")
+    for st in cert.enumerated.states:
+        if len(st.contacts) != 1 or st.contacts[0].kind != "e-v":
+            continue
+        con = cert.enumerated.contact(st, st.contacts[0])
+        for _, t, (db,) in _boxes(st, 24, 16):
+            if tb.penetrated(cert.enumerated, con, t, db):
+                th, de = np.meshgrid(np.linspace(*t, 5), np.linspace(*db, 5))
+                assert np.all(tb.fixture_inside_part(cert.enumerated, con, th, de)), (st.name, t, db)
+    box = ((math.radians(4.8773), math.radians(5.0894)), (1.1, 1.16))
+    st = next(s for s in cert.enumerated.states if s.name == "K3K4_on_LC")
+    assert not tb.penetrated(cert.enumerated, cert.enumerated.contact(st, st.contacts[0]), *box)
+
+
 def test_rate_rows_are_sound(cert):
     """At the largest mu where every row of a one-point state holds (cond8, slide, descent, tube), the
     exact sliding motion at every sample of every edge box has sign(theta) omega + s h' < 0 with the

@@ -160,7 +160,10 @@ def test_insertion_guarantee_is_the_same_in_any_unit(pegs):
     r1, r2 = run_solve(peg, Insertion()), run_solve(big, Insertion())
     _same_answer(r1, r2)
     np.testing.assert_allclose(r2["initial_set"]["lateral"], np.array(r1["initial_set"]["lateral"]) * C)
-    assert r2["measure"]["k_rad_per_length"] == pytest.approx(r1["measure"]["k_rad_per_length"] / C, rel=1e-9)
+    k1, k2 = r1["certified_set"]["tube"]["knots"], r2["certified_set"]["tube"]["knots"]  # the default funnel
+    assert [k["depth"] for k in k2] == pytest.approx([C * k["depth"] for k in k1], rel=1e-9)
+    assert [k["theta_deg"] for k in k2] == pytest.approx([k["theta_deg"] for k in k1], rel=1e-12)
+    assert r1["condition_number"] == pytest.approx(r2["condition_number"], rel=1e-6)
     th1 = [s["theta_deg"] for s in r1["certified_set"]["states"]]
     th2 = [s["theta_deg"] for s in r2["certified_set"]["states"]]
     np.testing.assert_allclose(th2, th1, atol=1e-9)

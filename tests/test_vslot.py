@@ -201,10 +201,10 @@ def test_the_certified_set_has_both_face_contacts(cert):
     assert [x["name"] for x in d] == names and all(x["theta_deg"] == 0.0 for x in d)
 
 
-# the V slot's optimum under the V-measure (problems/vslot-key.yaml, --guarantee insertion --funnel measure,
-# mu_M = 0.700532)
-A_OPT = [[6.3718667e-01, 4.7857563e-03, 6.6575156e-02], [4.7857563e-03, 3.7278025e-05, -1.8875707e-04],
-         [6.6575156e-02, -1.8875707e-04, 3.6277606e-01]]
+# the V slot's optimum under the V-measure (problems/vslot-key.yaml, --guarantee insertion --funnel measure
+# --max-condition none, 4 starts: mu_M = 0.700681; length_scale 1.3527, the key's half width)
+A_OPT = [[9.09785643e-01, 1.34784477e-02, 9.13853305e-02], [1.34784477e-02, 2.06864609e-04, -5.28670841e-04],
+         [9.13853305e-02, -5.28670841e-04, 5.02647393e-01]]
 
 
 def test_the_face_rows_and_the_face_check_hold_and_fail_together(cert):
@@ -246,7 +246,8 @@ def test_the_vslot_is_certified_and_checked_end_to_end(tmp_path):
     assert main(["solve", str(VSLOT), "--guarantee", "insertion", "--starts", "1", "-o", str(out), "--quiet"]) == 0
     rep = json.loads(out.read_text())
     assert rep["status"] == "optimal" and "error" not in rep and rep["exact_check"]["passed"]
-    assert rep["mu_M"] == pytest.approx(0.703125, abs=1e-5)  # the tube's (the default funnel)
+    # the default: the tube and the condition limit 1000 (0.703125 with the tube and no limit)
+    assert rep["mu_M"] == pytest.approx(0.690356, rel=1e-4)
     assert [x["name"] for x in rep["certified_set"]["face_contacts"]] == ["K1K2_flush_on_right_wall",
                                                                           "K3K4_flush_on_left_wall"]
     faces = [s for s in rep["exact_check"]["states"] if "flush" in s["state"]]

@@ -34,6 +34,7 @@ from admsel.initial import height
 from admsel.spec import Spec, StateSpec
 
 EDGE_THETA_DEG = 0.25  # edge boxes are bisected until their theta width is at most this (degrees) ...
+PENETRATION_TOL = 1e-9  # a cross product (length^2, over length_scale^2) above this is strictly inside
 EDGE_DEPTH = 8  # ... or they have been bisected this many times
 
 
@@ -152,12 +153,15 @@ def penetrated(spec: Spec, con: Contact, tb: tuple[float, float], db: tuple[floa
     Such poses cannot occur (the bodies would overlap), so the box needs no rows. The fixture vertex
     ``V`` in the body frame is ``R^T (V - c(delta)) + r(delta)``, affine in delta and in (cos, sin);
     it is strictly inside the (convex) part where it is strictly on the inner side of every edge,
-    certified by the Bernstein coefficients of each edge's cross product (all > 0). A part that is
-    not strictly convex is never pruned.
+    certified by the Bernstein coefficients of each edge's cross product (all > ``PENETRATION_TOL``
+    times ``length_scale`` squared: an e-v state's own fixture vertex lies on the part edge, where
+    the cross product is 0 exactly and its coefficients are 0 up to rounding, 1e-17 say, which must
+    not count as inside). A part that is not strictly convex is never pruned.
     """
     poly = _part_polygon(spec)
     if poly is None:
         return False
+    tol = PENETRATION_TOL * spec.length_scale ** 2  # the contact's own vertex lies on an edge: f = 0 up to rounding
     axes = [bz.PolyAxis(*db, 1), bz.TrigAxis(*tb, 1)]
     dg, tg = np.meshgrid(axes[0].nodes(), axes[1].nodes(), indexing="ij")
     r, _, _, c = con.frame(tg, dg)
@@ -169,7 +173,7 @@ def penetrated(spec: Spec, con: Contact, tb: tuple[float, float], db: tuple[floa
         inside = True
         for a, b in edges:
             f = (b[0] - a[0]) * (vb[..., 1] - a[1]) - (b[1] - a[1]) * (vb[..., 0] - a[0])
-            if float(np.min(bz.certificate(f, axes))) <= 0.0:
+            if float(np.min(bz.certificate(f, axes))) <= tol:
                 inside = False
                 break
         if inside:
@@ -307,13 +311,14 @@ def fixture_inside_part(spec: Spec, con: Contact, theta, delta) -> np.ndarray:
     if poly is None:
         return out
     cs, sn = np.cos(th), np.sin(th)
+    tol = 1e-12 * spec.length_scale ** 2  # floating-point slack only (below PENETRATION_TOL: never prunes more)
     for v in spec.fixture_vertices.values():
         d = np.asarray(v, float) - c
         vb = np.stack([cs * d[..., 0] + sn * d[..., 1], -sn * d[..., 0] + cs * d[..., 1]], axis=-1) + r
         inside = np.ones(th.shape, bool)
         for i in range(len(poly)):
             a, b = poly[i], poly[(i + 1) % len(poly)]
-            inside &= (b[0] - a[0]) * (vb[..., 1] - a[1]) - (b[1] - a[1]) * (vb[..., 0] - a[0]) > 1e-12
+            inside &= (b[0] - a[0]) * (vb[..., 1] - a[1]) - (b[1] - a[1]) * (vb[..., 0] - a[0]) > tol
         out |= inside
     return out
 
