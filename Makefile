@@ -44,13 +44,22 @@ results: $(STAMP)
 	$(BIN)/admsel bound problems/peg.yaml --quiet
 	$(BIN)/admsel solve problems/peg-frictionless.yaml --quiet
 	$(BIN)/admsel verify results/peg-frictionless.json --quiet
-	@# the whole-insertion guarantee (docs/insertion.md) of the three problems, and its sampled check; the committed
-	@# reports are without the insertion's default condition limit (docs/conditions.md, section 7)
-	for p in peg peg-asymmetric hexagon; do \
-	  $(BIN)/admsel solve problems/$$p.yaml --guarantee insertion --max-condition none -o results/$$p-insertion.json \
-	    --quiet && \
+	@# the whole-insertion guarantee (docs/insertion.md) of the three problems as a user gets it (the tube, the
+	@# default condition limit 1000), and its sampled check; the peg's also without the limit, under the V-measure
+	@# (the rigid optimum committed before the tube: docs/conditions.md, section 7)
+	for p in peg peg-asymmetric; do \
+	  $(BIN)/admsel solve problems/$$p.yaml --guarantee insertion -o results/$$p-insertion.json --quiet && \
 	  $(BIN)/admsel verify results/$$p-insertion.json -o results/$$p-insertion.verify.json --quiet || exit 1; \
 	done
+	@# the hexagon's tapered sides lie flush on its tapered walls at theta = 0 down to a zero-length segment, where no
+	@# face contact is certified: infeasible (exit 1) by design (docs/limitations.md)
+	$(BIN)/admsel solve problems/hexagon.yaml --guarantee insertion -o results/hexagon-insertion.json --quiet; \
+	  test $$? -eq 1
+	$(BIN)/admsel solve problems/peg.yaml --guarantee insertion --max-condition 250 -o results/peg-insertion-250.json \
+	  --quiet
+	$(BIN)/admsel solve problems/peg.yaml --guarantee insertion --funnel measure --max-condition none \
+	  -o results/peg-insertion-unlimited.json --quiet
+	$(BIN)/admsel verify results/peg-insertion-unlimited.json -o results/peg-insertion-unlimited.verify.json --quiet
 	@# the paper's pipeline as printed (docs/reproduction.md): literally it is infeasible (exit 1) by design
 	for f in eq13 eq11; do \
 	  $(BIN)/admsel solve problems/peg.yaml --conditions printed --printed-f2p $$f \

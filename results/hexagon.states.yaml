@@ -1,5 +1,5 @@
 # Contact states of problems/hexagon.yaml (sha256 687eeaf2141aab81), written by admsel enumerate 0.1.0.
-# 6 states from 90 candidate contacts; boxes rounded outward to 0.01.
+# 6 states from 90 candidate contacts; boxes rounded outward to 0.01 degrees (theta) and 0.01 x length_scale = 0.012 (delta).
 # Verification: 20000 reachable samples on an independent grid, 0 outside every box.
 # Each note gives the unrounded box and the state's flags; docs/spec.md describes the enumeration.
 schema_version: 1
@@ -54,7 +54,7 @@ contact_states:
   contacts:
   - part_vertex: P5
     fixture_edge: left_wall
-    delta: [0.0, 2.03]
+    delta: [0.0, 2.04]
   theta_deg: [-theta_max, 0.0]
   slide: [0.0, -1.0]
   note: 'enumerated box: theta [-5.00000, 0.00001] deg, delta [0.00000, 2.02969]'
@@ -63,7 +63,7 @@ contact_states:
   contacts:
   - part_edge: [P1, P2]
     fixture_vertex: RC
-    delta: [0.53, 0.640312423743]
+    delta: [0.528, 0.640312423743]
   theta_deg: [-theta_max, theta_max]
   slide: [0.0, -1.0]
   note: 'enumerated box: theta [-5.00000, 5.00000] deg, delta [0.53763, 0.64031]'
@@ -72,7 +72,7 @@ contact_states:
   contacts:
   - part_edge: [P2, P3]
     fixture_vertex: RC
-    delta: [0.0, 2.03]
+    delta: [0.0, 2.04]
   theta_deg: [-theta_max, 0.0]
   slide: [0.0, -1.0]
   note: 'enumerated box: theta [-5.00000, 0.00001] deg, delta [0.00000, 2.02969]'
@@ -81,7 +81,7 @@ contact_states:
   contacts:
   - part_edge: [P4, P5]
     fixture_vertex: LC
-    delta: [0.47, 2.507987240797]
+    delta: [0.468, 2.507987240797]
   theta_deg: [0.0, theta_max]
   slide: [0.0, -1.0]
   note: 'enumerated box: theta [-0.00001, 5.00000] deg, delta [0.47830, 2.50799]'
@@ -90,7 +90,7 @@ contact_states:
   contacts:
   - part_edge: [P5, P6]
     fixture_vertex: LC
-    delta: [0.0, 0.11]
+    delta: [0.0, 0.108]
   theta_deg: [-theta_max, theta_max]
   slide: [0.0, -1.0]
   note: 'enumerated box: theta [-5.00000, 5.00000] deg, delta [0.00000, 0.10268]'

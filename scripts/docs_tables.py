@@ -48,14 +48,20 @@ def _report(name: str) -> dict:
 
 
 def headline() -> str:
-    """Paper against admsel on the Section VI peg: certified mu_M and simulated insertions."""
-    sliding, rigid, whole = _report("peg"), _report("peg-nojam"), _report("peg-insertion")
+    """Paper against admsel on the Section VI peg: certified mu_M, condition, force and simulated insertions."""
+    from admsel.device import condition_number
+    from admsel.units import scaled
+
+    sliding, rigid, whole, unl = (_report(n) for n in ("peg", "peg-nojam", "peg-insertion", "peg-insertion-unlimited"))
     paper = sliding["paper"]
     sim = json.loads((ROOT / "results" / "simulate_table.json").read_text())
     rows = sim["compare"]["rows"]
     names = {"paper": "paper (mu_M 0.8314)", "sliding": "instant, sliding (mu_M 1.843)",
-             "rigid": "instant, --no-jam (mu_M 1.085)", "whole": "insertion (mu_M 0.826)"}
+             "rigid": "instant, --no-jam (mu_M 1.085)",
+             "whole": f"insertion, tube, condition <= 1000 (mu_M {whole['mu_M']:.3f})",
+             "unl": f"insertion, no condition limit (mu_M {unl['mu_M']:.3f})"}
     mus = ("0.5", f"{paper['mu_M']}")
+    ours = (sliding, rigid, whole, unl)
 
     def success(key: str) -> str:
         return " / ".join(f"{rows[names[key]][m]['success_rate']:.3f}" for m in mus)
@@ -66,38 +72,52 @@ def headline() -> str:
     def a_str(a) -> str:
         return "[" + ", ".join("[" + ", ".join(num(x) for x in r) + "]" for r in a) + "]"
 
+    def cells(fn) -> str:
+        return " | ".join(fn(r) for r in ours)
+
+    def g(x: float) -> str:  # 144, 1000, 3.8e5
+        return f"{x:.1e}".replace("e+0", "e") if x >= 1e4 else f"{x:.4g}"
+
     centre = sliding["compliance_center"]
     tip_y = centre["point"][1] + centre["below_tip"]  # the part's tip in the body frame
     paper_centre = admsel.compliance_center(np.array(paper["A_normalized"]))
+    paper_force = rows[names["paper"]].get("force")
 
     def below(y: float) -> str:
         return f"{tip_y - y:.2f}"
 
+    def checked(r: dict) -> str:
+        return f"{r['exact_check']['samples']:,} {'passed' if r['exact_check']['passed'] else 'failed'}"
+
+    def nojam(r: dict) -> str:
+        kind = "samples" if r["no_jam"] == "sampled" else "pieces"
+        return f"{r['constraints']['total']} + no-jam {'at' if kind == 'samples' else 'on'} " \
+               f"{r['constraints']['no_jam_samples']} {kind}"
+
     lines = [
         "| | paper | admsel, instant (sliding) | admsel, instant (rigid, `--no-jam`) "
-        "| admsel, whole insertion (`--guarantee insertion`) |",
-        "|---|---|---|---|---|",
-        f"| certified mu_M | {paper['mu_M']} | {sliding['mu_M']:.4f} | {rigid['mu_M']:.4f} | {whole['mu_M']:.4f} |",
+        "| admsel, whole insertion (`--guarantee insertion`, the default: tube, condition <= 1000) "
+        "| the same without the condition limit (`--funnel measure --max-condition none`) |",
+        "|---|---|---|---|---|---|",
+        f"| certified mu_M | {paper['mu_M']} | " + cells(lambda r: f"{r['mu_M']:.4f}") + " |",
         "| what is certified | each contact state in the box moves to reduce misalignment (sliding motions) "
         "| the same, with sound conditions | the same, and no jam (every motion counts) "
-        "| every insertion from the initial set: stays in the certified set, descends, never jams |",
-        f"| rows | {paper['rows']} | {sliding['constraints']['total']} | {rigid['constraints']['total']} "
-        f"+ no-jam at {rigid['constraints']['no_jam_samples']} samples | {whole['constraints']['total']} "
-        f"+ no-jam on {whole['constraints']['no_jam_samples']} pieces |",
-        f"| exact check (samples) | | {sliding['exact_check']['samples']:,} "
-        f"{'passed' if sliding['exact_check']['passed'] else 'failed'} "
-        f"| {rigid['exact_check']['samples']:,} {'passed' if rigid['exact_check']['passed'] else 'failed'} "
-        f"| {whole['exact_check']['samples']:,} {'passed' if whole['exact_check']['passed'] else 'failed'} |",
+        "| every insertion from the initial set: stays in the tube, descends, never jams "
+        "| the same, with the V-measure instead of the tube |",
+        f"| rows | {paper['rows']} | {sliding['constraints']['total']} | " + " | ".join(nojam(r) for r in ours[1:]) + " |",
+        "| exact check (samples) | | " + cells(checked) + " |",
         f"| simulated success at mu = {' / '.join(mus)} ({sim['trials']} trials) | {success('paper')} "
-        f"| {success('sliding')} | {success('rigid')} | {success('whole')} |",
-        f"| compliance centre, below the tip | {below(paper_centre.point[1])} "
-        f"| {below(sliding['compliance_center']['point'][1])} | {below(rigid['compliance_center']['point'][1])} "
-        f"| {below(whole['compliance_center']['point'][1])} |",
-        f"| largest contact force per unit speed (`force_scale`) | | {sliding['force_scale']['max_force']:,.1f} "
-        f"| {rigid['force_scale']['max_force']:,.1f} | {whole['force_scale']['max_force']:,.0f} |",
-        f"| A (trace 1) | {a_str(paper['A_normalized'])} | {a_str(sliding['A_normalized'])} "
-        f"| {a_str(rigid['A_normalized'])} | {a_str(whole['A_normalized'])} |",
-        f"| paper as printed (`--conditions printed`) | {printed_sentence(sim)} | | | |",
+        f"| {success('sliding')} | {success('rigid')} | {success('whole')} | {success('unl')} |",
+        f"| condition number of A | {g(condition_number(scaled(np.array(paper['A_normalized']), 1.0)))} | "
+        + cells(lambda r: g(r["condition_number"])) + " |",
+        "| largest contact force per unit speed at mu_M (`force_scale`) | "
+        + ("" if paper_force is None else f"{paper_force:,.2f} (at 0.8314)") + " | "
+        + cells(lambda r: f"{r['force_scale']['max_force']:,.0f}" if r["force_scale"]["max_force"] >= 1000
+                else f"{r['force_scale']['max_force']:.1f}") + " |",
+        f"| compliance centre, below the tip | {below(paper_centre.point[1])} | "
+        + cells(lambda r: below(r["compliance_center"]["point"][1])) + " |",
+        f"| A (trace 1) | {a_str(paper['A_normalized'])} | " + cells(lambda r: a_str(r["A_normalized"])) + " |",
+        f"| paper as printed (`--conditions printed`) | {printed_sentence(sim)} | | | | |",
     ]
     return "\n".join(lines) + "\n"
 

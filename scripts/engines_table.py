@@ -43,10 +43,15 @@ fmt = ST.fmt
 
 
 def load_admittances() -> dict[str, np.ndarray]:
-    """The seven admittances of README's comparison table, as scripts/simulate_table.py builds them."""
+    """Seven admittances of README's comparison table, as scripts/simulate_table.py builds them.
+
+    The insertion optimum is the one without the condition limit (results/peg-insertion-unlimited.json,
+    the one committed when this table was measured); the tube's, under the default limit, is not in it.
+    """
     rcc = json.loads((ROOT / "results" / "simulate_table.json").read_text())["compare"]["rcc"]
     return {
-        "insertion (mu_M 0.826)": np.array(json.loads((ROOT / "results" / "peg-insertion.json").read_text())["A"]),
+        "insertion (mu_M 0.826)": np.array(
+            json.loads((ROOT / "results" / "peg-insertion-unlimited.json").read_text())["A"]),
         "instant, --no-jam (mu_M 1.085)": np.array(json.loads((ROOT / "results" / "peg-nojam.json").read_text())["A"]),
         "instant, sliding (mu_M 1.843)": np.array(json.loads((ROOT / "results" / "peg.json").read_text())["A"]),
         "paper (mu_M 0.8314)": np.array(ST.PAPER_A),

@@ -2,13 +2,17 @@
 
     .venv/bin/python scripts/simulate_table.py [--trials N] [--only compare|insertion] [--print]
 
-1. *compare*: the peg, nine admittances, mu in {0.2, 0.5, 0.8314, 1.0} at every contact: the
-   insertion optimum, the instant optima (--no-jam and sliding), the paper's A, the printed
+1. *compare*: the peg, eleven admittances, mu in {0.2, 0.5, 0.8314, 1.0} at every contact, with each
+   A's condition number (of A_scaled) and largest contact force per unit speed at mu = 0.8314 over
+   the spec's hand-written states (``force_scale``, rigid model): the insertion optimum (the
+   default: the tube, condition <= 1000), the tube's at condition <= 250, the one without the
+   limit (the V-measure, as it was committed before the tube), the instant optima (--no-jam and sliding), the paper's A, the printed
    pipeline's optima (sub-box repair; F2p of (13) and of eq. (11)), a remote-centre
    compliance after Whitney (centre at the tip, the best of a small grid at mu = 0.5 on 300 trials
    of another seed), the identity and diag(1, 1, 0.1);
 2. *insertion*: each problem's insertion optimum at mu in {0.2, 0.5, mu_M}, equal frictions and
-   spread frictions (every fixture edge and corner its own, uniform in [0, mu]).
+   spread frictions (every fixture edge and corner its own, uniform in [0, mu]); a problem whose
+   insertion report is not optimal is left out.
 
 Every trial starts in the spec's initial set (the insertion report's). Writes
 results/simulate_table.json (every cell: success rate, failures, largest tilt) and prints the
@@ -57,6 +61,20 @@ def cell(spec, a, mu, trials, initial, spread=False) -> dict:
             "time_s": time.perf_counter() - t0}
 
 
+def device_figures(spec, a: np.ndarray) -> dict:
+    """``condition`` (of A_scaled) and ``force`` (``force_scale.max_force`` at mu = 0.8314, rigid model)."""
+    from admsel.device import condition_number, force_scale
+    from admsel.units import scaled
+
+    return {"condition": condition_number(scaled(a, spec.spec.length_scale)),
+            "force": force_scale(spec.spec, a, 0.8314, "rigid")["max_force"]}
+
+
+def row_line(name: str, row: dict) -> str:
+    dev = f"{row['condition']:.3g} | {row['force']:.3g}" if "condition" in row else "- | -"
+    return f"| {name} | {dev} | " + " | ".join(fmt(row[str(m)]) for m in MUS) + " |"
+
+
 def fmt(c: dict) -> str:
     fails = ", ".join(f"{k} {v}" for k, v in c["failures"].items())
     return f"{c['success_rate']:.3f}" + (f" ({fails})" if fails else "")
@@ -65,10 +83,10 @@ def fmt(c: dict) -> str:
 def print_tables(out: dict) -> None:
     """The two markdown tables of a results/simulate_table.json."""
     if "compare" in out:
-        print("| A | " + " | ".join(f"mu = {m}" for m in MUS) + " |")
-        print("|---|" + "---|" * len(MUS))
+        print("| A | condition | force | " + " | ".join(f"mu = {m}" for m in MUS) + " |")
+        print("|---|---|---|" + "---|" * len(MUS))
         for name, row in out["compare"]["rows"].items():
-            print(f"| {name} | " + " | ".join(fmt(row[str(m)]) for m in MUS) + " |")
+            print(row_line(name, row))
     if "insertion" in out:
         keys = ("0.2", "0.5", "mu_M", "0.2 spread", "0.5 spread", "mu_M spread")
         print("\n| problem | mu_M | " + " | ".join(keys) + " |")
@@ -95,8 +113,15 @@ def main() -> int:
         rep = ROOT / "results" / "peg-insertion.json"
         initial = admsel.read_report(rep).initial_set
         a_rcc, rcc_info = best_rcc(spec, initial)
+
+        def report(name: str) -> dict:
+            return json.loads((ROOT / "results" / name).read_text())
+
+        ins, i250, unl = (report(f"peg-insertion{s}.json") for s in ("", "-250", "-unlimited"))
         admittances = {
-            "insertion (mu_M 0.826)": np.array(json.loads(rep.read_text())["A"]),
+            f"insertion, tube, condition <= 1000 (mu_M {ins['mu_M']:.3f})": np.array(ins["A"]),
+            f"insertion, tube, condition <= 250 (mu_M {i250['mu_M']:.3f})": np.array(i250["A"]),
+            f"insertion, no condition limit (mu_M {unl['mu_M']:.3f})": np.array(unl["A"]),
             "instant, --no-jam (mu_M 1.085)": np.array(
                 json.loads((ROOT / "results" / "peg-nojam.json").read_text())["A"]),
             "instant, sliding (mu_M 1.843)": np.array(json.loads((ROOT / "results" / "peg.json").read_text())["A"]),
@@ -110,11 +135,12 @@ def main() -> int:
             "diag(1, 1, 0.1)": np.diag([1.0, 1.0, 0.1]),
         }
         rows = {}
-        print("| A | " + " | ".join(f"mu = {m}" for m in MUS) + " |")
-        print("|---|" + "---|" * len(MUS))
+        print("| A | condition | force | " + " | ".join(f"mu = {m}" for m in MUS) + " |")
+        print("|---|---|---|" + "---|" * len(MUS))
         for name, a in admittances.items():
             rows[name] = {str(m): cell(spec, a, m, args.trials, initial) for m in MUS}
-            print(f"| {name} | " + " | ".join(fmt(rows[name][str(m)]) for m in MUS) + " |", flush=True)
+            rows[name].update(device_figures(spec, a))
+            print(row_line(name, rows[name]), flush=True)
         out["compare"] = {"problem": "peg", "initial_set": initial.as_dict(), "rcc": rcc_info, "rows": rows}
     if args.only in (None, "insertion"):
         table = {}
@@ -124,6 +150,9 @@ def main() -> int:
         for name in ("peg", "peg-asymmetric", "hexagon"):
             spec = admsel.load(ROOT / "problems" / f"{name}.yaml")
             rep = admsel.read_report(ROOT / "results" / f"{name}-insertion.json")
+            if rep.status != "optimal":  # the hexagon: no face-contact certificate (docs/limitations.md)
+                print(f"| {name} | {rep.status} | " + " | ".join("-" for _ in range(6)) + " |", flush=True)
+                continue
             a, mu_m, initial = rep.A, rep.mu_M, rep.initial_set
             cells = {}
             for spread in (False, True):

@@ -108,5 +108,5 @@ def test_show_marks_the_centre_or_says_where_it_is():
     mark = [m for m in near.overview.markers if m.role == "centre"]
     assert len(mark) == 1 and mark[0].xy == pytest.approx((0.0, -1.9013), abs=1e-4)
     far = with_centre(scene(spec), spec,
-                      np.array(json.loads((ROOT / "results" / "peg-insertion.json").read_text())["A"]))
+                      np.array(json.loads((ROOT / "results" / "peg-insertion-unlimited.json").read_text())["A"]))
     assert not [m for m in far.overview.markers if m.role == "centre"] and "off the picture" in far.notes[-1]

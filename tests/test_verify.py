@@ -187,3 +187,18 @@ def test_tilt_growth_at_theta_max_agrees_with_a_simulated_step():
         pose = [*body_pose(con, th, np.mean(st.contacts[0].delta)), th]
         r = simulate(spec, a, 0.2, init=[pose], max_steps=2, record=1)
         assert (r["trajectories"][0][-1][2] < th) == grows
+
+
+def test_cli_verify_funnel_overrides_the_reports(tmp_path, capsys):
+    """The tube optimum (the default insertion report) passes its own tube and fails the stricter
+    V-measure: on the chamfers at theta = 0 it turns the part faster than k allows."""
+    rep = str(ROOT / "results" / "peg-insertion.json")
+    own, other = tmp_path / "tube.json", tmp_path / "measure.json"
+    assert main(["verify", rep, "--grid", "21,21,5", "-o", str(own), "--quiet"]) == 0
+    assert "tube" in json.loads(own.read_text())["certified_set"]
+    assert main(["verify", rep, "--funnel", "measure", "--grid", "21,21,5", "-o", str(other), "--quiet"]) == 1
+    v = json.loads(other.read_text())
+    assert "measure" in v and "tube" not in v["certified_set"]
+    assert any(s["failures"].get("measure_grows") for s in v["states"])
+    assert main(["verify", rep, "--guarantee", "instant", "--funnel", "tube", "--quiet"]) == 2
+    assert "--funnel applies to --guarantee insertion only" in capsys.readouterr().err

@@ -247,7 +247,7 @@ def test_the_vslot_is_certified_and_checked_end_to_end(tmp_path):
     rep = json.loads(out.read_text())
     assert rep["status"] == "optimal" and "error" not in rep and rep["exact_check"]["passed"]
     # the default: the tube and the condition limit 1000 (0.703125 with the tube and no limit)
-    assert rep["mu_M"] == pytest.approx(0.690356, rel=1e-4)
+    assert rep["mu_M"] == pytest.approx(0.686876, rel=1e-4)
     assert [x["name"] for x in rep["certified_set"]["face_contacts"]] == ["K1K2_flush_on_right_wall",
                                                                           "K3K4_flush_on_left_wall"]
     faces = [s for s in rep["exact_check"]["states"] if "flush" in s["state"]]

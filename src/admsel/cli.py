@@ -166,6 +166,9 @@ def build_parser() -> argparse.ArgumentParser:
                    "guarantee, instant for a spec")
     v.add_argument("--tilt-max", type=float, default=None, metavar="DEG",
                    help="insertion: Theta of the certified set (default: the report's, else the spec's)")
+    v.add_argument("--funnel", choices=("tube", "measure"), default=None,
+                   help="insertion: what bounds the tilt, tube or measure (implies --guarantee insertion; default: "
+                   "the report's funnel and tube knots, else the spec's insertion.funnel)")
     _add_output(v, "results/<name>.verify.json")
 
     b = sub.add_parser("bound", help="the largest mu any admittance can guarantee on a grid (exact conditions)",
@@ -373,7 +376,10 @@ def _solve(args) -> int:
 
 def _verify(args) -> int:
     grid = parse_grid(args.grid)
-    g = admsel.from_flags(args.guarantee) if args.guarantee else None
+    if args.funnel and args.guarantee == "instant":
+        raise admsel.UsageError("--funnel applies to --guarantee insertion only")
+    g = (admsel.from_flags("insertion", funnel=args.funnel) if args.funnel
+         else admsel.from_flags(args.guarantee) if args.guarantee else None)
     v = admsel.verify(args.target, spec=args.spec, A=args.a_file, mu=_mu(args.mu), guarantee=g, model=args.model,
                       grid=grid, largest_mu=args.largest_mu, tilt_max=args.tilt_max)
     out = Path(args.output) if args.output else Path("results") / f"{v['name']}.verify.json"

@@ -54,7 +54,11 @@ def solve_report(spec: Spec, guarantee: Guarantee, settings: Settings | None = N
     built = built if built is not None else guarantee.build(spec)
     built.blocks = normalized_blocks(built.blocks, built.spec.length_scale)  # rows built without the length scale
     t_build = time.perf_counter() - t0
-    sol, start_extra = guarantee.solve(built, settings)
+    if built.geo_bad:  # a geometric check no A can change failed: infeasible whatever IPOPT finds, so it is not run
+        sol, start_extra = Solution("infeasible", None, [], dict(settings.ipopt_options or {}), 0.0, 0.0,
+                                    built.spec.options.min_eigenvalue, built.spec.length_scale), []
+    else:
+        sol, start_extra = guarantee.solve(built, settings)
     status = "infeasible" if built.geo_bad else sol.status
     grid = {**EXACT_GRID, **(settings.exact_grid or {})}
     report: dict = {**header(SCHEMA, spec), "guarantee": guarantee.name, "model": guarantee.model,

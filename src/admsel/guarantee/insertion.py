@@ -44,6 +44,8 @@ INSERTION_CHECKS = {
     "free_measure": "the free motion v = v0 of a contact without force lets the measure grow",
     "descends": "the one-degree-of-freedom motion neither rises nor descends consistently over the box",
     "turns": "the descending motion does not turn one way over the box",
+    "segment": "the flush segment shrinks to a point at an end of its slide (both contacts meet there; with each "
+               "contact's own friction, det M > 0 fails as the segment vanishes, so no motion is certified)",
     "friction_0": "the descending motion slides contact 1 against its friction direction",
     "friction_1": "the descending motion slides contact 2 against its friction direction",
     "measure": "the descending motion lets the measure grow (tilts more than k per unit of descent)",

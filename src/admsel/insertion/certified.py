@@ -289,9 +289,12 @@ class Certified:
         return out
 
 
-DEFAULT_TUBE = ((0.0, 0.0), (0.06, 0.025), (0.16, 0.5), (1.0, 0.95))
+DEFAULT_TUBE = ((0.0, 0.0), (0.06, 0.05), (0.16, 0.6), (1.0, 1.0))
 """The default tube's knots ``(depth fraction, tilt fraction)``: depth as a fraction of the states'
-whole depth range, tilt from the largest initial tilt (0) to Theta (1)."""
+whole depth range, tilt from the largest initial tilt (0) to Theta (1). Measured on the peg under the
+default condition limit (3 starts each, docs/insertion.md *Results*): mu_M 0.7994 at condition 1000
+(0.7937 with tilt fractions 0, 0.025, 0.5, 0.95; 0.7927 with 0, 0.075, 0.7, 1; 0.759 to 0.785 for
+knots at 0.034-0.25 and 0.1-0.27 of the depth), 0.7121 at condition 250."""
 
 
 def tube_for(spec_e: Spec, init: InitialSet, meas: Measure, knots=None):

@@ -50,7 +50,9 @@ from admsel.rows import (SL_A, SL_AA, SL_MU2AA, SL_MUA, SL_MUAA, K, GeometricChe
 from admsel.spec import Spec, StateSpec
 
 DEGREE = 4  # degree of every face form along the segment (two {e-v} wrenches: quadratic det, quartic v det)
-PRESS_TOL = 1e-12  # |wn . v0| at most this: the flush edge carries no force (left to the one-point states)
+PRESS_TOL = 1e-9  # |wn . v0| / |v0| at most this: the flush edge carries no force (left to the one-point states);
+# an {e-v} contact's normal turned by the flush tilt is vertical only to rounding (8e-15 on the hexagon's side)
+SEGMENT_TOL = 1e-6  # a flush segment shorter than this (times length_scale) at an end of its slide has met a point
 FORWARD = ((0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0))  # (lam1, lam2) / mu_M of the descending motion
 BACKWARD = ((-1.0, 0.0), (0.0, -1.0), (-1.0, -1.0))  # both frictions reversed
 
@@ -174,7 +176,7 @@ def _face_of(spec: Spec, a: StateSpec, b: StateSpec, tol: float = 1e-9) -> FaceC
                 continue
             pair = replace(a, name="", type=f"{ca.kind},{cb.kind}", contacts=(ca, cb), theta=(th, th), rotation=0)
             con_a, con_b = spec.contact(pair, ca), spec.contact(pair, cb)
-            if abs(float(wrenches(con_a, th, 0.0)[0] @ np.array(spec.v0))) <= PRESS_TOL:
+            if abs(float(wrenches(con_a, th, 0.0)[0] @ np.array(spec.v0))) <= PRESS_TOL * np.hypot(*spec.v0[:2]):
                 continue  # no force: the one-point states cover it (free motion)
             p, q = (np.array(spec.fixture_vertices[k], float) for k in spec.fixture_edges[fe])
             e = (q - p) / np.linalg.norm(q - p)
@@ -289,6 +291,10 @@ def _direction(spec: Spec, fc: FaceContact, c1: Contact, c2: Contact, axes, s) -
     wn2, wt2, _ = wrenches(c2, fc.theta, d2)
     checks = [GeometricCheck(name, str(i), float(np.max(bz.certificate(wn @ v0, axes))), "presses")
               for i, wn in enumerate((wn1, wn2))]
+    e1, e2 = fc.deltas(np.array(fc.s_range))
+    gap = float(np.min(np.linalg.norm(c1.frame(fc.theta, e1)[3] - c2.frame(fc.theta, e2)[3], axis=-1)))
+    if gap <= SEGMENT_TOL * spec.length_scale:  # the contacts meet: t = 0 there, and det M -> 0 at unequal frictions
+        return checks + [GeometricCheck(name, "segment", SEGMENT_TOL * spec.length_scale - gap)]
     t = np.cross(wn1, wn2)  # a translation along the line (both normals are the line's)
     y = _height_rate(m, fc.theta, t[..., 0], t[..., 1])
     by = bz.certificate(y, axes)
