@@ -49,9 +49,6 @@ def _report(name: str) -> dict:
 
 def headline() -> str:
     """Paper against admsel on the Section VI peg: certified mu_M, condition, force and simulated insertions."""
-    from admsel.device import condition_number
-    from admsel.units import scaled
-
     sliding, rigid, whole, unl = (_report(n) for n in ("peg", "peg-nojam", "peg-insertion", "peg-insertion-unlimited"))
     paper = sliding["paper"]
     sim = json.loads((ROOT / "results" / "simulate_table.json").read_text())
@@ -96,8 +93,8 @@ def headline() -> str:
 
     lines = [
         "| | paper | admsel, instant (sliding) | admsel, instant (rigid, `--no-jam`) "
-        "| admsel, whole insertion (`--guarantee insertion`, the default: tube, condition <= 1000) "
-        "| the same without the condition limit (`--funnel measure --max-condition none`) |",
+        "| admsel, whole insertion (`--guarantee insertion`) "
+        "| the same, no condition limit (`--funnel measure --max-condition none`) |",
         "|---|---|---|---|---|---|",
         f"| certified mu_M | {paper['mu_M']} | " + cells(lambda r: f"{r['mu_M']:.4f}") + " |",
         "| what is certified | each contact state in the box moves to reduce misalignment (sliding motions) "
@@ -108,7 +105,7 @@ def headline() -> str:
         "| exact check (samples) | | " + cells(checked) + " |",
         f"| simulated success at mu = {' / '.join(mus)} ({sim['trials']} trials) | {success('paper')} "
         f"| {success('sliding')} | {success('rigid')} | {success('whole')} | {success('unl')} |",
-        f"| condition number of A | {g(condition_number(scaled(np.array(paper['A_normalized']), 1.0)))} | "
+        f"| condition number of A | {g(admsel.condition_number(paper['A_normalized']))} | "
         + cells(lambda r: g(r["condition_number"])) + " |",
         "| largest contact force per unit speed at mu_M (`force_scale`) | "
         + ("" if paper_force is None else f"{paper_force:,.2f} (at 0.8314)") + " | "

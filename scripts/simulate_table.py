@@ -63,11 +63,8 @@ def cell(spec, a, mu, trials, initial, spread=False) -> dict:
 
 def device_figures(spec, a: np.ndarray) -> dict:
     """``condition`` (of A_scaled) and ``force`` (``force_scale.max_force`` at mu = 0.8314, rigid model)."""
-    from admsel.device import condition_number, force_scale
-    from admsel.units import scaled
-
-    return {"condition": condition_number(scaled(a, spec.spec.length_scale)),
-            "force": force_scale(spec.spec, a, 0.8314, "rigid")["max_force"]}
+    return {"condition": admsel.condition_number(a, spec.spec.length_scale),
+            "force": spec.force_scale(a, 0.8314, "rigid")["max_force"]}
 
 
 def row_line(name: str, row: dict) -> str:

@@ -23,6 +23,12 @@ def _run(*args, cwd=None):
 def test_every_problem_solves(spec, tmp_path):
     out = tmp_path / "r.json"
     res = _run("solve", spec, "-o", out, "--starts", "3")
+    if spec.name == "vslot-key.yaml":
+        # an insertion problem (tests/test_vslot.py): the instant conditions on its one-point boxes are
+        # infeasible from 8 starts (and with 4 x 4 sub-boxes), while `admsel bound` finds 0.472 on the exact
+        # conditions: the sufficient conditions are too conservative there (docs/limitations.md)
+        assert res.returncode == 1 and json.loads(out.read_text())["status"] == "infeasible"
+        return
     assert res.returncode == 0, res.stderr
     rep = json.loads(out.read_text())
     assert rep["status"] == "optimal" and rep["model"] == "sliding"

@@ -167,3 +167,19 @@ def test_insertion_guarantee_is_the_same_in_any_unit(pegs):
     th1 = [s["theta_deg"] for s in r1["certified_set"]["states"]]
     th2 = [s["theta_deg"] for s in r2["certified_set"]["states"]]
     np.testing.assert_allclose(th2, th1, atol=1e-9)
+
+
+@pytest.mark.slow
+def test_device_limits_are_the_same_in_any_unit(pegs):
+    """The condition limit bounds A_scaled and the force limit bounds force_scale (A_normalized's,
+    per unit speed), so the same device limits in the other unit (forces / C) give the same answer."""
+    import dataclasses
+
+    from admsel.spec import Device
+
+    peg, big = pegs
+    r1 = run_solve(dataclasses.replace(peg, device=Device(max_condition=100.0, max_force=20.0)), Instant())
+    r2 = run_solve(dataclasses.replace(big, device=Device(max_condition=100.0, max_force=20.0 / C)), Instant())
+    _same_answer(r1, r2)
+    assert r1["condition_number"] <= 100 and r2["condition_number"] <= 100
+    assert r1["force_scale"]["max_force"] <= 20.0 and r2["force_scale"]["max_force"] <= 20.0 / C

@@ -419,6 +419,28 @@ class Problem:
         """
         return dataclasses.replace(self, spec=expand(self.spec))
 
+    def force_scale(self, A, mu: float, model: str = "rigid") -> dict:  # noqa: N803
+        """The largest contact force and moment per unit nominal speed of ``A`` over this problem's states.
+
+        The report's ``force_scale`` figure (docs/device.md) for any A: ``A_normalized`` at unit speed
+        ``|v0| = 1``, over every state's box and friction up to ``mu`` (two-point states: both
+        frictions independently), every motion the ``model`` allows.
+
+        Args:
+            A: the admittance, 3x3 symmetric positive definite, in the spec's units (any scale).
+            mu: the friction bound.
+            model: ``rigid`` (every contact mode) or ``sliding`` (eq. (7)'s sliding motions).
+
+        Returns:
+            ``{"states": {...}, "max_force": ..., "max_moment": ..., "per": ..., "formula": ...}``.
+
+        Raises:
+            SpecError: the enumerator cannot expand the spec.
+        """
+        from admsel.device import force_scale
+
+        return force_scale(expand(self.spec), np.asarray(A, float), float(mu), model)
+
     def with_options(self, **options: Any) -> Problem:
         """The problem with spec options overridden (as ``--set KEY=VALUE``; values as for the CLI or typed).
 
@@ -908,6 +930,26 @@ def from_document(doc: dict, file: str = "<document>", overrides: dict[str, str]
     """
     return Problem(parse_spec(copy.deepcopy(doc), file, sha256, overrides), copy.deepcopy(doc),
                    dict(overrides) if overrides else None)
+
+
+def condition_number(A, length_scale: float = 1.0) -> float:  # noqa: N803
+    """The condition number of an admittance as every report gives it: of ``A_s = S^-1 A S^-1``.
+
+    ``S = diag(L, L, 1)`` with the spec's ``length_scale`` L (docs/spec.md, *Frames and units*), so
+    the figure is the same for the part written in any length unit: the largest over the smallest
+    eigenvalue (``inf`` if A is not positive definite).
+
+    Args:
+        A: the admittance, 3x3 symmetric, in the spec's units.
+        length_scale: L (1 for the paper's peg).
+
+    Returns:
+        The condition number (>= 1).
+    """
+    from admsel.device import condition_number as cond
+    from admsel.units import scaled
+
+    return cond(scaled(np.asarray(A, float), length_scale))
 
 
 def target_guarantee(target: str | Path, guarantee: Guarantee | str | None = None,
