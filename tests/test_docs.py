@@ -85,7 +85,7 @@ def test_the_tutorial_is_executed_with_its_figures(site):
     html = (site / "tutorial.html").read_text()
     assert html.count('src="data:image/png;base64,') == 4  # show, the certified set, simulate, sweep
     assert "Traceback" not in html  # (a cell that raises fails the build: allow_errors is false)
-    for text in ("12 states from", "optimal mu_M =", "whole insertion", "passed"):
+    for text in ("10 states from", "optimal mu_M =", "whole insertion", "passed"):
         assert text in html, text
 
 

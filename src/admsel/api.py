@@ -427,7 +427,7 @@ class Problem:
         frictions independently), every motion the ``model`` allows.
 
         Args:
-            A: the admittance, 3x3 symmetric positive definite, in the spec's units (any scale).
+            A (np.ndarray): the admittance, 3x3 symmetric positive definite, in the spec's units (any scale).
             mu: the friction bound.
             model: ``rigid`` (every contact mode) or ``sliding`` (eq. (7)'s sliding motions).
 
@@ -940,7 +940,7 @@ def condition_number(A, length_scale: float = 1.0) -> float:  # noqa: N803
     eigenvalue (``inf`` if A is not positive definite).
 
     Args:
-        A: the admittance, 3x3 symmetric, in the spec's units.
+        A (np.ndarray): the admittance, 3x3 symmetric, in the spec's units.
         length_scale: L (1 for the paper's peg).
 
     Returns:

@@ -238,7 +238,7 @@ def limit_warnings(cond: float, force: float, device) -> list[str]:
     Args:
         cond: the condition number of A_normalized.
         force: ``force_scale.max_force``.
-        device: the limits solved with (:class:`admsel.spec.Device`).
+        device (admsel.spec.Device): the limits solved with.
     """
     out = []
     if cond > CONDITION_WARNING:
