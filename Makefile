@@ -38,12 +38,12 @@ results: $(STAMP)
 	$(BIN)/admsel solve problems/peg.yaml --quiet
 	$(BIN)/admsel solve problems/peg.yaml --no-jam -o results/peg-nojam.json --quiet
 	@# the sliding optimum jams above mu = 1.084, so the rigid check fails (exit 1) by design
-	$(BIN)/admsel verify results/peg.json --grid 25,25,9 --largest-mu --quiet; test $$? -eq 1
+	$(BIN)/admsel verify results/peg.json --model rigid --grid 25,25,9 --largest-mu --quiet; test $$? -eq 1
 	$(BIN)/admsel verify results/peg.json --model sliding -o results/peg.verify-sliding.json --quiet
 	$(BIN)/admsel verify results/peg-nojam.json -o results/peg-nojam.verify.json --quiet
 	$(BIN)/admsel bound problems/peg.yaml --quiet
 	$(BIN)/admsel solve problems/peg-frictionless.yaml --quiet
-	$(BIN)/admsel verify results/peg-frictionless.json --quiet
+	$(BIN)/admsel verify results/peg-frictionless.json --model rigid --quiet
 	@# the whole-insertion guarantee (docs/insertion.md) of the three problems as a user gets it (the tube, the
 	@# default condition limit 1000), and its sampled check; the peg's also without the limit, under the V-measure
 	@# (the rigid optimum committed before the tube: docs/conditions.md, section 7)
@@ -70,9 +70,9 @@ results: $(STAMP)
 	@# Section VI's width-1 two-point delta box (reading R7)
 	$(BIN)/admsel solve problems/peg.yaml --conditions printed --printed-repair sub-boxes \
 	  --set two_point_delta_box=paper -o results/peg-printed-sub-r7.json --quiet
-	$(BIN)/admsel verify results/peg-printed-sub.json -o results/peg-printed-sub.verify.json --quiet
+	$(BIN)/admsel verify results/peg-printed-sub.json --model rigid -o results/peg-printed-sub.verify.json --quiet
 	@# the corrected-F2p optimum jams (rigid check fails, exit 1) by design
-	$(BIN)/admsel verify results/peg-printed-sub-eq11.json -o results/peg-printed-sub-eq11.verify.json --quiet; \
+	$(BIN)/admsel verify results/peg-printed-sub-eq11.json --model rigid -o results/peg-printed-sub-eq11.verify.json --quiet; \
 	  test $$? -eq 1
 	@# an A that satisfies the printed (13) rows of the two-point states and jams (docs/reproduction.md)
 	$(BIN)/admsel verify problems/peg.yaml --A results/printed-13-counterexample.A.json --mu 1.0 \
@@ -85,7 +85,7 @@ results: $(STAMP)
 	  $(BIN)/admsel solve problems/$$p.yaml --quiet && \
 	  $(BIN)/admsel solve problems/$$p.yaml --no-jam -o results/$$p-nojam.json --quiet && \
 	  for r in $$p $$p-nojam; do \
-	    $(BIN)/admsel verify results/$$r.json -o results/$$r.verify.json --quiet; test $$? -le 1 || exit 1; \
+	    $(BIN)/admsel verify results/$$r.json --model rigid -o results/$$r.verify.json --quiet; test $$? -le 1 || exit 1; \
 	    $(BIN)/admsel verify results/$$r.json --model sliding -o results/$$r.verify-sliding.json --quiet || exit 1; \
 	  done || exit 1; \
 	done

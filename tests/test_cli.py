@@ -90,3 +90,18 @@ def test_solve_with_the_sqp_backend_reaches_the_reference_optimum(tmp_path):
     with pytest.raises(SystemExit) as exc:  # argparse: one line and exit 2
         main(["solve", str(PEG), "--solver", "knitro", "-o", str(out)])
     assert exc.value.code == 2
+
+
+def test_the_solve_summary_ends_with_which_a_to_use():
+    """From the report's own figures: the insertion optimum under the condition limit is the one to use;
+    an instant optimum points to --guarantee insertion, an unlimited insertion optimum to the limit."""
+    from admsel.summaries import solve_summary
+
+    def last_use(name):
+        text = solve_summary(json.loads((ROOT / "results" / f"{name}.json").read_text()), "")
+        return [line for line in text.splitlines() if line.startswith("use ")]
+
+    assert "solve with --guarantee insertion" in last_use("peg")[0]
+    assert "this A for an insertion" in last_use("peg-insertion")[0]
+    assert "with care" in last_use("peg-insertion-unlimited")[0]
+    assert last_use("hexagon-insertion") == []  # not optimal: no advice

@@ -88,3 +88,25 @@ def test_a_twist_that_barely_rotates_is_a_slide_not_a_far_hinge():
     spec = peg()
     poses = initial_poses(spec, report_initial_set(str(ROOT / "results" / "peg-insertion.json")), 8, 0)
     assert simulate_mujoco(spec, a, 0.2, poses, MujocoSettings(batch=8))["success_rate"] == 1.0
+
+
+def test_export_needs_an_admittance_and_takes_mu_from_the_report(tmp_path, capsys):
+    from admsel.cli import main
+
+    spec, rep = str(ROOT / "problems" / "peg.yaml"), ROOT / "results" / "peg-insertion.json"
+    out = tmp_path / "peg.xml"
+    with pytest.raises(SystemExit) as exit_:  # no --A: no silent identity (argparse: exit 2, one line)
+        main(["export", spec, "--mjcf", str(out)])
+    err = capsys.readouterr().err
+    assert exit_.value.code == 2 and "--A" in err and err.count("\n") == 1 and not out.exists()
+    a_file = tmp_path / "a.json"
+    a_file.write_text(json.dumps(json.loads(rep.read_text())["A"]))
+    assert main(["export", spec, "--mjcf", str(out), "--A", str(a_file)]) == 2  # a bare matrix has no mu_M
+    assert "--mu is needed" in capsys.readouterr().err and not out.exists()
+    assert main(["export", spec, "--mjcf", str(out), "--A", str(rep)]) == 0
+    mu = json.loads(rep.read_text())["mu_M"]
+    assert f"mu = {mu:g} (the report's mu_M)" in capsys.readouterr().out
+    head = out.read_text().split("\n", 1)[0]
+    assert head.startswith("<!-- ") and head.endswith(" -->") and "--" not in head[4:-3]
+    m = mujoco.MjModel.from_xml_path(str(out))
+    assert m.geom_friction[0][0] == pytest.approx(mu)

@@ -99,7 +99,7 @@ def test_corrected_f2p_optimum_jams_and_verify_shows_it(tmp_path):
     rep = json.loads(out.read_text())
     assert rep["mu_M"] == pytest.approx(1.912531, abs=2e-6)
     assert rep["exact_check"]["passed"] and not rep["exact_check_rigid"]["passed"]
-    v = _cli("verify", out, "-o", tmp_path / "v.json")
+    v = _cli("verify", out, "--model", "rigid", "-o", tmp_path / "v.json")
     assert v.returncode == 1 and "jam" in v.stdout
     ver = json.loads((tmp_path / "v.json").read_text())
     bad = {s["state"] for s in ver["states"] if s["violations"]}

@@ -132,8 +132,15 @@ def test_verify_entry_point(tmp_path):
     res = subprocess.run([sys.executable, "-m", "admsel.cli", "verify", str(ROOT / "results" / "peg.json"),
                           "--grid", GRID, "-o", str(tmp_path / "v.json"), "--quiet"],
                          capture_output=True, text=True)
-    assert res.returncode == 1 and res.stdout == ""  # our optimum jams under the rigid model
-    assert json.loads((tmp_path / "v.json").read_text())["model"] == "rigid"
+    assert res.returncode == 0 and res.stdout == ""  # the report's model: sliding, what its solve certified
+    v = json.loads((tmp_path / "v.json").read_text())
+    assert v["model"] == "sliding" and v["model_from"] == "report" and v["passed"]
+    res = subprocess.run([sys.executable, "-m", "admsel.cli", "verify", str(ROOT / "results" / "peg.json"),
+                          "--model", "rigid", "--grid", GRID, "-o", str(tmp_path / "v.json")],
+                         capture_output=True, text=True)
+    assert res.returncode == 1  # our optimum jams under the rigid model
+    assert "model rigid (as asked)" in res.stdout
+    assert json.loads((tmp_path / "v.json").read_text())["model_from"] == "argument"
 
 
 @pytest.mark.parametrize("field,value,msg", [

@@ -982,7 +982,7 @@ def target_guarantee(target: str | Path, guarantee: Guarantee | str | None = Non
 
 
 def verify(target: str | Path, *, spec: str | Path | None = None, A=None, mu: float | None = None,  # noqa: N803
-           guarantee: Guarantee | str | None = None, model: str = "rigid",
+           guarantee: Guarantee | str | None = None, model: str | None = None,
            grid: tuple[int, int, int] = DEFAULT_GRID, largest_mu: bool = False,
            tilt_max: float | None = None) -> Verification:
     """``admsel verify``: check a solve report's A (or an A given for a spec) against the exact conditions.
@@ -994,7 +994,10 @@ def verify(target: str | Path, *, spec: str | Path | None = None, A=None, mu: fl
             required for a spec target.
         mu: the friction bound (default: the report's mu_M); required for a spec target.
         guarantee: what to check (default: the report's guarantee with its Theta, instant for a spec).
-        model: ``rigid`` or ``sliding`` (instant).
+        model: ``rigid`` or ``sliding`` (instant); default: the report's ``model`` (what its solve
+            certified: ``sliding`` for an instant report, ``rigid`` for ``--no-jam`` and insertion
+            reports), ``rigid`` for a spec. The verify report's ``model_from`` says which
+            (``argument``, ``report`` or ``default``).
         grid: points per theta, delta and mu axis.
         largest_mu: also bisect for the largest mu that passes on the grid.
         tilt_max: Theta in degrees for an insertion check (default: the report's, else the spec's).
@@ -1020,4 +1023,29 @@ def verify(target: str | Path, *, spec: str | Path | None = None, A=None, mu: fl
         else:
             spec_obj, mu_v = expand(load(spec or target).spec), mu
     g = target_guarantee(target, guarantee, tilt_max)
-    return Problem(spec_obj).verify(a, mu_v, guarantee=g, model=model, grid=grid, largest_mu=largest_mu)
+    model, model_from = target_model(target, model)
+    v = Problem(spec_obj).verify(a, mu_v, guarantee=g, model=model, grid=grid, largest_mu=largest_mu)
+    v._data["model_from"] = model_from
+    return v
+
+
+def target_model(target: str | Path, model: str | None) -> tuple[str, str]:
+    """``(model, model_from)`` of ``admsel verify``: the given model, else the report's, else ``rigid``.
+
+    Args:
+        target: a solve report or a spec.
+        model: ``rigid``, ``sliding`` or None.
+
+    Returns:
+        The model and where it came from: ``argument``, ``report`` or ``default``.
+    """
+    if model is not None:
+        return model, "argument"
+    if str(target).endswith(".json"):
+        try:
+            rep = json.loads(Path(target).read_text())
+        except (OSError, ValueError):
+            rep = None
+        if isinstance(rep, dict) and rep.get("model") in ("rigid", "sliding"):
+            return rep["model"], "report"
+    return "rigid", "default"

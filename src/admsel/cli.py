@@ -8,6 +8,7 @@ a solver failure; verify: 0 error-reducing everywhere on the grid, 1 not; every 
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import sys
 from pathlib import Path
@@ -154,8 +155,9 @@ def build_parser() -> argparse.ArgumentParser:
     v.add_argument("--spec", metavar="SPEC", help="spec to use instead of the report's spec_file")
     v.add_argument("--A", dest="a_file", metavar="FILE", help="admittance: JSON/YAML 3x3 list or a mapping with 'A'")
     v.add_argument("--mu", type=float, metavar="MU", help="friction bound (default: the report's mu_M)")
-    v.add_argument("--model", choices=("rigid", "sliding"), default="rigid",
-                   help="rigid (default): sticks and jams are failures; sliding: the paper's eq. (7) only")
+    v.add_argument("--model", choices=("rigid", "sliding"), default=None,
+                   help="rigid: sticks and jams are failures; sliding: the paper's eq. (7) only; default: the "
+                   "report's model (what its solve certified), rigid for a spec")
     v.add_argument("--grid", default="41,41,11", metavar="NT,ND,NMU",
                    help="grid points per theta, delta and mu axis (default 41,41,11)")
     v.add_argument("--largest-mu", action="store_true",
@@ -242,13 +244,15 @@ def build_parser() -> argparse.ArgumentParser:
 
     x = sub.add_parser("export", help="write the MuJoCo scene (MJCF) of a spec: fixture, part, damper actuators",
                        description="Write the scene admsel simulate --engine mujoco uses, for one part at its mated "
-                       "pose: the fixture as convex prisms, the part on slide-slide-hinge joints, and the admittance "
-                       "law as a damper B = (cA)^-1 on three velocity actuators (docs/device.md has the ten-line "
-                       "control loop that keeps them in the body frame).")
+                       "pose: the fixture as convex prisms, the part on three hinge joints along the eigen-twists of "
+                       "the damper B = (cA)^-1, driven by three motors (docs/device.md has the ten-line control loop "
+                       "that keeps them in the body frame).")
     x.add_argument("spec", help="problem spec (YAML)")
     x.add_argument("--mjcf", required=True, metavar="FILE", help="the MJCF file to write")
-    x.add_argument("--A", dest="a_file", metavar="FILE|REPORT", help="admittance (default: the identity)")
-    x.add_argument("--mu", type=float, default=0.5, metavar="MU", help="friction coefficient (default 0.5)")
+    x.add_argument("--A", dest="a_file", required=True, metavar="FILE|REPORT",
+                   help="admittance: a solve report or a JSON/YAML 3x3 list or mapping with 'A' (required)")
+    x.add_argument("--mu", type=float, default=None, metavar="MU",
+                   help="friction coefficient (default: the report's mu_M; required when --A is not a solve report)")
     x.add_argument("--quiet", action="store_true", help="print nothing but errors")
 
     e = sub.add_parser("enumerate", help="list every reachable contact state and its box (YAML spec out)",
@@ -518,15 +522,33 @@ def _simulate(args) -> int:
     return EXIT_OK if sim.success_rate == 1.0 else EXIT_NOT_OPTIMAL
 
 
+def _report_mu(path: str) -> float | None:
+    """The ``mu_M`` of a solve report (None for a file that is not one)."""
+    if not path.endswith(".json"):
+        return None
+    try:
+        rep = json.loads(Path(path).read_text())
+    except (OSError, ValueError):
+        return None
+    mu = rep.get("mu_M") if isinstance(rep, dict) else None
+    return float(mu) if isinstance(mu, (int, float)) and not isinstance(mu, bool) else None
+
+
 def _export(args) -> int:
-    _mu(args.mu)
+    mu = args.mu if args.mu is not None else _report_mu(args.a_file)
+    if mu is None:
+        raise admsel.UsageError(f"--mu is needed: {args.a_file} is not a solve report with a mu_M")
+    _mu(mu)
     p = admsel.load(args.spec)
-    head = (f"<!-- admsel export {p.name}: the scene of admsel simulate --engine mujoco (docs/device.md). The "
-            f"joints j0_k follow the eigen-twists of the damper B = (cA)^-1 of "
-            f"{'the identity' if not args.a_file else args.a_file}; after every mj_step move the body to its new "
-            "pose and set qpos to 0 (the ten-line loop). Start from the keyframe 'start'. -->\n")
-    admsel.write_text(args.mjcf, head + p.mjcf(args.a_file, args.mu))
-    _say(args, f"admsel export  {p.name}  mu = {args.mu:g}  MJCF: {args.mjcf}")
+    note = (f"admsel export {p.name}: the scene of admsel simulate with the MuJoCo engine (docs/device.md). "
+            f"The joints j0_k follow the eigen-twists of the damper B = (cA)^-1 of {args.a_file}, at mu = {mu:g}; "
+            "after every mj_step move the body to its new pose and set qpos to 0 (the ten-line loop). Start from "
+            "the keyframe 'start'.")
+    while "--" in note:  # XML forbids a double hyphen inside a comment (a path may have one)
+        note = note.replace("--", "- -")
+    admsel.write_text(args.mjcf, f"<!-- {note} -->\n" + p.mjcf(args.a_file, mu))
+    _say(args, f"admsel export  {p.name}  mu = {mu:g}" + (" (the report's mu_M)" if args.mu is None else "")
+         + f"  MJCF: {args.mjcf}")
     return EXIT_OK
 
 

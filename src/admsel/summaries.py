@@ -131,9 +131,40 @@ def solve_summary(report: dict, out_path: str) -> str:
                          f"{rig['samples']} points ({sum(s['violations'] for s in rig['states'])} violations)")
     for w in report.get("warnings", []):
         lines.append(f"warning    {w}")
+    advice = recommendation(report)
+    if advice:
+        lines.append(f"use        {advice}")
     if out_path:
         lines.append(f"report     {out_path}")
     return "\n".join(lines)
+
+
+def recommendation(report: dict) -> str:
+    """One line: whether to use this report's A for an insertion, and why, from its own figures.
+
+    The whole-insertion guarantee with a condition a device can build (<= 1000) is the A to use;
+    an instant guarantee holds only inside its boxes (the part may tilt out and wedge), so the line
+    points to ``--guarantee insertion``; an insertion optimum above condition 1000 points to the
+    limit. Empty for a report that is not optimal.
+
+    Args:
+        report: a solve report.
+
+    Returns:
+        The line, or ``""``.
+    """
+    if report.get("status") != "optimal" or report.get("mu_M") is None:
+        return ""
+    cond = report.get("condition_number")
+    if report.get("guarantee") != "insertion":
+        what = "and no jam (--no-jam)" if report.get("no_jam") == "sampled" else "(sliding motions only)"
+        return (f"for an insertion, solve with --guarantee insertion: this A is certified instant by instant inside "
+                f"its boxes {what}, and the part may tilt out of them and wedge")
+    if cond is not None and cond <= 1000 * (1 + 1e-6):
+        return (f"this A for an insertion: every insertion from the initial set is certified up to mu = "
+                f"{report['mu_M']:.4g}, and its condition ({cond:.4g}) is one a device can build")
+    return (f"with care: every insertion is certified up to mu = {report['mu_M']:.4g}, but condition "
+            f"{cond:.3g} is beyond what a device builds; the default limit (--max-condition 1000) trades a little mu_M for it")
 
 
 def limits_line(device: dict) -> str:
@@ -194,6 +225,15 @@ def _g(x) -> str:
     return "[" + ", ".join(f"{v:.4g}" for v in x) + "]" if isinstance(x, list) else f"{x:.4g}"
 
 
+MODEL_FROM = {"argument": "as asked", "report": "the report's, what its solve certified",
+              "default": "the default for a spec"}
+
+
+def _model_from(rep: dict) -> str:
+    """`` (the report's, ...)``: why a verify report checked its model (empty for a report without ``model_from``)."""
+    return f" ({MODEL_FROM[rep['model_from']]})" if rep.get("model_from") in MODEL_FROM else ""
+
+
 def verify_instant_summary(rep: dict, out_path: str) -> str:
     """The terminal table of an instant check.
 
@@ -204,7 +244,7 @@ def verify_instant_summary(rep: dict, out_path: str) -> str:
     Returns:
         The text.
     """
-    lines = [f"admsel verify  {rep['name']}  model {rep['model']}  mu_M = {rep['mu_M']:.6g}  "
+    lines = [f"admsel verify  {rep['name']}  model {rep['model']}{_model_from(rep)}  mu_M = {rep['mu_M']:.6g}  "
              f"grid {rep['grid']['n_theta']}x{rep['grid']['n_delta']}x{rep['grid']['n_mu']}"]
     lines.append(f"{'state':<22} {'samples':>8} {'violations':>10} {'not judged':>10} {'worst margin':>13}"
                  "  failures / first violation")
