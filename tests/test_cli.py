@@ -105,3 +105,16 @@ def test_the_solve_summary_ends_with_which_a_to_use():
     assert "this A for an insertion" in last_use("peg-insertion")[0]
     assert "with care" in last_use("peg-insertion-unlimited")[0]
     assert last_use("hexagon-insertion") == []  # not optimal: no advice
+
+
+def test_default_report_names_do_not_overwrite_each_other(tmp_path):
+    """Three solves of one spec with no -o leave three reports; a report's verify is named after it."""
+    for flags, name in (((), "peg.json"), (("--no-jam",), "peg-nojam.json"),
+                        (("--conditions", "printed", "--printed-repair", "sub-boxes"), "peg-printed.json")):
+        res = _run("solve", ROOT / "problems" / "peg.yaml", "--starts", "1", "--quiet", *flags, cwd=tmp_path)
+        assert res.returncode == 0, res.stderr
+        assert (tmp_path / "results" / name).exists(), name
+    assert len(list((tmp_path / "results").glob("*.json"))) == 3
+    res = _run("verify", tmp_path / "results" / "peg-nojam.json", "--grid", "9,9,3", "--quiet", cwd=tmp_path)
+    assert res.returncode == 0, res.stdout + res.stderr
+    assert (tmp_path / "results" / "peg-nojam.verify.json").exists()

@@ -403,3 +403,23 @@ def test_committed_enumerations_are_current(name, tmp_path, monkeypatch):
     out = tmp_path / "s.yaml"
     assert main(["enumerate", f"problems/{name}.yaml", "-o", str(out), "--quiet"]) == 0
     assert out.read_bytes() == (ROOT / "results" / f"{name}.states.yaml").read_bytes()
+
+
+def test_a_chain_walked_the_wrong_way_is_refused(tmp_path, capsys):
+    """Every fixture edge written from its second vertex to its first (the likeliest beginner's mistake):
+    the free space is on the right, the part lies inside the solid, and no state would be found; enumerate
+    and solve refuse it with one line that says so, and write nothing."""
+    import yaml
+
+    from admsel.cli import main
+
+    doc = yaml.safe_load((ROOT / "problems" / "peg-auto.yaml").read_text())
+    doc["fixture"]["edges"] = {k: [b, a] for k, (a, b) in doc["fixture"]["edges"].items()}
+    spec = tmp_path / "reversed.yaml"
+    spec.write_text(yaml.safe_dump(doc))
+    for cmd in (["enumerate", str(spec), "-o", str(tmp_path / "s.yaml")],
+                ["solve", str(spec), "-o", str(tmp_path / "r.json")]):
+        assert main(cmd) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and "fixture.edges: may run the wrong way" in err and "swap the vertices" in err
+    assert not (tmp_path / "s.yaml").exists() and not (tmp_path / "r.json").exists()

@@ -144,7 +144,7 @@ def build_parser() -> argparse.ArgumentParser:
                    "insertion.funnel, tube")
     _add_limits(s)
     _add_conditions(s)
-    _add_output(s, "results/<name>.json")
+    _add_output(s, "results/<name>.json, <name>-nojam.json, <name>-insertion.json or <name>-printed.json by guarantee")
 
     v = sub.add_parser("verify", help="check an admittance against the exact conditions on a dense grid",
                        description="Sample every contact state's box and mu in [0, mu_M] (two-point "
@@ -171,7 +171,7 @@ def build_parser() -> argparse.ArgumentParser:
     v.add_argument("--funnel", choices=("tube", "measure"), default=None,
                    help="insertion: what bounds the tilt, tube or measure (implies --guarantee insertion; default: "
                    "the report's funnel and tube knots, else the spec's insertion.funnel)")
-    _add_output(v, "results/<name>.verify.json")
+    _add_output(v, "results/<report stem>.verify.json beside a report, results/<name>.verify.json for a spec")
 
     b = sub.add_parser("bound", help="the largest mu any admittance can guarantee on a grid (exact conditions)",
                        description="Maximise mu over admittances subject to the exact conditions at "
@@ -361,12 +361,25 @@ def _need(extra: str, flag: str) -> None:
         raise admsel.MissingExtra(f"{flag}: {err}") from None
 
 
+def report_suffix(g) -> str:
+    """The default report name's suffix of a guarantee: ``""`` (instant), ``-nojam``, ``-insertion``, ``-printed``.
+
+    So that solves of one spec under different guarantees do not overwrite each other, named as the
+    committed reports in results/ are.
+    """
+    if isinstance(g, admsel.Printed):
+        return "-printed"
+    if isinstance(g, admsel.Insertion):
+        return "-insertion"
+    return "-nojam" if getattr(g, "no_jam", False) else ""
+
+
 def _solve(args) -> int:
     g = admsel.from_flags(args.guarantee, no_jam=args.no_jam, no_jam_grid=args.no_jam_grid, tilt_max=args.tilt_max,
                           conditions=args.conditions, f2p=args.printed_f2p, rule29=args.printed_29,
                           repair=args.printed_repair, solver=args.solver, funnel=args.funnel)
     p = _limits(admsel.load(args.spec, dict(kv.split("=", 1) for kv in args.set_)), args)
-    out = Path(args.output) if args.output else Path("results") / f"{p.name}.json"
+    out = Path(args.output) if args.output else Path("results") / f"{p.name}{report_suffix(g)}.json"
     try:
         r = p.solve(args.starts, args.seed, guarantee=g, solver=args.solver,
                     ipopt_options=parse_options(args.ipopt_option))
@@ -386,7 +399,9 @@ def _verify(args) -> int:
          else admsel.from_flags(args.guarantee) if args.guarantee else None)
     v = admsel.verify(args.target, spec=args.spec, A=args.a_file, mu=_mu(args.mu), guarantee=g, model=args.model,
                       grid=grid, largest_mu=args.largest_mu, tilt_max=args.tilt_max)
-    out = Path(args.output) if args.output else Path("results") / f"{v['name']}.verify.json"
+    # beside a report, named after it (results/peg-nojam.json -> results/peg-nojam.verify.json); for a spec, by name
+    stem = Path(args.target).stem if args.target.endswith(".json") else v["name"]
+    out = Path(args.output) if args.output else Path("results") / f"{stem}.verify.json"
     v.write(out)
     _say(args, v.summary(str(out)))
     return EXIT_OK if v.passed else EXIT_NOT_OPTIMAL

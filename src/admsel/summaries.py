@@ -164,7 +164,8 @@ def recommendation(report: dict) -> str:
         return (f"this A for an insertion: every insertion from the initial set is certified up to mu = "
                 f"{report['mu_M']:.4g}, and its condition ({cond:.4g}) is one a device can build")
     return (f"with care: every insertion is certified up to mu = {report['mu_M']:.4g}, but condition "
-            f"{cond:.3g} is beyond what a device builds; the default limit (--max-condition 1000) trades a little mu_M for it")
+            f"{cond:.3g} is beyond what a device builds; the default limit (--max-condition 1000) trades a little "
+            "mu_M for it")
 
 
 def limits_line(device: dict) -> str:

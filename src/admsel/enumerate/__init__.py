@@ -57,7 +57,8 @@ import time
 from admsel.enumerate.boxes import Box, bisect_changes, round_out
 from admsel.enumerate.problem import (EnumerationProblem, Feature, enumeration_problem, features, pressing,
                                       problem_of, two_point_pose)
-from admsel.enumerate.reach import Context, context, edge_chain, fixture_solid, one_point_reachable, two_point_state
+from admsel.enumerate.reach import (Context, context, edge_chain, fixture_solid, one_point_reachable, reversed_edges,
+                                    two_point_state)
 from admsel.enumerate.states import (Enumeration, State, dump_document, enumerate_states, needs_editing,
                                      state_entries, states_document)
 from admsel.errors import SpecError
@@ -74,6 +75,19 @@ __all__ = ["Box", "Context", "Enumeration", "EnumerationProblem", "Feature", "St
 # The explicit stage of ``contact_states: auto``
 
 
+def _refuse_reversed(spec, pb) -> None:
+    """SpecError if some fixture edge runs the wrong way (:func:`admsel.enumerate.reach.reversed_edges`)."""
+    try:
+        bad = reversed_edges(pb)
+    except ValueError:  # a chain that cannot be closed: enumerate_states says so
+        return
+    if bad:
+        raise SpecError(spec.file, "fixture.edges", "may run the wrong way: walked as written, the free space is "
+                        "on their right and the part at its mated pose lies inside the fixture",
+                        "each edge from its first vertex to its second with the free space on its left (swap the "
+                        "vertices of every edge)")
+
+
 def auto_entries(spec, theta_max_deg: float | None = None) -> list[dict]:
     """The enumerator's states of a spec as ``contact_states`` entries (what ``contact_states: auto`` means).
 
@@ -85,6 +99,7 @@ def auto_entries(spec, theta_max_deg: float | None = None) -> list[dict]:
         raise SpecError(spec.file, "enumeration", "is missing", "lateral and cut_off, which contact_states: auto "
                         "needs")
     pb = problem_of(spec, theta_max_deg)
+    _refuse_reversed(spec, pb)
     try:
         states, info = enumerate_states(pb)
     except ValueError as err:
@@ -125,6 +140,7 @@ def enumeration_of(spec, document: dict | None) -> Enumeration:
                         "lateral and cut_off (docs/spec.md), which the enumerator needs")
     pb = problem_of(spec)
     t0 = time.perf_counter()
+    _refuse_reversed(spec, pb)
     try:
         states, info = enumerate_states(pb)
     except ValueError as err:

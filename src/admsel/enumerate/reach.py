@@ -82,6 +82,18 @@ def fixture_solid(pb: EnumerationProblem):
     return solid
 
 
+def reversed_edges(pb: EnumerationProblem) -> list[str]:
+    """The fixture edges, if the chain is walked the wrong way round (free space on its right); else none.
+
+    The solid is the region on the right of the walked chain (:func:`fixture_solid`), so a chain
+    written the other way round makes the free space the solid: the part at its mated pose (the
+    frame the fixture is given in) then lies inside it, nothing can touch, and the enumerator finds
+    no state. (An edge reversed alone breaks the chain itself, which :func:`edge_chain` refuses.)
+    """
+    centre = np.mean([pb.part[k] for k in pb.order], axis=0)
+    return list(pb.fixture_edges) if fixture_solid(pb).contains(shapely.Point(*centre)) else []
+
+
 def shrunk_part(pb: EnumerationProblem) -> np.ndarray:
     """The part polygon shrunk by PENETRATION_TOL * diameter (mitred), body frame, (n, 2)."""
     poly = shapely.Polygon([pb.part[k] for k in pb.order]).buffer(-PENETRATION_TOL * pb.scale, join_style="mitre")
