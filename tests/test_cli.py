@@ -24,9 +24,9 @@ def test_every_problem_solves(spec, tmp_path):
     out = tmp_path / "r.json"
     res = _run("solve", spec, "-o", out, "--starts", "3")
     if spec.name == "vslot-key.yaml":
-        # an insertion problem (tests/test_vslot.py): the instant conditions on its one-point boxes are
-        # infeasible from 8 starts (and with 4 x 4 sub-boxes), while `admsel bound` finds 0.472 on the exact
-        # conditions: the sufficient conditions are too conservative there (docs/limitations.md)
+        # an insertion problem (tests/test_vslot.py): the instant conditions are infeasible from 8 starts (and
+        # with 4 x 4 sub-boxes): even at mu_M = 0 its prop2 and prop3 rows miss by the margin, while `admsel
+        # bound` finds 0.472 on the exact conditions (docs/limitations.md)
         assert res.returncode == 1 and json.loads(out.read_text())["status"] == "infeasible"
         return
     assert res.returncode == 0, res.stderr
@@ -118,3 +118,17 @@ def test_default_report_names_do_not_overwrite_each_other(tmp_path):
     res = _run("verify", tmp_path / "results" / "peg-nojam.json", "--grid", "9,9,3", "--quiet", cwd=tmp_path)
     assert res.returncode == 0, res.stdout + res.stderr
     assert (tmp_path / "results" / "peg-nojam.verify.json").exists()
+
+
+def test_a_diagnosis_without_a_standout_family_says_what_it_found():
+    """The V slot's instant solve: every family's slack is below the threshold, so the summary lists the
+    largest slacks instead of an empty 'conflicting:' (measured on problems/vslot-key.yaml)."""
+    from admsel.summaries import solve_summary
+
+    rep = json.loads((ROOT / "results" / "peg.json").read_text())
+    rep.update(status="infeasible", diagnosis={"families": [], "slack_needed": {}, "total_slack": 5.02e-06,
+                                               "slacks": {"prop2|K4_on_left_wall": 1.6e-06, "cond8|K4": -9e-11,
+                                                          "prop3|K3K4_on_LC+K1_on_right_wall": 1.0e-06}})
+    line = next(x for x in solve_summary(rep, "").splitlines() if x.startswith("diagnosis"))
+    assert "conflicting: " not in line and "total slack of 5e-06" in line
+    assert "prop2|K4_on_left_wall 1.6e-06" in line and "cond8" not in line

@@ -119,7 +119,14 @@ def solve_summary(report: dict, out_path: str) -> str:
         else:
             what = ", ".join(f"{k} ({v:.2g})" for k, v in d.get("slack_needed", {}).items()) or \
                 ", ".join(d.get("geometric", []))
-            lines.append(f"diagnosis  conflicting: {what}")
+            if what:
+                lines.append(f"diagnosis  conflicting: {what}")
+            else:  # every family needs less slack than the threshold: the rows miss by about the margin
+                near = sorted(((v, k) for k, v in d.get("slacks", {}).items() if v > 0), reverse=True)[:4]
+                lines.append("diagnosis  no family stands out: at mu_M = 0 the rows miss by a total slack of "
+                             f"{d.get('total_slack', 0.0):.2g} (" + ", ".join(f"{k} {v:.2g}" for v, k in near)
+                             + "), about the margin; finer sub-boxes (--set theta_sub_boxes=N) or admsel bound "
+                             "may tell more")
     if report.get("conditions") == "printed":
         pr = report["printed"]
         rig = report.get("exact_check_rigid")
