@@ -24,7 +24,7 @@ from admsel.bound import POLICIES, run_bound
 from admsel.device import ComplianceCenter, compliance_center, rcc
 from admsel.enumerate import Enumeration, enumeration_of, expand
 from admsel.errors import ConditionError, MissingExtra, SolveError, SpecError, UsageError
-from admsel.files import header, write_json
+from admsel.files import header, report_document, write_json
 from admsel.guarantee import Guarantee, Insertion, Instant, Printed, Settings, as_guarantee
 from admsel.initial import InitialSet, start_poses
 from admsel.insertion import initial_set, report_initial_set
@@ -1041,11 +1041,7 @@ def target_model(target: str | Path, model: str | None) -> tuple[str, str]:
     """
     if model is not None:
         return model, "argument"
-    if str(target).endswith(".json"):
-        try:
-            rep = json.loads(Path(target).read_text())
-        except (OSError, ValueError):
-            rep = None
-        if isinstance(rep, dict) and rep.get("model") in ("rigid", "sliding"):
-            return rep["model"], "report"
+    rep = report_document(target)
+    if rep is not None and rep.get("model") in ("rigid", "sliding"):
+        return rep["model"], "report"
     return "rigid", "default"

@@ -538,7 +538,10 @@ def _simulate(args) -> int:
 
 
 def _report_mu(path: str) -> float | None:
-    """The ``mu_M`` of a solve report (None for a file that is not one)."""
+    """The ``mu_M`` of a solve report (None for a file that is not one).
+
+    (The package's ``admsel.files.report_document``; the CLI stands on the package's face only.)
+    """
     if not path.endswith(".json"):
         return None
     try:

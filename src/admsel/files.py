@@ -35,6 +35,21 @@ def _plain(x):
     raise TypeError(f"not JSON serialisable: {type(x).__name__}")
 
 
+def report_document(path: str | Path) -> dict | None:
+    """A JSON report file's top-level mapping, or None (not ``.json``, unreadable, not JSON, not a mapping).
+
+    For the places that take a report where a plain file may stand too (``--A``, verify's target) and
+    read a key or two of it; they say what is wrong with a key themselves.
+    """
+    if not str(path).endswith(".json"):
+        return None
+    try:
+        doc = json.loads(Path(path).read_text())
+    except (OSError, ValueError):
+        return None
+    return doc if isinstance(doc, dict) else None
+
+
 def write_atomic(path: str | Path, text: str | bytes) -> None:
     """Write ``text`` (or bytes, e.g. a PNG) to ``path`` via a temporary file in the same folder, fsync and rename."""
     path = Path(path)

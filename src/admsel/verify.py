@@ -14,6 +14,7 @@ import yaml
 
 from admsel.enumerate import expand
 from admsel.errors import SpecError
+from admsel.files import report_document
 from admsel.spec import Spec, load_spec
 
 DEFAULT_GRID = (41, 41, 11)
@@ -49,13 +50,8 @@ def check_matrix(doc, path: str) -> np.ndarray:
 
 def report_guarantee(arg: str) -> tuple[str | None, float | None]:
     """``(guarantee, tilt_max_deg)`` of a solve report (``(None, None)`` for a spec or a report without them)."""
-    if not arg.endswith(".json"):
-        return None, None
-    try:
-        rep = json.loads(Path(arg).read_text())
-    except (OSError, ValueError):
-        return None, None
-    if not isinstance(rep, dict):
+    rep = report_document(arg)
+    if rep is None:
         return None, None
     g = rep.get("guarantee")
     ins = rep.get("insertion")
@@ -67,13 +63,8 @@ def report_funnel(arg: str) -> tuple[str | None, tuple[tuple[float, float], ...]
 
     A report written before the tube existed has no ``insertion.funnel``: its funnel is ``measure``.
     """
-    if not arg.endswith(".json"):
-        return None, None
-    try:
-        rep = json.loads(Path(arg).read_text())
-    except (OSError, ValueError):
-        return None, None
-    if not isinstance(rep, dict) or rep.get("guarantee") != "insertion" or not isinstance(rep.get("insertion"), dict):
+    rep = report_document(arg)
+    if rep is None or rep.get("guarantee") != "insertion" or not isinstance(rep.get("insertion"), dict):
         return None, None
     funnel = rep["insertion"].get("funnel", "measure")
     try:

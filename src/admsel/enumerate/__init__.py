@@ -57,7 +57,7 @@ import time
 from admsel.enumerate.boxes import Box, bisect_changes, round_out
 from admsel.enumerate.problem import (EnumerationProblem, Feature, enumeration_problem, features, pressing,
                                       problem_of, two_point_pose)
-from admsel.enumerate.reach import (Context, context, edge_chain, fixture_solid, one_point_reachable, reversed_edges,
+from admsel.enumerate.reach import (Context, context, edge_chain, fixture_solid, one_point_reachable, chain_reversed,
                                     two_point_state)
 from admsel.enumerate.states import (Enumeration, State, dump_document, enumerate_states, needs_editing,
                                      state_entries, states_document)
@@ -76,9 +76,9 @@ __all__ = ["Box", "Context", "Enumeration", "EnumerationProblem", "Feature", "St
 
 
 def _refuse_reversed(spec, pb) -> None:
-    """SpecError if some fixture edge runs the wrong way (:func:`admsel.enumerate.reach.reversed_edges`)."""
+    """SpecError if the fixture's edges run the wrong way (:func:`admsel.enumerate.reach.chain_reversed`)."""
     try:
-        bad = reversed_edges(pb)
+        bad = chain_reversed(pb)
     except ValueError:  # a chain that cannot be closed: enumerate_states says so
         return
     if bad:

@@ -82,8 +82,8 @@ def fixture_solid(pb: EnumerationProblem):
     return solid
 
 
-def reversed_edges(pb: EnumerationProblem) -> list[str]:
-    """The fixture edges, if the chain is walked the wrong way round (free space on its right); else none.
+def chain_reversed(pb: EnumerationProblem) -> bool:
+    """True if the fixture's edge chain is walked the wrong way round (the free space on its right).
 
     The solid is the region on the right of the walked chain (:func:`fixture_solid`), so a chain
     written the other way round makes the free space the solid: the part at its mated pose (the
@@ -91,7 +91,7 @@ def reversed_edges(pb: EnumerationProblem) -> list[str]:
     no state. (An edge reversed alone breaks the chain itself, which :func:`edge_chain` refuses.)
     """
     centre = np.mean([pb.part[k] for k in pb.order], axis=0)
-    return list(pb.fixture_edges) if fixture_solid(pb).contains(shapely.Point(*centre)) else []
+    return bool(fixture_solid(pb).contains(shapely.Point(*centre)))
 
 
 def shrunk_part(pb: EnumerationProblem) -> np.ndarray:

@@ -11,15 +11,14 @@ docs/insertion.md.
 from __future__ import annotations
 
 import dataclasses
-import json
 import math
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
 from admsel.enumerate import auto_entries
 from admsel.errors import SpecError
+from admsel.files import report_document
 from admsel.geometry import rot, two_point_pose
 from admsel.initial import (DEFAULT_HEIGHT, InitialSet, corner_boxes, corner_limited, default_lateral, height,
                             landing_problems, start_poses)
@@ -97,13 +96,8 @@ def report_initial_set(path: str) -> InitialSet | None:
     Raises:
         SpecError: the key is there but malformed.
     """
-    if not str(path).endswith(".json"):
-        return None
-    try:
-        doc = json.loads(Path(path).read_text())
-    except (OSError, ValueError):
-        return None
-    ini = doc.get("initial_set") if isinstance(doc, dict) else None
+    doc = report_document(path)
+    ini = doc.get("initial_set") if doc is not None else None
     if ini is None:
         return None
     try:
