@@ -132,3 +132,15 @@ def test_a_diagnosis_without_a_standout_family_says_what_it_found():
     line = next(x for x in solve_summary(rep, "").splitlines() if x.startswith("diagnosis"))
     assert "conflicting: " not in line and "total slack of 5e-06" in line
     assert "prop2|K4_on_left_wall 1.6e-06" in line and "cond8" not in line
+
+
+def test_the_papers_figures_are_printed_for_the_papers_peg_only(tmp_path):
+    """`solve problems/hexagon.yaml` prints no paper's-A line and no paper's mu_M or row count; the peg does.
+    The report keeps its `paper` key either way, with `example` saying whether the spec is Section VI's peg."""
+    for spec, example in (("hexagon", False), ("peg", True)):
+        out = tmp_path / f"{spec}.json"
+        res = _run("solve", ROOT / "problems" / f"{spec}.yaml", "--starts", "1", "-o", out)
+        assert res.returncode == 0, res.stderr
+        assert ("paper's A" in res.stdout) is example
+        assert ("paper: 0.8314" in res.stdout) is example and ("paper: 296" in res.stdout) is example
+        assert json.loads(out.read_text())["paper"]["example"] is example

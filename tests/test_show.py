@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import yaml
 
-from admsel.show import boundary_configurations, scene
+from admsel.show import BOX_TOL, boundary_configurations, scene
 from admsel.enumerate import expand
 from admsel.spec import load_spec, parse_spec
 from problems import FAMILIES, PEG, ROOT, synthetic
@@ -97,13 +97,20 @@ def test_one_point_corners_and_two_point_ends():
 
 def test_hand_written_two_point_boxes_hold_their_poses():
     """The peg's two-point boxes start at 4.39 deg (rounded down from 4.3987); their wall deltas
-    were widened to hold the wall contact there (0.2947, 2.5285). With the old box [0.3, 0.63]
-    the picture notes the pose outside it."""
+    were widened to hold the wall contact there (0.2947, 2.5285). With the old box [0.3, 0.63] (what
+    `admsel enumerate` writes: the state's configurations begin at 4.3987 deg, the box is rounded outward
+    past them) the end is drawn where they begin, at the wall delta 0.3, and a note says so; no (!)."""
     assert not scene(load_spec(PEG)).notes
     doc = yaml.safe_load(PEG.read_text())
     doc["contact_states"][6]["contacts"][1]["delta"] = [0.3, 0.63]
-    notes = scene(parse_spec(doc, "<old box>")).notes
-    assert len(notes) == 1 and "4.39 deg" in notes[0] and "outside its box" in notes[0]
+    spec = parse_spec(doc, "<old box>")
+    sc = scene(spec)
+    assert len(sc.notes) == 1 and "end at theta = 4.39865 deg" in sc.notes[0] and "4.39 deg" in sc.notes[0]
+    row = sc.rows[6]
+    conf = row[0].configuration
+    assert conf.in_box and conf.box_end == pytest.approx(4.39, rel=1e-12) and "(!)" not in row[0].title
+    assert conf.deltas[1] == pytest.approx(0.3, abs=2 * BOX_TOL * spec.length_scale)  # inside by BOX_TOL
+    _check_touching(spec, sc, segment=False)
 
 
 @pytest.mark.parametrize("family", FAMILIES)

@@ -12,7 +12,8 @@ import pytest
 from admsel.cli import main
 from admsel.spec import load_document
 from admsel.cli import parse_range
-from admsel.sweep import chains, point_document
+import admsel
+from admsel.sweep import chains, point_document, tilt_document
 from problems import PEG, ROOT
 
 FAMILY = ROOT / "problems" / "peg-family.yaml"
@@ -209,3 +210,39 @@ def test_delta_max_sets_the_lateral_bound_of_an_enumerated_spec():
     same = next(s for s in wide.states if s.name == chamfer.name)
     width = [s.contacts[0].delta[1] - s.contacts[0].delta[0] for s in (chamfer, same)]
     assert width[0] < width[1]  # a smaller lateral bound reaches less of the chamfer face
+
+
+def test_insertion_sweep_point_document_sets_the_initial_tilts():
+    base, _, _ = load_document(PEG)
+    doc = tilt_document(base, 3.0)
+    assert doc["initial"]["theta_deg"] == [-3.0, 3.0] and doc["theta_max_deg"] == base["theta_max_deg"]
+    doc = tilt_document(base, 7.0)  # the initial tilts must lie within theta_max_deg
+    assert doc["initial"]["theta_deg"] == [-7.0, 7.0] and doc["theta_max_deg"] == 7.0
+    assert "initial" not in base  # the base document is not touched
+
+
+@pytest.mark.slow
+def test_insertion_sweep_is_the_solve_at_each_tilt_and_resumes(tmp_path):
+    """Each point of ``sweep --guarantee insertion`` is the insertion solve of the spec with those initial tilts:
+    its first point (no warm start) is ``solve`` with the same starts, to 1e-9; run again, nothing is solved."""
+    out = tmp_path / "s.json"
+    args = ["sweep", str(PEG), "--guarantee", "insertion", "--initial-tilt", "3:5:2", "--max-condition", "250",
+            "--starts", "1", "--workers", "1", "--exact-grid", "11,11,3", "-o", str(out), "--quiet"]
+    assert main(args) == 0
+    rep = json.loads(out.read_text())
+    assert rep["axis"] == "initial_tilt_deg" and rep["guarantee"] == "insertion"
+    assert rep["device"]["max_condition"] == 250.0
+    p3, p5 = rep["points"]
+    assert (p3["initial_tilt_deg"], p5["initial_tilt_deg"]) == (3.0, 5.0)
+    assert p3["tilt_max_deg"] == pytest.approx(5.0, rel=1e-12)  # Theta follows: the tilts + the tube's 2 deg
+    assert p5["tilt_max_deg"] == pytest.approx(7.0, rel=1e-12)
+    assert all(p["status"] == "optimal" and p["exact_check_passed"] for p in rep["points"])
+    assert all(p["condition_number"] <= 250 * (1 + 1e-6) for p in rep["points"])
+    base, _, _ = load_document(PEG)
+    solo = admsel.from_document(tilt_document(base, 3.0), str(PEG)).with_device(max_condition=250).solve(
+        1, guarantee="insertion", exact_grid={"n_theta": 11, "n_delta": 11, "n_mu": 3})
+    assert p3["mu_M"] == pytest.approx(solo.mu_M, rel=1e-9)
+    assert out.with_suffix(".csv").read_text().splitlines()[0].startswith("initial_tilt_deg,tilt_max_deg,status")
+    before = out.with_name(out.name + ".journal.jsonl").read_text()
+    assert main(args) == 0  # resumed: every point is in the journal
+    assert out.with_name(out.name + ".journal.jsonl").read_text() == before

@@ -827,8 +827,12 @@ class Problem:
 
     def sweep(self, theta_max=None, delta_max=None, *, output: str | Path, workers: int | None = None,
               starts: int = 8, seed: int = 0, chain_length: int = 8, exact_grid=(21, 21, 6), dask=None,
-              progress=None, guarantee: Guarantee | str | None = None) -> Sweep:
+              progress=None, guarantee: Guarantee | str | None = None, initial_tilt=None) -> Sweep:
         """Solve at every point of a theta_M x delta_M grid (:mod:`admsel.sweep`); journaled in ``output``.
+
+        With ``guarantee="insertion"`` (:class:`Insertion`) the axis is the largest initial tilt
+        (``initial_tilt``) instead, each point a whole insertion solve with this problem's device
+        limits (:meth:`with_device`; the condition limit 1000 by default).
 
         Args:
             theta_max (Sequence[float] | None): the theta_M values in degrees (default: the spec's).
@@ -844,7 +848,11 @@ class Problem:
             dask (str | distributed.Client | None): a Dask scheduler address or ``distributed.Client``.
             progress (Callable[[dict, int, int], None] | None): called with ``(point, n_done, n_all)``
                 after each point.
-            guarantee: :class:`Instant` or :class:`Printed` (the paper's rows at every point).
+            guarantee: :class:`Instant`, :class:`Printed` (the paper's rows at every point) or
+                :class:`Insertion` (over ``initial_tilt``).
+            initial_tilt (Sequence[float] | None): the largest initial tilts in degrees (the initial
+                set's ``theta_deg`` is ``[-t, t]`` at each point), for the insertion guarantee (default:
+                the spec's own).
 
         Returns:
             The sweep report.
@@ -856,12 +864,23 @@ class Problem:
             MissingExtra: ``dask`` without dask.distributed.
         """
         g = as_guarantee(guarantee)
-        if self.spec.device.limits():
+        insert = isinstance(g, Insertion)
+        if self.spec.device.limits() and not insert:
             raise UsageError("sweep: the device limits (device: max_condition, max_force) are not imposed by the "
-                             "sweep's parametric NLP; solve each point with admsel solve, or along a condition "
-                             "limit with admsel front")
-        if theta_max is None and delta_max is None:
+                             "sweep's parametric NLP of the instant guarantee; sweep --guarantee insertion, solve "
+                             "each point with admsel solve, or along a condition limit with admsel front")
+        if insert and (theta_max is not None or delta_max is not None):
+            raise UsageError("--guarantee insertion sweeps the initial tilt (--initial-tilt START:STOP:N), not "
+                             "--theta-max or --delta-max")
+        if not insert and initial_tilt is not None:
+            raise UsageError("--initial-tilt sweeps the insertion guarantee: add --guarantee insertion")
+        if insert and initial_tilt is None:
+            raise UsageError("expected --initial-tilt START:STOP:N with --guarantee insertion")
+        if not insert and theta_max is None and delta_max is None:
             raise UsageError("expected --theta-max START:STOP:N, --delta-max START:STOP:N or both")
+        if insert and any(isinstance(t, bool) or not isinstance(t, numbers.Real) or not 0 < t < 90
+                          for t in initial_tilt):
+            raise UsageError(f"--initial-tilt {list(initial_tilt)}: expected degrees in (0, 90)")
         if delta_max is not None and min(delta_max) < 0:
             raise UsageError(f"--delta-max {list(delta_max)}: expected values >= 0")
         if dask is not None and isinstance(dask, str):
@@ -871,7 +890,9 @@ class Problem:
         return Sweep(run_sweep(self.document, self.file, self.spec.sha256, theta_max, Path(output),
                                overrides=self.overrides, deltas=delta_max, workers=workers or 1, n_starts=starts,
                                seed=seed, chain_length=chain_length, exact_grid=tuple(exact_grid), dask=dask,
-                               progress=progress, guarantee=g))
+                               progress=progress, guarantee=g,
+                               tilts=None if initial_tilt is None else [float(t) for t in initial_tilt],
+                               device=self.spec.device if insert else None))
 
 
 def _friction(mu) -> float:

@@ -203,6 +203,17 @@ def build_parser() -> argparse.ArgumentParser:
     w.add_argument("--delta-max", metavar="START:STOP:N",
                    help="delta_M grid: the lateral bound parameters.lateral_max of a generator spec "
                    "(default: the spec's)")
+    w.add_argument("--guarantee", choices=("instant", "insertion"), default="instant",
+                   help="instant (default): the max-mu_M problem over theta_M / delta_M; insertion: the whole-insertion "
+                   "guarantee over the largest initial tilt (--initial-tilt), each point a whole solve")
+    w.add_argument("--initial-tilt", metavar="START:STOP:N",
+                   help="--guarantee insertion: the largest initial tilts in degrees (the initial set's theta_deg is "
+                   "[-t, t] at each point; Theta follows unless --tilt-max or insertion.tilt_max_deg fixes it)")
+    w.add_argument("--tilt-max", type=float, default=None, metavar="DEG",
+                   help="--guarantee insertion: a fixed Theta at every point (default: the initial tilt + the margin)")
+    w.add_argument("--funnel", choices=("tube", "measure"), default=None,
+                   help="--guarantee insertion: tube or measure, as for solve")
+    _add_limits(w)
     w.add_argument("--workers", type=_positive, default=os.cpu_count() or 1, metavar="K",
                    help="worker processes (default: the number of cores)")
     w.add_argument("--dask", metavar="ADDRESS",
@@ -420,9 +431,30 @@ def _bound(args) -> int:
     return EXIT_OK if rep["status"] == "optimal" else EXIT_NOT_OPTIMAL
 
 
+def _point_words(point: dict) -> tuple[str, str]:
+    """A sweep point's place and its mu_M, as a progress line says them (the cap mu_max named as such)."""
+    if "initial_tilt_deg" in point:
+        where = f"initial tilt {point['initial_tilt_deg']:g} deg"
+    else:
+        where = f"theta_M = {point['theta_M_deg']:g} deg" + (
+            "" if point["delta_M"] is None else f", delta_M = {point['delta_M']:g}")
+    mu = "-" if point["mu_M"] is None else f"{point['mu_M']:.6f}"
+    if "mu_M = mu_max" in point.get("active_bounds", []):
+        mu += " (the cap options.mu_max: the conditions do not bound mu_M here)"
+    return where, mu
+
+
 def _sweep(args) -> int:
-    g = admsel.from_flags(conditions=args.conditions, f2p=args.printed_f2p, rule29=args.printed_29,
-                          repair=args.printed_repair)
+    insertion = args.guarantee == "insertion"
+    if not insertion and (args.initial_tilt or args.tilt_max is not None or args.funnel):
+        raise admsel.UsageError("--initial-tilt, --tilt-max and --funnel apply to --guarantee insertion only")
+    if insertion and args.conditions == "printed":
+        raise admsel.UsageError("--conditions printed: the paper's conditions are instant ones (not with "
+                                "--guarantee insertion)")
+    g = (admsel.from_flags("insertion", tilt_max=args.tilt_max, funnel=args.funnel) if insertion else
+         admsel.from_flags(conditions=args.conditions, f2p=args.printed_f2p, rule29=args.printed_29,
+                           repair=args.printed_repair))
+    tilts = parse_range(args.initial_tilt, "--initial-tilt") if args.initial_tilt else None
     thetas = parse_range(args.theta_max, "--theta-max") if args.theta_max else None
     deltas = parse_range(args.delta_max, "--delta-max") if args.delta_max else None
     exact_grid = parse_grid(args.exact_grid, "--exact-grid")
@@ -431,16 +463,18 @@ def _sweep(args) -> int:
     if args.dask:
         _need("dask", "--dask")
     p = admsel.load(args.spec)
-    out = Path(args.output) if args.output else Path("results") / f"{p.name}.sweep.json"
+    p = _limits(p, args) if insertion else p
+    if not insertion and (args.max_condition is not None or args.max_force is not None):
+        raise admsel.UsageError("--max-condition and --max-force apply to --guarantee insertion sweeps (the instant "
+                                "sweep's parametric NLP has no device limits: use admsel front)")
+    out = Path(args.output) if args.output else Path("results") / f"{p.name}{'-insertion' * insertion}.sweep.json"
     bar = None
 
     def progress(point, n_done, n_all):
         nonlocal bar
         if args.quiet:
             return
-        mu = "-" if point["mu_M"] is None else f"{point['mu_M']:.6f}"
-        where = f"theta_M = {point['theta_M_deg']:g} deg" + (
-            "" if point["delta_M"] is None else f", delta_M = {point['delta_M']:g}")
+        where, mu = _point_words(point)
         if sys.stderr.isatty():  # a bar on a terminal; plain lines in a log
             from tqdm import tqdm
 
@@ -455,7 +489,7 @@ def _sweep(args) -> int:
     try:
         res = p.sweep(thetas, deltas, output=out, workers=args.workers, starts=args.starts, seed=args.seed,
                       chain_length=args.chain_length, exact_grid=exact_grid, dask=args.dask, progress=progress,
-                      guarantee=g)
+                      guarantee=g, initial_tilt=tilts)
     finally:
         if bar is not None:
             bar.close()

@@ -220,12 +220,13 @@ def plot_sweep(result: dict, path: str | Path) -> dict:
     and the plotted mu_M values (NaN for no answer) in grid order.
     """
     plt = pyplot()
-    thetas = result["axes"]["theta_M_deg"]
-    deltas = result["axes"]["delta_M"]
+    insertion = result.get("axis") == "initial_tilt_deg"  # an insertion sweep: mu_M against the initial tilt
+    thetas = result["axes"]["initial_tilt_deg" if insertion else "theta_M_deg"]
+    deltas = [None] if insertion else result["axes"]["delta_M"]
     pts = result["points"]
     mu = np.array([np.nan if p["mu_M"] is None or p["status"] not in ("optimal", "inaccurate", "limit")
                    else p["mu_M"] for p in pts]).reshape(len(deltas), len(thetas))
-    at_bound = np.array(["mu_M = mu_max" in p["active_bounds"] for p in pts]).reshape(mu.shape)
+    at_bound = np.array(["mu_M = mu_max" in p.get("active_bounds", []) for p in pts]).reshape(mu.shape)
     name = Path(result["spec_file"]).stem
     fig, ax = plt.subplots(figsize=(7, 4.5))
     if len(thetas) > 1 and len(deltas) > 1:
@@ -249,8 +250,13 @@ def plot_sweep(result: dict, path: str | Path) -> dict:
         xs = np.asarray(deltas if one_theta else thetas, float)
         series = [mu[:, 0]] if one_theta else list(mu)
         bounds = [at_bound[:, 0]] if one_theta else list(at_bound)
-        labels = [f"theta_M = {thetas[0]:g} deg"] if one_theta else [
-            "delta_M: whole chamfer face (R3)" if d is None else f"delta_M = {d:g}" for d in deltas]
+        if insertion:
+            dev = result.get("device") or {}
+            c = dev.get("max_condition")
+            labels = ["whole insertion, condition <= " + ("1000 (default)" if c is None else f"{c:g}")]
+        else:
+            labels = [f"theta_M = {thetas[0]:g} deg"] if one_theta else [
+                "delta_M: the spec's own boxes" if d is None else f"delta_M = {d:g}" for d in deltas]
         for y, b, lab in zip(series, bounds, labels):
             line, = ax.plot(xs, y, "-", label=lab)
             ok = ~np.isnan(y)
@@ -259,7 +265,8 @@ def plot_sweep(result: dict, path: str | Path) -> dict:
             ax.plot(xs[~ok], np.zeros((~ok).sum()), "x", color=line.get_color())
         ax.plot([], [], "o", mfc="none", color="grey", label="mu_M at mu_max (unbounded)")
         ax.plot([], [], "x", color="grey", label="infeasible")
-        ax.set_xlabel("delta_M (lateral bound)" if one_theta else "theta_M (deg)")
+        ax.set_xlabel("largest initial tilt (deg)" if insertion else
+                      "delta_M (lateral bound)" if one_theta else "theta_M (deg)")
         ax.set_ylabel("mu_M")
         ax.set_ylim(bottom=0)
         ax.legend(fontsize=7)

@@ -7,8 +7,10 @@ nominal motion ``v0``) and, for every contact state, one small panel per boundar
 * one-point states: the four corners of the ``(theta, delta)`` box, the body placed by
   ``p = c - R r`` (:func:`admsel.geometry.body_pose`), so the contact holds by construction;
 * two-point states: the two ends of the theta box, the body and both deltas solved from the two
-  contacts (:func:`admsel.geometry.two_point_pose`); a delta outside the state's box is noted
-  (the box then does not contain the state's configuration at that theta).
+  contacts (:func:`admsel.geometry.two_point_pose`). Where the pose at an end has a delta outside
+  its box but the curve enters the boxes further in (a theta box rounded outward past where the
+  state begins, as the enumerator writes it), the end is drawn where the configurations end
+  (:func:`curve_end`) and a note says so; a delta outside its box at every theta is flagged (!).
 
 :func:`admsel.plot.render_scene` draws a scene; tests check the scene itself (every drawn pose
 touches the features its state names) and the drawn limits, not pixels.
@@ -60,6 +62,8 @@ class Configuration:
     in_box: bool  # every delta within its box (one-point corners: always)
     enforced: tuple[bool, ...]  # per contact: does the pose hold it (False: a two-point state whose
     # contacts do not fix the pose, drawn from its first contact)
+    box_end: float | None = None  # a two-point end moved inside: the theta box's own end (degrees), where the
+    # curve is outside the delta boxes (the state's configurations end before it: drawn where they end)
 
 
 @dataclass(frozen=True)
@@ -115,14 +119,25 @@ def boundary_configurations(spec: Spec, state: StateSpec) -> list[Configuration]
     contacts = [spec.contact(state, c) for c in state.contacts]
     out = []
     if len(contacts) == 2:
+        tol = BOX_TOL * spec.length_scale
+
+        def inside(th: float) -> bool:
+            sol = two_point_pose(contacts[0], contacts[1], th)
+            return sol is not None and all(c.delta[0] - tol <= d <= c.delta[1] + tol
+                                           for c, d in zip(state.contacts, sol[1:]))
+
         for th in state.theta:
             sol = two_point_pose(contacts[0], contacts[1], th)
             if sol is not None:
+                end = None
+                if not inside(th):  # the state's configurations may end before its (rounded) theta box does
+                    inner = curve_end(inside, th, state.theta[1] if th == state.theta[0] else state.theta[0])
+                    if inner is not None:
+                        end, th = math.degrees(th), inner
+                        sol = two_point_pose(contacts[0], contacts[1], th)
                 p, d1, d2 = sol
-                tol = BOX_TOL * spec.length_scale
-                inside = all(c.delta[0] - tol <= d <= c.delta[1] + tol for c, d in zip(state.contacts, (d1, d2)))
-                out.append(Configuration(math.degrees(th), (d1, d2), (float(p[0]), float(p[1])), inside,
-                                         (True, True)))
+                out.append(Configuration(math.degrees(th), (d1, d2), (float(p[0]), float(p[1])), inside(th),
+                                         (True, True), end))
                 continue
             for d1 in state.contacts[0].delta:  # the pose is not fixed: the first contact's corners
                 p = body_pose(contacts[0], th, d1)
@@ -133,6 +148,23 @@ def boundary_configurations(spec: Spec, state: StateSpec) -> list[Configuration]
         p = body_pose(contacts[0], th, d)
         out.append(Configuration(math.degrees(th), (d,), (float(p[0]), float(p[1])), True, (True,)))
     return out
+
+
+def curve_end(inside, end: float, other: float, n: int = 200) -> float | None:
+    """The theta nearest ``end`` (towards ``other``) at which ``inside(theta)`` holds, to 1e-12 rad; None if none.
+
+    The first of ``n`` even steps from ``end`` that is inside, then bisection between it and the
+    step before (the deltas of a two-point pose move continuously with theta).
+    """
+    ths = np.linspace(end, other, n + 1)
+    k = next((i for i, t in enumerate(ths) if inside(float(t))), None)
+    if k is None:
+        return None
+    lo, hi = float(ths[k - 1]), float(ths[k])  # outside, inside
+    while abs(hi - lo) > 1e-12:
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if inside(mid) else (mid, hi)
+    return hi
 
 
 def contact_points(spec: Spec, state: StateSpec, conf: Configuration) -> list[tuple[float, float]]:
@@ -167,6 +199,10 @@ def state_panels(spec: Spec, state: StateSpec) -> tuple[list[Panel], list[str]]:
         marks = [Marker("contact_vertex", tuple(spec.fixture_vertices[v]), v) for v in verts]
         marks += [Marker("contact", xy) for xy in contact_points(spec, state, conf)]
         panels.append(Panel(_label(conf), tuple(lines), tuple(marks), state.name, state.type, conf))
+        if conf.box_end is not None:
+            notes.append(f"state '{state.name}': its configurations end at theta = {conf.theta_deg:.6g} deg, inside "
+                         f"its theta box's end {conf.box_end:.6g} deg (beyond it the two contacts leave their delta "
+                         "boxes); drawn where they end")
         for k, (c, d) in enumerate(zip(state.contacts, conf.deltas)):
             if not c.delta[0] - BOX_TOL * spec.length_scale <= d <= c.delta[1] + BOX_TOL * spec.length_scale:
                 notes.append(f"state '{state.name}': at theta = {conf.theta_deg:.6g} deg contact {k} ({c.kind}, "

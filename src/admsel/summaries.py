@@ -29,13 +29,14 @@ def solve_summary(report: dict, out_path: str) -> str:
     if report.get("error"):
         lines.append(f"error      {report['error']}")
     p = report["paper"]
+    example = p.get("example", True)  # Section VI's peg: the paper's figures and its A are worth a line
     if report.get("margin_M") is not None:
         lm = report["largest_mu_satisfied"]
         lines.append(f"margin_M   {report['margin_M']:.6e}  (objective margin: mu_M fixed to 0; every row "
                      f"<= -margin_M; the A satisfies every row up to mu = "
                      f"{'none' if lm is None else f'{lm:.4f}'})")
     elif report.get("mu_M") is not None:
-        lines.append(f"mu_M       {report['mu_M']:.6f}    paper: {p['mu_M']}")
+        lines.append(f"mu_M       {report['mu_M']:.6f}" + (f"    paper: {p['mu_M']}" if example else ""))
     if report.get("mu_M") is not None:
         ell = report.get("length_scale", 1.0)
         if ell == 1.0:
@@ -63,9 +64,10 @@ def solve_summary(report: dict, out_path: str) -> str:
     c = report["constraints"]
     fam = " + ".join(f"{k} {v}" for k, v in c["by_family"].items())
     cen = c["census"]
-    nosub = f" {cen['without_sub_boxes']['total']} without sub-boxes;" if "without_sub_boxes" in cen else ""
-    lines.append(f"rows       {c['total']} = {fam}  (+{cen['as_solved']['geometric_checks']} geometric checks;"
-                 f"{nosub} paper: {p['rows']})")
+    notes = [f"+{cen['as_solved']['geometric_checks']} geometric checks"]
+    notes += [f"{cen['without_sub_boxes']['total']} without sub-boxes"] if "without_sub_boxes" in cen else []
+    notes += [f"paper: {p['rows']}"] if example else []
+    lines.append(f"rows       {c['total']} = {fam}  ({'; '.join(notes)})")
     if "binding" in c:
         b = c["binding"] + c.get("no_jam_binding", [])
         lines.append(f"binding    {len(b)} row(s)" + (f": {b[0]}" + (" ..." if len(b) > 1 else "") if b else ""))
@@ -87,8 +89,9 @@ def solve_summary(report: dict, out_path: str) -> str:
     at = p["at_paper_mu"]
     held = ("fails even at mu = 0" if p["largest_mu_satisfied"] is None
             else f"holds up to mu = {p['largest_mu_satisfied']:.4f}")
-    lines.append(f"paper's A  at mu = {p['mu_M']}: {at['rows_failing']} row(s) fail (worst {at['worst_row']:+.2e});"
-                 f" {held} (limited by {p['limited_by']})")
+    if example:
+        lines.append(f"paper's A  at mu = {p['mu_M']}: {at['rows_failing']} row(s) fail (worst "
+                     f"{at['worst_row']:+.2e}); {held} (limited by {p['limited_by']})")
     if "exact_check" in report and report["exact_check"].get("guarantee") == "insertion":
         e = report["exact_check"]
         wm = max((s["worst_measure_rate"] for s in e["states"] if s["worst_measure_rate"] is not None),
@@ -397,6 +400,19 @@ def show_summary(name: str, sc, out_path: str) -> str:
     return "\n".join(lines)
 
 
+_CHAIN_HEAD = f"{'status':<11} {'mu_M':>9} {'condition':>10} {'force':>10} {'exact':>7} {'warm':>5} {'time':>7}"
+
+
+def _chain_cells(p: dict) -> str:
+    """A point of a warm-started chain (a front, an insertion sweep) as the cells under :data:`_CHAIN_HEAD`."""
+    def num(v, fmt):
+        return "-" if v is None else format(v, fmt)
+
+    ex = "-" if p["exact_check_passed"] is None else ("passed" if p["exact_check_passed"] else "FAILED")
+    return (f"{p['status']:<11} {num(p['mu_M'], '.6f'):>9} {num(p['condition_number'], '.4g'):>10} "
+            f"{num(p['force_scale'], '.4g'):>10} {ex:>7} {'yes' if p['warm_start'] else 'no':>5} {p['time_s']:>6.1f}s")
+
+
 def sweep_summary(rep: dict, out_path: str) -> str:
     """The terminal summary of a sweep report.
 
@@ -408,8 +424,14 @@ def sweep_summary(rep: dict, out_path: str) -> str:
         The text.
     """
     csv = str(Path(out_path).with_suffix(".csv"))
-    return f"sweep      {len(rep['points'])} points -> {out_path} and {csv}" if out_path else \
+    head = f"sweep      {len(rep['points'])} points -> {out_path} and {csv}" if out_path else \
         f"sweep      {len(rep['points'])} points"
+    if rep.get("axis") != "initial_tilt_deg":
+        return head
+    lines = [f"admsel {__version__}  {rep['name']}  sweep of the insertion guarantee over the initial tilt",
+             f"{'tilt':>6} {'Theta':>6} {_CHAIN_HEAD}"]
+    lines += [f"{pt['initial_tilt_deg']:>6.3g} {pt['tilt_max_deg']:>6.3g} {_chain_cells(pt)}" for pt in rep["points"]]
+    return "\n".join(lines + [head])
 
 
 def _funnel(report: dict) -> dict:
@@ -451,17 +473,8 @@ def front_summary(rep: dict, out_path: str) -> str:
     """
     lines = [f"admsel {__version__}  {rep['name']}  front of the {rep['guarantee']} guarantee ({rep['order']}"
              + (f", force <= {rep['max_force']:g}" if rep.get("max_force") is not None else "") + ")",
-             f"{'limit':>10} {'status':<11} {'mu_M':>9} {'condition':>10} {'force':>10} {'exact':>7} {'warm':>5}"
-             f" {'time':>7}"]
-
-    def num(v, fmt):
-        return "-" if v is None else format(v, fmt)
-
-    for p in rep["points"]:
-        ex = "-" if p["exact_check_passed"] is None else ("passed" if p["exact_check_passed"] else "FAILED")
-        lines.append(f"{p['max_condition']:>10.4g} {p['status']:<11} {num(p['mu_M'], '9.6f')} "
-                     f"{num(p['condition_number'], '10.4g')} {num(p['force_scale'], '10.4g')} {ex:>7} "
-                     f"{'yes' if p['warm_start'] else 'no':>5} {p['time_s']:>6.1f}s")
+             f"{'limit':>10} {_CHAIN_HEAD}"]
+    lines += [f"{p['max_condition']:>10.4g} {_chain_cells(p)}" for p in rep["points"]]
     pa = rep.get("paper")
     if pa:
         lines.append(f"paper's A  condition {pa['condition_number']:.4g}, satisfies these rows up to mu = "

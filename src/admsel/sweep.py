@@ -31,12 +31,19 @@ How a point's spec is made from the base spec:
 Per point the answer is re-checked with numpy (every certificate row) and by sampling eq. (7)
 on ``exact_grid`` (coarser by default than ``admsel solve``'s: the sampled check guards a proven
 certificate against bugs, and at 41x41x11 it would cost more than the solve).
+
+The whole-insertion guarantee (``--guarantee insertion``, docs/insertion.md) is swept over the
+largest initial tilt instead (``--initial-tilt``, :func:`tilt_document`): each point is a whole
+insertion solve (its own certified set, tube and rows: there is no parametric NLP), with the
+problem's device limits (the condition limit 1000 by default), warm-started along the chain from
+its predecessor's solution as :mod:`admsel.front` does, journaled and resumable the same way.
 """
 
 from __future__ import annotations
 
 import concurrent.futures as cf
 import copy
+import dataclasses
 import json
 import multiprocessing as mp
 import os
@@ -50,16 +57,20 @@ from admsel.conditions import build_rows
 from admsel.enumerate import expand
 from admsel.errors import SpecError, UsageError
 from admsel.files import header, to_json, write_atomic
-from admsel.guarantee import Guarantee, Instant, Printed, Settings
+from admsel.front import solve_point as solve_chained
+from admsel.guarantee import Guarantee, Insertion, Instant, Printed, Settings
 from admsel.nlp import parametric_nlp, parametric_values
 from admsel.report import active_bounds
 from admsel.solve import DEFAULT_IPOPT, make_parametric_solver, phase_one, solve, start_points
-from admsel.spec import parse_spec
+from admsel.spec import Device, parse_spec
 from admsel.units import normalized
 from admsel.version import versions
 
 CSV_FIELDS = ("theta_M_deg", "delta_M", "status", "mu_M", "mu_M_at_bound", "A11", "A22", "A33", "A12", "A13",
               "A23", "time_s", "warm_start", "ipopt_runs")
+INSERTION_CSV_FIELDS = ("initial_tilt_deg", "tilt_max_deg", "status", "mu_M", "condition_number", "force_scale",
+                        "exact_check_passed", "A11", "A22", "A33", "A12", "A13", "A23", "time_s", "warm_start",
+                        "ipopt_runs")
 CHAIN_LENGTH = 8
 SWEEP_EXACT_GRID = (21, 21, 6)
 WARM_MAX_ITER = 60
@@ -128,6 +139,24 @@ def point_document(base: dict, file: str, theta_deg: float, delta: float | None 
         kept.append(st)
     doc["contact_states"] = kept
     return doc, dropped
+
+
+def tilt_document(base: dict, tilt_deg: float) -> dict:
+    """The spec document of one point of an insertion sweep: the initial tilts ``[-tilt_deg, tilt_deg]``.
+
+    Everything else is the spec's: its initial lateral range and height (or their defaults, which
+    follow the tilts), its enumeration, its ``insertion:`` block (Theta defaults to the initial
+    tilts plus the funnel's margin, so it follows the point; a ``tilt_max_deg`` written there stays
+    and refuses a point beyond it). ``theta_max_deg`` is raised to ``tilt_deg`` where it is below,
+    since the initial tilts must lie within it (the insertion enumerates its own states up to Theta).
+    """
+    doc = copy.deepcopy(base)
+    ini = doc.get("initial")
+    doc["initial"] = {**(ini if isinstance(ini, dict) else {}), "theta_deg": [-float(tilt_deg), float(tilt_deg)]}
+    spec_max = doc.get("theta_max_deg")
+    if isinstance(spec_max, (int, float)) and not isinstance(spec_max, bool) and spec_max < tilt_deg:
+        doc["theta_max_deg"] = float(tilt_deg)
+    return doc
 
 
 def spec_delta(base: dict) -> float | None:
@@ -273,6 +302,33 @@ def _solve_point_printed(task: dict, g: Printed, spec, t0: float) -> dict:
     return {"point": point, "x": x_out}
 
 
+def solve_insertion_point(task: dict) -> dict:
+    """One point of an insertion sweep: a whole insertion solve, warm-started from the predecessor's ``x``.
+
+    The point's spec gets the problem's device limits (``task["device"]``); the warm start alone
+    first, then (unless it ended optimal and verified) the multistart with it as one more candidate
+    (:func:`admsel.front.solve_point`). Returns ``{"point": ..., "x": ...}`` as :func:`solve_point`.
+    """
+    t0 = time.perf_counter()
+    spec = dataclasses.replace(point_spec(task), device=task["device"])
+    g: Insertion = task["guarantee"]
+    nt, nd, nm = task["exact_grid"]
+    settings = Settings(task["starts"], task["seed"], exact_grid={"n_theta": nt, "n_delta": nd, "n_mu": nm})
+    g.validate(spec, settings)
+    warm = np.array(task["warm"], float) if task.get("warm") is not None else None
+    rep, sol, outcome, runs = solve_chained(spec, g, settings, g.build(spec), warm)
+    ok = rep.get("mu_M") is not None
+    point = {"index": task["index"], "initial_tilt_deg": task["tilt"],
+             "tilt_max_deg": rep["insertion"]["tilt_max_deg"], "status": rep["status"], "mu_M": rep.get("mu_M"),
+             "A_normalized": rep.get("A_normalized"), "condition_number": rep.get("condition_number"),
+             "force_scale": rep["force_scale"]["max_force"] if ok else None,
+             "exact_check_passed": rep["exact_check"]["passed"] if ok else None,
+             "rows": rep["constraints"]["total"] if ok and "constraints" in rep else None,
+             "active_bounds": rep.get("active_bounds", []), "warm_start": bool(outcome and outcome["used"]),
+             "ipopt_runs": runs, "time_s": time.perf_counter() - t0}
+    return {"point": point, "x": None if sol.x is None else [float(v) for v in sol.x]}
+
+
 # ------------------------------------------------------------------------------------------------
 # Executors: where the points run. Each has submit(fn, arg) -> future and wait(futures) -> done.
 
@@ -349,7 +405,7 @@ def run_sweep(base: dict, file: str, sha: str, thetas: list[float] | None, out: 
               overrides: dict[str, str] | None = None, deltas: list[float] | None = None, workers: int = 1,
               n_starts: int = 8, seed: int = 0, chain_length: int = CHAIN_LENGTH,
               exact_grid: tuple[int, int, int] = SWEEP_EXACT_GRID, dask=None, progress=None,
-              guarantee: Guarantee | None = None) -> dict:
+              guarantee: Guarantee | None = None, tilts: list[float] | None = None, device=None) -> dict:
     """Solve every point (skipping journaled ones) and write the sweep JSON and CSV.
 
     ``base``, ``file``, ``sha``: the spec document, its name and hash (``overrides``: ``--set``
@@ -358,24 +414,44 @@ def run_sweep(base: dict, file: str, sha: str, thetas: list[float] | None, out: 
     or None for reading R3). ``dask``: a scheduler address (or a ``distributed.Client``) to run the
     points on. ``guarantee``: :class:`admsel.guarantee.Instant` (default) or
     :class:`admsel.guarantee.Printed` (every point with the paper's printed rows; the JSON then
-    says ``"conditions": "printed"``).
+    says ``"conditions": "printed"``), or :class:`admsel.guarantee.Insertion` over the largest initial
+    tilts ``tilts`` (degrees; None: the spec's own), with the ``device`` limits
+    (:class:`admsel.spec.Device`) of the problem at every point (the axes checked by
+    :meth:`admsel.Problem.sweep`).
     """
     g = guarantee or Instant()
-    if not isinstance(g, (Instant, Printed)) or (isinstance(g, Instant) and g.no_jam):
-        raise UsageError("a sweep solves the instant guarantee (sound or printed conditions), without no-jam")
+    insert = isinstance(g, Insertion)
+    if not isinstance(g, (Instant, Printed, Insertion)) or (isinstance(g, Instant) and g.no_jam):
+        raise UsageError("a sweep solves the instant guarantee (sound or printed conditions, without no-jam) or the "
+                         "insertion guarantee")
     printed = g.options() if isinstance(g, Printed) else None
     if not isinstance(base, dict):
         parse_spec(base, file, sha)  # raises the one-line error
-    th_axis = thetas if thetas is not None else [float(base.get("theta_max_deg", 0.0))]
-    d_axis: list[float | None] = list(deltas) if deltas is not None else [spec_delta(base)]
-    grid = grid_points(th_axis, d_axis)
+    if insert:
+        axis = "initial_tilt_deg"
+        if tilts is None:
+            ini = base.get("initial")
+            th0 = ini.get("theta_deg") if isinstance(ini, dict) else None
+            tilts = [float(max(map(abs, th0)))] if isinstance(th0, list) else [float(base.get("theta_max_deg", 0.0))]
+        grid: list = [(t, None) for t in tilts]
+        th_axis, d_axis = list(tilts), [None]
+    else:
+        axis = "theta_M_deg"
+        th_axis = thetas if thetas is not None else [float(base.get("theta_max_deg", 0.0))]
+        d_axis = list(deltas) if deltas is not None else [spec_delta(base)]
+        grid = grid_points(th_axis, d_axis)
     tasks = []
     first = None
     for i, (th, d) in enumerate(grid):
-        doc, dropped = point_document(base, file, th, d if deltas is not None else None)
+        if insert:
+            doc, dropped = tilt_document(base, th), []
+        else:
+            doc, dropped = point_document(base, file, th, d if deltas is not None else None)
         task = {"index": i, "doc": doc, "file": file, "sha": sha, "theta": th, "delta": d, "dropped": dropped,
                 "starts": n_starts, "seed": seed, "exact_grid": list(exact_grid), "warm": None, "guarantee": g,
                 "overrides": overrides}
+        if insert:
+            task.update({"tilt": th, "device": device if device is not None else Device()})
         spec = point_spec(task)  # every point's spec is valid before anything runs
         first = first or spec
         if spec.options.objective != "mu":
@@ -386,6 +462,10 @@ def run_sweep(base: dict, file: str, sha: str, thetas: list[float] | None, out: 
            "chain_length": chain_length, "exact_grid": list(exact_grid), "warm_start": "chain"}
     if printed:  # (sound journals keep their key, so they resume as before)
         key.update({"conditions": "printed", "printed": printed})
+    if insert:
+        key.update({"guarantee": "insertion", "tilt_max": g.tilt_max, "funnel": g.funnel,
+                    "tube": None if g.tube is None else [list(k) for k in g.tube],
+                    "device": dataclasses.asdict(task["device"]) if tasks else None})
     if overrides:
         key["overrides"] = dict(sorted(overrides.items()))
     journal = out.with_name(out.name + ".journal.jsonl")
@@ -415,7 +495,7 @@ def run_sweep(base: dict, file: str, sha: str, thetas: list[float] | None, out: 
                 if pos < len(ch):
                     task = dict(tasks[ch[pos]])
                     task["warm"] = done[ch[pos - 1]]["x"] if pos > 0 else None
-                    pending[ex.submit(solve_point, task)] = (ch, pos)
+                    pending[ex.submit(solve_insertion_point if insert else solve_point, task)] = (ch, pos)
 
             for ch in all_chains:
                 advance(ch, 0)
@@ -427,15 +507,19 @@ def run_sweep(base: dict, file: str, sha: str, thetas: list[float] | None, out: 
     finally:
         ex.close()
     points = [done[i]["point"] for i in range(len(tasks))]
-    result = {**header("admsel.sweep/1", first), "versions": versions(), "axis": "theta_M_deg",
-              "axes": {"theta_M_deg": th_axis, "delta_M": d_axis}, "order": ORDER, "starts": n_starts,
-              "seed": seed, "chain_length": chain_length, "exact_grid": list(exact_grid), "points": points}
+    axes = {"initial_tilt_deg": th_axis} if insert else {"theta_M_deg": th_axis, "delta_M": d_axis}
+    result = {**header("admsel.sweep/1", first), "versions": versions(), "axis": axis, "axes": axes,
+              "order": "initial_tilt_deg" if insert else ORDER, "starts": n_starts, "seed": seed,
+              "chain_length": chain_length, "exact_grid": list(exact_grid), "points": points}
+    if insert:
+        result.update({"guarantee": "insertion", "model": "rigid", "funnel": g.funnel or first.insertion.funnel,
+                       "device": key["device"]})
     if printed:
         result.update({"conditions": "printed", "printed": printed})
     if overrides:
         result["overrides"] = dict(sorted(overrides.items()))
     write_atomic(out, to_json(result))
-    write_atomic(out.with_suffix(".csv"), _csv(points))
+    write_atomic(out.with_suffix(".csv"), _insertion_csv(points) if insert else _csv(points))
     return result
 
 
@@ -447,5 +531,20 @@ def _csv(points: list[dict]) -> str:
         vals = [repr(p["theta_M_deg"]), "" if p["delta_M"] is None else repr(p["delta_M"]), p["status"],
                 "" if p["mu_M"] is None else repr(p["mu_M"]), str("mu_M = mu_max" in p["active_bounds"]).lower(),
                 *ent, f"{p['time_s']:.3f}", str(p["warm_start"]).lower(), str(p["ipopt_runs"])]
+        lines.append(",".join(vals))
+    return "\n".join(lines) + "\n"
+
+
+def _insertion_csv(points: list[dict]) -> str:
+    """An insertion sweep's points as CSV, :data:`INSERTION_CSV_FIELDS`."""
+    def cell(v):
+        return "" if v is None else str(v).lower() if isinstance(v, bool) else repr(v)
+
+    lines = [",".join(INSERTION_CSV_FIELDS)]
+    for p in points:
+        a = p["A_normalized"]
+        ent = ["" if a is None else repr(a[i][j]) for i, j in ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))]
+        vals = [cell(p[k]) for k in INSERTION_CSV_FIELDS[:7]] + ent + [
+            f"{p['time_s']:.3f}", cell(p["warm_start"]), str(p["ipopt_runs"])]
         lines.append(",".join(vals))
     return "\n".join(lines) + "\n"

@@ -13,7 +13,7 @@ from admsel.errors import SpecError, UsageError
 from admsel.force_rows import with_force_limit
 from admsel.guarantee.base import Built, Check, Guarantee, Settings, exact_check_keys, geo_warnings
 from admsel.nlp import build_nlp
-from admsel.paper import paper_comparison
+from admsel.paper import is_paper_example, paper_comparison
 from admsel.report import constraint_summary, nojam_keys
 from admsel.rows import largest_mu_where
 from admsel.solve import Solution
@@ -162,7 +162,7 @@ class Insertion(Guarantee):
                 "insertion": {"tilt_max_deg": float(np.degrees(cert.measure.tilt_max)),
                               "descent": spec.insertion.descent, "nojam_pieces": spec.insertion.nojam_pieces,
                               "funnel": "tube" if cert.tube is not None else "measure"},
-                **cert.as_dict(), "paper": paper_comparison(built.blocks)}
+                **cert.as_dict(), "paper": {**paper_comparison(built.blocks), "example": is_paper_example(spec)}}
 
     def check(self, built: Built, a: np.ndarray, mu: float, grid: dict, status: str) -> Check:
         """The exact insertion check over the certified set (:func:`admsel.insertion.check_insertion`).

@@ -14,7 +14,7 @@ from admsel.errors import UsageError
 from admsel.guarantee.base import (Built, Check, Guarantee, Settings, exact_check_keys, geo_warnings,
                                    verify_instant)
 from admsel.nlp import build_nlp
-from admsel.paper import paper_comparison
+from admsel.paper import is_paper_example, paper_comparison
 from admsel.report import census_without_sub_boxes, constraint_summary, frictionless_summary, nojam_keys
 from admsel.solve import Solution
 from admsel.spec import Spec
@@ -81,7 +81,8 @@ class Instant(Guarantee):
             The keys.
         """
         return {"objective": spec.options.objective,
-                "paper": paper_comparison(built.extra["all_blocks"], spec.length_scale)}
+                "paper": {**paper_comparison(built.extra["all_blocks"], spec.length_scale),
+                          "example": is_paper_example(spec)}}
 
     def exact_grid(self, spec: Spec, grid: dict) -> dict:
         """The sampled check's grid for this spec: one friction (mu = 0) for the margin objective.

@@ -330,6 +330,9 @@ def prepare(spec: Spec, tilt_max_deg: float | None = None, funnel: str | None = 
         raise SpecError(spec.file, "enumeration", "is missing",
                         "lateral and cut_off, which --guarantee insertion needs to enumerate the states "
                         "up to the certified tilt")
+    if spec.v0[2] != 0.0:
+        raise SpecError(spec.file, "v0", f"has the rotation {spec.v0[2]:g}: the free fall from the initial set is not "
+                        "a translation", "v0 = [vx, vy, 0] with --guarantee insertion")
     tilts = InitialSet(_initial_tilts(spec), (0.0, 0.0), DEFAULT_HEIGHT)  # Theta depends on the tilts only
     funnel = funnel or spec.insertion.funnel
     big = math.radians(tilt_max_deg) if tilt_max_deg is not None else tilt_max(spec, tilts, funnel)
@@ -337,8 +340,9 @@ def prepare(spec: Spec, tilt_max_deg: float | None = None, funnel: str | None = 
     init = initial_set(spec, spec_e)
     landing = landing_problems(spec, init, corners=corner_boxes(spec_e))
     if landing:
+        own = "(expected" in landing[0]  # the reason says what it expected itself: no second clause
         raise SpecError(spec.file, "initial", f"{landing[0]} ({len(landing)} of the checked start poses)",
-                        "an initial set whose free fall first touches a listed fixture edge inside "
+                        None if own else "an initial set whose free fall first touches a listed fixture edge inside "
                         "enumeration.lateral, away from the ends of the edge chain, or a part edge on a "
                         "fixture vertex inside a state's box")
     try:
