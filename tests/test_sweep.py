@@ -246,3 +246,19 @@ def test_insertion_sweep_is_the_solve_at_each_tilt_and_resumes(tmp_path):
     before = out.with_name(out.name + ".journal.jsonl").read_text()
     assert main(args) == 0  # resumed: every point is in the journal
     assert out.with_name(out.name + ".journal.jsonl").read_text() == before
+
+
+def test_a_cliff_in_a_sweep_is_named_with_what_may_recover_it():
+    """The V-slot key's sweep fell 0.939 -> 0.074 at one theta_M (4 x 4 sub-boxes recover 0.399): the summary
+    says so. A neighbour at the cap mu_max is no reference, and a smooth decline is no cliff."""
+    from admsel.summaries import sweep_summary
+
+    def rep(mus, capped=()):
+        pts = [{"theta_M_deg": float(i), "delta_M": None, "status": "optimal" if m else "infeasible", "mu_M": m,
+                "active_bounds": ["mu_M = mu_max"] if i in capped else []} for i, m in enumerate(mus)]
+        return {"axes": {"theta_M_deg": [p["theta_M_deg"] for p in pts], "delta_M": [None]}, "points": pts}
+
+    lines = [ln for ln in sweep_summary(rep([0.95, 0.939, 0.074, 0.9]), "").splitlines() if ln.startswith("cliff")]
+    assert len(lines) == 1 and "theta_M = 2 deg" in lines[0] and "sub-boxes" in lines[0]
+    assert "cliff" not in sweep_summary(rep([5.0, 1.2, 0.9, 0.7, 0.5], capped=(0,)), "")
+    assert "falls to 0 (infeasible)" in sweep_summary(rep([0.5, 0.4, None]), "")

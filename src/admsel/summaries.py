@@ -413,6 +413,44 @@ def _chain_cells(p: dict) -> str:
             f"{num(p['force_scale'], '.4g'):>10} {ex:>7} {'yes' if p['warm_start'] else 'no':>5} {p['time_s']:>6.1f}s")
 
 
+CLIFF_RATIO = 0.25
+"""A sweep point whose mu_M is below this fraction of a neighbour's (in theta_M; not one at the cap mu_max) is a
+cliff."""
+
+
+def cliff_lines(rep: dict) -> list[str]:
+    """One line per cliff of an instant sweep: a point whose mu_M falls below :data:`CLIFF_RATIO` of a neighbour's.
+
+    Such a fall is usually the sufficient conditions' (a box too wide for Propositions 1-3), not the
+    problem's: sub-boxes may recover it, and ``admsel bound`` says what any A could reach.
+
+    Args:
+        rep: the sweep report.
+
+    Returns:
+        The lines (none without a cliff).
+    """
+    thetas = rep["axes"]["theta_M_deg"]
+    out = []
+    for r in range(len(rep["axes"]["delta_M"])):
+        row = rep["points"][r * len(thetas):(r + 1) * len(thetas)]
+        mus = [p["mu_M"] if p["status"] == "optimal" and "mu_M = mu_max" not in p["active_bounds"] else None
+               for p in row]
+        for i, pt in enumerate(row):
+            best = max((mus[j] for j in (i - 1, i + 1) if 0 <= j < len(row) and mus[j] is not None), default=None)
+            if "mu_M = mu_max" in pt["active_bounds"]:
+                continue
+            mine = mus[i] if mus[i] is not None else 0.0
+            if best is not None and best > 0 and mine < CLIFF_RATIO * best:
+                at = f"theta_M = {pt['theta_M_deg']:g} deg" + (
+                    "" if pt["delta_M"] is None else f", delta_M = {pt['delta_M']:g}")
+                out.append(f"cliff      at {at} mu_M falls to {mine:.4g} ({pt['status']}) from {best:.4g} beside it: "
+                           "the sufficient conditions may be loose there; sub-boxes may recover it (admsel solve "
+                           "--set theta_sub_boxes=4 --set delta_sub_boxes=4), and admsel bound estimates what any "
+                           "A can reach")
+    return out
+
+
 def sweep_summary(rep: dict, out_path: str) -> str:
     """The terminal summary of a sweep report.
 
@@ -423,11 +461,10 @@ def sweep_summary(rep: dict, out_path: str) -> str:
     Returns:
         The text.
     """
-    csv = str(Path(out_path).with_suffix(".csv"))
-    head = f"sweep      {len(rep['points'])} points -> {out_path} and {csv}" if out_path else \
-        f"sweep      {len(rep['points'])} points"
+    head = f"sweep      {len(rep['points'])} points" + (
+        f" -> {out_path} and {Path(out_path).with_suffix('.csv')}" if out_path else "")
     if rep.get("axis") != "initial_tilt_deg":
-        return head
+        return "\n".join(cliff_lines(rep) + [head])
     lines = [f"admsel {__version__}  {rep['name']}  sweep of the insertion guarantee over the initial tilt",
              f"{'tilt':>6} {'Theta':>6} {_CHAIN_HEAD}"]
     lines += [f"{pt['initial_tilt_deg']:>6.3g} {pt['tilt_max_deg']:>6.3g} {_chain_cells(pt)}" for pt in rep["points"]]
