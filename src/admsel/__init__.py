@@ -43,7 +43,7 @@ from admsel.api import (Bound, ComplianceCenter, Front, Problem, Report, Result,
                         check_extra, compliance_center, condition_number, from_document, load, rcc, read_report, verify)
 from admsel.device import ComplianceCentre, compliance_centre  # noqa: F401 (the first API's spellings)
 from admsel.errors import ConditionError, MissingExtra, SolveError, SpecError, UsageError
-from admsel.examples import peg_in_hole
+from admsel.examples import example_names, example_text, peg_in_hole
 from admsel.files import write_json, write_text
 from admsel.guarantee import Guarantee, Insertion, Instant, Printed, from_flags
 from admsel.initial import InitialSet
@@ -53,6 +53,6 @@ from admsel.paper import PAPER_A, PAPER_MU, PAPER_ROWS
 __all__ = ["Bound", "ComplianceCenter", "ConditionError", "Front", "Guarantee", "InitialSet", "Insertion", "Instant",
            "MissingExtra", "MujocoSettings", "PAPER_A", "PAPER_MU", "PAPER_ROWS", "Printed", "Problem", "Report",
            "Result", "Simulation", "SolveError", "SpecError", "Sweep", "UsageError", "Verification", "__version__",
-           "check_extra", "compliance_center", "condition_number", "from_document", "from_flags", "load", "peg_in_hole",
+           "check_extra", "compliance_center", "condition_number", "example_names", "example_text", "from_document", "from_flags", "load", "peg_in_hole",
            "rcc",
            "read_report", "summaries", "verify", "write_json", "write_text"]

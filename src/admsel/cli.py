@@ -300,6 +300,14 @@ def build_parser() -> argparse.ArgumentParser:
                    "(needs matplotlib: pip install 'admsel[plot]')")
     m.add_argument("--quiet", action="store_true", help="print nothing but errors")
 
+    ex = sub.add_parser("examples", help="list the example problems shipped with admsel, or copy one to start from",
+                        description="Without NAME, list the example specs the package ships (the repository's "
+                        "problems/). With NAME, write NAME.yaml into DIR (default: the current directory; an existing "
+                        "file is not overwritten), ready for admsel solve NAME.yaml.")
+    ex.add_argument("name", nargs="?", help="an example's name, e.g. peg (the paper's Section VI peg-in-hole)")
+    ex.add_argument("-o", "--output", metavar="DIR", default=".", help="folder to copy it into (default .)")
+    ex.add_argument("--quiet", action="store_true", help="print nothing but errors")
+
     sh = sub.add_parser("show", help="draw the problem: fixture, part, feature points, every state's boundary "
                         "configurations", description="Draw the fixture (edges and vertices named), the part at "
                         "its mated pose with its feature points and v0, and for every contact state the part at "
@@ -604,6 +612,22 @@ def _export(args) -> int:
     return EXIT_OK
 
 
+def _examples(args) -> int:
+    if args.name is None:
+        print("\n".join(admsel.example_names()))
+        return EXIT_OK
+    text = admsel.example_text(args.name)
+    folder = Path(args.output)
+    if folder.exists() and not folder.is_dir():
+        raise admsel.UsageError(f"-o {folder}: is a file, expected a folder")
+    out = folder / f"{args.name}.yaml"
+    if out.exists():
+        raise admsel.UsageError(f"{out} exists: not overwritten (remove it, or give -o DIR)")
+    admsel.write_text(out, text)
+    _say(args, f"admsel examples  {args.name} -> {out}  (next: admsel solve {out})")
+    return EXIT_OK
+
+
 def _show(args) -> int:
     p = admsel.load(args.spec)
     _need("plot", "show")
@@ -621,7 +645,7 @@ def _say(args, text: str) -> None:
 
 
 COMMANDS = {"solve": _solve, "verify": _verify, "bound": _bound, "sweep": _sweep, "simulate": _simulate,
-            "show": _show, "enumerate": _enumerate, "export": _export, "front": _front}
+            "show": _show, "enumerate": _enumerate, "export": _export, "front": _front, "examples": _examples}
 
 
 def _message(err: BaseException, args) -> str:

@@ -15,6 +15,9 @@ the face.
 from __future__ import annotations
 
 import math
+from importlib import resources
+
+from admsel.errors import UsageError
 
 HALF_W, HALF_L, HOLE_HALF = 1.0, 1.5, 1.1  # peg half-width, half-length; hole half-width
 
@@ -204,3 +207,35 @@ def peg_in_hole(depth: float = 3.0, chamfer: float = 0.25, cut: float = 0.3,
         "options": {"two_point_delta_box": two_point_delta_box},
         "contact_states": states,
     }
+
+
+def example_names() -> list[str]:
+    """The example problems shipped with the package (``problems/*.yaml`` of the repository), by name.
+
+    Returns:
+        The names, sorted (``peg``, ``hexagon``, ...).
+    """
+    return sorted(p.name[:-5] for p in _examples_dir().iterdir() if p.name.endswith(".yaml"))
+
+
+def example_text(name: str) -> str:
+    """The text of a shipped example problem (what ``admsel examples NAME`` copies).
+
+    Args:
+        name (str): an example's name (:func:`example_names`), e.g. ``peg``.
+
+    Returns:
+        The spec's YAML text.
+
+    Raises:
+        UsageError: no example has that name.
+    """
+    names = example_names()
+    if name not in names:
+        raise UsageError(f"example {name!r}: expected one of {', '.join(names)}")
+    return (_examples_dir() / f"{name}.yaml").read_text(encoding="utf-8")
+
+
+def _examples_dir():
+    """The examples inside the installed package (``admsel/problems``: in the repository a link to ``problems/``)."""
+    return resources.files("admsel") / "problems"
