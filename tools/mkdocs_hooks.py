@@ -1,17 +1,14 @@
 """mkdocs hooks of the admsel site (mkdocs.yml ``hooks:``).
 
-The CLI reference is generated from the argparse parser at build time, so it cannot drift from
-the code: ``<!-- cli-reference -->`` in docs/cli.md becomes one section per subcommand with its
-``--help`` text.
+:func:`cli_reference` builds the CLI reference from the argparse parser, one section per
+subcommand with its ``--help`` text; ``scripts/docs_tables.py`` writes it into docs/cli.md (the
+``cli-reference`` block), so it is in the Markdown too, and a test fails while it is stale.
 """
 
 from __future__ import annotations
 
 import os
 import re
-
-MARKER = "<!-- cli-reference -->"
-
 
 def cli_reference() -> str:
     """Every subcommand's ``--help``, as Markdown (100 columns, whatever the terminal)."""
@@ -24,12 +21,6 @@ def cli_reference() -> str:
     for name, p in sub.choices.items():
         out += [f"### `admsel {name}`", "", "```text", p.format_help().rstrip(), "```", ""]
     return "\n".join(out)
-
-
-def on_page_markdown(markdown: str, page, config, files) -> str:
-    if MARKER in markdown:
-        return markdown.replace(MARKER, cli_reference())
-    return markdown
 
 
 NOTEBOOK_LINK = re.compile(r'href="([\w.-]+)\.md(#[^"]*)?"')
