@@ -24,15 +24,16 @@ from admsel.bound import POLICIES, run_bound
 from admsel.device import ComplianceCenter, compliance_center, rcc
 from admsel.enumerate import Enumeration, enumeration_of, expand
 from admsel.errors import ConditionError, MissingExtra, SolveError, SpecError, UsageError
-from admsel.files import header, report_document, write_json
+from admsel.files import header, report_document, write_json, write_text
 from admsel.guarantee import Guarantee, Insertion, Instant, Printed, Settings, as_guarantee
+from admsel.history import History
 from admsel.initial import InitialSet, start_poses
 from admsel.insertion import initial_set, report_initial_set
-from admsel.mujoco_engine import MujocoSettings, mjcf, mujoco_module, simulate_mujoco
+from admsel.mujoco_engine import MujocoSettings, export_start, mjcf, mujoco_module, simulate_mujoco
 from admsel.pipeline import run_solve, run_verify
 from admsel.front import ORDERS, FRONT_EXACT_GRID, run_front
 from admsel.front import csv_text as front_csv
-from admsel.plot import plot_front, plot_simulation, plot_sweep, pyplot, render_scene
+from admsel.plot import animate_simulation, plot_front, plot_simulation, plot_sweep, pyplot, render_scene
 from admsel.report import error_report
 from admsel.show import certified_scene, scene, with_centre
 from admsel.simulate import initial_poses, simulate
@@ -49,6 +50,8 @@ __all__ = ["Problem", "Result", "Report", "Bound", "Verification", "Simulation",
 
 SIMULATE_SCHEMA = "admsel.simulate/1"
 ENGINES = ("quasi-static", "mujoco")
+TRIALS_DETAIL = ("outcomes", "trajectories", "force_trajectories")
+"""The per-trial keys of a simulate report, written only with ``trials_detail`` (and ``worst.trajectory``)."""
 
 
 class Report:
@@ -214,18 +217,75 @@ class Verification(Report):
 class Simulation(Report):
     """A simulate report: ``success_rate``, ``failures``, ``outcomes``...
 
-    What :meth:`Problem.simulate` returns.
+    What :meth:`Problem.simulate` returns. The report (``to_dict``, ``write``, ``report[key]``) has the
+    per-trial keys (:data:`TRIALS_DETAIL`) only if it was simulated with ``trials_detail``; the
+    object keeps them either way (:attr:`outcomes`, :meth:`plot`), and the trials' histories
+    (:attr:`history`: every step of the first ``record`` trials, of all with ``history``).
 
     Args:
-        data: the simulate report (schema ``admsel.simulate/1``).
-        spec: the problem's spec (what :meth:`plot` draws the fixture from).
+        data (dict): the simulate report (schema ``admsel.simulate/1``).
+        spec (Spec | None): the problem's spec (what :meth:`plot` draws the fixture from).
+        full (dict | None): the report with its per-trial keys (default ``data``).
+        history (History | None): the trials' histories (:class:`admsel.history.History`).
     """
 
     _summary = staticmethod(summaries.simulate_summary)
 
-    def __init__(self, data: dict, spec: Spec | None = None):
+    def __init__(self, data: dict, spec: Spec | None = None, full: dict | None = None, history: History | None = None):
         super().__init__(data)
         self._spec = spec
+        self._full = data if full is None else full
+        self._history = history
+
+    @property
+    def outcomes(self) -> list[str]:
+        """The outcome of every trial (kept whether or not the report has them)."""
+        return list(self._full["outcomes"])
+
+    @property
+    def history(self) -> History | None:
+        """The recorded steps of the kept trials (:class:`admsel.history.History`), or None."""
+        return self._history
+
+    def _need_history(self, what: str, every: bool) -> History:
+        h = self._history
+        if self._spec is None or h is None or (every and len(h.trials()) < self._full["trials"]):
+            raise UsageError(f"{what} needs the trials' histories (Problem.simulate(..., history=True))")
+        return h
+
+    def write_trajectories(self, path: str | Path) -> Path:
+        """Write every recorded step as CSV (``simulate --trajectories``; :meth:`admsel.history.History.csv`).
+
+        Args:
+            path (str | Path): the CSV to write (atomically).
+
+        Returns:
+            The path written.
+
+        Raises:
+            UsageError: simulated without ``history``.
+        """
+        return write_text(path, self._need_history("trajectories", True).csv())
+
+    def animate(self, path: str | Path, frames: int = 60) -> Path:
+        """A GIF of the worst trial and a typical one (``simulate --animate``), part and fixture to scale.
+
+        Args:
+            path (str | Path): the GIF to write (atomically).
+            frames (int): the most frames (evenly spaced in time).
+
+        Returns:
+            The path written.
+
+        Raises:
+            MissingExtra: matplotlib (or pillow) is not installed.
+            UsageError: simulated without ``history``.
+        """
+        h = self._need_history("animate", True)
+        worst = self._full.get("worst")
+        animate_simulation(self._spec, self._full, h, path, h.worst_and_typical(worst["trial"] if worst else None),
+                           frames=_integer(frames, "frames", 2, 1000))
+        return Path(path)
 
     @property
     def success_rate(self) -> float:
@@ -252,7 +312,7 @@ class Simulation(Report):
         """
         if self._spec is None:
             raise UsageError("plot needs the simulation's problem (use Problem.simulate)")
-        plot_simulation(self._spec, self._data, path)
+        plot_simulation(self._spec, self._full, path, self._history)
         return Path(path)
 
 
@@ -688,7 +748,8 @@ class Problem:
 
     def simulate(self, A, mu: float, trials: int = 100, seed: int = 0, *, engine: str = "quasi-static",  # noqa: N803
                  initial: InitialSet | None = None, poses: np.ndarray | None = None, mu_spread: bool = False,
-                 jam_policy: str = "any", record: int = 3, mujoco: Any = None) -> Simulation:
+                 jam_policy: str = "any", record: int = 3, mujoco: Any = None, trials_detail: bool = False,
+                 history: bool = False) -> Simulation:
         """Quasi-static (rigid contacts, every mode) or MuJoCo insertions from the initial set (or ``poses``).
 
         Args:
@@ -702,8 +763,13 @@ class Problem:
             poses: explicit start poses (trials x 3) instead of drawn ones.
             mu_spread: each fixture feature its own friction, uniform in [0, mu] (quasi-static).
             jam_policy: ``any`` or ``if_no_slide`` (quasi-static).
-            record: trajectories to keep in the report.
+            record: trajectories to keep in the report (and histories, for :meth:`Simulation.plot`).
             mujoco: :class:`admsel.MujocoSettings` (default settings if None).
+            trials_detail (bool): the report keeps its per-trial keys (:data:`TRIALS_DETAIL`, the
+                worst failure's trajectory); by default it has the summary only (``simulate --trials-detail``).
+            history (bool): record every step of every trial (:attr:`Simulation.history`, for
+                :meth:`Simulation.write_trajectories` and :meth:`Simulation.animate`; memory grows with
+                trials times steps); by default only the first ``record`` trials'.
 
         Returns:
             The simulate report, with its header (schema, name, spec file and hash, A).
@@ -733,13 +799,16 @@ class Problem:
             check_extra("mujoco")
             ini = initial or self.initial_set()
             start = poses if poses is not None else self.start_poses(trials, seed, ini)
-            data = simulate_mujoco(self.spec, a, mu, start, mujoco or MujocoSettings(), record=record)
+            data = simulate_mujoco(self.spec, a, mu, start, mujoco or MujocoSettings(), record=record,
+                                   history=range(len(start) if history else min(record, len(start))))
             data.update({"seed": seed, "initial_set": ini.as_dict()} if poses is None else {})
-            return Simulation({**head, **data}, self.spec)
-
-        return Simulation({**head, **simulate(self.spec, a, mu, trials=trials, seed=seed, initial=initial, init=poses,
-                                              mu_spread=mu_spread, jam_policy=jam_policy, record=record)},
-                          self.spec)
+        else:
+            n = trials if poses is None else len(poses)
+            data = simulate(self.spec, a, mu, trials=trials, seed=seed, initial=initial, init=poses, mu_spread=mu_spread,
+                            jam_policy=jam_policy, record=record, history=range(n if history else min(record, n)))
+        hist = data.pop("history")
+        full = {**head, **data, "trials_detail": bool(trials_detail)}
+        return Simulation(full if trials_detail else _summary_only(full), self.spec, full, hist)
 
     def enumerate(self) -> Enumeration:
         """The contact states the enumerator finds (:class:`admsel.enumerate.Enumeration`).
@@ -805,25 +874,28 @@ class Problem:
         render_scene(sc, path)
         return sc
 
-    def mjcf(self, A=None, mu: float = 0.5) -> str:  # noqa: N803
-        """The MuJoCo scene of ``admsel export`` (one part at the initial set's centre, a keyframe to start).
+    def mjcf(self, A=None, mu: float = 0.5, start: str = "worst") -> str:  # noqa: N803
+        """The MuJoCo scene of ``admsel export``: one part at a start of the initial set, a keyframe ``start``.
 
         Args:
             A (np.ndarray | str | Path | None): the admittance of eq. (1) (an array or a file; default
-                the identity).
-            mu: the friction coefficient.
+                the identity). A report's initial set is used if it has one, else the spec's.
+            mu (float): the friction coefficient.
+            start (str): where the part starts (:func:`admsel.mujoco_engine.export_start`): ``worst``
+                (the default: the corner of the initial set farthest from mated), ``centre`` (the initial
+                set's centre, where it started before ``start`` existed), ``corner:K`` (K = 0..3) or
+                ``X,Y,THETA_DEG``.
 
         Returns:
             The MJCF text.
 
         Raises:
             SpecError: a bad A (array, file or report).
-            UsageError: a bad mu.
+            UsageError: a bad mu or start.
         """
-        a = np.eye(3) if A is None else _matrix(A)[0]
-        ini = self.initial_set()
-        start = start_poses(self.spec, ini, 0.5 * sum(ini.theta), 0.5 * sum(ini.lateral))
-        return mjcf(self.spec, a, _friction(mu), MujocoSettings(), 1, start=start)
+        a, report_initial = (np.eye(3), None) if A is None else _matrix(A)
+        pose = export_start(self.spec, report_initial or self.initial_set(), start)
+        return mjcf(self.spec, a, _friction(mu), MujocoSettings(), 1, start=pose)
 
     def sweep(self, theta_max=None, delta_max=None, *, output: str | Path, workers: int | None = None,
               starts: int = 8, seed: int = 0, chain_length: int = 8, exact_grid=(21, 21, 6), dask=None,
@@ -872,6 +944,14 @@ class Problem:
                                overrides=self.overrides, deltas=delta_max, workers=workers or 1, n_starts=starts,
                                seed=seed, chain_length=chain_length, exact_grid=tuple(exact_grid), dask=dask,
                                progress=progress, guarantee=g))
+
+
+def _summary_only(report: dict) -> dict:
+    """A simulate report without its per-trial keys (:data:`TRIALS_DETAIL`, ``worst.trajectory``)."""
+    out = {k: v for k, v in report.items() if k not in TRIALS_DETAIL}
+    if out.get("worst"):
+        out["worst"] = {k: v for k, v in out["worst"].items() if k != "trajectory"}
+    return out
 
 
 def _friction(mu) -> float:

@@ -245,7 +245,7 @@ def build_parser() -> argparse.ArgumentParser:
     x = sub.add_parser("export", help="write the MuJoCo scene (MJCF) of a spec: fixture, part, damper actuators",
                        description="Write the scene admsel simulate --engine mujoco uses, for one part at its mated "
                        "pose: the fixture as convex prisms, the part on three hinge joints along the eigen-twists of "
-                       "the damper B = (cA)^-1, driven by three motors (docs/device.md has the ten-line control loop "
+                       "the damper B = (cA)^-1, driven by three motors (docs/device.md has the control loop "
                        "that keeps them in the body frame).")
     x.add_argument("spec", help="problem spec (YAML)")
     x.add_argument("--mjcf", required=True, metavar="FILE", help="the MJCF file to write")
@@ -253,6 +253,10 @@ def build_parser() -> argparse.ArgumentParser:
                    help="admittance: a solve report or a JSON/YAML 3x3 list or mapping with 'A' (required)")
     x.add_argument("--mu", type=float, default=None, metavar="MU",
                    help="friction coefficient (default: the report's mu_M; required when --A is not a solve report)")
+    x.add_argument("--start", default="worst", metavar="worst|centre|corner:K|X,Y,THETA_DEG",
+                   help="where the part starts (the keyframe 'start'): worst (default), the corner of the initial set "
+                   "(the report's, else the spec's) farthest from mated; centre, its centre; corner:K, corner K = 0..3 "
+                   "(theta lo/lo/hi/hi, lateral lo/hi/lo/hi); or a pose X,Y,THETA_DEG of the body origin")
     x.add_argument("--quiet", action="store_true", help="print nothing but errors")
 
     e = sub.add_parser("enumerate", help="list every reachable contact state and its box (YAML spec out)",
@@ -285,7 +289,14 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("--trials", type=_positive, default=100, metavar="N", help="number of trials (default 100)")
     m.add_argument("--seed", type=int, default=0, metavar="S", help="seed of the initial poses (default 0)")
     m.add_argument("-o", "--output", metavar="PATH", help="report path (default results/<name>.simulate.json)")
-    m.add_argument("--plot", metavar="PNG", help="draw the fixture, a few trajectories and the worst failure "
+    m.add_argument("--plot", metavar="PNG", help="draw the fixture, a few trajectories and the worst failure, and "
+                   "their height, tilt and contact force against time (needs matplotlib: pip install 'admsel[plot]')")
+    m.add_argument("--trials-detail", action="store_true",
+                   help="keep the per-trial keys in the report (outcomes, trajectories, force_trajectories, the worst "
+                   "failure's trajectory); by default it has the summary only")
+    m.add_argument("--trajectories", metavar="CSV", help="write every trial's every step: trial, t, x, y, theta, "
+                   "contacts, force, outcome (t: the simulation's time; docs/cli.md)")
+    m.add_argument("--animate", metavar="GIF", help="write a GIF of the worst trial and a typical one, to scale "
                    "(needs matplotlib: pip install 'admsel[plot]')")
     m.add_argument("--quiet", action="store_true", help="print nothing but errors")
 
@@ -524,16 +535,23 @@ def _simulate(args) -> int:
     _mu(args.mu)
     p = admsel.load(args.spec)
     out = Path(args.output) if args.output else Path("results") / f"{p.name}.simulate.json"
-    if args.plot:
-        _need("plot", "--plot")
+    for flag, path in (("--plot", args.plot), ("--animate", args.animate)):
+        if path:
+            _need("plot", flag)
     if args.engine == "mujoco":
         _need("mujoco", "--engine mujoco")
     sim = p.simulate(args.a_file, args.mu, args.trials, args.seed, engine=args.engine, mu_spread=args.mu_spread,
-                     jam_policy=args.jam_policy)
+                     jam_policy=args.jam_policy, trials_detail=args.trials_detail,
+                     history=bool(args.trajectories or args.animate))
     sim.write(out)
     if args.plot:
         sim.plot(args.plot)
-    _say(args, sim.summary(str(out)))
+    if args.trajectories:
+        sim.write_trajectories(args.trajectories)
+    if args.animate:
+        sim.animate(args.animate)
+    _say(args, sim.summary(str(out)) + "".join(f"\n{what:<10} {path}" for what, path in (
+        ("picture", args.plot), ("steps", args.trajectories), ("animation", args.animate)) if path))
     return EXIT_OK if sim.success_rate == 1.0 else EXIT_NOT_OPTIMAL
 
 
@@ -560,11 +578,12 @@ def _export(args) -> int:
     p = admsel.load(args.spec)
     note = (f"admsel export {p.name}: the scene of admsel simulate with the MuJoCo engine (docs/device.md). "
             f"The joints j0_k follow the eigen-twists of the damper B = (cA)^-1 of {args.a_file}, at mu = {mu:g}; "
-            "after every mj_step move the body to its new pose and set qpos to 0 (the ten-line loop). Start from "
-            "the keyframe 'start'.")
+            "after every mj_step move the body to its new pose and set qpos to 0 (the control loop). Start from "
+            f"the keyframe 'start' (start {args.start}); stop when the part's lowest point is within the custom "
+            "numeric cut_off of bottom.")
     while "--" in note:  # XML forbids a double hyphen inside a comment (a path may have one)
         note = note.replace("--", "- -")
-    admsel.write_text(args.mjcf, f"<!-- {note} -->\n" + p.mjcf(args.a_file, mu))
+    admsel.write_text(args.mjcf, f"<!-- {note} -->\n" + p.mjcf(args.a_file, mu, start=args.start))
     _say(args, f"admsel export  {p.name}  mu = {mu:g}" + (" (the report's mu_M)" if args.mu is None else "")
          + f"  MJCF: {args.mjcf}")
     return EXIT_OK

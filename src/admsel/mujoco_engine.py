@@ -36,8 +36,10 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from admsel.enumerate import fixture_solid, problem_of
-from admsel.errors import MissingExtra
+from admsel.errors import MissingExtra, UsageError
 from admsel.geometry import rot
+from admsel.initial import InitialSet, start_poses
+from admsel.history import Recorder
 from admsel.spec import Enumeration, Spec
 
 OUTCOMES = ("success", "no_progress", "tilted", "timeout")
@@ -203,6 +205,61 @@ def settings_v0(settings: MujocoSettings) -> tuple[float, float, float]:
     return settings.v0
 
 
+def cut_off(spec: Spec) -> float:
+    """How far above the fixture's bottom the part's lowest point counts as seated (a trial's success).
+
+    The spec's ``enumeration.cut_off``, else 0.3.
+    """
+    return spec.enumeration.cut_off if spec.enumeration is not None else 0.3
+
+
+def fixture_bottom(spec: Spec) -> float:
+    """The fixture's lowest point (its smallest y)."""
+    return float(np.array(list(spec.fixture_vertices.values()), float)[:, 1].min())
+
+
+START_CHOICES = ("worst", "centre", "corner:K", "X,Y,THETA_DEG")
+
+
+def initial_corners(spec: Spec, initial: InitialSet) -> np.ndarray:
+    """The four corners of the initial set as poses ``(x, y, theta)``: K = 0..3 is (theta lo, lateral lo),
+    (lo, hi), (hi, lo), (hi, hi)."""
+    th, lat = np.meshgrid(initial.theta, initial.lateral, indexing="ij")
+    return start_poses(spec, initial, th.ravel(), lat.ravel())
+
+
+def export_start(spec: Spec, initial: InitialSet, start: str) -> np.ndarray:
+    """The exported scene's start pose ``(x, y, theta)`` (``admsel export --start``).
+
+    ``worst`` (the default of the export): the corner of the initial set (:func:`initial_corners`)
+    whose feature points lie farthest from their mated locations (the largest error measure; the
+    first such corner on a tie); ``centre``: the initial set's centre; ``corner:K``: corner K;
+    ``X,Y,THETA_DEG``: that pose (world, body origin, theta in degrees).
+
+    Raises:
+        UsageError: anything else (one line, naming the choices).
+    """
+    text = str(start).strip()
+    corners = initial_corners(spec, initial)
+    if text == "worst":
+        feats = spec.features()
+        err = [np.max(np.linalg.norm(p[:2] + rot(p[2], feats) - feats, axis=1)) for p in corners]
+        return corners[int(np.argmax(err))]
+    if text == "centre":
+        return start_poses(spec, initial, 0.5 * sum(initial.theta), 0.5 * sum(initial.lateral))
+    if text.startswith("corner:") and text[7:] in ("0", "1", "2", "3"):
+        return corners[int(text[7:])]
+    parts = text.split(",")
+    try:
+        pose = np.array([float(v) for v in parts], float)
+    except ValueError:
+        pose = np.zeros(0)
+    if pose.shape != (3,) or not np.all(np.isfinite(pose)):
+        raise UsageError(f"start {start!r}: expected {', '.join(START_CHOICES[:-1])} (K in 0..3) or "
+                         f"{START_CHOICES[-1]}")
+    return np.array([pose[0], pose[1], math.radians(pose[2])])
+
+
 def mjcf(spec: Spec, a: np.ndarray, mu: float, settings: MujocoSettings = MujocoSettings(), n_parts: int = 1,
          start: np.ndarray | None = None) -> str:
     """The MJCF scene: the fixture pieces and ``n_parts`` copies of the part on joints along B's eigen-twists.
@@ -210,9 +267,11 @@ def mjcf(spec: Spec, a: np.ndarray, mu: float, settings: MujocoSettings = Mujoco
     Part ``i`` (body ``part{i}``) has joints ``j{i}_{k}`` (:func:`joint_twists`) with damping ``d_k``,
     inertia ``armature * d_k`` and a motor ``m{i}_{k}`` whose control is the constant force ``g_k``.
     The joints stay B's eigen-twists in the body frame only near zero: the loop moves the body to its
-    new pose and resets the joints after every step (docs/device.md, the ten-line loop). ``start``
+    new pose and resets the joints after every step (docs/device.md, the control loop). ``start``
     (x, y, theta): place part 0 there and add a keyframe ``start`` with the motors' controls and the
-    nominal twist, for a scene that runs on its own.
+    nominal twist, for a scene that runs on its own, and the custom numerics the loop's stop test
+    reads: ``part_xy`` (the part's polygon, body frame, x y pairs), ``bottom``
+    (:func:`fixture_bottom`) and ``cut_off`` (:func:`cut_off`).
     """
     half = 0.5 * settings.thickness
     part = np.array([spec.part_vertices[k] for k in spec.part_order], float)
@@ -259,6 +318,11 @@ def mjcf(spec: Spec, a: np.ndarray, mu: float, settings: MujocoSettings = Mujoco
             lines.append(f"    <motor name=\"m{i}_{k}\" joint=\"j{i}_{k}\"/>")
     lines.append("  </actuator>")
     if start is not None:
+        lines += ["  <custom>",
+                  f"    <numeric name=\"part_xy\" data=\"{' '.join(f'{x:.12g}' for x in part.ravel())}\"/>",
+                  f"    <numeric name=\"bottom\" data=\"{fixture_bottom(spec):.12g}\"/>",
+                  f"    <numeric name=\"cut_off\" data=\"{cut_off(spec):.12g}\"/>",
+                  "  </custom>"]
         _, _, g = joint_twists(a, st)
         qvel = np.linalg.solve(e, np.array(spec.v0, float))
         lines += ["  <keyframe>",
@@ -327,6 +391,11 @@ class _Batch:
         """The contact wrench on each part about its body origin, body frame (from qfrc_constraint)."""
         return self.data.qfrc_constraint[self.vadr] @ self.e_inv_t.T
 
+    def contact_counts(self) -> np.ndarray:
+        """The contact points on each part."""
+        geom = self.data.contact.geom[:self.data.ncon].ravel()
+        return np.array([np.sum(geom == g) for g in self.part_geom], int)
+
     def retire(self, i: int) -> None:
         """Move a finished part far away, at rest, so that it touches nothing."""
         self.active[i] = False
@@ -338,18 +407,19 @@ class _Batch:
 
 def simulate_mujoco(spec: Spec, a: np.ndarray, mu: float, poses: np.ndarray,
                     settings: MujocoSettings = MujocoSettings(),
-                    depth_cut: float | None = None, record: int = 3) -> dict:
+                    depth_cut: float | None = None, record: int = 3, history=None) -> dict:
     """Run the insertions that start at ``poses`` (trials x 3) in MuJoCo; outcomes and law residuals.
 
     Returns the keys of :func:`admsel.simulate.simulate` that apply (``success_rate``, ``failures``,
     ``outcomes``, ``max_tilt_deg``, ``trajectories``) and ``law_residual`` (percentiles of
     ``|v - v0 - c A' w| / |v0|``, the law MuJoCo realises, with v and w averaged over AVG steps during
-    which the part stays in contact; every 200 steps), ``settings``.
+    which the part stays in contact; every 200 steps), ``settings``. ``history`` (trial indices): also
+    record those trials every 20 steps and at their end, returned under ``history``
+    (:class:`admsel.history.History`, at the simulated time; not a report key).
     """
-    if depth_cut is None:
-        depth_cut = spec.enumeration.cut_off if spec.enumeration is not None else 0.3
+    depth_cut = cut_off(spec) if depth_cut is None else depth_cut
     body = np.array([spec.part_vertices[k] for k in spec.part_order], float)
-    bottom = float(np.array(list(spec.fixture_vertices.values()))[:, 1].min())
+    bottom = fixture_bottom(spec)
     n = len(poses)
     outcome = np.full(n, "", dtype=object)
     max_tilt = np.abs(poses[:, 2]).copy()
@@ -358,12 +428,15 @@ def simulate_mujoco(spec: Spec, a: np.ndarray, mu: float, poses: np.ndarray,
     st = settings
     steps = int(round(st.max_time / st.timestep))
     window = int(round(st.window / st.timestep))
+    rec = Recorder(n, history) if history is not None else None
     for lo in range(0, n, st.batch):
         idx = np.arange(lo, min(n, lo + st.batch))
         bt = _Batch(spec, a, mu, st, poses[idx])
         best = poses[idx, 1].copy()
         since = np.zeros(idx.size, int)
-        rec = [j for j, gi in enumerate(idx) if gi < record]
+        kept = [j for j, gi in enumerate(idx) if gi < record]
+        if rec is not None:
+            rec.add(idx, 0.0, poses[idx], bt.contact_counts(), np.zeros(idx.size))
         for k in range(steps):
             bt.step()
             q = bt.poses()
@@ -386,12 +459,17 @@ def simulate_mujoco(spec: Spec, a: np.ndarray, mu: float, poses: np.ndarray,
                     vm, wm = acc_v[inside] / AVG, acc_w[inside] / AVG
                     residuals.append(np.linalg.norm(vm - bt.v0 - wm @ bt.a_eff.T, axis=1) / np.linalg.norm(bt.v0))
             if k % 20 == 19:
-                for j in rec:
+                for j in kept:
                     if bt.active[j]:
                         traj[idx[j]].append(q[j].tolist())
             ok = low <= bottom + depth_cut
             tilted = ~ok & (np.abs(q[live, 2]) > math.radians(30))
             stuck = ~ok & ~tilted & (since[live] > window)
+            if rec is not None:  # every 20 steps, and where a trial ends
+                rows = live[np.arange(live.size) if k % 20 == 19 else np.flatnonzero(ok | tilted | stuck)]
+                if rows.size:
+                    rec.add(idx[rows], (k + 1) * st.timestep, q[rows], bt.contact_counts()[rows],
+                            np.linalg.norm(bt.wrenches()[rows, :2], axis=1))
             for mask, name in ((ok, "success"), (tilted, "tilted"), (stuck, "no_progress")):
                 for i in live[mask]:
                     outcome[idx[i]] = name
@@ -406,4 +484,5 @@ def simulate_mujoco(spec: Spec, a: np.ndarray, mu: float, poses: np.ndarray,
             "max_tilt_deg": float(np.degrees(max_tilt.max())), "outcomes": outcome.tolist(),
             "trajectories": traj, "settings": settings.as_dict(),
             "law_residual": {"samples": int(res.size), **{f"p{q}": float(np.percentile(res, q)) for q in (50, 90, 99)},
-                             "max": float(res.max())}}
+                             "max": float(res.max())},
+            **({"history": rec.done(outcome, "mujoco")} if rec is not None else {})}

@@ -6,6 +6,7 @@ What is drawn where is decided elsewhere (e.g. :func:`admsel.show.scene`); this 
 from __future__ import annotations
 
 import io
+import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -55,31 +56,46 @@ def pyplot():
     return plt
 
 
-def plot_simulation(spec: Spec, rep: dict, path: str | Path) -> tuple[float, float, float, float]:
-    """Fixture, a few trajectories of the part's origin, and the worst failure's part outlines.
-
-    Returns the data bounding box ``(xmin, xmax, ymin, ymax)`` of what was drawn.
-    """
-    plt = pyplot()
-    fig, (ax, axf) = plt.subplots(2, 1, figsize=(6, 9), gridspec_kw={"height_ratios": [3.2, 1]})
+def _fixture_lines(ax, spec: Spec, **style) -> tuple[list[float], list[float]]:
+    """Draw the fixture's edges; returns their x and y coordinates."""
     xs, ys = [], []
     for a, b in spec.fixture_edges.values():
         p, q = np.array(spec.fixture_vertices[a]), np.array(spec.fixture_vertices[b])
-        ax.plot([p[0], q[0]], [p[1], q[1]], color="black", lw=2)
+        ax.plot([p[0], q[0]], [p[1], q[1]], color="black", lw=2, **style)
         xs += [p[0], q[0]]
         ys += [p[1], q[1]]
+    return xs, ys
+
+
+def _outline(body: np.ndarray, pose) -> np.ndarray:
+    """The part's closed outline at ``pose`` (x, y, theta), world."""
+    w = np.asarray(pose[:2]) + rot(pose[2], body)
+    return np.vstack([w, w[:1]])
+
+
+def plot_simulation(spec: Spec, rep: dict, path: str | Path, history=None) -> tuple[float, float, float, float]:
+    """Fixture, a few trajectories of the part's origin and the worst failure's outlines; against time,
+    the recorded trials' height and tilt, and their contact force.
+
+    ``history`` (:class:`admsel.history.History`): the time series of the trials drawn (those of
+    ``rep["trajectories"]``); without it the time panels say so. Returns the data bounding box
+    ``(xmin, xmax, ymin, ymax)`` of the fixture panel.
+    """
+    plt = pyplot()
+    fig, (ax, axp, axf) = plt.subplots(3, 1, figsize=(6, 11), gridspec_kw={"height_ratios": [3.2, 1.2, 1]})
+    xs, ys = _fixture_lines(ax, spec)
     body = np.array([spec.part_vertices[k] for k in spec.part_order])
-    for i, tr in enumerate(rep["trajectories"]):
-        t = np.array(tr)
-        ax.plot(t[:, 0], t[:, 1], lw=1, label=f"trial {i}: {rep['outcomes'][i]}")
+    shown = range(len(rep["trajectories"]))
+    for i in shown:
+        t = np.array(rep["trajectories"][i])
+        ax.plot(t[:, 0], t[:, 1], lw=1, color=f"C{i % 10}", label=f"trial {i}: {rep['outcomes'][i]}")
         xs += list(t[:, 0])
         ys += list(t[:, 1])
     w = rep.get("worst")
-    if w:
+    if w and "trajectory" in w:
         t = np.array(w["trajectory"])
         for pose in t[:: max(1, len(t) // 12)].tolist() + [t[-1].tolist()]:
-            outline = pose[:2] + rot(pose[2], body)
-            closed = np.vstack([outline, outline[:1]])
+            closed = _outline(body, pose)
             ax.plot(closed[:, 0], closed[:, 1], color="tab:red", lw=0.7, alpha=0.6)
             xs += list(closed[:, 0])
             ys += list(closed[:, 1])
@@ -87,18 +103,93 @@ def plot_simulation(spec: Spec, rep: dict, path: str | Path) -> tuple[float, flo
     ax.set_aspect("equal")
     ax.legend(loc="upper right", fontsize=7)
     ax.set_title(f"{spec.name}: mu = {rep['mu']:g}, success {rep['success_rate']:.3f} of {rep['trials']}")
-    for i, f in enumerate(rep.get("force_trajectories", [])):
-        axf.plot(np.arange(len(f)), f, lw=1, label=f"trial {i}")
+    unit = "s" if rep.get("engine") == "mujoco" else "time of v = v0 + A w"
+    axt = axp.twinx()
+    kept = set(history.trials().tolist()) if history is not None else set()
+    for i in shown:
+        if i in kept:
+            tt, pose, _, force = history.of(i)
+            axp.plot(tt, pose[:, 1], lw=1, color=f"C{i % 10}", label=f"trial {i}: y")
+            axt.plot(tt, np.degrees(pose[:, 2]), lw=0.8, ls="--", color=f"C{i % 10}")
+            axf.plot(tt, force, lw=1, color=f"C{i % 10}", label=f"trial {i}")
+    if not kept & set(shown):
+        for a in (axp, axf):
+            a.text(0.5, 0.5, "no trial histories recorded", ha="center", va="center", transform=a.transAxes,
+                   fontsize=8)
+    axp.set_title("origin height y (solid) and tilt theta (dashed) against time", fontsize=8)
+    axp.set_ylabel("y", fontsize=8)
+    axt.set_ylabel("theta (deg)", fontsize=8)
     pk = rep.get("peak_force")
-    if pk:
-        axf.set_title(f"contact force |f| per step (peak over trials: median {pk['p50']:.3g}, "
-                      f"p99 {pk['p99']:.3g}, max {pk['max']:.3g})", fontsize=8)
-    axf.set_xlabel("step", fontsize=8)
+    axf.set_title("contact force |f| against time" + (
+        f" (peak over trials: median {pk['p50']:.3g}, p99 {pk['p99']:.3g}, max {pk['max']:.3g})" if pk else ""),
+        fontsize=8)
     axf.set_ylabel("|f|", fontsize=8)
-    axf.tick_params(labelsize=7)
+    for a in (axp, axt, axf):
+        a.tick_params(labelsize=7)
+    for a in (axp, axf):
+        a.set_xlabel(f"t ({unit})", fontsize=8)
     fig.tight_layout()
     save_figure(fig, path, dpi=110)
     return float(min(xs)), float(max(xs)), float(min(ys)), float(max(ys))
+
+
+def animate_simulation(spec: Spec, rep: dict, history, path: str | Path, trials: tuple[int, int],
+                       frames: int = 60, dpi: int = 80) -> int:
+    """A GIF of two trials side by side (the worst and a typical one), the part and the fixture to scale.
+
+    ``history`` (:class:`admsel.history.History`) must hold both ``trials``. At most ``frames``
+    frames, evenly spaced in time up to the later trial's end (each trial shown at its last recorded
+    step at or before the frame's time), the time in the title; matplotlib's PillowWriter, written
+    atomically. Returns the number of frames.
+    """
+    plt = pyplot()
+    from matplotlib.animation import PillowWriter
+
+    body = np.array([spec.part_vertices[k] for k in spec.part_order])
+    series = [history.of(k) for k in trials]
+    end = max(float(s[0][-1]) for s in series)
+    times = np.linspace(0.0, end, max(2, int(frames)))
+    unit = "s" if history.engine == "mujoco" else "time units"
+    fig, axes = plt.subplots(1, len(trials), figsize=(3.2 * len(trials), 3.6))
+    arts = []
+    for ax, k, (tt, pose, _, _), role in zip(axes, trials, series, ("worst", "typical")):
+        xs, ys = _fixture_lines(ax, spec)
+        outlines = np.concatenate([_outline(body, p) for p in pose[:: max(1, len(pose) // 50)]] + [
+            _outline(body, pose[-1])])
+        x = np.concatenate([xs, outlines[:, 0]])
+        y = np.concatenate([ys, outlines[:, 1]])
+        lim = _limits((x.min(), x.max(), y.min(), y.max()))
+        ax.set_xlim(lim[0], lim[1])
+        ax.set_ylim(lim[2], lim[3])
+        ax.set_aspect("equal")
+        ax.tick_params(labelsize=7)
+        ax.set_title(f"{role}: trial {k} ({history.outcomes[k]})", fontsize=9)
+        part, = ax.plot([], [], color="tab:blue", lw=1.4)
+        trace, = ax.plot([], [], color="tab:orange", lw=0.8)
+        arts.append((tt, pose, part, trace))
+    title = fig.suptitle("", fontsize=9)
+
+    def draw(j):
+        for tt, pose, part, trace in arts:
+            i = max(0, int(np.searchsorted(tt, times[j], side="right")) - 1)
+            closed = _outline(body, pose[i])
+            part.set_data(closed[:, 0], closed[:, 1])
+            trace.set_data(pose[:i + 1, 0], pose[:i + 1, 1])
+        title.set_text(f"{spec.name}: mu = {rep['mu']:g}, {history.engine}; t = {times[j]:.3f} {unit}")
+
+    fig.tight_layout()
+    writer = PillowWriter(fps=10)
+    with tempfile.TemporaryDirectory() as tmp:
+        gif = Path(tmp) / "animation.gif"
+        try:
+            with writer.saving(fig, gif, dpi):  # one draw per frame (FuncAnimation draws each twice more)
+                for j in range(len(times)):
+                    draw(j)
+                    writer.grab_frame()
+        finally:
+            plt.close(fig)
+        write_atomic(path, gif.read_bytes())
+    return len(times)
 
 
 def save_figure(fig, path: str | Path, dpi: int) -> None:

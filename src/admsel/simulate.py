@@ -25,6 +25,7 @@ import numpy as np
 
 from admsel.exact import one_point_modes, two_point_modes
 from admsel.geometry import rot, rot_t
+from admsel.history import Recorder
 from admsel.initial import InitialSet, start_poses
 from admsel.insertion import initial_set
 from admsel.mechanics import unit_wrench
@@ -313,7 +314,7 @@ def _pick(modes, prefer):
 def simulate(spec: Spec, a: np.ndarray, mu: float, trials: int = 100, seed: int = 0, depth_cut: float | None = None,
              step: float | None = None, max_steps: int = 4000, record: int = 3, init: np.ndarray | None = None,
              initial: InitialSet | None = None, mu_spread: bool = False,
-             feature_mu: np.ndarray | None = None, jam_policy: str = "any") -> dict:
+             feature_mu: np.ndarray | None = None, jam_policy: str = "any", history=None) -> dict:
     """Run ``trials`` insertions at friction ``mu``; returns outcome counts and a few trajectories.
 
     The initial poses are drawn from ``initial`` (default: the spec's initial set,
@@ -333,6 +334,8 @@ def simulate(spec: Spec, a: np.ndarray, mu: float, trials: int = 100, seed: int 
     there and a guarantee must count the jam) or ``if_no_slide`` (a jam ends it only where no other
     motion is consistent). Every step's contact wrench ``w = A^-1 (v - v0)`` (a jam: ``-A^-1 v0``) is
     recorded: ``peak_force`` gives percentiles over the trials of each trial's largest force.
+    ``history`` (trial indices): also record every step of those trials, returned under
+    ``history`` (:class:`admsel.history.History`, at ``t = k * step``; not a report key).
     """
     if jam_policy not in JAM_POLICIES:
         raise ValueError(f"jam_policy {jam_policy!r}: expected one of {', '.join(JAM_POLICIES)}")
@@ -372,7 +375,10 @@ def simulate(spec: Spec, a: np.ndarray, mu: float, trials: int = 100, seed: int 
     pref1 = ("free", "slide+", "slide-", "stick")
     pref2 = ("free/free", "free/slide+", "free/slide-", "free/stick", "slide+/free", "slide-/free", "stick/free",
              "slide+/slide+", "slide+/slide-", "slide-/slide+", "slide-/slide-")
-    for _ in range(max_steps):
+    rec = Recorder(trials, history) if history is not None else None
+    if rec is not None:
+        rec.add(np.arange(trials), 0.0, pose, np.isfinite(_contacts(sc, pose)[0]).sum(axis=1), np.zeros(trials))
+    for n_step in range(max_steps):
         live = np.flatnonzero(outcome == "")
         if live.size == 0:
             break
@@ -435,6 +441,8 @@ def simulate(spec: Spec, a: np.ndarray, mu: float, trials: int = 100, seed: int 
         gaps2, _, _, push2 = _contacts(sc, pose[live])
         pen = np.where(np.isfinite(gaps2) & (gaps2 < 0), -gaps2, 0.0)
         pose[live, :2] += np.einsum("tc,tcj->tj", pen, push2)
+        if rec is not None:
+            rec.add(live, (n_step + 1) * step, pose[live], np.isfinite(gaps2).sum(axis=1), force)
         y = pose[live, 1]
         improved = y < best_y[live] - _PROGRESS * ell
         best_y[live] = np.minimum(best_y[live], y)
@@ -465,6 +473,8 @@ def simulate(spec: Spec, a: np.ndarray, mu: float, trials: int = 100, seed: int 
            "force_trajectories": force_traj}
     if init is None:
         out["initial_set"] = initial.as_dict()
+    if rec is not None:
+        out["history"] = rec.done(outcome, "quasi-static")
     return out
 
 

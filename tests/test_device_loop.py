@@ -1,0 +1,44 @@
+"""The control loop of docs/device.md, run as printed on the exported peg scene (needs MuJoCo)."""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+import pytest
+
+from admsel.cli import main
+from problems import PEG, ROOT
+
+mujoco = pytest.importorskip("mujoco", reason="MuJoCo is not installed (pip install 'admsel[mujoco]')")
+
+PENETRATION_TOL = 1e-3  # how far below the hole's bottom the part's lowest point may ever be (length units)
+
+
+def _docs_loop() -> str:
+    """The python block of docs/device.md that runs an exported scene (the one with the keyframe reset)."""
+    blocks = re.findall(r"```python\n(.*?)```", (ROOT / "docs" / "device.md").read_text(), re.S)
+    loops = [b for b in blocks if "mj_resetDataKeyframe" in b]
+    assert len(loops) == 1
+    return loops[0]
+
+
+def test_the_docs_loop_stops_seated_from_the_exported_worst_start(tmp_path):
+    """From the default export (the worst corner of the insertion report's initial set), the loop of
+    docs/device.md lands on the fixture, slides in and stops seated: the lowest point within the
+    cut-off of the bottom, never below the bottom by more than PENETRATION_TOL, long before its step
+    limit."""
+    xml = tmp_path / "peg.xml"
+    assert main(["export", str(PEG), "--mjcf", str(xml), "--A", str(ROOT / "results" / "peg-insertion.json"),
+                 "--quiet"]) == 0
+    code = _docs_loop()
+    assert '"peg.xml"' in code
+    ns: dict = {}
+    exec(compile(code.replace('"peg.xml"', repr(str(xml))), "docs/device.md", "exec"), ns)
+    m, d, body, part, th = ns["m"], ns["d"], ns["body"], ns["part"], ns["th"]
+    x0 = mujoco.MjModel.from_xml_path(str(xml)).body("part0").pos[0]  # the start (the loop moves the body)
+    low = d.xpos[body, 1] + (part @ [np.sin(th), np.cos(th)]).min()
+    bottom, cut = m.numeric("bottom").data[0], m.numeric("cut_off").data[0]
+    assert ns["step"] < 80000 - 1  # stopped by the seated test, not the step limit
+    assert low <= bottom + cut and low >= bottom - PENETRATION_TOL
+    assert abs(x0) > 0.1 and abs(d.xpos[body, 0]) < 0.06  # it started off the axis and the fixture guided it in
