@@ -26,7 +26,7 @@ def main() -> int:
     a = np.array(json.loads((ROOT / "results" / "peg.json").read_text())["A"])
     for trials in (100, 1000):
         t0 = time.perf_counter()
-        r = peg.simulate(a, 0.5, trials=trials, seed=0)
+        r = peg.simulate(a, 0.5, trials=trials, seed=0, trials_detail=True)
         dt = time.perf_counter() - t0
         steps = sum(len(t) for t in r["trajectories"]) / max(len(r["trajectories"]), 1)
         print(f"{trials:5d} trials at mu = 0.5: {dt:6.2f} s, {trials / dt:7.1f} trials/s "

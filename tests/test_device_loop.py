@@ -42,3 +42,38 @@ def test_the_docs_loop_stops_seated_from_the_exported_worst_start(tmp_path):
     assert ns["step"] < 80000 - 1  # stopped by the seated test, not the step limit
     assert low <= bottom + cut and low >= bottom - PENETRATION_TOL
     assert abs(x0) > 0.1 and abs(d.xpos[body, 0]) < 0.06  # it started off the axis and the fixture guided it in
+
+
+def test_export_start_is_a_corner_of_the_initial_set_or_a_given_pose(tmp_path, capsys):
+    """``--start``: the worst corner by default (the largest error measure of the four), ``corner:K``,
+    ``centre``, ``X,Y,THETA_DEG``; anything else is one line, exit 2, nothing written."""
+    import admsel
+    from admsel.geometry import rot
+    from admsel.mujoco_engine import initial_corners
+
+    p = admsel.load(PEG)
+    ini = admsel.read_report(ROOT / "results" / "peg-insertion.json").initial_set
+    corners = initial_corners(p.spec, ini)
+    feats = p.spec.features()
+    err = [np.max(np.linalg.norm(c[:2] + rot(c[2], feats) - feats, axis=1)) for c in corners]
+
+    def pose(*start):
+        xml = tmp_path / "s.xml"
+        assert main(["export", str(PEG), "--mjcf", str(xml), "--A", str(ROOT / "results" / "peg-insertion.json"),
+                     *start, "--quiet"]) == 0
+        m = mujoco.MjModel.from_xml_path(str(xml))
+        b = m.body("part0")
+        return np.array([b.pos[0], b.pos[1], 2 * np.arctan2(b.quat[3], b.quat[0])])
+
+    np.testing.assert_allclose(pose(), corners[int(np.argmax(err))], rtol=1e-9, atol=1e-12)
+    assert max(err) > min(err)  # the corners differ, so "worst" chose one
+    for k in range(4):
+        np.testing.assert_allclose(pose("--start", f"corner:{k}"), corners[k], rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(pose("--start", "centre")[[0, 2]], [0.0, 0.0], atol=1e-12)
+    np.testing.assert_allclose(pose("--start", "0.1,3,2"), [0.1, 3.0, np.radians(2)], rtol=1e-9)
+    bad = tmp_path / "bad.xml"
+    for start in ("corner:4", "1,2", "best", "1,2,nan"):
+        assert main(["export", str(PEG), "--mjcf", str(bad), "--A", str(ROOT / "results" / "peg-insertion.json"),
+                     "--start", start]) == 2
+        err_line = capsys.readouterr().err
+        assert err_line.count("\n") == 1 and "worst, centre, corner:K" in err_line and not bad.exists()

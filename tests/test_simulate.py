@@ -58,9 +58,9 @@ def test_plot_draws_the_fixture_and_the_trajectories(tmp_path):
     from admsel.plot import plot_simulation
 
     spec = peg()
-    r = simulate(spec, np.eye(3) / 3, 1.5, trials=8, seed=3)
+    r = simulate(spec, np.eye(3) / 3, 1.5, trials=8, seed=3, history=range(3))
     png = tmp_path / "s.png"
-    xmin, xmax, ymin, ymax = plot_simulation(spec, r, png)
+    xmin, xmax, ymin, ymax = plot_simulation(spec, r, png, r["history"])
     assert png.stat().st_size > 10_000
     fv = np.array(list(spec.fixture_vertices.values()))
     assert xmin <= fv[:, 0].min() and xmax >= fv[:, 0].max() and ymin <= fv[:, 1].min()

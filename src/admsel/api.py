@@ -24,7 +24,7 @@ from admsel.bound import POLICIES, run_bound
 from admsel.device import ComplianceCenter, compliance_center, rcc
 from admsel.enumerate import Enumeration, enumeration_of, expand
 from admsel.errors import ConditionError, MissingExtra, SolveError, SpecError, UsageError
-from admsel.files import header, report_document, write_json, write_text
+from admsel.files import header, report_document, write_atomic, write_json
 from admsel.guarantee import Guarantee, Insertion, Instant, Printed, Settings, as_guarantee
 from admsel.history import History
 from admsel.initial import InitialSet, start_poses
@@ -265,7 +265,9 @@ class Simulation(Report):
         Raises:
             UsageError: simulated without ``history``.
         """
-        return write_text(path, self._need_history("trajectories", True).csv())
+        h = self._need_history("trajectories", True)
+        write_atomic(path, h.csv())
+        return Path(path)
 
     def animate(self, path: str | Path, frames: int = 60) -> Path:
         """A GIF of the worst trial and a typical one (``simulate --animate``), part and fixture to scale.

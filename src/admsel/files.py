@@ -50,8 +50,9 @@ def report_document(path: str | Path) -> dict | None:
     return doc if isinstance(doc, dict) else None
 
 
-def write_atomic(path: str | Path, text: str | bytes) -> None:
-    """Write ``text`` (or bytes, e.g. a PNG) to ``path`` via a temporary file in the same folder, fsync and rename."""
+def write_atomic(path: str | Path, text) -> None:
+    """Write ``text`` (or bytes, e.g. a PNG, or an iterable of text chunks, for a large file) to ``path`` via a
+    temporary file in the same folder, fsync and rename."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
@@ -60,7 +61,11 @@ def write_atomic(path: str | Path, text: str | bytes) -> None:
     os.chmod(tmp, 0o666 & ~umask)  # an ordinary file, not mkstemp's 0600
     try:
         with (os.fdopen(fd, "wb") if isinstance(text, bytes) else os.fdopen(fd, "w", encoding="utf-8")) as fh:
-            fh.write(text)
+            if isinstance(text, (str, bytes)):
+                fh.write(text)
+            else:
+                for chunk in text:
+                    fh.write(chunk)
             fh.flush()
             os.fsync(fh.fileno())
         os.replace(tmp, path)

@@ -54,15 +54,18 @@ class History:
         lo, hi = np.searchsorted(self.trial, [k, k + 1])
         return self.t[lo:hi], self.pose[lo:hi], self.contacts[lo:hi], self.force[lo:hi]
 
-    def csv(self) -> str:
-        """The rows as CSV (:data:`CSV_COLUMNS`), each with its trial's outcome."""
-        buf = io.StringIO()
-        buf.write(",".join(CSV_COLUMNS) + "\n")
-        outcome = np.asarray(self.outcomes, dtype=object)[self.trial]
-        for k, t, (x, y, th), c, f, o in zip(self.trial.tolist(), self.t.tolist(), self.pose.tolist(),
-                                             self.contacts.tolist(), self.force.tolist(), outcome.tolist()):
-            buf.write(f"{k},{t:.9g},{x:.9g},{y:.9g},{th:.9g},{c},{f:.9g},{o}\n")
-        return buf.getvalue()
+    def csv(self, rows: int = 20_000):
+        """The rows as CSV (:data:`CSV_COLUMNS`), each with its trial's outcome: text chunks of ``rows`` rows,
+        the header first (so that a large history is never one string)."""
+        yield ",".join(CSV_COLUMNS) + "\n"
+        outcome = np.asarray(self.outcomes, dtype=object)
+        for lo in range(0, len(self.t), rows):
+            sl = slice(lo, lo + rows)
+            buf = io.StringIO()
+            for k, t, (x, y, th), c, f in zip(self.trial[sl].tolist(), self.t[sl].tolist(), self.pose[sl].tolist(),
+                                             self.contacts[sl].tolist(), self.force[sl].tolist()):
+                buf.write(f"{k},{t:.9g},{x:.9g},{y:.9g},{th:.9g},{c},{f:.9g},{outcome[k]}\n")
+            yield buf.getvalue()
 
     def worst_and_typical(self, worst: int | None = None) -> tuple[int, int]:
         """Two trials to show: the worst (``worst``, e.g. the report's worst failure; default the kept
