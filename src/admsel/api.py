@@ -247,10 +247,11 @@ class Simulation(Report):
         """The recorded steps of the kept trials (:class:`admsel.history.History`), or None."""
         return self._history
 
-    def _need_history(self, what: str, every: bool) -> History:
+    def _every_history(self, what: str) -> History:
+        """The histories of every trial, or a UsageError naming ``what`` needs them."""
         h = self._history
-        if self._spec is None or h is None or (every and len(h.trials()) < self._full["trials"]):
-            raise UsageError(f"{what} needs the trials' histories (Problem.simulate(..., history=True))")
+        if self._spec is None or h is None or len(h.trials()) < self._full["trials"]:
+            raise UsageError(f"{what} needs every trial's history (Problem.simulate(..., history=True))")
         return h
 
     def write_trajectories(self, path: str | Path) -> Path:
@@ -263,9 +264,9 @@ class Simulation(Report):
             The path written.
 
         Raises:
-            UsageError: simulated without ``history``.
+            UsageError: simulated without ``history`` (or not by :meth:`Problem.simulate`).
         """
-        h = self._need_history("trajectories", True)
+        h = self._every_history("trajectories")
         write_atomic(path, h.csv())
         return Path(path)
 
@@ -283,7 +284,7 @@ class Simulation(Report):
             MissingExtra: matplotlib (or pillow) is not installed.
             UsageError: simulated without ``history``.
         """
-        h = self._need_history("animate", True)
+        h = self._every_history("animate")
         worst = self._full.get("worst")
         animate_simulation(self._spec, self._full, h, path, h.worst_and_typical(worst["trial"] if worst else None),
                            frames=_integer(frames, "frames", 2, 1000))
@@ -806,8 +807,9 @@ class Problem:
             data.update({"seed": seed, "initial_set": ini.as_dict()} if poses is None else {})
         else:
             n = trials if poses is None else len(poses)
-            data = simulate(self.spec, a, mu, trials=trials, seed=seed, initial=initial, init=poses, mu_spread=mu_spread,
-                            jam_policy=jam_policy, record=record, history=range(n if history else min(record, n)))
+            data = simulate(self.spec, a, mu, trials=trials, seed=seed, initial=initial, init=poses,
+                            mu_spread=mu_spread, jam_policy=jam_policy, record=record,
+                            history=range(n if history else min(record, n)))
         hist = data.pop("history")
         full = {**head, **data, "trials_detail": bool(trials_detail)}
         return Simulation(full if trials_detail else _summary_only(full), self.spec, full, hist)

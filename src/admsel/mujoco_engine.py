@@ -38,8 +38,8 @@ import numpy as np
 from admsel.enumerate import fixture_solid, problem_of
 from admsel.errors import MissingExtra, UsageError
 from admsel.geometry import rot
-from admsel.initial import InitialSet, start_poses
 from admsel.history import Recorder
+from admsel.initial import InitialSet, start_poses
 from admsel.spec import Enumeration, Spec
 
 OUTCOMES = ("success", "no_progress", "tilted", "timeout")
