@@ -12,7 +12,7 @@ from problems import PEG, ROOT
 
 mujoco = pytest.importorskip("mujoco", reason="MuJoCo is not installed (pip install 'admsel[mujoco]')")
 
-PENETRATION_TOL = 1e-3  # how far below the hole's bottom the part's lowest point may ever be (length units)
+PENETRATION_TOL = 1e-3  # the deepest the part may sink into the fixture, at any step (length units; 1.9e-4 seen)
 
 
 def _docs_loop() -> str:
@@ -23,16 +23,25 @@ def _docs_loop() -> str:
     return loops[0]
 
 
-def test_the_docs_loop_stops_seated_from_the_exported_worst_start(tmp_path):
+def test_the_docs_loop_stops_seated_from_the_exported_worst_start(tmp_path, monkeypatch):
     """From the default export (the worst corner of the insertion report's initial set), the loop of
     docs/device.md lands on the fixture, slides in and stops seated: the lowest point within the
-    cut-off of the bottom, never below the bottom by more than PENETRATION_TOL, long before its step
-    limit."""
+    cut-off of the bottom, before its step limit, the part never deeper in the fixture (or its
+    bottom) than PENETRATION_TOL at any step (MuJoCo's contact distances, read after each mj_step)."""
     xml = tmp_path / "peg.xml"
     assert main(["export", str(PEG), "--mjcf", str(xml), "--A", str(ROOT / "results" / "peg-insertion.json"),
                  "--quiet"]) == 0
     code = _docs_loop()
     assert '"peg.xml"' in code
+    deepest, touched, step = [0.0], [0], mujoco.mj_step
+
+    def watched(m, d):  # the loop's mj_step, and the deepest contact after it
+        step(m, d)
+        if d.ncon:
+            deepest[0] = min(deepest[0], float(d.contact.dist[:d.ncon].min()))
+            touched[0] += 1
+
+    monkeypatch.setattr(mujoco, "mj_step", watched)
     ns: dict = {}
     exec(compile(code.replace('"peg.xml"', repr(str(xml))), "docs/device.md", "exec"), ns)
     m, d, body, part, th = ns["m"], ns["d"], ns["body"], ns["part"], ns["th"]
@@ -41,6 +50,7 @@ def test_the_docs_loop_stops_seated_from_the_exported_worst_start(tmp_path):
     bottom, cut = m.numeric("bottom").data[0], m.numeric("cut_off").data[0]
     assert ns["step"] < 80000 - 1  # stopped by the seated test, not the step limit
     assert low <= bottom + cut and low >= bottom - PENETRATION_TOL
+    assert touched[0] > 1000 and -deepest[0] < PENETRATION_TOL  # it slid along the fixture, barely sinking in
     assert abs(x0) > 0.1 and abs(d.xpos[body, 0]) < 0.06  # it started off the axis and the fixture guided it in
 
 
