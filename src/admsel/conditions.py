@@ -31,6 +31,7 @@ How each proposition is made sound (details in each docstring and in docs/condit
 
 from __future__ import annotations
 
+import dataclasses
 from itertools import product
 
 import numpy as np
@@ -41,12 +42,13 @@ from admsel.geometry import Contact, error_line_vectors, wrenches
 from admsel.rows import (SL_A, SL_AA, SL_MU2AA, SL_MUA, SL_MUAA, K, GeometricCheck, RowBlock, block, census, flatten,
                          lin, mesh, monomials, quad, rows_numpy, sym_vec)
 from admsel.spec import Spec, StateSpec
+from admsel.tolerances import at, corners, nominal
 from admsel.units import monomial_scales
 
 E3 = np.array([0.0, 0.0, 1.0])
 
 __all__ = ["ConditionError", "GeometricCheck", "RowBlock", "build_rows", "census", "f1p_forms", "f2p_forms",
-           "frictionless_rows", "monomials", "nojam_samples", "prop1_edge_vertex", "prop2_vertex_edge",
+           "frictionless_rows", "monomials", "nojam_samples", "tolerance_rows", "prop1_edge_vertex", "prop2_vertex_edge",
            "prop3_ev_ve", "prop4_ev_ev", "prop5_ve_ve", "rows_numpy", "sampled_rows", "solved_rows", "sym_vec",
            "tilt_form"]
 
@@ -398,10 +400,57 @@ def solved_rows(spec: Spec) -> tuple[list[RowBlock], list[RowBlock], list[Geomet
     """``(all rows, the rows the NLP imposes, geometric checks)`` for the spec's objective.
 
     ``options.objective == "margin"`` imposes :func:`frictionless_rows`; ``mu`` imposes every row.
+    A spec with ``tolerances`` gets the rows of every geometry of its box (:func:`tolerance_rows`).
     """
+    if spec.tolerances:
+        return tolerance_rows(spec)
     blocks, checks = build_rows(spec)
     solved = frictionless_rows(blocks) if spec.options.objective == "margin" else blocks
     return blocks, solved, checks
+
+
+AFFINE_FAMILIES = ("prop1", "prop2")
+"""The row families whose coefficients move with a tolerance offset (affinely, :mod:`admsel.tolerances`)."""
+
+
+def tolerance_rows(spec: Spec) -> tuple[list[RowBlock], list[RowBlock], list[GeometricCheck]]:
+    """:func:`solved_rows` over a tolerance box: ``(all rows, the rows imposed, geometric checks)``.
+
+    The spec's states are the union over the box (:func:`admsel.enumerate.union_entries`). For a
+    fixture group that translates whole edges (:func:`admsel.tolerances.certificate_scope`), the
+    wrenches do not depend on the offset ``o`` and the error vectors, F1p (10) and so every
+    Proposition 1 and 2 row are affine in it, while condition (8), the sliding test, the tilt rows
+    and F2p (11) do not depend on it (module docstring of :mod:`admsel.tolerances`). So the rows
+    of :data:`AFFINE_FAMILIES` are built at every corner of the box (an affine function is
+    negative on a box where it is negative at its corners), tagged ``g<k>`` in their sub-box field
+    (``t0d0g1``: corner k of :func:`admsel.tolerances.corners`), and every other row once, at the
+    nominal drawing; the geometric checks of the features (``no_force``) at every corner too.
+
+    Args:
+        spec (Spec): a spec with ``tolerances`` and its states expanded.
+
+    Returns:
+        As :func:`solved_rows`.
+    """
+    def tagged(b: RowBlock, k: int) -> RowBlock:
+        labs = []
+        for lab in b.labels:
+            f = lab.split("|")
+            f[3] += f"g{k}"
+            labs.append("|".join(f))
+        return RowBlock(b.family, b.state, b.coeffs, tuple(labs), b.scale)
+
+    base = at(spec, nominal(spec))
+    all_b, solved_b, checks = solved_rows(base)
+    keep = [b for b in all_b if b.family not in AFFINE_FAMILIES]
+    keep_solved = [b for b in solved_b if b.family not in AFFINE_FAMILIES]
+    checks = [c for c in checks if c.kind != "no_force"]
+    for k, offsets in enumerate(corners(spec)):
+        a_k, s_k, c_k = solved_rows(at(spec, offsets))
+        keep += [tagged(b, k) for b in a_k if b.family in AFFINE_FAMILIES]
+        keep_solved += [tagged(b, k) for b in s_k if b.family in AFFINE_FAMILIES]
+        checks += [dataclasses.replace(c, state=f"{c.state} (g{k})") for c in c_k if c.kind == "no_force"]
+    return keep, keep_solved, checks
 
 
 def nojam_samples(spec: Spec, n: int = 11) -> list[tuple[str, np.ndarray]]:

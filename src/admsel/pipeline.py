@@ -10,16 +10,19 @@ that a violated sound certificate is never reported as optimal. :func:`run_verif
 
 from __future__ import annotations
 
+import dataclasses
 import time
 
 import numpy as np
 
 from admsel.device import condition_number, force_scale, limit_warnings, rigid_axes
+from admsel.enumerate import expand
 from admsel.files import header
 from admsel.guarantee import Built, Guarantee, Settings
 from admsel.solve import Solution
 from admsel.report import EXACT_GRID, SCHEMA, UNSOLVED, device_keys, mu_max_warning, optimum_keys, solver_keys
 from admsel.spec import Spec
+from admsel.tolerances import at, describe, verify_geometries
 from admsel.units import normalized_blocks, scaled
 from admsel.version import versions
 
@@ -173,7 +176,55 @@ def run_verify(spec: Spec, a: np.ndarray, mu: float, guarantee: Guarantee, *, mo
     ``largest_mu``: also the largest mu at which the check passes on the grid (bisection).
     """
     out = {**header(VERIFY_SCHEMA, spec), "mu_M": mu, "A": np.asarray(a).tolist(),
-           "grid": {"n_theta": grid[0], "n_delta": grid[1], "n_mu": grid[2]},
-           **guarantee.verify(spec, a, mu, model=model, grid=grid, largest_mu=largest_mu)}
+           "grid": {"n_theta": grid[0], "n_delta": grid[1], "n_mu": grid[2]}}
+    if spec.tolerances:
+        out.update(verify_over_box(spec, lambda sp: guarantee.verify(sp, a, mu, model=model, grid=grid,
+                                                                     largest_mu=largest_mu)))
+    else:
+        out.update(guarantee.verify(spec, a, mu, model=model, grid=grid, largest_mu=largest_mu))
     out["versions"] = versions()
     return out
+
+
+def geometry_spec(spec: Spec, offsets) -> Spec:
+    """One geometry of a tolerance box with the states the part can reach *there*.
+
+    An enumerated spec (``contact_states: auto``) is enumerated again at that geometry, so that a
+    verify judges the configurations of that part and fixture, not the union over the box (whose
+    extra configurations another geometry of the box reaches); hand-written states are kept.
+    """
+    sp = at(spec, offsets)
+    return expand(dataclasses.replace(sp, states=(), box_union=None)) if spec.auto_states else sp
+
+
+def verify_over_box(spec: Spec, verify_one) -> dict:
+    """A verify of every geometry of a tolerance box (:func:`admsel.tolerances.verify_geometries`), joined.
+
+    ``verify_one(spec_at_geometry)`` is a guarantee's verify; the result has its keys with
+    ``samples`` summed, ``passed`` for all, the states of every geometry (named ``state (g<k>)``),
+    ``largest_mu`` the smallest per model, and ``geometries`` (each one's ``passed``, ``violations``
+    and worst margin) with ``worst_geometry``, the one with the most violations, then the worst margin.
+    """
+    geos = verify_geometries(spec)
+    outs = [verify_one(geometry_spec(spec, g)) for g in geos]
+    joined = dict(outs[0])
+    joined["samples"] = int(sum(o["samples"] for o in outs))
+    joined["passed"] = all(o["passed"] for o in outs)
+    joined["states"] = [{**st, "state": f"{st['state']} (g{k})"} for k, o in enumerate(outs) for st in o["states"]]
+    for key in ("not_judged", "tilt_grows_at_theta_max"):
+        if key in joined:
+            joined[key] = int(sum(o[key] for o in outs))
+    if "largest_mu" in joined:
+        joined["largest_mu"] = {m: min(o["largest_mu"][m] for o in outs) for m in joined["largest_mu"]}
+    rows = []
+    for k, (g, o) in enumerate(zip(geos, outs)):
+        margins = [st["worst_margin"] for st in o["states"] if st.get("worst_margin") is not None
+                   and np.isfinite(st["worst_margin"])]
+        rows.append({"index": k, "geometry": describe(spec, g), "passed": o["passed"],
+                     "violations": int(sum(st["violations"] for st in o["states"])),
+                     "worst_margin": max(margins) if margins else None})
+    joined["geometries"] = rows
+    joined["worst_geometry"] = max(rows, key=lambda r: (r["violations"], -np.inf if r["worst_margin"] is None
+                                                        else r["worst_margin"]))["index"]
+    joined["timing"] = {"check_s": float(sum(o["timing"].get("check_s", 0.0) for o in outs))}
+    return joined

@@ -10,6 +10,7 @@ import difflib
 import hashlib
 import math
 from dataclasses import dataclass, field
+from itertools import product
 from pathlib import Path
 from typing import Any
 
@@ -106,6 +107,28 @@ class InsertionSpec:
     """The tube's knots ``(depth, theta_deg)``: depth of the body origin below its highest pose in a
     certified state (length), and the tilt bound there; depths increasing, tilts nondecreasing.
     Default: :data:`admsel.insertion.certified.DEFAULT_TUBE` scaled to the states' depth."""
+
+
+@dataclass(frozen=True)
+class Tolerance:
+    """One entry of the ``tolerances:`` block: a group of vertices translated rigidly within a box.
+
+    Part vertices move in the body frame (the part in the gripper), fixture vertices in the world
+    frame; entries are independent of each other (:mod:`admsel.tolerances`).
+    """
+
+    name: str
+    body: str
+    """``part`` or ``fixture``: whose vertices the group holds."""
+    vertices: tuple[str, ...]
+    dx: tuple[float, float] = (0.0, 0.0)
+    """Range of the group's translation along x, in the spec's length unit (``lo <= hi``)."""
+    dy: tuple[float, float] = (0.0, 0.0)
+    """Range of the group's translation along y."""
+
+
+MAX_TOLERANCE_RANGES = 8
+"""At most this many non-zero ``dx``/``dy`` ranges: the box has 2^n corners, each a geometry the certificate holds at."""
 
 
 @dataclass(frozen=True)
@@ -209,6 +232,11 @@ class Spec:
     """True if ``contact_states: auto``: the states were enumerated at load time."""
     length_scale: float = 1.0
     """L: the characteristic length of the scaled coordinates (:mod:`admsel.units`), in the spec's unit."""
+    tolerances: tuple[Tolerance, ...] = ()
+    """The ``tolerances:`` block: vertex groups translated within boxes (empty: the nominal geometry only)."""
+    box_union: dict | None = None
+    """With ``tolerances`` and ``contact_states: auto``, once expanded: what the union of the states over the box
+    rests on (``geometries`` enumerated into it, ``checked`` interior ones; :func:`admsel.enumerate.union_entries`)."""
 
     def features(self) -> np.ndarray:
         """Feature points (body frame = their mated world locations), (n, 2)."""
@@ -384,7 +412,8 @@ def parse_spec(doc: Any, file: str, sha256: str = "", overrides: dict[str, str] 
         doc = _expand_generator(v, doc)
     top = v.mapping(doc, "", {"schema_version", "name", "part", "fixture", "v0", "theta_max_deg",
                               "contact_states"}, {"description", "options", "enumeration", "initial",
-                                                               "insertion", "device", "length_scale"})
+                                                               "insertion", "device", "length_scale",
+                                                               "tolerances"})
     if top["schema_version"] not in SCHEMA_VERSIONS or isinstance(top["schema_version"], bool):
         v.fail("schema_version", f"is {top['schema_version']!r}",
                "one of " + ", ".join(map(str, SCHEMA_VERSIONS)))
@@ -433,6 +462,7 @@ def parse_spec(doc: Any, file: str, sha256: str = "", overrides: dict[str, str] 
     initial = _initial(v, top["initial"] if "initial" in top else {}, theta_max, length_scale)
     insertion = _insertion(v, top["insertion"]) if "insertion" in top else InsertionSpec()
     device = _device(v, top["device"]) if "device" in top else Device()
+    tolerances = _tolerances(v, top["tolerances"], pverts, fverts, fedges) if "tolerances" in top else ()
 
     states_raw = top["contact_states"] if with_states else []
     where = "contact_states"
@@ -456,7 +486,7 @@ def parse_spec(doc: Any, file: str, sha256: str = "", overrides: dict[str, str] 
                 feature_points=fps, fixture_vertices=fverts, fixture_edges=fedges,
                 v0=v0, theta_max=math.radians(theta_max), states=tuple(states), options=opts,
                 enumeration=enum, initial=initial, insertion=insertion, device=device, auto_states=auto,
-                length_scale=length_scale)
+                length_scale=length_scale, tolerances=tolerances)
     for i, st in enumerate(spec.states):
         for j, c in enumerate(st.contacts):
             _check_slide(v, spec, st, c, f"{where}[{i}].contacts[{j}]")
@@ -568,6 +598,106 @@ def _device(v: _V, x: Any) -> Device:
         except ValueError as err:
             v.fail(f"device.{k}", f"is {_kind(val)}", str(err))
     return Device(**out)
+
+
+def _tolerances(v: _V, x: Any, pverts: dict, fverts: dict, fedges: dict) -> tuple[Tolerance, ...]:
+    """The ``tolerances:`` block: entries validated, then the part and fixture checked at every corner of the box."""
+    if not isinstance(x, list) or not x:
+        v.fail("tolerances", f"is {_kind(x)}", "a non-empty list of {name, vertices, dx, dy} entries")
+    out: list[Tolerance] = []
+    owner: dict[str, str] = {}
+    for i, raw in enumerate(x):
+        p = f"tolerances[{i}]"
+        e = v.mapping(raw, p, {"name", "vertices"}, {"dx", "dy"})
+        name = e["name"]
+        if not isinstance(name, str) or not name or not all(ch.isalnum() or ch in "-_" for ch in name):
+            v.fail(f"{p}.name", f"is {_kind(name)}", "a non-empty name of letters, digits, '-' or '_'")
+        if any(t.name == name for t in out):
+            v.fail(f"{p}.name", f"'{name}' is used twice", "unique tolerance names")
+        vs = e["vertices"]
+        if not isinstance(vs, list) or not vs:
+            v.fail(f"{p}.vertices", f"is {_kind(vs)}", "a non-empty list of vertex names")
+        both = {**pverts, **fverts}
+        names = tuple(v.name(n, f"{p}.vertices[{j}]", both, "part or fixture vertex") for j, n in enumerate(vs))
+        bodies = {"part" if n in pverts else "fixture" for n in names}
+        if len(bodies) > 1:
+            v.fail(f"{p}.vertices", "mixes part and fixture vertices", "vertices of the part only or of the fixture only")
+        for j, n in enumerate(names):
+            if n in owner:
+                v.fail(f"{p}.vertices[{j}]", f"'{n}' is also in tolerance '{owner[n]}'", "each vertex in one entry")
+            owner[n] = name
+        ranges = []
+        for axis in ("dx", "dy"):
+            if axis not in e:
+                ranges.append((0.0, 0.0))
+                continue
+            lo, hi = v.vector(e[axis], f"{p}.{axis}", 2)
+            if lo > hi:
+                v.fail(f"{p}.{axis}", f"[{lo}, {hi}] is reversed", "[lo, hi] with lo <= hi")
+            ranges.append((lo, hi))
+        out.append(Tolerance(name, bodies.pop(), names, ranges[0], ranges[1]))
+    n = sum(lo != hi for t in out for lo, hi in (t.dx, t.dy))
+    if n > MAX_TOLERANCE_RANGES:
+        v.fail("tolerances", f"has {n} non-zero ranges", f"at most {MAX_TOLERANCE_RANGES} (the box's corners are "
+               "each a geometry)")
+    for corner in _tolerance_corners(out):
+        moved_p, moved_f = moved_vertices(pverts, fverts, out, corner)
+        where = ", ".join(f"{t.name} ({o[0]:g}, {o[1]:g})" for t, o in zip(out, corner))
+        try:
+            _check_polygon(_V(v.file), moved_p, "part.vertices")
+        except SpecError as err:
+            v.fail("tolerances", f"at the corner {where} the part {err.what}", "tolerances that keep the part a "
+                   "simple convex polygon at every corner of the box")
+        crossing = _crossing_edges(moved_f, fedges)
+        if crossing:
+            v.fail("tolerances", f"at the corner {where} the fixture edges {crossing[0]} and {crossing[1]} cross or "
+                   "vanish", "tolerances that keep the fixture's edges apart at every corner of the box")
+    return tuple(out)
+
+
+def _tolerance_corners(entries) -> list[tuple[tuple[float, float], ...]]:
+    """Every corner of the tolerance box (per entry its (dx, dy)), the nominal geometry's offsets if there are none."""
+    axes = [(t.dx, t.dy) for t in entries]
+    choices = [[(x, y) for x in sorted(set(dx)) for y in sorted(set(dy))] for dx, dy in axes]
+    return [tuple(c) for c in product(*choices)] if choices else [()]
+
+
+def moved_vertices(pverts: dict, fverts: dict, entries, offsets) -> tuple[dict, dict]:
+    """The part's and the fixture's vertices with every entry's group translated by its offset ``(dx, dy)``."""
+    p, f = dict(pverts), dict(fverts)
+    for t, (dx, dy) in zip(entries, offsets):
+        d = p if t.body == "part" else f
+        for n in t.vertices:
+            d[n] = (d[n][0] + dx, d[n][1] + dy)
+    return p, f
+
+
+def _crossing_edges(fverts: dict, fedges: dict) -> tuple[str, str] | None:
+    """Two fixture edges that cross (or one of zero length), sharing no vertex; None if none."""
+    names = list(fedges)
+    for i, a in enumerate(names):
+        pa, pb = (np.array(fverts[k]) for k in fedges[a])
+        if np.allclose(pa, pb):
+            return a, a
+        for b in names[i + 1:]:
+            if set(fedges[a]) & set(fedges[b]):
+                continue
+            qa, qb = (np.array(fverts[k]) for k in fedges[b])
+            if _segments_cross(pa, pb, qa, qb):
+                return a, b
+    return None
+
+
+def _segments_cross(p1, p2, q1, q2) -> bool:
+    def cross(o, a, b):
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+    d1, d2, d3, d4 = cross(q1, q2, p1), cross(q1, q2, p2), cross(p1, p2, q1), cross(p1, p2, q2)
+    if d1 == d2 == d3 == d4 == 0:  # collinear: they cross where their extents overlap
+        axis = np.argmax(np.abs(np.subtract(p2, p1)))
+        return max(min(p1[axis], p2[axis]), min(q1[axis], q2[axis])) <= min(max(p1[axis], p2[axis]),
+                                                                             max(q1[axis], q2[axis]))
+    return d1 * d2 <= 0 and d3 * d4 <= 0
 
 
 GENERATOR_PARAMETERS = {"depth", "chamfer", "cut", "two_point_delta_box", "lateral_max"}

@@ -59,6 +59,11 @@ def solve_summary(report: dict, out_path: str) -> str:
             cond = report.get("condition_number")
             lines.append("device     " + summary_line_from(cc["below_tip"], cc["lateral"], c)
                          + ("" if cond is None else f"; condition number {cond:.4g}"))
+    if "tolerances" in report:
+        tb = report["tolerances"]
+        box = "; ".join(f"{e['name']} " + ", ".join(f"{ax} [{e[ax][0]:g}, {e[ax][1]:g}]" for ax in ("dx", "dy")
+                                                    if e[ax] != [0.0, 0.0]) for e in tb["entries"])
+        lines.append(f"tolerances {box}: certified at every geometry of the box ({len(tb['corners'])} corners)")
     if report.get("device") is not None and limits_line(report["device"]):
         lines.append("limits     " + limits_line(report["device"]))
     c = report["constraints"]
@@ -279,7 +284,8 @@ def verify_instant_summary(rep: dict, out_path: str) -> str:
     grows = [f"{s['state']} {s['tilt_grows_at_theta_max']}" for s in rep["states"]
              if s.get("tilt_grows_at_theta_max")]
     if grows:
-        lines.append(f"note       the tilt grows at |theta| = theta_M ({', '.join(grows)} samples): motions leave "
+        shown = ", ".join(grows[:4]) + (f", and {len(grows) - 4} more states" if len(grows) > 4 else "")
+        lines.append(f"note       the tilt grows at |theta| = theta_M ({shown} samples): motions leave "
                      "the certified box there (not a condition of the paper; see README)")
     if "largest_mu" in rep:
         lm = rep["largest_mu"]
@@ -334,7 +340,32 @@ def verify_summary(rep: dict, out_path: str) -> str:
     Returns:
         The text.
     """
-    return (verify_insertion_summary if rep.get("guarantee") == "insertion" else verify_instant_summary)(rep, out_path)
+    text = (verify_insertion_summary if rep.get("guarantee") == "insertion" else verify_instant_summary)(rep, "")
+    lines = text.splitlines() + geometry_lines(rep)
+    if out_path:
+        lines.append(f"report     {out_path}")
+    return "\n".join(lines)
+
+
+def geometry_lines(rep: dict) -> list[str]:
+    """A verify over a tolerance box: one line per geometry, then the worst (none without ``geometries``).
+
+    Args:
+        rep: the verify report.
+
+    Returns:
+        The lines.
+    """
+    if "geometries" not in rep:
+        return []
+    out = []
+    for g in rep["geometries"]:
+        wm = "n/a" if g["worst_margin"] is None else f"{g['worst_margin']:+.3e}"
+        out.append(f"geometry   g{g['index']} {'passed' if g['passed'] else 'FAILED'}: {g['violations']} violating, "
+                   f"worst margin {wm}  ({g['geometry']})")
+    w = rep["geometries"][rep["worst_geometry"]]
+    out.append(f"worst      g{w['index']} of {len(rep['geometries'])} geometries of the tolerance box: {w['geometry']}")
+    return out
 
 
 def bound_summary(rep: dict, out_path: str) -> str:

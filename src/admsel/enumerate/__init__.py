@@ -52,6 +52,8 @@ sign per state); a state without any sliding under v0 is reported (``needs_editi
 
 from __future__ import annotations
 
+import dataclasses
+import math
 import time
 
 from admsel.enumerate.boxes import Box, bisect_changes, round_out
@@ -62,12 +64,13 @@ from admsel.enumerate.reach import (Context, context, edge_chain, fixture_solid,
 from admsel.enumerate.states import (Enumeration, State, dump_document, enumerate_states, needs_editing,
                                      state_entries, states_document)
 from admsel.errors import SpecError
-from admsel.spec import with_states
+from admsel.spec import Spec, with_states
+from admsel.tolerances import at, corners, describe, interior, nominal
 from admsel.version import __version__
 
 __all__ = ["Box", "Context", "Enumeration", "EnumerationProblem", "Feature", "State", "auto_entries",
            "bisect_changes", "context", "edge_chain", "enumerate_states", "enumeration_of", "enumeration_problem",
-           "expand", "features", "fixture_solid", "one_point_reachable", "pressing", "problem_of", "round_out",
+           "expand", "features", "fixture_solid", "union_entries", "one_point_reachable", "pressing", "problem_of", "round_out",
            "two_point_pose", "two_point_state"]
 
 
@@ -120,11 +123,119 @@ def expand(spec):
     """The explicit stage of ``contact_states: auto``: the spec with its enumerated states.
 
     A spec with hand-written states (or already expanded) is returned unchanged. Parsing a spec
-    (:func:`admsel.spec.parse_spec`) never runs the enumerator; this does.
+    (:func:`admsel.spec.parse_spec`) never runs the enumerator; this does. A spec with
+    ``tolerances`` gets the states of every geometry of its box (:func:`union_entries`).
     """
     if not spec.auto_states or spec.states:
         return spec
+    if spec.tolerances:
+        entries, info = union_entries(spec)
+        out = with_states(spec, entries, "contact_states (auto, over the tolerance box)")
+        return dataclasses.replace(out, box_union=info)
     return with_states(spec, auto_entries(spec), "contact_states (auto)")
+
+
+# --------------------------------------------------------------------------------------------
+# The states of a tolerance box (:mod:`admsel.tolerances`): the union over its geometries
+
+INTERIOR_SAMPLES = 4
+"""Seeded interior geometries whose enumerated boxes the union must contain (a check of the union)."""
+INTERIOR_SEED = 2026
+"""Seed of those geometries (fixed: the union and its check are deterministic)."""
+
+
+def _key(entry: dict) -> tuple:
+    """What makes two enumerated entries the same state: type, contacts, friction signs, rotation."""
+    cs = tuple((c.get("part_vertex") or tuple(c.get("part_edge")), c.get("fixture_edge") or c.get("fixture_vertex"),
+                tuple(c.get("slide", ()))) for c in entry["contacts"])
+    return entry["type"], cs, tuple(entry["slide"]), entry.get("rotation")
+
+
+def _theta(entry: dict, tmd: float) -> tuple[float, float]:
+    def val(x):
+        return tmd if x == "theta_max" else -tmd if x == "-theta_max" else float(x)
+
+    return val(entry["theta_deg"][0]), val(entry["theta_deg"][1])
+
+
+def _contains(outer: dict, inner: dict, tmd: float, tol: float) -> bool:
+    (a, b), (c, d) = _theta(outer, tmd), _theta(inner, tmd)
+    if c < a - 1e-9 or d > b + 1e-9:
+        return False
+    return all(ci["delta"][0] >= co["delta"][0] - tol and ci["delta"][1] <= co["delta"][1] + tol
+               for co, ci in zip(outer["contacts"], inner["contacts"]))
+
+
+def _entries_at(spec: Spec, offsets) -> list[dict]:
+    """:func:`admsel.enumerate.auto_entries` at one geometry; its refusal names the geometry."""
+    try:
+        return auto_entries(at(spec, offsets))
+    except SpecError as err:
+        raise SpecError(err.file, err.path, f"at the geometry {describe(spec, offsets)} of the tolerance box: "
+                        f"{err.what}", err.expected) from None
+
+
+def union_entries(spec: Spec) -> tuple[list[dict], dict]:
+    """The contact states of every geometry of the box, one per state with the union of its boxes.
+
+    The spec's enumeration (:func:`admsel.enumerate.auto_entries`) at the nominal drawing and at
+    every corner of the box; entries that are the same state (:func:`_key`: theta slabs of one
+    contact included) are joined into their bounding box. Then :data:`INTERIOR_SAMPLES` seeded
+    interior geometries are enumerated as a check: each of their boxes must lie in the union.
+
+    Args:
+        spec (Spec): a spec with ``tolerances`` and an ``enumeration`` block.
+
+    Returns:
+        ``(entries, info)``: the ``contact_states`` entries, and ``geometries`` (enumerated into the
+        union), ``checked`` (interior geometries) and ``outside`` (their boxes not in the union).
+
+    Raises:
+        SpecError: as :func:`admsel.enumerate.auto_entries`, at any of those geometries.
+    """
+    tmd = math.degrees(spec.theta_max)
+    merged: dict[tuple, dict] = {}
+    geos = [nominal(spec)] + [c for c in corners(spec) if c != nominal(spec)]
+    for g in geos:
+        for e in _entries_at(spec, g):
+            k = _key(e)
+            if k not in merged:
+                merged[k] = {**e, "theta_deg": list(_theta(e, tmd)),
+                             "contacts": [dict(c, delta=list(c["delta"])) for c in e["contacts"]]}
+                continue
+            m = merged[k]
+            lo, hi = _theta(e, tmd)
+            m["theta_deg"] = [min(m["theta_deg"][0], lo), max(m["theta_deg"][1], hi)]
+            for cm, ce in zip(m["contacts"], e["contacts"]):
+                cm["delta"] = [min(cm["delta"][0], ce["delta"][0]), max(cm["delta"][1], ce["delta"][1])]
+    entries = []
+    taken: set[str] = set()
+    for m in merged.values():
+        name, k = m["name"], 2
+        while name in taken:  # the same name for two states first met at different geometries
+            name, k = f"{m['name']}_{k}", k + 1
+        taken.add(name)
+        m["name"] = name
+        lo, hi = m["theta_deg"]
+        th = ["-theta_max" if abs(lo + tmd) < 1e-9 else lo, "theta_max" if abs(hi - tmd) < 1e-9 else hi]
+        entries.append({**m, "theta_deg": th,
+                        "note": f"the union over {len(geos)} geometries of the tolerance box ({m.get('note', '')})"})
+    tol = 1e-9 * spec.length_scale
+    outside = 0
+    checked = interior(spec, INTERIOR_SAMPLES, INTERIOR_SEED)
+    for g in checked:
+        for e in _entries_at(spec, g):
+            m = merged.get(_key(e))
+            if m is None or not _contains(m, e, tmd, tol):
+                outside += 1
+    if outside:
+        raise SpecError(spec.file, "tolerances", f"the union of the states over the box's corners misses {outside} "
+                        f"box(es) enumerated at {len(checked)} interior geometries (the reachable set is not spanned "
+                        "by the corners)", "a tolerance box whose corners span the states of its interior (a "
+                        "smaller box)")
+    return entries, {"geometries": len(geos), "checked": len(checked), "outside": outside}
+
+
 
 
 def enumeration_of(spec, document: dict | None) -> Enumeration:

@@ -98,12 +98,16 @@ class Insertion(Guarantee):
 
         Raises:
             SpecError: ``options.objective`` is not ``mu``.
-            UsageError: an unknown solver.
+            UsageError: an unknown solver, or ``tolerances`` (not certified over a box yet).
         """
         super().validate(spec, settings)
         if spec.options.objective != "mu":
             raise SpecError(spec.file, "options.objective", f"is {spec.options.objective!r}",
                             "'mu' with --guarantee insertion (the margin objective is the frictionless instant case)")
+        if spec.tolerances:
+            raise UsageError("tolerances: --guarantee insertion over a tolerance box is not certified yet (the tube's "
+                             "heights and the two-point poses move with the offsets: docs/limitations.md); the instant "
+                             "guarantee certifies the box, and admsel verify --guarantee insertion samples it")
 
     def certified(self, spec: Spec) -> insertion.Certified:
         """The certified set (:func:`admsel.insertion.prepare`) with this Theta.

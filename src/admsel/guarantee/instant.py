@@ -18,6 +18,8 @@ from admsel.paper import is_paper_example, paper_comparison
 from admsel.report import census_without_sub_boxes, constraint_summary, frictionless_summary, nojam_keys
 from admsel.solve import Solution
 from admsel.spec import Spec
+from admsel.tolerances import over_box, require_covered
+from admsel.tolerances import report_keys as tolerance_keys
 
 
 @dataclass(frozen=True)
@@ -61,6 +63,7 @@ class Instant(Guarantee):
         Raises:
             ConditionError: a state whose conditions can never hold.
         """
+        require_covered(spec)  # a tolerance box: the rows of every geometry (docs/conditions.md, section 8)
         all_blocks, blocks, checks = solved_rows(spec)  # blocks: the rows imposed (objective margin: mu = 0)
         nojam = nojam_samples(spec, self.no_jam_grid) if self.no_jam else None
         blocks, cones = with_force_limit(spec, blocks)
@@ -82,7 +85,7 @@ class Instant(Guarantee):
         """
         return {"objective": spec.options.objective,
                 "paper": {**paper_comparison(built.extra["all_blocks"], spec.length_scale),
-                          "example": is_paper_example(spec)}}
+                          "example": is_paper_example(spec)}, **tolerance_keys(spec)}
 
     def exact_grid(self, spec: Spec, grid: dict) -> dict:
         """The sampled check's grid for this spec: one friction (mu = 0) for the margin objective.
@@ -113,7 +116,7 @@ class Instant(Guarantee):
             The check (``exact_check``).
         """
         grid = self.exact_grid(built.spec, grid)
-        ex = exact.check_all(built.spec, a, mu, **grid, model=self.model)
+        ex = over_box(built.spec, lambda sp: exact.check_all(sp, a, mu, **grid, model=self.model))
         passed = all(e.violations == 0 for e in ex)
         warnings = []
         if not passed and self.no_jam:

@@ -145,8 +145,8 @@ class Printed(Guarantee):
 
         Raises:
             SpecError: ``options.objective`` is not ``mu``.
-            UsageError: a solver other than ``ipopt``, or device limits (the printed rows are solved in
-                branch rounds on a parametric NLP that has none).
+            UsageError: a solver other than ``ipopt``, device limits (the printed rows are solved in
+                branch rounds on a parametric NLP that has none), or ``tolerances``.
         """
         super().validate(spec, settings)
         if spec.options.objective != "mu":
@@ -155,6 +155,9 @@ class Printed(Guarantee):
         if spec.device.limits():
             raise UsageError("--max-condition/--max-force (or device:): not with --conditions printed (the paper's "
                              "rows are solved as printed, without device limits)")
+        if spec.tolerances:
+            raise UsageError("tolerances: not with --conditions printed (the paper's rows are for one drawing; the "
+                             "sound instant guarantee certifies a tolerance box)")
 
     def build(self, spec: Spec) -> Built:
         """The printed rows (:func:`admsel.printed.printed_rows`), after the repair if one is asked for.

@@ -1,0 +1,211 @@
+"""Drawing tolerances: one admittance certified for every geometry in a box of vertex translations.
+
+A spec's ``tolerances:`` block (:class:`admsel.spec.Tolerance`) lists groups of vertices, each
+translated rigidly by an offset ``o = (dx, dy)`` within its own box, independently of the others;
+part groups move in the body frame, fixture groups in the world frame. The nominal drawing is the
+offset 0; the mated locations of the feature points stay where the nominal drawing puts them.
+
+**Why the corners suffice (the instant guarantee, fixture groups that translate whole edges).**
+Take a fixture group whose offset moves every fixture edge it touches without turning it: both
+ends of the edge are in the group, or the edge's other end moves only along the edge (the
+condition :func:`certificate_scope` checks). Then at a fixed configuration ``(theta, delta)`` of a
+state, with ``delta`` measured from the edge's (moved) first vertex:
+
+* the contact's normal and friction directions and the part point in contact do not depend on
+  ``o``, so neither do the wrenches ``wn, wt`` (eqs. (14), (15)), nor condition (8), the sliding
+  test, the tilt rows or any two-point row (F2p depends on the wrenches and v0 only);
+* the contact point in the world is ``c = p0 + o + e delta`` ({v-e}) or ``c = v + o`` ({e-v}), so
+  the error vectors ``d' = R^T (c - B_h) + r_B - r`` (eqs. (21), (31)) and with them F1p
+  (eq. (10), ``u = (d . v0) wn - (wn . v0) d``) are *affine* in ``o``.
+
+A certificate row is a Bernstein coefficient of F1p over a state's box, a linear map of F1p, so it
+is affine in ``o`` too, and an affine function is negative on the box of offsets if it is negative
+at its corners. So the rows of Propositions 1 and 2 are imposed at every corner of the tolerance
+box (:func:`corners`), every other row once, and the states' boxes are the union over the box
+(:func:`admsel.enumerate.union.union_entries`): what the part can reach at *some* geometry of the box. Part groups (a
+grip offset) make F1p cubic and F2p quartic in ``o``, and a group that turns an edge (a chamfer's
+angle) makes the wrenches rational in it: those are checked by sampling (``admsel verify``,
+``admsel simulate --tolerances``) but not certified (:func:`certificate_scope` says which).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from itertools import product
+
+import numpy as np
+
+from admsel.errors import SpecError
+from admsel.spec import Spec, moved_vertices
+
+def ranges(spec: Spec) -> list[tuple[int, int, float, float]]:
+    """The non-zero ranges of the tolerance box: ``(entry index, axis (0 = dx, 1 = dy), lo, hi)``."""
+    return [(i, k, *r) for i, t in enumerate(spec.tolerances) for k, r in enumerate((t.dx, t.dy)) if r[0] != r[1]]
+
+
+def offsets_at(spec: Spec, u: np.ndarray) -> tuple[tuple[float, float], ...]:
+    """The offsets of every entry at the point ``u`` of the unit cube of :func:`ranges` (0: lo, 1: hi).
+
+    A zero-width range sits at its single value.
+    """
+    out = [[t.dx[0], t.dy[0]] for t in spec.tolerances]
+    for (i, k, lo, hi), x in zip(ranges(spec), u):
+        out[i][k] = lo + float(x) * (hi - lo)
+    return tuple((float(a), float(b)) for a, b in out)
+
+
+def corners(spec: Spec) -> list[tuple[tuple[float, float], ...]]:
+    """The offsets at every corner of the tolerance box (``2^n`` for ``n`` non-zero ranges), lo first."""
+    n = len(ranges(spec))
+    return [offsets_at(spec, np.array(c, float)) for c in product((0, 1), repeat=n)]
+
+
+def nominal(spec: Spec) -> tuple[tuple[float, float], ...]:
+    """The offsets of the nominal drawing: zero for every entry (even where 0 is outside an entry's range)."""
+    return tuple((0.0, 0.0) for _ in spec.tolerances)
+
+
+def interior(spec: Spec, n: int, seed: int) -> list[tuple[tuple[float, float], ...]]:
+    """``n`` geometries drawn uniformly from the box (seeded)."""
+    rng = np.random.default_rng(seed)
+    m = len(ranges(spec))
+    return [offsets_at(spec, rng.random(m)) for _ in range(n)]
+
+
+def grid(spec: Spec, n: int) -> list[tuple[tuple[float, float], ...]]:
+    """The geometries of an ``n``-point grid along every non-zero range (its corners included)."""
+    m = len(ranges(spec))
+    vals = np.linspace(0.0, 1.0, n)
+    return [offsets_at(spec, np.array(c)) for c in product(vals, repeat=m)]
+
+
+def at(spec: Spec, offsets) -> Spec:
+    """The spec at one geometry of its box: every group's vertices moved by its offset, no tolerances left.
+
+    Args:
+        spec (Spec): a spec with a ``tolerances`` block.
+        offsets (Sequence[tuple[float, float]]): one ``(dx, dy)`` per entry.
+
+    Returns:
+        The spec of that geometry (the states and everything else as they are).
+    """
+    p, f = moved_vertices(spec.part_vertices, spec.fixture_vertices, spec.tolerances, offsets)
+    return dataclasses.replace(spec, part_vertices=p, fixture_vertices=f, tolerances=())
+
+
+def describe(spec: Spec, offsets) -> str:
+    """A geometry in words: ``right_wall dx +0.02, left_wall dx -0.02`` (``nominal`` for no offset)."""
+    words = [f"{t.name} {ax} {v:+.6g}" for t, o in zip(spec.tolerances, offsets) for ax, v in zip(("dx", "dy"), o)
+             if v != 0.0]
+    return ", ".join(words) or "nominal"
+
+
+def certificate_scope(spec: Spec) -> list[str]:
+    """Why the spec's tolerance box is outside what the certificate covers (empty: it is covered).
+
+    Covered: fixture groups whose offsets translate every fixture edge they touch without turning it
+    (module docstring). Not covered: part groups, and a group that moves one end of an edge across
+    its direction.
+    """
+    why = []
+    group = {v: i for i, t in enumerate(spec.tolerances) for v in t.vertices}
+    for i, t in enumerate(spec.tolerances):
+        if t.body == "part" and (t.dx != (0.0, 0.0) or t.dy != (0.0, 0.0)):
+            why.append(f"tolerances[{i}] ({t.name}) moves part vertices: the conditions are then polynomial, not "
+                       "affine, in the offset")
+    for name, (a, b) in spec.fixture_edges.items():
+        ga, gb = group.get(a), group.get(b)
+        if ga == gb:
+            continue
+        e = np.subtract(spec.fixture_vertices[b], spec.fixture_vertices[a])
+        n = np.array([-e[1], e[0]]) / np.linalg.norm(e)
+        for g in (ga, gb):
+            if g is None:
+                continue
+            t = spec.tolerances[g]
+            across = max(abs(n[0]) * max(map(abs, t.dx)), abs(n[1]) * max(map(abs, t.dy)))
+            if across > 1e-12 * spec.length_scale:
+                why.append(f"tolerances[{g}] ({t.name}) moves one end of the fixture edge {name} across it (the edge "
+                           "turns, and the contact's wrenches with it)")
+    return why
+
+
+def require_covered(spec: Spec) -> None:
+    """Refuse a tolerance box the certificate does not cover (:func:`certificate_scope`), naming why.
+
+    Args:
+        spec (Spec): the spec (nothing to refuse without ``tolerances``).
+
+    Raises:
+        SpecError: on ``tolerances``, with the first reason; on ``contact_states`` if they are
+            written by hand (the union over the box is enumerated).
+    """
+    if not spec.tolerances:
+        return
+    if not spec.auto_states:
+        raise SpecError(spec.file, "contact_states", "are written by hand", "contact_states: auto with tolerances "
+                        "(the states of every geometry of the box are enumerated)")
+    why = certificate_scope(spec)
+    if why:
+        raise SpecError(spec.file, "tolerances", why[0] + (f" (and {len(why) - 1} more)" if len(why) > 1 else ""),
+                        "fixture groups that translate whole edges, for a certificate (admsel verify and admsel "
+                        "simulate --tolerances sample any tolerance box)")
+
+
+def over_box(spec: Spec, check) -> list:
+    """A sampled check (a list of per-state results) at every corner of the box, each state named with its corner.
+
+    Args:
+        spec (Spec): the spec; without ``tolerances`` the check runs once, on it.
+        check (Callable[[Spec], list]): the check of one geometry, returning
+            :class:`admsel.exact.StateCheck`-like results (a ``state`` field).
+
+    Returns:
+        The results of every corner in :func:`corners` order, states renamed ``name (g<k>)``.
+    """
+    if not spec.tolerances:
+        return check(spec)
+    out = []
+    for k, offsets in enumerate(corners(spec)):
+        out += [dataclasses.replace(r, state=f"{r.state} (g{k})") for r in check(at(spec, offsets))]
+    return out
+
+
+def report_keys(spec: Spec) -> dict:
+    """The report's ``tolerances``: the box, its corners and what the certificate covers (empty without a box).
+
+    Args:
+        spec (Spec): the spec (its states expanded over the box).
+
+    Returns:
+        ``{"tolerances": ...}``, or ``{}`` for a spec without ``tolerances``.
+    """
+    if not spec.tolerances:
+        return {}
+    cs = corners(spec)
+    union = spec.box_union or {}
+    return {"tolerances": {
+        "entries": [{"name": t.name, "body": t.body, "vertices": list(t.vertices), "dx": list(t.dx),
+                     "dy": list(t.dy)} for t in spec.tolerances],
+        "corners": [{"index": k, "geometry": describe(spec, c), "offsets": {t.name: list(o) for t, o in
+                                                                          zip(spec.tolerances, c)}}
+                    for k, c in enumerate(cs)],
+        "union": union,
+        "covers": (f"every geometry of the box: the Proposition 1 and 2 rows (affine in the offsets) at its {len(cs)} "
+                   "corners, every other row (independent of them) once, on the union of the states over "
+                   f"{union.get('geometries', '?')} geometries ({union.get('checked', 0)} interior ones checked); the "
+                   "sampled check at every corner")}}
+
+
+VERIFY_GRID_RANGES = 3
+"""Up to this many non-zero ranges, verify samples a 3-point grid along each (3^n geometries, corners and centre
+included); beyond it the corners and the nominal drawing."""
+
+
+def verify_geometries(spec: Spec) -> list[tuple[tuple[float, float], ...]]:
+    """The geometries ``admsel verify`` checks: a 3-point grid of the box (or its corners), the nominal drawing too."""
+    geos = grid(spec, 3) if len(ranges(spec)) <= VERIFY_GRID_RANGES else corners(spec)
+    if nominal(spec) not in geos:
+        geos.append(nominal(spec))
+    return geos
