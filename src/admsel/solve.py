@@ -7,6 +7,8 @@ feasible, and the best verified point is the answer; :mod:`admsel.exact` then sa
 
 from __future__ import annotations
 
+import signal
+import threading
 import time
 from dataclasses import dataclass, field
 
@@ -170,6 +172,38 @@ def make_parametric_solver(n_rows: int, ipopt: dict[str, object],
     return ca.nlpsol("admsel_p1" if slack else "admsel_p", "ipopt", {"x": x, "p": p, "f": f, "g": g}, opts), x, g
 
 
+def call_solver(solver: ca.Function, **args):
+    """``solver(**args)``, with a Ctrl-C during it raised as KeyboardInterrupt once the solver returns.
+
+    CasADi catches the interrupt inside IPOPT: the solve stops (``NonIpopt_Exception_Thrown`` or
+    ``User_Requested_Stop``) and would be taken for a failed start, the multistart going on. A SIGINT
+    handler that notes the signal (and then runs the previous one) tells an interrupt from a failure.
+    Off the main thread (a Dask worker's thread) no handler can be installed; the return status still
+    tells ``User_Requested_Stop``.
+    """
+    seen: list[int] = []
+    prev = signal.getsignal(signal.SIGINT)
+    install = threading.current_thread() is threading.main_thread() and callable(prev)
+    if install:
+        def note(signum, frame):
+            seen.append(signum)
+            prev(signum, frame)
+
+        signal.signal(signal.SIGINT, note)
+    try:
+        res = solver(**args)
+    except BaseException:
+        if seen:
+            raise KeyboardInterrupt from None
+        raise
+    finally:
+        if install:
+            signal.signal(signal.SIGINT, prev)
+    if seen or str(solver.stats().get("return_status")) == "User_Requested_Stop":
+        raise KeyboardInterrupt
+    return res
+
+
 def phase_one(nlp: NLP, solver: ca.Function, p: np.ndarray, starts: list[tuple[str, np.ndarray]]) -> list[float]:
     """Phase 1: from each start, until one succeeds, the smallest ``s`` with every row ``<= -margin + s``.
 
@@ -193,7 +227,8 @@ def phase_one(nlp: NLP, solver: ca.Function, p: np.ndarray, starts: list[tuple[s
         z = np.array(monomials(sym_vec(l_to_a(x0, nlp.kappa)), float(x0[MU])))
         s0 = min(float((c @ z).max()) + margin + 1.0, 1e3) if n else 1.0
         try:
-            res = solver(x0=np.concatenate([x0, [s0]]), lbx=lbx, ubx=ubx, lbg=nlp.lbg, ubg=nlp.ubg, p=p)
+            res = call_solver(solver, x0=np.concatenate([x0, [s0]]), lbx=lbx, ubx=ubx, lbg=nlp.lbg, ubg=nlp.ubg,
+                              p=p)
             val = float(np.array(res["x"]).ravel()[-1])
         except RuntimeError:  # CasADi raises on evaluation failures
             val = np.inf
@@ -277,7 +312,7 @@ def solve(nlp: NLP, blocks: list[RowBlock], *, n_starts: int = 8, seed: int = 0,
         ts = time.perf_counter()
         x0 = _extend_start(nlp, x0)
         try:
-            res = solver(x0=x0, lbx=nlp.lbx, ubx=nlp.ubx, lbg=nlp.lbg, ubg=nlp.ubg, **call)
+            res = call_solver(solver, x0=x0, lbx=nlp.lbx, ubx=nlp.ubx, lbg=nlp.lbg, ubg=nlp.ubg, **call)
             stats = solver.stats()
             ipst = str(stats.get("return_status", "unknown"))
             x = np.array(res["x"]).ravel()
@@ -332,8 +367,8 @@ def diagnose_infeasible(nlp: NLP, blocks: list[RowBlock], ipopt_options: dict[st
     lbx[MU] = ubx[MU] = 0.0
     best = None
     for _, x0 in start_points(4, 1, kappa=nlp.kappa):
-        res = solver(x0=np.concatenate([_extend_start(nlp, x0), np.ones(ng)]), lbx=lbx, ubx=ubx,
-                     lbg=nlp.lbg, ubg=nlp.ubg)
+        res = call_solver(solver, x0=np.concatenate([_extend_start(nlp, x0), np.ones(ng)]), lbx=lbx, ubx=ubx,
+                          lbg=nlp.lbg, ubg=nlp.ubg)
         val = float(res["f"])
         if best is None or val < best[0]:
             best = (val, np.array(res["x"]).ravel())
@@ -410,8 +445,10 @@ def solve_branches(spec, rows, *, n_starts: int = 8, seed: int = 0, ipopt_option
             while rounds < MAX_ROUNDS:
                 solver, cap = solver_for(len(c))
                 cp = np.vstack([c, np.repeat(c[:1], cap - len(c), axis=0)])
-                res = solver(x0=x, lbx=lbx, ubx=ubx, lbg=np.concatenate([np.full(cap, -np.inf), [1.0]]),
-                             ubg=np.concatenate([np.full(len(c), -opt.margin), np.full(cap - len(c), np.inf), [1.0]]),
+                res = call_solver(solver, x0=x, lbx=lbx, ubx=ubx,
+                                  lbg=np.concatenate([np.full(cap, -np.inf), [1.0]]),
+                                  ubg=np.concatenate([np.full(len(c), -opt.margin), np.full(cap - len(c), np.inf),
+                                                      [1.0]]),
                              p=np.concatenate([cp.ravel(order="F"), [kappa]]))
                 stats = solver.stats()
                 ipst = str(stats.get("return_status", "unknown"))
