@@ -40,7 +40,8 @@ codes.
 from admsel.version import __version__
 from admsel import summaries
 from admsel.api import (Bound, ComplianceCenter, Front, Problem, Report, Result, Simulation, Sweep, Verification,
-                        check_extra, compliance_center, condition_number, from_document, load, rcc, read_report, verify)
+                        check_extra, check_output_path, compliance_center, condition_number, from_document, load, rcc,
+                        read_report, verify)
 from admsel.device import ComplianceCentre, compliance_centre  # noqa: F401 (the first API's spellings)
 from admsel.errors import ConditionError, MissingExtra, SolveError, SpecError, UsageError
 from admsel.examples import peg_in_hole
@@ -53,6 +54,7 @@ from admsel.paper import PAPER_A, PAPER_MU, PAPER_ROWS
 __all__ = ["Bound", "ComplianceCenter", "ConditionError", "Front", "Guarantee", "InitialSet", "Insertion", "Instant",
            "MissingExtra", "MujocoSettings", "PAPER_A", "PAPER_MU", "PAPER_ROWS", "Printed", "Problem", "Report",
            "Result", "Simulation", "SolveError", "SpecError", "Sweep", "UsageError", "Verification", "__version__",
-           "check_extra", "compliance_center", "condition_number", "from_document", "from_flags", "load", "peg_in_hole",
+           "check_extra", "check_output_path", "compliance_center", "condition_number", "from_document", "from_flags",
+           "load", "peg_in_hole",
            "rcc",
            "read_report", "summaries", "verify", "write_json", "write_text"]

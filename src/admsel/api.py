@@ -13,6 +13,8 @@ import dataclasses
 import json
 import math
 import numbers
+import os
+import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable
@@ -43,7 +45,8 @@ from admsel.verify import DEFAULT_GRID, check_matrix, load_matrix, load_target, 
 from admsel.version import versions
 
 __all__ = ["Problem", "Result", "Report", "Bound", "Verification", "Simulation", "Sweep", "Front", "load", "from_document",
-           "read_report", "write_json", "verify", "check_extra", "compliance_center", "rcc", "ComplianceCenter",
+           "read_report", "write_json", "verify", "check_extra", "check_output_path", "compliance_center", "rcc",
+           "ComplianceCenter",
            "InitialSet", "Instant", "Insertion", "Printed", "Guarantee", "SolveError", "SpecError",
            "ConditionError", "UsageError", "MissingExtra"]
 
@@ -361,6 +364,45 @@ def check_extra(name: str) -> None:
             raise MissingExtra("dask.distributed is not installed (pip install 'admsel[dask]')") from None
     else:
         raise UsageError(f"extra {name!r}: expected 'plot', 'mujoco' or 'dask'")
+
+
+def check_output_path(path: str | Path, flag: str = "output") -> Path:
+    """Check, before any work, that a file can be written at ``path`` (what every output path of the CLI gets).
+
+    A folder that does not exist yet is fine (the write creates it, as the default ``results/``); a
+    path that is a folder or not a regular file, a parent that is a file, or a location where no
+    file can be created is not. The check creates and removes a temporary file where the write
+    would create its own.
+
+    Args:
+        path (str | Path): the file to be written.
+        flag (str): what the message calls it (``-o``, ``--plot``...).
+
+    Returns:
+        The path.
+
+    Raises:
+        UsageError: the one-line reason, naming ``flag`` and ``path``.
+    """
+    if not isinstance(path, (str, Path)) or not str(path):
+        raise UsageError(f"{flag} {path!r}: expected a file path")
+    p = Path(path)
+    if p.is_dir():
+        raise UsageError(f"{flag} {path}: is a folder (expected a file path)")
+    if p.exists() and not p.is_file():
+        raise UsageError(f"{flag} {path}: is not a regular file (expected a file path)")
+    folder = p.parent
+    while not (folder.exists() or folder.is_symlink()):
+        folder = folder.parent
+    if not folder.is_dir():
+        raise UsageError(f"{flag} {path}: {folder} is not a folder (expected a path in a folder)")
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=".admsel-check.", suffix=".tmp", dir=folder)
+        os.close(fd)
+        os.unlink(tmp)
+    except OSError as err:
+        raise UsageError(f"{flag} {path}: cannot write in {folder} ({err.strerror or type(err).__name__})") from None
+    return p
 
 
 def _matrix(A, what: str = "A") -> tuple[np.ndarray, InitialSet | None]:  # noqa: N803

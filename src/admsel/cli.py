@@ -51,10 +51,20 @@ def _positive(text: str) -> int:
     return n
 
 
+def _seed(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    if not 0 <= n < 2**63:
+        raise argparse.ArgumentTypeError(f"{n} is not in [0, 2**63)")
+    return n
+
+
 def _add_starts(p: argparse.ArgumentParser, default: int, what: str = "starts") -> None:
     p.add_argument("--starts", type=_positive, default=default, metavar="N",
                    help=f"{what}: the deterministic one plus N-1 seeded random ones (default {default})")
-    p.add_argument("--seed", type=int, default=0, metavar="S", help="seed of the random starts (default 0)")
+    p.add_argument("--seed", type=_seed, default=0, metavar="S", help="seed of the random starts (default 0)")
 
 
 def _add_output(p: argparse.ArgumentParser, default: str) -> None:
@@ -283,7 +293,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="any (default): a consistent jam ends the trial, also where sliding is consistent too; "
                    "if_no_slide: only where no sliding or free motion is consistent")
     m.add_argument("--trials", type=_positive, default=100, metavar="N", help="number of trials (default 100)")
-    m.add_argument("--seed", type=int, default=0, metavar="S", help="seed of the initial poses (default 0)")
+    m.add_argument("--seed", type=_seed, default=0, metavar="S", help="seed of the initial poses (default 0)")
     m.add_argument("-o", "--output", metavar="PATH", help="report path (default results/<name>.simulate.json)")
     m.add_argument("--plot", metavar="PNG", help="draw the fixture, a few trajectories and the worst failure "
                    "(needs matplotlib: pip install 'admsel[plot]')")
@@ -361,6 +371,15 @@ def _need(extra: str, flag: str) -> None:
         raise admsel.MissingExtra(f"{flag}: {err}") from None
 
 
+def _writable(args, out: Path, *more: tuple[str, str | Path | None]) -> Path:
+    """Check the report path and any further ``(flag, path)`` outputs before any work (exit 2, one line)."""
+    admsel.check_output_path(out, "-o" if getattr(args, "output", None) else "report path")
+    for flag, path in more:
+        if path:
+            admsel.check_output_path(path, flag)
+    return out
+
+
 def report_suffix(g) -> str:
     """The default report name's suffix of a guarantee: ``""`` (instant), ``-nojam``, ``-insertion``, ``-printed``.
 
@@ -379,7 +398,7 @@ def _solve(args) -> int:
                           conditions=args.conditions, f2p=args.printed_f2p, rule29=args.printed_29,
                           repair=args.printed_repair, solver=args.solver, funnel=args.funnel)
     p = _limits(admsel.load(args.spec, dict(kv.split("=", 1) for kv in args.set_)), args)
-    out = Path(args.output) if args.output else Path("results") / f"{p.name}{report_suffix(g)}.json"
+    out = _writable(args, Path(args.output) if args.output else Path("results") / f"{p.name}{report_suffix(g)}.json")
     try:
         r = p.solve(args.starts, args.seed, guarantee=g, solver=args.solver,
                     ipopt_options=parse_options(args.ipopt_option))
@@ -397,11 +416,11 @@ def _verify(args) -> int:
         raise admsel.UsageError("--funnel applies to --guarantee insertion only")
     g = (admsel.from_flags("insertion", funnel=args.funnel) if args.funnel
          else admsel.from_flags(args.guarantee) if args.guarantee else None)
+    # beside a report, named after it (results/peg-nojam.json -> results/peg-nojam.verify.json); for a spec, by name
+    stem = Path(args.target).stem if args.target.endswith(".json") else admsel.load(args.spec or args.target).name
+    out = _writable(args, Path(args.output) if args.output else Path("results") / f"{stem}.verify.json")
     v = admsel.verify(args.target, spec=args.spec, A=args.a_file, mu=_mu(args.mu), guarantee=g, model=args.model,
                       grid=grid, largest_mu=args.largest_mu, tilt_max=args.tilt_max)
-    # beside a report, named after it (results/peg-nojam.json -> results/peg-nojam.verify.json); for a spec, by name
-    stem = Path(args.target).stem if args.target.endswith(".json") else v["name"]
-    out = Path(args.output) if args.output else Path("results") / f"{stem}.verify.json"
     v.write(out)
     _say(args, v.summary(str(out)))
     return EXIT_OK if v.passed else EXIT_NOT_OPTIMAL
@@ -413,7 +432,7 @@ def _bound(args) -> int:
                                 "configurations, not over sufficient ones, so there are no printed conditions to "
                                 "use (compare with admsel solve --conditions printed)")
     p = admsel.load(args.spec, dict(kv.split("=", 1) for kv in args.set_))
-    out = Path(args.output) if args.output else Path("results") / f"{p.name}.bound.json"
+    out = _writable(args, Path(args.output) if args.output else Path("results") / f"{p.name}.bound.json")
     rep = p.bound(args.grid, policy=args.policy, no_jam_grid=args.no_jam_grid, starts=args.starts, seed=args.seed)
     rep.write(out)
     _say(args, rep.summary(str(out)))
@@ -432,6 +451,8 @@ def _sweep(args) -> int:
         _need("dask", "--dask")
     p = admsel.load(args.spec)
     out = Path(args.output) if args.output else Path("results") / f"{p.name}.sweep.json"
+    _writable(args, out, ("journal", out.with_name(out.name + ".journal.jsonl")), ("csv", out.with_suffix(".csv")),
+              ("--plot", args.plot))
     bar = None
 
     def progress(point, n_done, n_all):
@@ -493,6 +514,7 @@ def _front(args) -> int:
             plot = str(out.with_suffix(".png"))
         except admsel.MissingExtra:
             plot = None
+    _writable(args, out, ("csv", out.with_suffix(".csv")), ("--plot" if args.plot else "picture", plot))
 
     def progress(point, n_done, n_all):
         if not args.quiet:
@@ -513,8 +535,8 @@ def _front(args) -> int:
 
 def _enumerate(args) -> int:
     p = admsel.load(args.spec, states=False)
+    out = _writable(args, Path(args.output) if args.output else Path("results") / f"{p.name}.states.yaml")
     en = p.enumerate()
-    out = Path(args.output) if args.output else Path("results") / f"{p.name}.states.yaml"
     en.write(out)
     _say(args, admsel.summaries.enumerate_summary(en, str(out)))
     return EXIT_OK if en.outside == 0 and not en.to_edit else EXIT_NOT_OPTIMAL
@@ -523,7 +545,8 @@ def _enumerate(args) -> int:
 def _simulate(args) -> int:
     _mu(args.mu)
     p = admsel.load(args.spec)
-    out = Path(args.output) if args.output else Path("results") / f"{p.name}.simulate.json"
+    out = _writable(args, Path(args.output) if args.output else Path("results") / f"{p.name}.simulate.json",
+                    ("--plot", args.plot))
     if args.plot:
         _need("plot", "--plot")
     if args.engine == "mujoco":
@@ -558,6 +581,7 @@ def _export(args) -> int:
         raise admsel.UsageError(f"--mu is needed: {args.a_file} is not a solve report with a mu_M")
     _mu(mu)
     p = admsel.load(args.spec)
+    admsel.check_output_path(args.mjcf, "--mjcf")
     note = (f"admsel export {p.name}: the scene of admsel simulate with the MuJoCo engine (docs/device.md). "
             f"The joints j0_k follow the eigen-twists of the damper B = (cA)^-1 of {args.a_file}, at mu = {mu:g}; "
             "after every mj_step move the body to its new pose and set qpos to 0 (the ten-line loop). Start from "
@@ -575,7 +599,7 @@ def _show(args) -> int:
     _need("plot", "show")
     tilt = admsel.Insertion(args.tilt_max).tilt_max  # range-checked; Theta of the insertion's certified set only
     g = admsel.Insertion(tilt) if args.guarantee == "insertion" else admsel.Instant()
-    out = Path(args.output) if args.output else Path("results") / f"{p.name}.show.png"
+    out = _writable(args, Path(args.output) if args.output else Path("results") / f"{p.name}.show.png")
     sc = p.show(out, guarantee=g, A=args.a_file)
     _say(args, admsel.summaries.show_summary(p.name, sc, str(out)))
     return EXIT_OK

@@ -64,6 +64,7 @@ CHAIN_LENGTH = 8
 SWEEP_EXACT_GRID = (21, 21, 6)
 WARM_MAX_ITER = 60
 ORDER = "delta_M outer, theta_M inner"
+DASK_TIMEOUT_S = 5.0
 
 
 def grid_points(thetas: list[float], deltas: list[float | None]) -> list[tuple[float, float | None]]:
@@ -297,7 +298,8 @@ class _Pool:
     """Worker processes (spawned: CasADi objects do not pickle, so each worker builds its own)."""
 
     def __init__(self, workers: int):
-        self.ex = cf.ProcessPoolExecutor(workers, mp_context=mp.get_context("spawn"))
+        self.ex = cf.ProcessPoolExecutor(workers, mp_context=mp.get_context("spawn"), initializer=_exit_with_parent,
+                                         initargs=(os.getpid(),))
         self.submit = self.ex.submit
 
     @staticmethod
@@ -308,6 +310,36 @@ class _Pool:
         self.ex.shutdown(cancel_futures=True)
 
 
+_PR_SET_PDEATHSIG = 1
+PARENT_POLL_S = 1.0
+
+
+def _exit_with_parent(parent: int) -> None:
+    """A pool worker's initializer: end the worker when the sweep's process dies (a kill -9 too).
+
+    On Linux the kernel sends SIGKILL when the parent dies (``prctl(PR_SET_PDEATHSIG)``); everywhere
+    a daemon thread also polls the parent's pid and ends the process once it has gone (the
+    worker is then re-parented). With the workers gone, multiprocessing's resource tracker, which
+    lives as long as a process holds its pipe, ends too.
+    """
+    try:
+        import ctypes
+        import signal
+
+        ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0)
+    except (OSError, AttributeError, ImportError):  # not Linux: the poll alone
+        pass
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(PARENT_POLL_S)
+        os._exit(1)
+
+    if os.getppid() != parent:
+        os._exit(1)
+    threading.Thread(target=watch, name="admsel-parent-watch", daemon=True).start()
+
+
 class _Dask:
     """A Dask distributed cluster (``pip install 'admsel[dask]'``); ``address`` or a Client."""
 
@@ -315,7 +347,14 @@ class _Dask:
         from distributed import Client
 
         self.own = not isinstance(address, Client)
-        self.client = Client(address) if self.own else address
+        if self.own:
+            try:
+                self.client = Client(address, timeout=DASK_TIMEOUT_S)
+            except (OSError, TimeoutError, ValueError, TypeError) as err:
+                raise UsageError(f"--dask {address}: no Dask scheduler answered there within {DASK_TIMEOUT_S:g} s "
+                                 f"({type(err).__name__})") from None
+        else:
+            self.client = address
 
     def submit(self, fn, arg):
         return self.client.submit(fn, arg, pure=False)
@@ -331,17 +370,62 @@ class _Dask:
             self.client.close()
 
 
-def _read_journal(path: Path, key: dict) -> dict[int, dict]:
+POINT_KEYS = ("index", "theta_M_deg", "delta_M", "status", "mu_M", "A_normalized", "active_bounds", "warm_start",
+              "ipopt_runs", "time_s")
+
+
+def _number(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def _journal_point(pt, x, n_points: int) -> bool:
+    """A journaled point and decision vector as :func:`solve_point` returns them (what the sweep's JSON and CSV use)."""
+    if not isinstance(pt, dict) or any(k not in pt for k in POINT_KEYS):
+        return False
+    a = pt["A_normalized"]
+    return (isinstance(pt["index"], int) and not isinstance(pt["index"], bool) and 0 <= pt["index"] < n_points
+            and isinstance(pt["status"], str) and _number(pt["theta_M_deg"]) and _number(pt["time_s"])
+            and (pt["delta_M"] is None or _number(pt["delta_M"])) and (pt["mu_M"] is None or _number(pt["mu_M"]))
+            and isinstance(pt["active_bounds"], list) and isinstance(pt["warm_start"], bool)
+            and _number(pt["ipopt_runs"])
+            and (a is None or (isinstance(a, list) and len(a) == 3 and all(
+                isinstance(r, list) and len(r) == 3 and all(map(_number, r)) for r in a)))
+            and (x is None or (isinstance(x, list) and all(map(_number, x)))))
+
+
+def _read_journal(path: Path, key: dict, n_points: int) -> dict[int, dict]:
+    """The journaled points of this sweep (``key``), by index.
+
+    A line that is not JSON is skipped (a line cut by a kill); a record of another sweep (another
+    key) too. A line that is JSON but not a record, or a record of this sweep whose point is not
+    one, is refused: resuming from it would write a broken point into the sweep.
+
+    Raises:
+        SpecError: naming the journal and the line.
+    """
     done: dict[int, dict] = {}
     if not path.exists():
         return done
-    for line in path.read_text().splitlines():
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as err:
+        raise SpecError(str(path), "", f"cannot be read as a sweep journal ({type(err).__name__})",
+                        "the journal of a sweep, or remove it") from None
+    for n, line in enumerate(text.splitlines(), 1):
         try:
             rec = json.loads(line)
         except ValueError:
             continue  # a line cut by a kill
-        if rec.get("key") == key and isinstance(rec.get("point"), dict):
-            done[rec["point"]["index"]] = {"point": rec["point"], "x": rec.get("x")}
+        if not isinstance(rec, dict) or "key" not in rec:
+            raise SpecError(str(path), f"line {n}", "is not a sweep journal record",
+                            "{\"key\": ..., \"point\": ..., \"x\": ...} per line, or remove the line")
+        if rec["key"] != key:
+            continue
+        pt, x = rec.get("point"), rec.get("x")
+        if not _journal_point(pt, x, n_points):
+            raise SpecError(str(path), f"line {n}", "is a record of this sweep whose point is malformed",
+                            "a point as the sweep journals it, or remove the line")
+        done[pt["index"]] = {"point": pt, "x": x}
     return done
 
 
@@ -389,7 +473,7 @@ def run_sweep(base: dict, file: str, sha: str, thetas: list[float] | None, out: 
     if overrides:
         key["overrides"] = dict(sorted(overrides.items()))
     journal = out.with_name(out.name + ".journal.jsonl")
-    done = _read_journal(journal, key)
+    done = _read_journal(journal, key, len(tasks))
     out.parent.mkdir(parents=True, exist_ok=True)
     if journal.exists() and journal.stat().st_size and not journal.read_bytes().endswith(b"\n"):
         with open(journal, "a", encoding="utf-8") as fh:
@@ -417,13 +501,18 @@ def run_sweep(base: dict, file: str, sha: str, thetas: list[float] | None, out: 
                     task["warm"] = done[ch[pos - 1]]["x"] if pos > 0 else None
                     pending[ex.submit(solve_point, task)] = (ch, pos)
 
+            def drain() -> None:
+                while pending:
+                    for fut in ex.wait(list(pending)):
+                        ch, pos = pending.pop(fut)
+                        record(fut.result())
+                        advance(ch, pos + 1)
+
             for ch in all_chains:
                 advance(ch, 0)
-            while pending:
-                for fut in ex.wait(list(pending)):
-                    ch, pos = pending.pop(fut)
-                    record(fut.result())
-                    advance(ch, pos + 1)
+                if isinstance(ex, _Inline):  # its points are done at submit: journal each before the next
+                    drain()
+            drain()
     finally:
         ex.close()
     points = [done[i]["point"] for i in range(len(tasks))]
