@@ -23,6 +23,7 @@ import numpy as np
 
 from admsel import summaries
 from admsel.bound import POLICIES, run_bound
+from admsel.conditions import MAX_NOJAM_GRID
 from admsel.device import ComplianceCenter, compliance_center, rcc
 from admsel.enumerate import Enumeration, enumeration_of, expand
 from admsel.errors import ConditionError, MissingExtra, SolveError, SpecError, UsageError
@@ -39,7 +40,7 @@ from admsel.report import error_report
 from admsel.show import certified_scene, scene, with_centre
 from admsel.simulate import initial_poses, simulate
 from admsel.solve import SOLVERS
-from admsel.spec import DEVICE_BOUNDS, Spec, device_limit, load_document, parse_spec
+from admsel.spec import DEVICE_BOUNDS, MAX_ABS, Spec, device_limit, load_document, parse_spec
 from admsel.sweep import run_sweep
 from admsel.verify import DEFAULT_GRID, check_matrix, load_matrix, load_target, report_funnel, report_guarantee
 from admsel.version import versions
@@ -590,6 +591,15 @@ class Problem:
         starts, seed = _integer(starts, "starts", 1), _integer(seed, "seed", 0)
         if solver not in SOLVERS:
             raise UsageError(f"solver {solver!r}: expected 'ipopt' or 'sqp'")
+        if ipopt_options is not None and (not isinstance(ipopt_options, dict)
+                                          or not all(isinstance(k, str) for k in ipopt_options)):
+            raise UsageError(f"ipopt_options {ipopt_options!r}: expected a mapping of IPOPT option names to values")
+        if exact_grid is not None and (not isinstance(exact_grid, dict)
+                                       or set(exact_grid) - {"n_theta", "n_delta", "n_mu"}):
+            raise UsageError(f"exact_grid {exact_grid!r}: expected a mapping with n_theta, n_delta, n_mu")
+        if exact_grid:
+            _grid(tuple(exact_grid.get(k, d) for k, d in zip(("n_theta", "n_delta", "n_mu"), DEFAULT_GRID)),
+                  "exact_grid")
         g.validate(self.spec, Settings(solver=solver))  # before the enumeration: the guarantee's own refusals
         p = self.expanded()
         settings = Settings(starts, seed, solver, ipopt_options, exact_grid)
@@ -672,6 +682,7 @@ class Problem:
         a, _ = _matrix(A)
         mu = _friction(mu)
         _grid(grid)
+        largest_mu = _flag(largest_mu, "largest_mu")
         if model not in ("rigid", "sliding"):
             raise UsageError(f"model {model!r}: expected 'rigid' or 'sliding'")
         p = self.expanded()
@@ -704,6 +715,9 @@ class Problem:
         """
         if policy not in POLICIES:
             raise UsageError(f"policy {policy!r}: expected 'rigid' or 'sliding'")
+        grid = _integer(grid, "grid (--grid)", 1, MAX_BOUND_GRID)
+        no_jam_grid = _integer(no_jam_grid, "no_jam_grid (--no-jam-grid)", 1, MAX_NOJAM_GRID)
+        starts, seed = _integer(starts, "starts", 1), _integer(seed, "seed", 0)
         return Bound(run_bound(self.expanded().spec, grid=grid, policy=policy, no_jam_grid=no_jam_grid,
                                n_starts=starts, seed=seed))
 
@@ -760,12 +774,20 @@ class Problem:
         if engine not in ENGINES:
             raise UsageError(f"engine {engine!r}: expected 'quasi-static' or 'mujoco'")
         trials = _integer(trials, "trials", 1, 1_000_000)
+        seed, record = _integer(seed, "seed", 0), _integer(record, "record", 0, 1_000_000)
+        mu_spread = _flag(mu_spread, "mu_spread")
+        if initial is not None and not isinstance(initial, InitialSet):
+            raise UsageError(f"initial {initial!r}: expected an admsel.InitialSet")
         if jam_policy not in ("any", "if_no_slide"):
             raise UsageError(f"jam_policy {jam_policy!r}: expected 'any' or 'if_no_slide'")
         if poses is not None:
             poses = np.asarray(poses, float)
             if poses.ndim != 2 or poses.shape[1] != 3 or not np.all(np.isfinite(poses)):
                 raise UsageError(f"poses: shape {poses.shape}: expected finite (trials, 3) rows of x, y, theta")
+        if initial is not None:
+            _check_initial(initial, self.spec, "initial")
+        elif report_initial is not None:
+            _check_initial(report_initial, self.spec, str(A))
         initial = initial or report_initial
         head = {**header(SIMULATE_SCHEMA, self.spec), "A": a.tolist(), "versions": versions()}
         if engine == "mujoco":
@@ -906,6 +928,18 @@ class Problem:
             raise UsageError("expected --theta-max START:STOP:N, --delta-max START:STOP:N or both")
         if delta_max is not None and min(delta_max) < 0:
             raise UsageError(f"--delta-max {list(delta_max)}: expected values >= 0")
+        n_points = (1 if theta_max is None else len(theta_max)) * (1 if delta_max is None else len(delta_max))
+        if n_points > MAX_SWEEP_POINTS:
+            raise UsageError(f"sweep: {n_points} points: expected at most {MAX_SWEEP_POINTS} (theta_M values times "
+                             "delta_M values)")
+        for axis, vals in (("theta_max", theta_max), ("delta_max", delta_max)):
+            if vals is not None and (not list(vals) or not all(
+                    isinstance(v, numbers.Real) and not isinstance(v, bool) and math.isfinite(v) for v in vals)):
+                raise UsageError(f"{axis} {vals!r}: expected finite numbers")
+        workers = None if workers is None else _integer(workers, "workers", 1, 1024)
+        starts, seed = _integer(starts, "starts", 1), _integer(seed, "seed", 0)
+        chain_length = _integer(chain_length, "chain_length", 1)
+        _grid(exact_grid, "exact_grid")
         if dask is not None and isinstance(dask, str):
             check_extra("dask")
         if self.document is None:
@@ -914,6 +948,30 @@ class Problem:
                                overrides=self.overrides, deltas=delta_max, workers=workers or 1, n_starts=starts,
                                seed=seed, chain_length=chain_length, exact_grid=tuple(exact_grid), dask=dask,
                                progress=progress, guarantee=g))
+
+
+def _check_initial(ini: InitialSet, spec: Spec, source: str) -> None:
+    """An initial set's tilts within the spec's theta_M and its numbers finite, as the spec's ``initial:`` gets.
+
+    ``source``: ``initial`` (the argument: UsageError) or the report it came from (SpecError naming it).
+    """
+    lim = spec.theta_max + 1e-9
+    vals = (*ini.theta, *ini.lateral, ini.height)
+    ok = (all(isinstance(v, numbers.Real) and not isinstance(v, bool) and math.isfinite(v) for v in vals)
+          and ini.theta[0] <= ini.theta[1] and ini.lateral[0] <= ini.lateral[1] and 0 < ini.height <= MAX_ABS
+          and all(abs(v) <= MAX_ABS for v in ini.lateral))
+    deg = [round(math.degrees(t), 6) if isinstance(t, numbers.Real) else t for t in ini.theta]
+    if ok and not (-lim <= ini.theta[0] and ini.theta[1] <= lim):
+        what, field = f"tilts {deg} deg leave [-theta_max_deg, theta_max_deg]", "initial_set.theta_deg"
+    elif not ok:
+        what, field = "is malformed", "initial_set"
+    else:
+        return
+    expected = (f"tilts within [{-math.degrees(spec.theta_max):g}, {math.degrees(spec.theta_max):g}] deg, lateral "
+                f"[lo, hi] and height in (0, {MAX_ABS:g}]")
+    if source == "initial":
+        raise UsageError(f"initial: {what} (expected {expected})")
+    raise SpecError(source, field, what, expected)
 
 
 def _friction(mu) -> float:
@@ -928,10 +986,27 @@ def _integer(n, what: str, lo: int, hi: int | None = None) -> int:
     return int(n)
 
 
-def _grid(grid) -> None:
+MAX_GRID_SAMPLES = 1_000_000
+"""The largest ``n_theta * n_delta * n_mu**2`` of a sampled check (two-point states sample both frictions)."""
+MAX_BOUND_GRID = 101
+"""The largest ``grid`` of :meth:`Problem.bound` (its NLP has ``grid**2`` configurations per state)."""
+MAX_SWEEP_POINTS = 10_000
+"""The largest number of points of a sweep (theta_M values times delta_M values)."""
+
+
+def _grid(grid, what: str = "grid") -> None:
     if (not isinstance(grid, (tuple, list)) or len(grid) != 3
             or any(isinstance(n, bool) or not isinstance(n, numbers.Integral) or not 2 <= n <= 2001 for n in grid)):
-        raise UsageError(f"grid {grid!r}: expected three integers in [2, 2001] (theta, delta, mu)")
+        raise UsageError(f"{what} {grid!r}: expected three integers in [2, 2001] (theta, delta, mu)")
+    if grid[0] * grid[1] * grid[2] ** 2 > MAX_GRID_SAMPLES:
+        raise UsageError(f"{what} {tuple(grid)}: n_theta * n_delta * n_mu**2 = {grid[0] * grid[1] * grid[2] ** 2} "
+                         f"samples per state: expected at most {MAX_GRID_SAMPLES}")
+
+
+def _flag(value, what: str) -> bool:
+    if not isinstance(value, (bool, np.bool_)):
+        raise UsageError(f"{what} {value!r}: expected True or False")
+    return bool(value)
 
 
 def load(path: str | Path, overrides: dict[str, str] | None = None, *, states: bool = True) -> Problem:

@@ -325,6 +325,9 @@ def parse_grid(text: str, flag: str = "--grid") -> tuple[int, int, int]:
         vals = ()
     if len(vals) != 3 or min(vals) < 2 or max(vals) > 2001:
         raise admsel.UsageError(f"{flag} {text!r}: expected N_THETA,N_DELTA,N_MU, integers in [2, 2001]")
+    if vals[0] * vals[1] * vals[2] ** 2 > 1_000_000:  # the API's limit (admsel.api.MAX_GRID_SAMPLES), by flag
+        raise admsel.UsageError(f"{flag} {text!r}: N_THETA * N_DELTA * N_MU**2 = {vals[0] * vals[1] * vals[2] ** 2} "
+                                "samples per state: expected at most 1000000")
     return vals  # type: ignore[return-value]
 
 

@@ -404,6 +404,10 @@ def solved_rows(spec: Spec) -> tuple[list[RowBlock], list[RowBlock], list[Geomet
     return blocks, solved, checks
 
 
+MAX_NOJAM_GRID = 21
+"""The largest ``n`` of :func:`nojam_samples` (up to ``n**3`` samples of each two-point state, each a block of rows)."""
+
+
 def nojam_samples(spec: Spec, n: int = 11) -> list[tuple[str, np.ndarray]]:
     """Configurations of every two-point state at which the no-jam certificate is imposed.
 

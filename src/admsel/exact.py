@@ -261,7 +261,7 @@ def _judge(modes, margin_of, model: str, judged_names, fail_names):
         margin = np.maximum(margin, np.where(ok, m, -np.inf))
         judged |= ok
         n_ok += ok
-    not_red = judged & (margin >= 0)
+    not_red = judged & ~(margin < 0)  # a NaN margin (an overflow) is no evidence of reduction: a failure
     if not_red.any():
         failures["not_reducing"] = int(not_red.sum())
     return margin, judged, n_ok, failures, bad | not_red

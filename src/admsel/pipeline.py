@@ -165,6 +165,18 @@ def error_of(report: dict) -> str:
 VERIFY_SCHEMA = "admsel.verify/1"
 
 
+def unit_scale(a: np.ndarray) -> np.ndarray:
+    """``a`` times the power of two that brings its largest entry into [0.5, 1): exact, and the same conditions.
+
+    The conditions are homogeneous in A, so the check may take any positive multiple; this one
+    changes no bit of the arithmetic of an A already of order 1 (a trace-1 report's) and keeps
+    ``A = 1e308 I`` from overflowing into NaN margins.
+    """
+    a = np.asarray(a, float)
+    _, e = np.frexp(np.abs(a).max())
+    return np.ldexp(a, -int(e))
+
+
 def run_verify(spec: Spec, a: np.ndarray, mu: float, guarantee: Guarantee, *, model: str | None = None,
                grid: tuple[int, int, int] = (41, 41, 11), largest_mu: bool = False) -> dict:
     """The verify report: the exact conditions of ``a`` at ``mu`` sampled on ``grid``, as the guarantee checks them.
@@ -174,6 +186,6 @@ def run_verify(spec: Spec, a: np.ndarray, mu: float, guarantee: Guarantee, *, mo
     """
     out = {**header(VERIFY_SCHEMA, spec), "mu_M": mu, "A": np.asarray(a).tolist(),
            "grid": {"n_theta": grid[0], "n_delta": grid[1], "n_mu": grid[2]},
-           **guarantee.verify(spec, a, mu, model=model, grid=grid, largest_mu=largest_mu)}
+           **guarantee.verify(spec, unit_scale(a), mu, model=model, grid=grid, largest_mu=largest_mu)}
     out["versions"] = versions()
     return out

@@ -25,7 +25,7 @@ SCHEMA_VERSIONS = (1,)
 STATE_TYPES = ("e-v", "v-e", "e-v,v-e", "e-v,e-v", "v-e,v-e")
 OBJECTIVES = ("mu", "margin")
 _MAX_BYTES = 1_000_000
-_MAX_ABS = 1e9
+MAX_ABS = 1e9
 DEFAULT_HEIGHT = 0.02  # default initial.height, relative to length_scale
 
 
@@ -156,8 +156,8 @@ def device_limit(field_name: str, value: Any) -> float | None:
     val = float(value)
     if val == math.inf:
         return val
-    if not (val >= lo if field_name == "max_condition" else val > lo) or val > _MAX_ABS:
-        raise ValueError(f"{expected}, at most {_MAX_ABS:g}, or none for no limit")
+    if not (val >= lo if field_name == "max_condition" else val > lo) or val > MAX_ABS:
+        raise ValueError(f"{expected}, at most {MAX_ABS:g}, or none for no limit")
     return val
 
 
@@ -272,8 +272,8 @@ class _V:
     def number(self, x: Any, path: str, *, positive: bool = False) -> float:
         if isinstance(x, bool) or not isinstance(x, (int, float)):
             self.fail(path, f"is {_kind(x)}", "a number")
-        if not math.isfinite(x) or abs(x) > _MAX_ABS:
-            self.fail(path, f"is {x}", f"a finite number of magnitude at most {_MAX_ABS:g}")
+        if not math.isfinite(x) or abs(x) > MAX_ABS:
+            self.fail(path, f"is {x}", f"a finite number of magnitude at most {MAX_ABS:g}")
         if positive and x <= 0:
             self.fail(path, f"is {x}", "a positive number")
         return float(x)

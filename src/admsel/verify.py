@@ -7,25 +7,28 @@ The check itself is each guarantee's :meth:`admsel.guarantee.Guarantee.verify`, 
 from __future__ import annotations
 
 import json
+import numbers
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from admsel.enumerate import expand
 from admsel.errors import SpecError
 from admsel.files import report_document
-from admsel.spec import Spec, load_spec
+from admsel.spec import Spec, load_document, load_spec
 
 DEFAULT_GRID = (41, 41, 11)
 
 
 def load_matrix(path: str) -> np.ndarray:
     """A 3x3 symmetric positive definite matrix from JSON/YAML: a list of rows or a mapping with ``A``."""
-    try:
-        doc = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
-    except (OSError, yaml.YAMLError, UnicodeDecodeError) as err:
-        raise SpecError(path, "", f"cannot be read as JSON/YAML ({type(err).__name__})") from None
+    if str(path).endswith(".json"):  # JSON's numbers (YAML 1.1 reads 1e308 as a string)
+        try:
+            doc = json.loads(Path(path).read_text(encoding="utf-8"))
+        except (OSError, ValueError) as err:  # UnicodeDecodeError is a ValueError
+            raise SpecError(path, "", f"cannot be read as JSON ({type(err).__name__})") from None
+    else:  # the spec's loader: a size limit, no aliases (no alias bombs), no Python tags
+        doc = load_document(path)[0]
     if isinstance(doc, dict):
         if "A" not in doc:
             raise SpecError(path, "A", "is missing", "a 3x3 matrix")
@@ -35,6 +38,8 @@ def load_matrix(path: str) -> np.ndarray:
 
 def check_matrix(doc, path: str) -> np.ndarray:
     """Validate a 3x3 symmetric positive definite matrix (``SpecError`` naming ``path`` and ``A``)."""
+    if not _numbers(doc):  # np.array(..., float) would take "1" and True for numbers
+        raise SpecError(path, "A", "is not numeric", "a 3x3 matrix of numbers (not strings or booleans)")
     try:
         a = np.array(doc, dtype=float)
     except (TypeError, ValueError):
@@ -48,6 +53,15 @@ def check_matrix(doc, path: str) -> np.ndarray:
     return a
 
 
+def _numbers(doc) -> bool:
+    """Every entry of a nested list (or array) a real number: no strings, booleans or other objects."""
+    if isinstance(doc, np.ndarray):
+        return doc.dtype != bool and (np.issubdtype(doc.dtype, np.integer) or np.issubdtype(doc.dtype, np.floating))
+    if isinstance(doc, (list, tuple)):
+        return all(_numbers(x) for x in doc)
+    return isinstance(doc, numbers.Real) and not isinstance(doc, (bool, np.bool_))
+
+
 def report_guarantee(arg: str) -> tuple[str | None, float | None]:
     """``(guarantee, tilt_max_deg)`` of a solve report (``(None, None)`` for a spec or a report without them)."""
     rep = report_document(arg)
@@ -55,7 +69,10 @@ def report_guarantee(arg: str) -> tuple[str | None, float | None]:
         return None, None
     g = rep.get("guarantee")
     ins = rep.get("insertion")
-    return g, (ins.get("tilt_max_deg") if isinstance(ins, dict) and g == "insertion" else None)
+    tilt = ins.get("tilt_max_deg") if isinstance(ins, dict) and g == "insertion" else None
+    if tilt is not None and (isinstance(tilt, bool) or not isinstance(tilt, (int, float)) or not 0 < tilt < 90):
+        raise SpecError(arg, "insertion.tilt_max_deg", f"is {tilt!r}", "degrees in (0, 90), as --tilt-max")
+    return g, tilt
 
 
 def report_funnel(arg: str) -> tuple[str | None, tuple[tuple[float, float], ...] | None]:

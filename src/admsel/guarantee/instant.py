@@ -8,7 +8,7 @@ from typing import ClassVar
 import numpy as np
 
 from admsel import exact
-from admsel.conditions import nojam_samples, solved_rows
+from admsel.conditions import MAX_NOJAM_GRID, nojam_samples, solved_rows
 from admsel.force_rows import with_force_limit
 from admsel.errors import UsageError
 from admsel.guarantee.base import (Built, Check, Guarantee, Settings, exact_check_keys, geo_warnings,
@@ -41,8 +41,10 @@ class Instant(Guarantee):
     name: ClassVar[str] = "instant"
 
     def __post_init__(self):
-        if isinstance(self.no_jam_grid, bool) or not isinstance(self.no_jam_grid, int) or self.no_jam_grid < 1:
-            raise UsageError(f"no_jam_grid {self.no_jam_grid!r}: expected an integer >= 1")
+        if (isinstance(self.no_jam_grid, bool) or not isinstance(self.no_jam_grid, int)
+                or not 1 <= self.no_jam_grid <= MAX_NOJAM_GRID):
+            raise UsageError(f"no_jam_grid (--no-jam-grid) {self.no_jam_grid!r}: expected an integer in "
+                             f"[1, {MAX_NOJAM_GRID}]")
 
     @property
     def model(self) -> str:

@@ -24,7 +24,7 @@ from admsel.initial import (DEFAULT_HEIGHT, InitialSet, corner_boxes, corner_lim
                             landing_problems, start_poses)
 from admsel.insertion.tube import Tube, tube_spec
 from admsel.insertion.face import face_contacts
-from admsel.spec import Spec, StateSpec, with_states
+from admsel.spec import MAX_ABS, Spec, StateSpec, with_states
 
 DEFAULT_TILT_MARGIN_DEG = 1.5  # default Theta of the measure: this much above the largest initial tilt
 DEFAULT_TUBE_MARGIN_DEG = 2.0  # default Theta of the tube (its cap): this much above the largest initial tilt
@@ -105,9 +105,12 @@ def report_initial_set(path: str) -> InitialSet | None:
         lat = tuple(float(x) for x in ini["lateral"])
         h = float(ini["height"])
         assert len(th) == 2 and len(lat) == 2 and th[0] <= th[1] and lat[0] <= lat[1] and h > 0
+        assert all(math.isfinite(v) and abs(v) <= MAX_ABS for v in (*lat, h))
+        assert all(not isinstance(v, bool) for v in (*ini["theta_deg"], *ini["lateral"], ini["height"]))
     except (KeyError, TypeError, ValueError, AssertionError):
         raise SpecError(str(path), "initial_set", "is malformed",
-                        "theta_deg [lo, hi], lateral [lo, hi] and height > 0") from None
+                        f"theta_deg [lo, hi] in degrees, lateral [lo, hi] and height > 0, numbers of magnitude at most "
+                        f"{MAX_ABS:g}") from None
     return InitialSet(th, lat, h)
 
 

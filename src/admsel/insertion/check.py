@@ -84,8 +84,8 @@ def _judge(spec, meas, theta, modes, good: set[str], tol: float = 1e-12, slope=N
         dv, dh = _rates(spec, meas, theta, v, slope)
         worst_v = np.maximum(worst_v, np.where(ok & rate_mask, dv, -np.inf))
         worst_h = np.maximum(worst_h, np.where(ok, dh, -np.inf))
-    grow = any_ok & rate_mask & (worst_v > tol)
-    slow = any_ok & (worst_h > -meas.descent + tol)
+    grow = any_ok & rate_mask & ~(worst_v <= tol)  # NaN rates (an overflow) fail
+    slow = any_ok & ~(worst_h <= -meas.descent + tol)
     none = ~any_ok & ~bad
     grow_key = "tube_grows" if isinstance(meas, Tube) else "measure_grows"
     for key, arr in ((grow_key, grow), ("too_slow", slow), ("no_solution", none)):
