@@ -38,9 +38,10 @@ import numpy as np
 from admsel.enumerate import fixture_solid, problem_of
 from admsel.errors import MissingExtra
 from admsel.geometry import rot
+from admsel.simulate import seated
 from admsel.spec import Enumeration, Spec
 
-OUTCOMES = ("success", "no_progress", "tilted", "timeout")
+OUTCOMES = ("success", "missed", "no_progress", "tilted", "timeout")
 AVG = 20  # steps over which the law's residual is taken (5 ms at the default step)
 SLIDE_TOL = 1e-6  # an eigen-twist whose rotation is below this (unit twist) is a slide, not a far hinge
 
@@ -371,7 +372,8 @@ def simulate_mujoco(spec: Spec, a: np.ndarray, mu: float, poses: np.ndarray,
             if live.size == 0:
                 break
             max_tilt[idx[live]] = np.maximum(max_tilt[idx[live]], np.abs(q[live, 2]))
-            low = np.min(q[live, None, 1] + rot(q[live, 2][:, None], body[None])[..., 1], axis=1)
+            world = q[live, None, :2] + rot(q[live, 2][:, None], body[None])
+            low = world[..., 1].min(axis=1)
             improved = q[live, 1] < best[live] - st.progress
             best[live] = np.where(improved, q[live, 1], best[live])
             since[live] = np.where(improved, 0, since[live] + 1)
@@ -389,10 +391,11 @@ def simulate_mujoco(spec: Spec, a: np.ndarray, mu: float, poses: np.ndarray,
                 for j in rec:
                     if bt.active[j]:
                         traj[idx[j]].append(q[j].tolist())
-            ok = low <= bottom + depth_cut
-            tilted = ~ok & (np.abs(q[live, 2]) > math.radians(30))
-            stuck = ~ok & ~tilted & (since[live] > window)
-            for mask, name in ((ok, "success"), (tilted, "tilted"), (stuck, "no_progress")):
+            deep = low <= bottom + depth_cut
+            ok = deep & seated(spec, world, depth_cut)
+            tilted = ~deep & (np.abs(q[live, 2]) > math.radians(30))
+            stuck = ~deep & ~tilted & (since[live] > window)
+            for mask, name in ((ok, "success"), (deep & ~ok, "missed"), (tilted, "tilted"), (stuck, "no_progress")):
                 for i in live[mask]:
                     outcome[idx[i]] = name
                     if idx[i] < record:

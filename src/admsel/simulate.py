@@ -11,7 +11,8 @@ sliding before sticking, and a consistent jam always wins (the rigid model is am
 guarantee must count the jam). The pose is integrated with a fixed step and pushed out of any
 penetration along the contact normals. Steps with more than two active contacts are counted.
 
-A trial ends as ``success`` (the part's lowest vertex reaches the insertion depth), ``jam`` (a jam
+A trial ends as ``success`` (the part's lowest vertex reaches the insertion depth inside the
+fixture, :func:`seated`), ``missed`` (it reaches that depth beside the fixture: it fell past), ``jam`` (a jam
 is consistent), ``no_solution`` (no consistent mode), ``no_progress`` (no descent over a window),
 ``tilted`` (|theta| beyond 30 degrees) or ``timeout``. All trials advance together (vectorised
 numpy); a trial's own random numbers come from ``numpy.random.default_rng(seed)``.
@@ -30,7 +31,7 @@ from admsel.insertion import initial_set
 from admsel.mechanics import unit_wrench
 from admsel.spec import Spec
 
-OUTCOMES = ("success", "jam", "no_solution", "no_progress", "tilted", "timeout")
+OUTCOMES = ("success", "missed", "jam", "no_solution", "no_progress", "tilted", "timeout")
 JAM_POLICIES = ("any", "if_no_slide")
 _GAP = 2e-3  # contact tolerance (times the spec's length_scale, as every length here)
 _PEN = 0.05  # deepest penetration that still counts as the same contact (a few steps' motion)
@@ -38,6 +39,28 @@ _STEP = 0.004  # default step: the time to move this many length_scales at the s
 _ERR_TOL = 1e-9  # growth of the feature-point error that counts
 _PROGRESS = 1e-6  # descent per step that counts as progress
 _DEPTH_CUT = 0.3  # success depth without an enumeration block
+
+
+def seated(spec: Spec, world: np.ndarray, depth_cut: float) -> np.ndarray:
+    """Which parts at depth are inside the fixture, not beside it (a fall past the fixture is no insertion).
+
+    ``world`` (trials, vertices, 2): the part's vertices in the world frame, the lowest at most
+    ``depth_cut`` above the fixture's lowest point. A part is seated where, at the height
+    ``depth_cut`` above its lowest point, the fixture's boundary lies on both sides of the part's
+    vertex centroid (a horizontal line through that point crosses fixture edges to its left and to
+    its right): the part is between the fixture's pieces. Below the fixture, or beside it, no edge
+    or only edges on one side cross that line.
+    """
+    xy = {k: np.array(v, float) for k, v in spec.fixture_vertices.items()}
+    p0 = np.array([xy[a] for a, _ in spec.fixture_edges.values()])
+    p1 = np.array([xy[b] for _, b in spec.fixture_edges.values()])
+    x = world[..., 0].mean(axis=1)[:, None]
+    y = world[..., 1].min(axis=1)[:, None] + depth_cut
+    lo, hi = np.minimum(p0[:, 1], p1[:, 1]), np.maximum(p0[:, 1], p1[:, 1])
+    rise = p1[:, 1] - p0[:, 1]
+    cross = (lo <= y) & (y <= hi) & (hi > lo)
+    xc = p0[:, 0] + (y - p0[:, 1]) * (p1[:, 0] - p0[:, 0]) / np.where(rise != 0, rise, 1.0)
+    return np.any(cross & (xc < x), axis=1) & np.any(cross & (xc > x), axis=1)
 
 
 def _fixture(spec: Spec):
@@ -381,7 +404,8 @@ def simulate(spec: Spec, a: np.ndarray, mu: float, trials: int = 100, seed: int 
         world = pz[:, None, :2] + rot(pz[:, 2][:, None], body[None])
         low = world[..., 1].min(axis=1)
         done = low <= bottom + depth_cut
-        outcome[live[done]] = "success"
+        if done.any():
+            outcome[live[done]] = np.where(seated(spec, world[done], depth_cut), "success", "missed")
         tilt = np.abs(pz[:, 2]) > np.radians(30)
         outcome[live[tilt & ~done]] = "tilted"
         live = live[~done & ~tilt]

@@ -430,6 +430,12 @@ def parse_spec(doc: Any, file: str, sha256: str = "", overrides: dict[str, str] 
                     else default_length_scale(np.array(list(pverts.values())), v0))
     opts = _options(v, top.get("options", {}) or {}, overrides or {})
     enum = _enumeration(v, top["enumeration"], v0) if "enumeration" in top else None
+    if enum is not None:  # the cut-off is short of seating inside the fixture: less than its depth
+        m = np.array(v0[:2]) / np.hypot(v0[0], v0[1])
+        depth = float(np.ptp(np.array(list(fverts.values())) @ m))
+        if enum.cut_off >= depth:
+            v.fail("enumeration.cut_off", f"is {enum.cut_off}, not less than the fixture's depth {depth:g}",
+                   "a distance >= 0 short of seating, less than the fixture's extent along the direction of insertion")
     initial = _initial(v, top["initial"] if "initial" in top else {}, theta_max, length_scale)
     insertion = _insertion(v, top["insertion"]) if "insertion" in top else InsertionSpec()
     device = _device(v, top["device"]) if "device" in top else Device()
