@@ -477,22 +477,28 @@ def _alive(pid: int) -> bool:
 @pytest.mark.slow
 @pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="reads the process table from /proc")
 def test_kill_9_of_a_sweep_ends_its_workers(work):
-    pr = _start(["sweep", PEG, "--theta-max", "3:4:4", "--workers", "2", "--starts", "1", "-o", "sw.json"], work)
+    pr = _start(["sweep", PEG, "--theta-max", "3:4:4", "--workers", "2", "--chain-length", "1", "--starts", "1", "-o",
+                 "sw.json"], work)
     deadline = time.monotonic() + 120
     kids: list[int] = []
     while len(kids) < 3 and time.monotonic() < deadline:  # two workers and the resource tracker
         time.sleep(0.2)
         kids = _children(pr.pid)
-    assert len(kids) >= 3, kids
-    pr.kill()
-    pr.communicate(timeout=60)
-    deadline = time.monotonic() + 30
-    while any(map(_alive, kids)) and time.monotonic() < deadline:
-        time.sleep(0.2)
-    left = [k for k in kids if _alive(k)]
-    for k in left:  # do not leave them behind when the test fails
-        os.kill(k, signal.SIGKILL)
-    assert not left
+    try:
+        assert len(kids) >= 3, kids
+        pr.kill()
+        pr.wait(timeout=60)  # (not communicate: a worker left behind would hold the pipes open)
+        deadline = time.monotonic() + 30
+        while any(map(_alive, kids)) and time.monotonic() < deadline:
+            time.sleep(0.2)
+        left = [k for k in kids if _alive(k)]
+        assert not left
+    finally:  # never leave them behind, whatever failed
+        for k in kids:
+            if _alive(k):
+                os.kill(k, signal.SIGKILL)
+        pr.kill()
+        pr.communicate(timeout=60)
 
 
 # ------------------------------------------------------------------------------------------------
