@@ -233,7 +233,7 @@ class Simulation(Report):
 
     @property
     def success_rate(self) -> float:
-        """The fraction of trials that reached the cut-off depth."""
+        """The fraction of trials seated inside the fixture at the cut-off depth (:func:`admsel.simulate.seated`)."""
         return self._data["success_rate"]
 
     @property

@@ -22,7 +22,8 @@ Many trials share one model (``batch`` parts, which do not collide with each oth
 ``mj_step`` advances them all. The contact wrench on each part is read back
 (``mj_contactForce``) and the law's residual ``|v - v0 - c A w| / |v0|`` is reported.
 
-A trial ends as ``success`` (the part's lowest point at the cut-off above the fixture's bottom),
+A trial ends as ``success`` (the part's lowest point at the cut-off above the fixture's bottom,
+inside the fixture: :func:`admsel.simulate.seated`), ``missed`` (at that depth beside the fixture),
 ``no_progress`` (the body origin has not descended by ``progress`` within ``window`` seconds: a jam
 or a wedge; soft contacts creep instead of locking), ``tilted`` (beyond 30 degrees) or
 ``timeout``.
