@@ -575,6 +575,11 @@ API = {
     "check_extra": lambda p, t: admsel.check_extra("tensorflow"),
     "check_output_folder": lambda p, t: admsel.check_output_path(t, "-o"),
     "check_output_empty": lambda p, t: admsel.check_output_path("", "-o"),
+    "report_write_folder": lambda p, t: admsel.Result({"status": "optimal"}).write(t),
+    "sweep_report_plot_folder": lambda p, t: admsel.Sweep({"points": []}).plot(t),
+    "show_folder": lambda p, t: p.show(t),
+    "sweep_output_folder": lambda p, t: p.sweep([3.0], output=t),
+    "sweep_journal_folder": lambda p, t: p.sweep([3.0], output=_folder(t / "s.json.journal.jsonl").parent / "s.json"),
     "read_report_missing": lambda p, t: admsel.read_report(t / "missing.json"),
     "read_report_binary": lambda p, t: admsel.read_report(_write(t / "bin.json", b"\xff\xfe\x00")),
     "read_report_empty_mapping": lambda p, t: admsel.read_report(_write(t / "empty.json", b"{}")),
@@ -582,6 +587,11 @@ API = {
     "load_missing": lambda p, t: admsel.load(t / "missing.yaml"),
 }
 TYPED = (admsel.SpecError, admsel.UsageError, admsel.MissingExtra)
+
+
+def _folder(path: Path) -> Path:
+    path.mkdir()
+    return path
 
 
 def _write(path: Path, data: bytes) -> Path:
@@ -596,7 +606,8 @@ def test_api_typed_error(name, peg, tmp_path):
     with pytest.raises(TYPED) as err:
         API[name](peg, tmp_path / "keep" if name == "check_output_folder" else tmp_path)
     assert "\n" not in str(err.value) and str(err.value)
-    assert set(snapshot(tmp_path)) - set(before) <= {"bin.json", "empty.json", "list.json"}  # the cases' own inputs
+    # (only the cases' own inputs)
+    assert set(snapshot(tmp_path)) - set(before) <= {"bin.json", "empty.json", "list.json", "s.json.journal.jsonl"}
 
 
 def test_corpus_size():

@@ -100,7 +100,11 @@ class Report:
 
         Returns:
             The path written.
+
+        Raises:
+            UsageError: a path where no file can be written (:func:`check_output_path`).
         """
+        check_output_path(path, "path")
         return write_json(path, self._data)
 
     def summary(self, path: str = "") -> str:
@@ -256,6 +260,7 @@ class Simulation(Report):
         """
         if self._spec is None:
             raise UsageError("plot needs the simulation's problem (use Problem.simulate)")
+        check_output_path(path, "path")
         plot_simulation(self._spec, self._data, path)
         return Path(path)
 
@@ -302,7 +307,9 @@ class PointsReport(Report):
 
         Raises:
             MissingExtra: matplotlib is not installed.
+            UsageError: a path where no file can be written (:func:`check_output_path`).
         """
+        check_output_path(path, "path")
         type(self)._plotter(self._data, path)
         return Path(path)
 
@@ -865,6 +872,7 @@ class Problem:
             SpecError: as for :meth:`scene`.
             UsageError: as for :meth:`scene`.
         """
+        check_output_path(path, "path")
         sc = self.scene(**kw)
         render_scene(sc, path)
         return sc
@@ -944,6 +952,9 @@ class Problem:
             check_extra("dask")
         if self.document is None:
             raise UsageError("sweep needs the problem's document (use admsel.load or admsel.from_document)")
+        out = check_output_path(output, "output")
+        for companion in (out.with_name(out.name + ".journal.jsonl"), out.with_suffix(".csv")):
+            check_output_path(companion, "output")
         return Sweep(run_sweep(self.document, self.file, self.spec.sha256, theta_max, Path(output),
                                overrides=self.overrides, deltas=delta_max, workers=workers or 1, n_starts=starts,
                                seed=seed, chain_length=chain_length, exact_grid=tuple(exact_grid), dask=dask,
