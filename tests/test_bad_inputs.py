@@ -82,6 +82,7 @@ BAD_PATHS = {
     "parent_is_file": ("afile/out.dat", "afile is not a folder"),
     "unwritable": ("/sys/admsel-out.dat", "cannot write in /sys"),
     "not_regular": ("/dev/null", "is not a regular file"),
+    "name_too_long": ("n" * 250 + ".dat", "cannot write in ."),
 }
 
 
@@ -117,8 +118,9 @@ def test_companion_file_is_a_folder(cmd, companion, work, capsys):
 
 def test_missing_parent_is_created(work):
     """A parent that does not exist yet is no error (as results/): the check leaves nothing behind."""
+    before = snapshot(work)
     assert admsel.check_output_path("new/deeper/out.json", "-o") == Path("new/deeper/out.json")
-    assert not (work / "new").exists() and not list(work.glob(".admsel-check.*"))
+    assert not (work / "new").exists() and snapshot(work) == before
 
 
 # ------------------------------------------------------------------------------------------------

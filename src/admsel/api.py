@@ -380,7 +380,7 @@ def check_output_path(path: str | Path, flag: str = "output") -> Path:
     A folder that does not exist yet is fine (the write creates it, as the default ``results/``); a
     path that is a folder or not a regular file, a parent that is a file, or a location where no
     file can be created is not. The check creates and removes a temporary file where the write
-    would create its own.
+    would create its own, named as the write names it (so a name too long for it is refused too).
 
     Args:
         path (str | Path): the file to be written.
@@ -405,7 +405,7 @@ def check_output_path(path: str | Path, flag: str = "output") -> Path:
     if not folder.is_dir():
         raise UsageError(f"{flag} {path}: {folder} is not a folder (expected a path in a folder)")
     try:
-        fd, tmp = tempfile.mkstemp(prefix=".admsel-check.", suffix=".tmp", dir=folder)
+        fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=folder)  # as the atomic write's
         os.close(fd)
         os.unlink(tmp)
     except OSError as err:
