@@ -10,7 +10,6 @@ from __future__ import annotations
 import json
 import math
 import os
-import shutil
 import signal
 import subprocess
 import sys
@@ -241,6 +240,33 @@ def test_report_a(value, work, capsys):
     rep = _report(work, PEG_REPORT, lambda r: r.update(A=value))
     line = refused(["verify", rep, "--grid", "3,3,2", "-o", "v.json"], work, capsys)
     assert line.startswith(f"admsel: {rep}: A: is not numeric"), line
+
+
+def _knots(knots):
+    return lambda r: r["certified_set"]["tube"].update(knots=knots)
+
+
+REPORT_FIELDS = {
+    "funnel_unknown": ("insertion.funnel", lambda r: r["insertion"].update(funnel="bogus")),
+    "funnel_number": ("insertion.funnel", lambda r: r["insertion"].update(funnel=5)),
+    "knots_text": ("certified_set.tube.knots", _knots([{"depth": "a", "theta_deg": 1}])),
+    "knots_nan": ("certified_set.tube.knots", _knots([{"depth": float("nan"), "theta_deg": 6}])),
+    "knots_tilt_huge": ("certified_set.tube.knots", _knots([{"depth": 0, "theta_deg": 1e6}])),
+    "knots_empty": ("certified_set.tube.knots", _knots([])),
+    "knots_not_a_list": ("certified_set.tube.knots", _knots(7)),
+    "guarantee_number": ("guarantee", lambda r: r.update(guarantee=5)),
+    "guarantee_unknown": ("guarantee", lambda r: r.update(guarantee="eventual")),
+    "insertion_not_a_mapping": ("insertion", lambda r: r.update(insertion=[1])),
+    "model_unknown": ("model", lambda r: r.update(model="elastic")),
+}
+
+
+@pytest.mark.parametrize("name", REPORT_FIELDS)
+def test_report_field(name, work, capsys):
+    field, edit = REPORT_FIELDS[name]
+    rep = _report(work, INSERTION_REPORT, edit)
+    line = refused(["verify", rep, "--grid", "3,3,2", "-o", "v.json"], work, capsys)
+    assert line.startswith(f"admsel: {rep}: {field}: "), line
 
 
 @pytest.mark.parametrize("value", ["high", -0.5, True, None], ids=["text", "negative", "boolean", "null"])
@@ -615,7 +641,8 @@ def test_api_typed_error(name, peg, tmp_path):
 def test_corpus_size():
     """At least ~150 cases, every category present."""
     n = {"output paths": len(OUTPUTS) * len(BAD_PATHS) + len(COMMANDS) + 4 + 1,
-         "sizes": len(SIZES) + 3, "report fields": len(TILTS) + len(INITIAL) + len(A_FILES) + 2 + 4,
+         "sizes": len(SIZES) + 3,
+         "report fields": len(TILTS) + len(INITIAL) + len(A_FILES) + len(REPORT_FIELDS) + 2 + 4,
          "nonsense success": 3 + 1 + 1 + 2 + 1 + 2, "flags": len(FLAGS) + 1, "journal": len(JOURNAL_LINES),
          "interrupts": 4, "API": len(API)}
     assert all(n.values()) and sum(n.values()) >= 150, n

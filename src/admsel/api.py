@@ -1166,10 +1166,15 @@ def target_model(target: str | Path, model: str | None) -> tuple[str, str]:
 
     Returns:
         The model and where it came from: ``argument``, ``report`` or ``default``.
+
+    Raises:
+        SpecError: a report whose ``model`` is neither.
     """
     if model is not None:
         return model, "argument"
     rep = report_document(target)
-    if rep is not None and rep.get("model") in ("rigid", "sliding"):
+    if rep is not None and "model" in rep:
+        if rep["model"] not in ("rigid", "sliding"):
+            raise SpecError(str(target), "model", f"is {rep['model']!r}", "rigid or sliding, or --model")
         return rep["model"], "report"
     return "rigid", "default"

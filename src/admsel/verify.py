@@ -7,6 +7,7 @@ The check itself is each guarantee's :meth:`admsel.guarantee.Guarantee.verify`, 
 from __future__ import annotations
 
 import json
+import math
 import numbers
 from pathlib import Path
 
@@ -15,7 +16,7 @@ import numpy as np
 from admsel.enumerate import expand
 from admsel.errors import SpecError
 from admsel.files import report_document
-from admsel.spec import Spec, load_document, load_spec
+from admsel.spec import MAX_ABS, Spec, load_document, load_spec
 
 DEFAULT_GRID = (41, 41, 11)
 
@@ -68,8 +69,13 @@ def report_guarantee(arg: str) -> tuple[str | None, float | None]:
     if rep is None:
         return None, None
     g = rep.get("guarantee")
+    if g not in (None, "instant", "insertion"):
+        raise SpecError(arg, "guarantee", f"is {g!r}", "instant or insertion")
     ins = rep.get("insertion")
-    tilt = ins.get("tilt_max_deg") if isinstance(ins, dict) and g == "insertion" else None
+    if g == "insertion" and not isinstance(ins, dict):
+        raise SpecError(arg, "insertion", f"is {ins!r}",
+                        "the mapping of an insertion report (tilt_max_deg, funnel, ...)")
+    tilt = ins.get("tilt_max_deg") if g == "insertion" else None
     if tilt is not None and (isinstance(tilt, bool) or not isinstance(tilt, (int, float)) or not 0 < tilt < 90):
         raise SpecError(arg, "insertion.tilt_max_deg", f"is {tilt!r}", "degrees in (0, 90), as --tilt-max")
     return g, tilt
@@ -84,11 +90,22 @@ def report_funnel(arg: str) -> tuple[str | None, tuple[tuple[float, float], ...]
     if rep is None or rep.get("guarantee") != "insertion" or not isinstance(rep.get("insertion"), dict):
         return None, None
     funnel = rep["insertion"].get("funnel", "measure")
+    if funnel not in ("tube", "measure"):
+        raise SpecError(arg, "insertion.funnel", f"is {funnel!r}", "tube or measure, as --funnel")
+    cert = rep.get("certified_set")
+    tube = cert.get("tube") if isinstance(cert, dict) else None
+    raw = tube.get("knots") if isinstance(tube, dict) else None
+    if funnel != "tube" or raw is None:  # (a report without knots: the default tube)
+        return funnel, None
     try:
-        knots = tuple((float(k["depth"]), float(k["theta_deg"])) for k in rep["certified_set"]["tube"]["knots"])
-    except (KeyError, TypeError, ValueError):
-        knots = None
-    return funnel, knots if funnel == "tube" else None
+        knots = tuple((k["depth"], k["theta_deg"]) for k in raw)
+        assert knots and all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+                             for k in knots for v in k)
+        assert all(abs(d) <= MAX_ABS and 0 <= t < 90 for d, t in knots)
+    except (KeyError, TypeError, AssertionError):
+        raise SpecError(arg, "certified_set.tube.knots", "is malformed",
+                        "a list of {depth, theta_deg} with finite depths and tilts in [0, 90) degrees") from None
+    return funnel, tuple((float(d), float(t)) for d, t in knots)
 
 
 def load_target(arg: str, spec_path: str | None, a_path: str | None,
