@@ -485,11 +485,15 @@ class Problem:
             ``{"states": {...}, "max_force": ..., "max_moment": ..., "per": ..., "formula": ...}``.
 
         Raises:
-            SpecError: the enumerator cannot expand the spec.
+            SpecError: the enumerator cannot expand the spec, or a bad A.
+            UsageError: a bad mu or model.
         """
         from admsel.device import force_scale
 
-        return force_scale(expand(self.spec), np.asarray(A, float), float(mu), model)
+        a, mu = _matrix(A)[0], _friction(mu)
+        if model not in ("rigid", "sliding"):
+            raise UsageError(f"model {model!r}: expected 'rigid' or 'sliding'")
+        return force_scale(expand(self.spec), a, mu, model)
 
     def with_options(self, **options: Any) -> Problem:
         """The problem with spec options overridden (as ``--set KEY=VALUE``; values as for the CLI or typed).
@@ -521,7 +525,9 @@ class Problem:
 
         Raises:
             SpecError: as for :meth:`expanded`.
+            UsageError: a count not an integer in [1, 64] (as the spec's ``sub_boxes``).
         """
+        theta, delta = _integer(theta, "theta", 1, 64), _integer(delta, "delta", 1, 64)
         p = self.expanded()
         states = tuple(dataclasses.replace(s, theta_sub_boxes=theta, delta_sub_boxes=delta) for s in p.states)
         return dataclasses.replace(p, spec=dataclasses.replace(p.spec, states=states))
@@ -746,7 +752,15 @@ class Problem:
 
         Returns:
             An array (trials, 3).
+
+        Raises:
+            UsageError: ``trials`` or ``seed`` not a non-negative integer, ``initial`` not an InitialSet.
         """
+        trials, seed = _integer(trials, "trials", 1, 1_000_000), _integer(seed, "seed", 0)
+        if initial is not None:
+            if not isinstance(initial, InitialSet):
+                raise UsageError(f"initial {initial!r}: expected an admsel.InitialSet")
+            _check_initial(initial, self.spec, "initial")
         return initial_poses(self.spec, initial or self.initial_set(), trials, seed)
 
     def simulate(self, A, mu: float, trials: int = 100, seed: int = 0, *, engine: str = "quasi-static",  # noqa: N803
@@ -1073,11 +1087,24 @@ def condition_number(A, length_scale: float = 1.0) -> float:  # noqa: N803
 
     Returns:
         The condition number (>= 1).
+
+    Raises:
+        UsageError: A not a finite symmetric 3x3 matrix of numbers, or a length scale not a positive number.
     """
     from admsel.device import condition_number as cond
     from admsel.units import scaled
 
-    return cond(scaled(np.asarray(A, float), length_scale))
+    try:
+        a = check_matrix(A, "A") if not isinstance(A, (str, Path)) else None
+    except SpecError as err:
+        if "positive definite" not in str(err):
+            raise UsageError(f"A: {err.what} (expected {err.expected})") from None
+        a = np.asarray(A, float)  # symmetric, not positive definite: inf, as documented
+    if a is None:
+        raise UsageError(f"A {A!r}: expected a 3x3 array (condition_number takes no file)")
+    if isinstance(length_scale, bool) or not isinstance(length_scale, numbers.Real) or not 0 < length_scale < MAX_ABS:
+        raise UsageError(f"length_scale {length_scale!r}: expected a positive number")
+    return cond(scaled(a, float(length_scale)))
 
 
 def target_guarantee(target: str | Path, guarantee: Guarantee | str | None = None,
