@@ -313,6 +313,8 @@ def test_seated_is_inside_the_fixture():
     beside = body + np.array([6.0, 0.1])  # at the same depth, beside the fixture
     below = body + np.array([0.0, -5.0])  # fallen through the bottom
     assert seated(spec, np.stack([inside, beside, below]), 0.3).tolist() == [True, False, False]
+    pressed = body + np.array([0.0, -0.01])  # on the bottom, a little into it, with a cut-off of 0
+    assert seated(spec, np.stack([pressed, pressed + np.array([6.0, 0.0])]), 0.0).tolist() == [True, False]
 
 
 @pytest.fixture

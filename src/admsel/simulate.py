@@ -46,7 +46,8 @@ def seated(spec: Spec, world: np.ndarray, depth_cut: float) -> np.ndarray:
 
     ``world`` (trials, vertices, 2): the part's vertices in the world frame, the lowest at most
     ``depth_cut`` above the fixture's lowest point. A part is seated where, at the height
-    ``depth_cut`` above its lowest point, the fixture's boundary lies on both sides of the part's
+    ``depth_cut`` above its lowest point (at least twice the deepest penetration that still counts as
+    a contact, so that a cut-off of 0 works too), the fixture's boundary lies on both sides of the part's
     vertex centroid (a horizontal line through that point crosses fixture edges to its left and to
     its right): the part is between the fixture's pieces. Below the fixture, or beside it, no edge
     or only edges on one side cross that line.
@@ -55,7 +56,7 @@ def seated(spec: Spec, world: np.ndarray, depth_cut: float) -> np.ndarray:
     p0 = np.array([xy[a] for a, _ in spec.fixture_edges.values()])
     p1 = np.array([xy[b] for _, b in spec.fixture_edges.values()])
     x = world[..., 0].mean(axis=1)[:, None]
-    y = world[..., 1].min(axis=1)[:, None] + depth_cut
+    y = world[..., 1].min(axis=1)[:, None] + max(depth_cut, 2 * _PEN * spec.length_scale)
     lo, hi = np.minimum(p0[:, 1], p1[:, 1]), np.maximum(p0[:, 1], p1[:, 1])
     rise = p1[:, 1] - p0[:, 1]
     cross = (lo <= y) & (y <= hi) & (hi > lo)
