@@ -656,6 +656,6 @@ def test_corpus_size():
     n = {"output paths": len(OUTPUTS) * len(BAD_PATHS) + len(COMMANDS) + 4 + 1,
          "sizes": len(SIZES) + 3,
          "report fields": len(TILTS) + len(INITIAL) + len(A_FILES) + len(REPORT_FIELDS) + 2 + 4,
-         "nonsense success": 3 + 1 + 1 + 2 + 1 + 2, "flags": len(FLAGS) + 1, "journal": len(JOURNAL_LINES),
+         "nonsense success": 4 + 1 + 1 + 1 + 1 + 1 + 2, "flags": len(FLAGS) + 1, "journal": len(JOURNAL_LINES),
          "interrupts": 4, "API": len(API)}
     assert all(n.values()) and sum(n.values()) >= 150, n
