@@ -13,6 +13,8 @@ import dataclasses
 import json
 import math
 import numbers
+import os
+import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable
@@ -21,6 +23,7 @@ import numpy as np
 
 from admsel import summaries
 from admsel.bound import POLICIES, run_bound
+from admsel.conditions import MAX_NOJAM_GRID
 from admsel.device import ComplianceCenter, compliance_center, rcc
 from admsel.enumerate import Enumeration, enumeration_of, expand
 from admsel.errors import ConditionError, MissingExtra, SolveError, SpecError, UsageError
@@ -38,13 +41,14 @@ from admsel.report import error_report
 from admsel.show import certified_scene, scene, with_centre
 from admsel.simulate import initial_poses, simulate
 from admsel.solve import SOLVERS
-from admsel.spec import DEVICE_BOUNDS, Spec, device_limit, load_document, parse_spec
+from admsel.spec import DEVICE_BOUNDS, MAX_ABS, Spec, device_limit, load_document, parse_spec
 from admsel.sweep import run_sweep
 from admsel.verify import DEFAULT_GRID, check_matrix, load_matrix, load_target, report_funnel, report_guarantee
 from admsel.version import versions
 
 __all__ = ["Problem", "Result", "Report", "Bound", "Verification", "Simulation", "Sweep", "Front", "load", "from_document",
-           "read_report", "write_json", "verify", "check_extra", "compliance_center", "rcc", "ComplianceCenter",
+           "read_report", "write_json", "verify", "check_extra", "check_output_path", "compliance_center", "rcc",
+           "ComplianceCenter",
            "InitialSet", "Instant", "Insertion", "Printed", "Guarantee", "SolveError", "SpecError",
            "ConditionError", "UsageError", "MissingExtra"]
 
@@ -99,7 +103,11 @@ class Report:
 
         Returns:
             The path written.
+
+        Raises:
+            UsageError: a path where no file can be written (:func:`check_output_path`).
         """
+        check_output_path(path, "path")
         return write_json(path, self._data)
 
     def summary(self, path: str = "") -> str:
@@ -292,7 +300,7 @@ class Simulation(Report):
 
     @property
     def success_rate(self) -> float:
-        """The fraction of trials that reached the cut-off depth."""
+        """The fraction of trials seated inside the fixture at the cut-off depth (:func:`admsel.simulate.seated`)."""
         return self._data["success_rate"]
 
     @property
@@ -315,6 +323,7 @@ class Simulation(Report):
         """
         if self._spec is None:
             raise UsageError("plot needs the simulation's problem (use Problem.simulate)")
+        check_output_path(path, "path")
         plot_simulation(self._spec, self._full, path, self._history)
         return Path(path)
 
@@ -361,7 +370,9 @@ class PointsReport(Report):
 
         Raises:
             MissingExtra: matplotlib is not installed.
+            UsageError: a path where no file can be written (:func:`check_output_path`).
         """
+        check_output_path(path, "path")
         type(self)._plotter(self._data, path)
         return Path(path)
 
@@ -424,6 +435,45 @@ def check_extra(name: str) -> None:
             raise MissingExtra("dask.distributed is not installed (pip install 'admsel[dask]')") from None
     else:
         raise UsageError(f"extra {name!r}: expected 'plot', 'mujoco' or 'dask'")
+
+
+def check_output_path(path: str | Path, flag: str = "output") -> Path:
+    """Check, before any work, that a file can be written at ``path`` (what every output path of the CLI gets).
+
+    A folder that does not exist yet is fine (the write creates it, as the default ``results/``); a
+    path that is a folder or not a regular file, a parent that is a file, or a location where no
+    file can be created is not. The check creates and removes a temporary file where the write
+    would create its own, named as the write names it (so a name too long for it is refused too).
+
+    Args:
+        path (str | Path): the file to be written.
+        flag (str): what the message calls it (``-o``, ``--plot``...).
+
+    Returns:
+        The path.
+
+    Raises:
+        UsageError: the one-line reason, naming ``flag`` and ``path``.
+    """
+    if not isinstance(path, (str, Path)) or not str(path):
+        raise UsageError(f"{flag} {path!r}: expected a file path")
+    p = Path(path)
+    if p.is_dir():
+        raise UsageError(f"{flag} {path}: is a folder (expected a file path)")
+    if p.exists() and not p.is_file():
+        raise UsageError(f"{flag} {path}: is not a regular file (expected a file path)")
+    folder = p.parent
+    while not (folder.exists() or folder.is_symlink()):
+        folder = folder.parent
+    if not folder.is_dir():
+        raise UsageError(f"{flag} {path}: {folder} is not a folder (expected a path in a folder)")
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=folder)  # as the atomic write's
+        os.close(fd)
+        os.unlink(tmp)
+    except OSError as err:
+        raise UsageError(f"{flag} {path}: cannot write in {folder} ({err.strerror or type(err).__name__})") from None
+    return p
 
 
 def _matrix(A, what: str = "A") -> tuple[np.ndarray, InitialSet | None]:  # noqa: N803
@@ -498,11 +548,15 @@ class Problem:
             ``{"states": {...}, "max_force": ..., "max_moment": ..., "per": ..., "formula": ...}``.
 
         Raises:
-            SpecError: the enumerator cannot expand the spec.
+            SpecError: the enumerator cannot expand the spec, or a bad A.
+            UsageError: a bad mu or model.
         """
         from admsel.device import force_scale
 
-        return force_scale(expand(self.spec), np.asarray(A, float), float(mu), model)
+        a, mu = _matrix(A)[0], _friction(mu)
+        if model not in ("rigid", "sliding"):
+            raise UsageError(f"model {model!r}: expected 'rigid' or 'sliding'")
+        return force_scale(expand(self.spec), a, mu, model)
 
     def with_options(self, **options: Any) -> Problem:
         """The problem with spec options overridden (as ``--set KEY=VALUE``; values as for the CLI or typed).
@@ -534,7 +588,9 @@ class Problem:
 
         Raises:
             SpecError: as for :meth:`expanded`.
+            UsageError: a count not an integer in [1, 64] (as the spec's ``sub_boxes``).
         """
+        theta, delta = _integer(theta, "theta", 1, 64), _integer(delta, "delta", 1, 64)
         p = self.expanded()
         states = tuple(dataclasses.replace(s, theta_sub_boxes=theta, delta_sub_boxes=delta) for s in p.states)
         return dataclasses.replace(p, spec=dataclasses.replace(p.spec, states=states))
@@ -611,6 +667,15 @@ class Problem:
         starts, seed = _integer(starts, "starts", 1), _integer(seed, "seed", 0)
         if solver not in SOLVERS:
             raise UsageError(f"solver {solver!r}: expected 'ipopt' or 'sqp'")
+        if ipopt_options is not None and (not isinstance(ipopt_options, dict)
+                                          or not all(isinstance(k, str) for k in ipopt_options)):
+            raise UsageError(f"ipopt_options {ipopt_options!r}: expected a mapping of IPOPT option names to values")
+        if exact_grid is not None and (not isinstance(exact_grid, dict)
+                                       or set(exact_grid) - {"n_theta", "n_delta", "n_mu"}):
+            raise UsageError(f"exact_grid {exact_grid!r}: expected a mapping with n_theta, n_delta, n_mu")
+        if exact_grid:
+            _grid(tuple(exact_grid.get(k, d) for k, d in zip(("n_theta", "n_delta", "n_mu"), DEFAULT_GRID)),
+                  "exact_grid")
         g.validate(self.spec, Settings(solver=solver))  # before the enumeration: the guarantee's own refusals
         p = self.expanded()
         settings = Settings(starts, seed, solver, ipopt_options, exact_grid)
@@ -693,6 +758,7 @@ class Problem:
         a, _ = _matrix(A)
         mu = _friction(mu)
         _grid(grid)
+        largest_mu = _flag(largest_mu, "largest_mu")
         if model not in ("rigid", "sliding"):
             raise UsageError(f"model {model!r}: expected 'rigid' or 'sliding'")
         p = self.expanded()
@@ -725,6 +791,9 @@ class Problem:
         """
         if policy not in POLICIES:
             raise UsageError(f"policy {policy!r}: expected 'rigid' or 'sliding'")
+        grid = _integer(grid, "grid (--grid)", 1, MAX_BOUND_GRID)
+        no_jam_grid = _integer(no_jam_grid, "no_jam_grid (--no-jam-grid)", 1, MAX_NOJAM_GRID)
+        starts, seed = _integer(starts, "starts", 1), _integer(seed, "seed", 0)
         return Bound(run_bound(self.expanded().spec, grid=grid, policy=policy, no_jam_grid=no_jam_grid,
                                n_starts=starts, seed=seed))
 
@@ -746,7 +815,15 @@ class Problem:
 
         Returns:
             An array (trials, 3).
+
+        Raises:
+            UsageError: ``trials`` or ``seed`` not a non-negative integer, ``initial`` not an InitialSet.
         """
+        trials, seed = _integer(trials, "trials", 1, 1_000_000), _integer(seed, "seed", 0)
+        if initial is not None:
+            if not isinstance(initial, InitialSet):
+                raise UsageError(f"initial {initial!r}: expected an admsel.InitialSet")
+            _check_initial(initial, self.spec, "initial")
         return initial_poses(self.spec, initial or self.initial_set(), trials, seed)
 
     def simulate(self, A, mu: float, trials: int = 100, seed: int = 0, *, engine: str = "quasi-static",  # noqa: N803
@@ -787,12 +864,20 @@ class Problem:
         if engine not in ENGINES:
             raise UsageError(f"engine {engine!r}: expected 'quasi-static' or 'mujoco'")
         trials = _integer(trials, "trials", 1, 1_000_000)
+        seed, record = _integer(seed, "seed", 0), _integer(record, "record", 0, 1_000_000)
+        mu_spread = _flag(mu_spread, "mu_spread")
+        if initial is not None and not isinstance(initial, InitialSet):
+            raise UsageError(f"initial {initial!r}: expected an admsel.InitialSet")
         if jam_policy not in ("any", "if_no_slide"):
             raise UsageError(f"jam_policy {jam_policy!r}: expected 'any' or 'if_no_slide'")
         if poses is not None:
             poses = np.asarray(poses, float)
             if poses.ndim != 2 or poses.shape[1] != 3 or not np.all(np.isfinite(poses)):
                 raise UsageError(f"poses: shape {poses.shape}: expected finite (trials, 3) rows of x, y, theta")
+        if initial is not None:
+            _check_initial(initial, self.spec, "initial")
+        elif report_initial is not None:
+            _check_initial(report_initial, self.spec, str(A))
         initial = initial or report_initial
         head = {**header(SIMULATE_SCHEMA, self.spec), "A": a.tolist(), "versions": versions()}
         if engine == "mujoco":
@@ -874,6 +959,7 @@ class Problem:
             SpecError: as for :meth:`scene`.
             UsageError: as for :meth:`scene`.
         """
+        check_output_path(path, "path")
         sc = self.scene(**kw)
         render_scene(sc, path)
         return sc
@@ -959,10 +1045,25 @@ class Problem:
             raise UsageError(f"--initial-tilt {list(initial_tilt)}: expected degrees in (0, 90)")
         if delta_max is not None and min(delta_max) < 0:
             raise UsageError(f"--delta-max {list(delta_max)}: expected values >= 0")
+        n_points = (1 if theta_max is None else len(theta_max)) * (1 if delta_max is None else len(delta_max))
+        if n_points > MAX_SWEEP_POINTS:
+            raise UsageError(f"sweep: {n_points} points: expected at most {MAX_SWEEP_POINTS} (theta_M values times "
+                             "delta_M values)")
+        for axis, vals in (("theta_max", theta_max), ("delta_max", delta_max)):
+            if vals is not None and (not list(vals) or not all(
+                    isinstance(v, numbers.Real) and not isinstance(v, bool) and math.isfinite(v) for v in vals)):
+                raise UsageError(f"{axis} {vals!r}: expected finite numbers")
+        workers = None if workers is None else _integer(workers, "workers", 1, 1024)
+        starts, seed = _integer(starts, "starts", 1), _integer(seed, "seed", 0)
+        chain_length = _integer(chain_length, "chain_length", 1)
+        _grid(exact_grid, "exact_grid")
         if dask is not None and isinstance(dask, str):
             check_extra("dask")
         if self.document is None:
             raise UsageError("sweep needs the problem's document (use admsel.load or admsel.from_document)")
+        out = check_output_path(output, "output")
+        for companion in (out.with_name(out.name + ".journal.jsonl"), out.with_suffix(".csv")):
+            check_output_path(companion, "output")
         return Sweep(run_sweep(self.document, self.file, self.spec.sha256, theta_max, Path(output),
                                overrides=self.overrides, deltas=delta_max, workers=workers or 1, n_starts=starts,
                                seed=seed, chain_length=chain_length, exact_grid=tuple(exact_grid), dask=dask,
@@ -979,6 +1080,30 @@ def _summary_only(report: dict) -> dict:
     return out
 
 
+def _check_initial(ini: InitialSet, spec: Spec, source: str) -> None:
+    """An initial set's tilts within the spec's theta_M and its numbers finite, as the spec's ``initial:`` gets.
+
+    ``source``: ``initial`` (the argument: UsageError) or the report it came from (SpecError naming it).
+    """
+    lim = spec.theta_max + 1e-9
+    vals = (*ini.theta, *ini.lateral, ini.height)
+    ok = (all(isinstance(v, numbers.Real) and not isinstance(v, bool) and math.isfinite(v) for v in vals)
+          and ini.theta[0] <= ini.theta[1] and ini.lateral[0] <= ini.lateral[1] and 0 < ini.height <= MAX_ABS
+          and all(abs(v) <= MAX_ABS for v in ini.lateral))
+    deg = [round(math.degrees(t), 6) if isinstance(t, numbers.Real) else t for t in ini.theta]
+    if ok and not (-lim <= ini.theta[0] and ini.theta[1] <= lim):
+        what, field = f"tilts {deg} deg leave [-theta_max_deg, theta_max_deg]", "initial_set.theta_deg"
+    elif not ok:
+        what, field = "is malformed", "initial_set"
+    else:
+        return
+    expected = (f"tilts within [{-math.degrees(spec.theta_max):g}, {math.degrees(spec.theta_max):g}] deg, lateral "
+                f"[lo, hi] and height in (0, {MAX_ABS:g}]")
+    if source == "initial":
+        raise UsageError(f"initial: {what} (expected {expected})")
+    raise SpecError(source, field, what, expected)
+
+
 def _friction(mu) -> float:
     if isinstance(mu, bool) or not isinstance(mu, numbers.Real) or not 0 <= mu < 1e6:
         raise UsageError(f"mu {mu!r}: expected a number in [0, 1e6)")
@@ -991,10 +1116,27 @@ def _integer(n, what: str, lo: int, hi: int | None = None) -> int:
     return int(n)
 
 
-def _grid(grid) -> None:
+MAX_GRID_SAMPLES = 1_000_000
+"""The largest ``n_theta * n_delta * n_mu**2`` of a sampled check (two-point states sample both frictions)."""
+MAX_BOUND_GRID = 101
+"""The largest ``grid`` of :meth:`Problem.bound` (its NLP has ``grid**2`` configurations per state)."""
+MAX_SWEEP_POINTS = 10_000
+"""The largest number of points of a sweep (theta_M values times delta_M values)."""
+
+
+def _grid(grid, what: str = "grid") -> None:
     if (not isinstance(grid, (tuple, list)) or len(grid) != 3
             or any(isinstance(n, bool) or not isinstance(n, numbers.Integral) or not 2 <= n <= 2001 for n in grid)):
-        raise UsageError(f"grid {grid!r}: expected three integers in [2, 2001] (theta, delta, mu)")
+        raise UsageError(f"{what} {grid!r}: expected three integers in [2, 2001] (theta, delta, mu)")
+    if grid[0] * grid[1] * grid[2] ** 2 > MAX_GRID_SAMPLES:
+        raise UsageError(f"{what} {tuple(grid)}: n_theta * n_delta * n_mu**2 = {grid[0] * grid[1] * grid[2] ** 2} "
+                         f"samples per state: expected at most {MAX_GRID_SAMPLES}")
+
+
+def _flag(value, what: str) -> bool:
+    if not isinstance(value, (bool, np.bool_)):
+        raise UsageError(f"{what} {value!r}: expected True or False")
+    return bool(value)
 
 
 def load(path: str | Path, overrides: dict[str, str] | None = None, *, states: bool = True) -> Problem:
@@ -1050,11 +1192,24 @@ def condition_number(A, length_scale: float = 1.0) -> float:  # noqa: N803
 
     Returns:
         The condition number (>= 1).
+
+    Raises:
+        UsageError: A not a finite symmetric 3x3 matrix of numbers, or a length scale not a positive number.
     """
     from admsel.device import condition_number as cond
     from admsel.units import scaled
 
-    return cond(scaled(np.asarray(A, float), length_scale))
+    try:
+        a = check_matrix(A, "A") if not isinstance(A, (str, Path)) else None
+    except SpecError as err:
+        if "positive definite" not in str(err):
+            raise UsageError(f"A: {err.what} (expected {err.expected})") from None
+        a = np.asarray(A, float)  # symmetric, not positive definite: inf, as documented
+    if a is None:
+        raise UsageError(f"A {A!r}: expected a 3x3 array (condition_number takes no file)")
+    if isinstance(length_scale, bool) or not isinstance(length_scale, numbers.Real) or not 0 < length_scale < MAX_ABS:
+        raise UsageError(f"length_scale {length_scale!r}: expected a positive number")
+    return cond(scaled(a, float(length_scale)))
 
 
 def target_guarantee(target: str | Path, guarantee: Guarantee | str | None = None,
@@ -1143,10 +1298,15 @@ def target_model(target: str | Path, model: str | None) -> tuple[str, str]:
 
     Returns:
         The model and where it came from: ``argument``, ``report`` or ``default``.
+
+    Raises:
+        SpecError: a report whose ``model`` is neither.
     """
     if model is not None:
         return model, "argument"
     rep = report_document(target)
-    if rep is not None and rep.get("model") in ("rigid", "sliding"):
+    if rep is not None and "model" in rep:
+        if rep["model"] not in ("rigid", "sliding"):
+            raise SpecError(str(target), "model", f"is {rep['model']!r}", "rigid or sliding, or --model")
         return rep["model"], "report"
     return "rigid", "default"

@@ -409,6 +409,10 @@ def solved_rows(spec: Spec) -> tuple[list[RowBlock], list[RowBlock], list[Geomet
     return blocks, solved, checks
 
 
+MAX_NOJAM_GRID = 21
+"""The largest ``n`` of :func:`nojam_samples` (up to ``n**3`` samples of each two-point state, each a block of rows)."""
+
+
 AFFINE_FAMILIES = ("prop1", "prop2")
 """The row families whose coefficients move with a tolerance offset (affinely, :mod:`admsel.tolerances`)."""
 

@@ -22,7 +22,8 @@ Many trials share one model (``batch`` parts, which do not collide with each oth
 ``mj_step`` advances them all. The contact wrench on each part is read back
 (``mj_contactForce``) and the law's residual ``|v - v0 - c A w| / |v0|`` is reported.
 
-A trial ends as ``success`` (the part's lowest point at the cut-off above the fixture's bottom),
+A trial ends as ``success`` (the part's lowest point at the cut-off above the fixture's bottom,
+inside the fixture: :func:`admsel.simulate.seated`), ``missed`` (at that depth beside the fixture),
 ``no_progress`` (the body origin has not descended by ``progress`` within ``window`` seconds: a jam
 or a wedge; soft contacts creep instead of locking), ``tilted`` (beyond 30 degrees) or
 ``timeout``.
@@ -40,9 +41,10 @@ from admsel.errors import MissingExtra, UsageError
 from admsel.geometry import rot
 from admsel.history import Recorder
 from admsel.initial import InitialSet, start_poses
+from admsel.simulate import seated
 from admsel.spec import Enumeration, Spec
 
-OUTCOMES = ("success", "no_progress", "tilted", "timeout")
+OUTCOMES = ("success", "missed", "no_progress", "tilted", "timeout")
 AVG = 20  # steps over which the law's residual is taken (5 ms at the default step)
 SLIDE_TOL = 1e-6  # an eigen-twist whose rotation is below this (unit twist) is a slide, not a far hinge
 
@@ -444,7 +446,8 @@ def simulate_mujoco(spec: Spec, a: np.ndarray, mu: float, poses: np.ndarray,
             if live.size == 0:
                 break
             max_tilt[idx[live]] = np.maximum(max_tilt[idx[live]], np.abs(q[live, 2]))
-            low = np.min(q[live, None, 1] + rot(q[live, 2][:, None], body[None])[..., 1], axis=1)
+            world = q[live, None, :2] + rot(q[live, 2][:, None], body[None])
+            low = world[..., 1].min(axis=1)
             improved = q[live, 1] < best[live] - st.progress
             best[live] = np.where(improved, q[live, 1], best[live])
             since[live] = np.where(improved, 0, since[live] + 1)
@@ -462,15 +465,16 @@ def simulate_mujoco(spec: Spec, a: np.ndarray, mu: float, poses: np.ndarray,
                 for j in kept:
                     if bt.active[j]:
                         traj[idx[j]].append(q[j].tolist())
-            ok = low <= bottom + depth_cut
-            tilted = ~ok & (np.abs(q[live, 2]) > math.radians(30))
-            stuck = ~ok & ~tilted & (since[live] > window)
+            deep = low <= bottom + depth_cut
+            ok = deep & seated(spec, world, depth_cut)
+            tilted = ~deep & (np.abs(q[live, 2]) > math.radians(30))
+            stuck = ~deep & ~tilted & (since[live] > window)
             if rec is not None:  # every 20 steps, and where a trial ends
-                rows = live[np.arange(live.size) if k % 20 == 19 else np.flatnonzero(ok | tilted | stuck)]
+                rows = live[np.arange(live.size) if k % 20 == 19 else np.flatnonzero(deep | tilted | stuck)]
                 if rows.size:
                     rec.add(idx[rows], (k + 1) * st.timestep, q[rows], bt.contact_counts()[rows],
                             np.linalg.norm(bt.wrenches()[rows, :2], axis=1))
-            for mask, name in ((ok, "success"), (tilted, "tilted"), (stuck, "no_progress")):
+            for mask, name in ((ok, "success"), (deep & ~ok, "missed"), (tilted, "tilted"), (stuck, "no_progress")):
                 for i in live[mask]:
                     outcome[idx[i]] = name
                     if idx[i] < record:

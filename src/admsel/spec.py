@@ -26,7 +26,7 @@ SCHEMA_VERSIONS = (1,)
 STATE_TYPES = ("e-v", "v-e", "e-v,v-e", "e-v,e-v", "v-e,v-e")
 OBJECTIVES = ("mu", "margin")
 _MAX_BYTES = 1_000_000
-_MAX_ABS = 1e9
+MAX_ABS = 1e9
 DEFAULT_HEIGHT = 0.02  # default initial.height, relative to length_scale
 
 
@@ -179,8 +179,8 @@ def device_limit(field_name: str, value: Any) -> float | None:
     val = float(value)
     if val == math.inf:
         return val
-    if not (val >= lo if field_name == "max_condition" else val > lo) or val > _MAX_ABS:
-        raise ValueError(f"{expected}, at most {_MAX_ABS:g}, or none for no limit")
+    if not (val >= lo if field_name == "max_condition" else val > lo) or val > MAX_ABS:
+        raise ValueError(f"{expected}, at most {MAX_ABS:g}, or none for no limit")
     return val
 
 
@@ -300,8 +300,8 @@ class _V:
     def number(self, x: Any, path: str, *, positive: bool = False) -> float:
         if isinstance(x, bool) or not isinstance(x, (int, float)):
             self.fail(path, f"is {_kind(x)}", "a number")
-        if not math.isfinite(x) or abs(x) > _MAX_ABS:
-            self.fail(path, f"is {x}", f"a finite number of magnitude at most {_MAX_ABS:g}")
+        if not math.isfinite(x) or abs(x) > MAX_ABS:
+            self.fail(path, f"is {x}", f"a finite number of magnitude at most {MAX_ABS:g}")
         if positive and x <= 0:
             self.fail(path, f"is {x}", "a positive number")
         return float(x)
@@ -459,6 +459,12 @@ def parse_spec(doc: Any, file: str, sha256: str = "", overrides: dict[str, str] 
                     else default_length_scale(np.array(list(pverts.values())), v0))
     opts = _options(v, top.get("options", {}) or {}, overrides or {})
     enum = _enumeration(v, top["enumeration"], v0) if "enumeration" in top else None
+    if enum is not None:  # the cut-off is short of seating inside the fixture: less than its depth
+        m = np.array(v0[:2]) / np.hypot(v0[0], v0[1])
+        depth = float(np.ptp(np.array(list(fverts.values())) @ m))
+        if enum.cut_off >= depth:
+            v.fail("enumeration.cut_off", f"is {enum.cut_off}, not less than the fixture's depth {depth:g}",
+                   "a distance >= 0 short of seating, less than the fixture's extent along the direction of insertion")
     initial = _initial(v, top["initial"] if "initial" in top else {}, theta_max, length_scale)
     insertion = _insertion(v, top["insertion"]) if "insertion" in top else InsertionSpec()
     device = _device(v, top["device"]) if "device" in top else Device()

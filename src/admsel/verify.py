@@ -7,25 +7,29 @@ The check itself is each guarantee's :meth:`admsel.guarantee.Guarantee.verify`, 
 from __future__ import annotations
 
 import json
+import math
+import numbers
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from admsel.enumerate import expand
 from admsel.errors import SpecError
 from admsel.files import report_document
-from admsel.spec import Spec, load_spec
+from admsel.spec import MAX_ABS, Spec, load_document, load_spec
 
 DEFAULT_GRID = (41, 41, 11)
 
 
 def load_matrix(path: str) -> np.ndarray:
     """A 3x3 symmetric positive definite matrix from JSON/YAML: a list of rows or a mapping with ``A``."""
-    try:
-        doc = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
-    except (OSError, yaml.YAMLError, UnicodeDecodeError) as err:
-        raise SpecError(path, "", f"cannot be read as JSON/YAML ({type(err).__name__})") from None
+    if str(path).endswith(".json"):  # JSON's numbers (YAML 1.1 reads 1e308 as a string)
+        try:
+            doc = json.loads(Path(path).read_text(encoding="utf-8"))
+        except (OSError, ValueError) as err:  # UnicodeDecodeError is a ValueError
+            raise SpecError(path, "", f"cannot be read as JSON ({type(err).__name__})") from None
+    else:  # the spec's loader: a size limit, no aliases (no alias bombs), no Python tags
+        doc = load_document(path)[0]
     if isinstance(doc, dict):
         if "A" not in doc:
             raise SpecError(path, "A", "is missing", "a 3x3 matrix")
@@ -35,6 +39,8 @@ def load_matrix(path: str) -> np.ndarray:
 
 def check_matrix(doc, path: str) -> np.ndarray:
     """Validate a 3x3 symmetric positive definite matrix (``SpecError`` naming ``path`` and ``A``)."""
+    if not _numbers(doc):  # np.array(..., float) would take "1" and True for numbers
+        raise SpecError(path, "A", "is not numeric", "a 3x3 matrix of numbers (not strings or booleans)")
     try:
         a = np.array(doc, dtype=float)
     except (TypeError, ValueError):
@@ -48,14 +54,31 @@ def check_matrix(doc, path: str) -> np.ndarray:
     return a
 
 
+def _numbers(doc) -> bool:
+    """Every entry of a nested list (or array) a real number: no strings, booleans or other objects."""
+    if isinstance(doc, np.ndarray):
+        return doc.dtype != bool and (np.issubdtype(doc.dtype, np.integer) or np.issubdtype(doc.dtype, np.floating))
+    if isinstance(doc, (list, tuple)):
+        return all(_numbers(x) for x in doc)
+    return isinstance(doc, numbers.Real) and not isinstance(doc, (bool, np.bool_))
+
+
 def report_guarantee(arg: str) -> tuple[str | None, float | None]:
     """``(guarantee, tilt_max_deg)`` of a solve report (``(None, None)`` for a spec or a report without them)."""
     rep = report_document(arg)
     if rep is None:
         return None, None
     g = rep.get("guarantee")
+    if g not in (None, "instant", "insertion"):
+        raise SpecError(arg, "guarantee", f"is {g!r}", "instant or insertion")
     ins = rep.get("insertion")
-    return g, (ins.get("tilt_max_deg") if isinstance(ins, dict) and g == "insertion" else None)
+    if g == "insertion" and not isinstance(ins, dict):
+        raise SpecError(arg, "insertion", f"is {ins!r}",
+                        "the mapping of an insertion report (tilt_max_deg, funnel, ...)")
+    tilt = ins.get("tilt_max_deg") if g == "insertion" else None
+    if tilt is not None and (isinstance(tilt, bool) or not isinstance(tilt, (int, float)) or not 0 < tilt < 90):
+        raise SpecError(arg, "insertion.tilt_max_deg", f"is {tilt!r}", "degrees in (0, 90), as --tilt-max")
+    return g, tilt
 
 
 def report_funnel(arg: str) -> tuple[str | None, tuple[tuple[float, float], ...] | None]:
@@ -67,11 +90,22 @@ def report_funnel(arg: str) -> tuple[str | None, tuple[tuple[float, float], ...]
     if rep is None or rep.get("guarantee") != "insertion" or not isinstance(rep.get("insertion"), dict):
         return None, None
     funnel = rep["insertion"].get("funnel", "measure")
+    if funnel not in ("tube", "measure"):
+        raise SpecError(arg, "insertion.funnel", f"is {funnel!r}", "tube or measure, as --funnel")
+    cert = rep.get("certified_set")
+    tube = cert.get("tube") if isinstance(cert, dict) else None
+    raw = tube.get("knots") if isinstance(tube, dict) else None
+    if funnel != "tube" or raw is None:  # (a report without knots: the default tube)
+        return funnel, None
     try:
-        knots = tuple((float(k["depth"]), float(k["theta_deg"])) for k in rep["certified_set"]["tube"]["knots"])
-    except (KeyError, TypeError, ValueError):
-        knots = None
-    return funnel, knots if funnel == "tube" else None
+        knots = tuple((k["depth"], k["theta_deg"]) for k in raw)
+        assert knots and all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+                             for k in knots for v in k)
+        assert all(abs(d) <= MAX_ABS and 0 <= t < 90 for d, t in knots)
+    except (KeyError, TypeError, AssertionError):
+        raise SpecError(arg, "certified_set.tube.knots", "is malformed",
+                        "a list of {depth, theta_deg} with finite depths and tilts in [0, 90) degrees") from None
+    return funnel, tuple((float(d), float(t)) for d, t in knots)
 
 
 def load_target(arg: str, spec_path: str | None, a_path: str | None,
