@@ -609,7 +609,8 @@ def _device(v: _V, x: Any) -> Device:
 def _tolerances(v: _V, x: Any, pverts: dict, fverts: dict, fedges: dict) -> tuple[Tolerance, ...]:
     """The ``tolerances:`` block: entries validated, then the part and fixture checked at every corner of the box."""
     if not isinstance(x, list) or not x:
-        v.fail("tolerances", f"is {_kind(x)}", "a non-empty list of {name, vertices, dx, dy} entries")
+        v.fail("tolerances", "is an empty list" if x == [] else f"is {_kind(x)}",
+               "a non-empty list of {name, vertices, dx, dy} entries")
     out: list[Tolerance] = []
     owner: dict[str, str] = {}
     for i, raw in enumerate(x):

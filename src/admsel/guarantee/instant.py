@@ -53,6 +53,20 @@ class Instant(Guarantee):
         """``rigid`` with ``no_jam``, else ``sliding`` (the paper's eq. (7) only)."""
         return "rigid" if self.no_jam else "sliding"
 
+    def validate(self, spec: Spec, settings: Settings) -> None:
+        """Refuse a solver other than ``ipopt``/``sqp`` and a tolerance box the certificate does not cover.
+
+        Args:
+            spec: the spec.
+            settings: the multistart and the solver.
+
+        Raises:
+            SpecError: ``tolerances`` outside :func:`admsel.tolerances.certificate_scope`, or with hand-written states.
+            UsageError: an unknown solver.
+        """
+        super().validate(spec, settings)
+        require_covered(spec)  # before the union over the box is enumerated
+
     def build(self, spec: Spec) -> Built:
         """The sound rows of Propositions 1-5 and (8) (:func:`admsel.conditions.solved_rows`), the no-jam samples.
 
