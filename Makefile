@@ -89,6 +89,12 @@ results: $(STAMP)
 	    $(BIN)/admsel verify results/$$r.json --model sliding -o results/$$r.verify-sliding.json --quiet || exit 1; \
 	  done || exit 1; \
 	done
+	@# one A for every geometry of a tolerance box (docs/conditions.md, section 8): the walls each within +-0.02;
+	@# each optimum verified on a 3-point grid of the box (9 geometries, each with its own states)
+	$(BIN)/admsel solve problems/peg-tolerances.yaml --quiet
+	$(BIN)/admsel solve problems/peg-tolerances.yaml --no-jam -o results/peg-tolerances-nojam.json --quiet
+	$(BIN)/admsel verify results/peg-tolerances.json --quiet
+	$(BIN)/admsel verify results/peg-tolerances-nojam.json --quiet
 
 clean:
 	rm -rf $(VENV) site
