@@ -42,7 +42,7 @@ from admsel.show import certified_scene, scene, with_centre
 from admsel.simulate import initial_poses, simulate
 from admsel.solve import SOLVERS
 from admsel.spec import DEVICE_BOUNDS, MAX_ABS, Spec, device_limit, load_document, parse_spec
-from admsel.sweep import run_sweep
+from admsel.sweep import run_sweep, tolerance_names
 from admsel.verify import DEFAULT_GRID, check_matrix, load_matrix, load_target, report_funnel, report_guarantee
 from admsel.version import versions
 
@@ -989,12 +989,15 @@ class Problem:
 
     def sweep(self, theta_max=None, delta_max=None, *, output: str | Path, workers: int | None = None,
               starts: int = 8, seed: int = 0, chain_length: int = 8, exact_grid=(21, 21, 6), dask=None,
-              progress=None, guarantee: Guarantee | str | None = None, initial_tilt=None) -> Sweep:
+              progress=None, guarantee: Guarantee | str | None = None, initial_tilt=None, tolerance=None,
+              scale=None) -> Sweep:
         """Solve at every point of a theta_M x delta_M grid (:mod:`admsel.sweep`); journaled in ``output``.
 
         With ``guarantee="insertion"`` (:class:`Insertion`) the axis is the largest initial tilt
         (``initial_tilt``) instead, each point a whole insertion solve with this problem's device
-        limits (:meth:`with_device`; the condition limit 1000 by default).
+        limits (:meth:`with_device`; the condition limit 1000 by default). With ``tolerance`` the
+        axis is the scale of that entry's tolerance box (``scale``), each point a whole solve of the
+        instant guarantee (:class:`Instant`, ``no_jam`` too) with this problem's device limits.
 
         Args:
             theta_max (Sequence[float] | None): the theta_M values in degrees (default: the spec's).
@@ -1015,6 +1018,10 @@ class Problem:
             initial_tilt (Sequence[float] | None): the largest initial tilts in degrees (the initial
                 set's ``theta_deg`` is ``[-t, t]`` at each point), for the insertion guarantee (default:
                 the spec's own).
+            tolerance (str | None): an entry of the spec's ``tolerances`` whose box is scaled, or
+                ``all`` (every entry, unless one is so named).
+            scale (Sequence[float] | None): the factors (``>= 0``) the box's ``dx`` and ``dy`` are
+                scaled by, with ``tolerance`` (0: the nominal drawing for it, 1: the spec's box).
 
         Returns:
             The sweep report.
@@ -1022,33 +1029,37 @@ class Problem:
         Raises:
             SpecError: a point the spec cannot be swept to.
             UsageError: no axis, a negative delta_M, an unsupported guarantee, device limits (the sweep's
-                parametric NLP has none: :meth:`front` solves along a condition limit).
+                parametric NLP has none: :meth:`front` solves along a condition limit); with
+                ``tolerance``: a spec without that entry, a negative scale, another axis too.
             MissingExtra: ``dask`` without dask.distributed.
         """
         g = as_guarantee(guarantee)
         insert = isinstance(g, Insertion)
-        if self.spec.device.limits() and not insert:
+        if tolerance is not None or scale is not None:
+            self._check_tolerance_sweep(g, tolerance, scale, theta_max, delta_max, initial_tilt)
+        elif self.spec.device.limits() and not insert:
             raise UsageError("sweep: the device limits (device: max_condition, max_force) are not imposed by the "
                              "sweep's parametric NLP of the instant guarantee; sweep --guarantee insertion, solve "
                              "each point with admsel solve, or along a condition limit with admsel front")
-        if insert and (theta_max is not None or delta_max is not None):
+        if tolerance is None and insert and (theta_max is not None or delta_max is not None):
             raise UsageError("--guarantee insertion sweeps the initial tilt (--initial-tilt START:STOP:N), not "
                              "--theta-max or --delta-max")
         if not insert and initial_tilt is not None:
             raise UsageError("--initial-tilt sweeps the insertion guarantee: add --guarantee insertion")
         if insert and initial_tilt is None:
             raise UsageError("expected --initial-tilt START:STOP:N with --guarantee insertion")
-        if not insert and theta_max is None and delta_max is None:
+        if tolerance is None and not insert and theta_max is None and delta_max is None:
             raise UsageError("expected --theta-max START:STOP:N, --delta-max START:STOP:N or both")
         if insert and any(isinstance(t, bool) or not isinstance(t, numbers.Real) or not 0 < t < 90
                           for t in initial_tilt):
             raise UsageError(f"--initial-tilt {list(initial_tilt)}: expected degrees in (0, 90)")
         if delta_max is not None and min(delta_max) < 0:
             raise UsageError(f"--delta-max {list(delta_max)}: expected values >= 0")
-        n_points = (1 if theta_max is None else len(theta_max)) * (1 if delta_max is None else len(delta_max))
+        n_points = (len(scale) if tolerance is not None else
+                    (1 if theta_max is None else len(theta_max)) * (1 if delta_max is None else len(delta_max)))
         if n_points > MAX_SWEEP_POINTS:
             raise UsageError(f"sweep: {n_points} points: expected at most {MAX_SWEEP_POINTS} (theta_M values times "
-                             "delta_M values)")
+                             "delta_M values, or scales)")
         for axis, vals in (("theta_max", theta_max), ("delta_max", delta_max)):
             if vals is not None and (not list(vals) or not all(
                     isinstance(v, numbers.Real) and not isinstance(v, bool) and math.isfinite(v) for v in vals)):
@@ -1069,7 +1080,29 @@ class Problem:
                                seed=seed, chain_length=chain_length, exact_grid=tuple(exact_grid), dask=dask,
                                progress=progress, guarantee=g,
                                tilts=None if initial_tilt is None else [float(t) for t in initial_tilt],
-                               device=self.spec.device if insert else None))
+                               device=self.spec.device if insert or tolerance is not None else None,
+                               tolerance=tolerance, scales=None if scale is None else [float(v) for v in scale]))
+
+    def _check_tolerance_sweep(self, g: Guarantee, tolerance, scale, theta_max, delta_max, initial_tilt) -> None:
+        """Refuse a tolerance sweep that cannot run, before any work (:meth:`sweep`'s ``tolerance`` and ``scale``)."""
+        if tolerance is None:
+            raise UsageError("--scale scales a tolerance box: add --tolerance NAME")
+        if not isinstance(tolerance, str):
+            raise UsageError(f"--tolerance {tolerance!r}: expected the name of a tolerances: entry, or all")
+        if theta_max is not None or delta_max is not None or initial_tilt is not None:
+            raise UsageError("--tolerance sweeps the scale of a tolerance box (--scale START:STOP:N), not "
+                             "--theta-max, --delta-max or --initial-tilt")
+        if scale is None:
+            raise UsageError("expected --scale START:STOP:N with --tolerance")
+        if not list(scale) or not all(isinstance(v, numbers.Real) and not isinstance(v, bool) and math.isfinite(v)
+                                      and 0 <= v <= MAX_ABS for v in scale):
+            raise UsageError(f"--scale {list(scale)}: expected factors in [0, {MAX_ABS:g}]")
+        if self.document is None:
+            raise UsageError("sweep needs the problem's document (use admsel.load or admsel.from_document)")
+        tolerance_names(self.document, tolerance)
+        g.validate(self.spec, Settings())  # a guarantee that refuses a tolerance box says so, as its solve does
+        if not isinstance(g, Instant):
+            raise UsageError(f"--tolerance: a tolerance sweep solves the instant guarantee, not the {g.label()}")
 
 
 def _summary_only(report: dict) -> dict:

@@ -223,6 +223,16 @@ def build_parser() -> argparse.ArgumentParser:
                    help="--guarantee insertion: a fixed Theta at every point (default: the initial tilt + the margin)")
     w.add_argument("--funnel", choices=("tube", "measure"), default=None,
                    help="--guarantee insertion: tube or measure, as for solve")
+    w.add_argument("--tolerance", metavar="NAME",
+                   help="sweep the scale of the spec's tolerances: entry NAME (all: every entry), each point a whole "
+                   "solve of the instant guarantee over the scaled box (with --scale)")
+    w.add_argument("--scale", metavar="START:STOP:N",
+                   help="--tolerance: the factors its dx and dy are scaled by (0: the nominal drawing for that "
+                   "entry, 1: the spec's box, 2: twice it)")
+    w.add_argument("--no-jam", action="store_true",
+                   help="--tolerance: also exclude jams (rigid model), as for solve")
+    w.add_argument("--no-jam-grid", type=_positive, default=5, metavar="N",
+                   help="--tolerance --no-jam: no-jam samples per variable of each two-point state (default 5)")
     _add_limits(w)
     w.add_argument("--workers", type=_positive, default=os.cpu_count() or 1, metavar="K",
                    help="worker processes (default: the number of cores)")
@@ -476,6 +486,8 @@ def _point_words(point: dict) -> tuple[str, str]:
     """A sweep point's place and its mu_M, as a progress line says them (the cap mu_max named as such)."""
     if "initial_tilt_deg" in point:
         where = f"initial tilt {point['initial_tilt_deg']:g} deg"
+    elif "scale" in point:
+        where = f"tolerance scale {point['scale']:g}"
     else:
         where = f"theta_M = {point['theta_M_deg']:g} deg" + (
             "" if point["delta_M"] is None else f", delta_M = {point['delta_M']:g}")
@@ -487,14 +499,19 @@ def _point_words(point: dict) -> tuple[str, str]:
 
 def _sweep(args) -> int:
     insertion = args.guarantee == "insertion"
+    tolerance = args.tolerance is not None
+    if not tolerance and (args.no_jam or args.scale):
+        raise admsel.UsageError("--no-jam and --scale apply to --tolerance NAME sweeps only (the theta_M/delta_M "
+                                "sweep's parametric NLP has no no-jam rows)")
     if not insertion and (args.initial_tilt or args.tilt_max is not None or args.funnel):
         raise admsel.UsageError("--initial-tilt, --tilt-max and --funnel apply to --guarantee insertion only")
     if insertion and args.conditions == "printed":
         raise admsel.UsageError("--conditions printed: the paper's conditions are instant ones (not with "
                                 "--guarantee insertion)")
     g = (admsel.from_flags("insertion", tilt_max=args.tilt_max, funnel=args.funnel) if insertion else
-         admsel.from_flags(conditions=args.conditions, f2p=args.printed_f2p, rule29=args.printed_29,
-                           repair=args.printed_repair))
+         admsel.from_flags(conditions=args.conditions, no_jam=args.no_jam, no_jam_grid=args.no_jam_grid,
+                           f2p=args.printed_f2p, rule29=args.printed_29, repair=args.printed_repair))
+    scales = parse_range(args.scale, "--scale") if args.scale else None
     tilts = parse_range(args.initial_tilt, "--initial-tilt") if args.initial_tilt else None
     thetas = parse_range(args.theta_max, "--theta-max") if args.theta_max else None
     deltas = parse_range(args.delta_max, "--delta-max") if args.delta_max else None
@@ -504,11 +521,16 @@ def _sweep(args) -> int:
     if args.dask:
         _need("dask", "--dask")
     p = admsel.load(args.spec)
-    p = _limits(p, args) if insertion else p
-    if not insertion and (args.max_condition is not None or args.max_force is not None):
-        raise admsel.UsageError("--max-condition and --max-force apply to --guarantee insertion sweeps (the instant "
-                                "sweep's parametric NLP has no device limits: use admsel front)")
-    out = Path(args.output) if args.output else Path("results") / f"{p.name}{'-insertion' * insertion}.sweep.json"
+    p = _limits(p, args) if insertion or tolerance else p
+    if not (insertion or tolerance) and (args.max_condition is not None or args.max_force is not None):
+        raise admsel.UsageError("--max-condition and --max-force apply to --guarantee insertion and --tolerance "
+                                "sweeps (the instant sweep's parametric NLP has no device limits: use admsel front)")
+    if tolerance and not (args.tolerance and all(ch.isalnum() or ch in "-_" for ch in args.tolerance)):
+        raise admsel.UsageError(f"--tolerance {args.tolerance!r}: expected the name of a tolerances: entry (letters, "
+                                "digits, '-' or '_'), or all")
+    stem = (f"{p.name}-tolerance-{args.tolerance}{report_suffix(g)}" if tolerance
+            else f"{p.name}{'-insertion' * insertion}")
+    out = Path(args.output) if args.output else Path("results") / f"{stem}.sweep.json"
     _writable(args, out, ("journal", out.with_name(out.name + ".journal.jsonl")), ("csv", out.with_suffix(".csv")),
               ("--plot", args.plot))
     bar = None
@@ -532,7 +554,7 @@ def _sweep(args) -> int:
     try:
         res = p.sweep(thetas, deltas, output=out, workers=args.workers, starts=args.starts, seed=args.seed,
                       chain_length=args.chain_length, exact_grid=exact_grid, dask=args.dask, progress=progress,
-                      guarantee=g, initial_tilt=tilts)
+                      guarantee=g, initial_tilt=tilts, tolerance=args.tolerance, scale=scales)
     finally:
         if bar is not None:
             bar.close()

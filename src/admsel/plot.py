@@ -303,7 +303,8 @@ def render_scene(sc: Scene, path: str | Path, dpi: int = 100) -> list[tuple[floa
     save_figure(fig, path, dpi)
     return limits
 def plot_sweep(result: dict, path: str | Path) -> dict:
-    """A sweep's mu_M: against theta_M, one line per delta_M; a heat map over a 2-D grid.
+    """A sweep's mu_M: against theta_M, one line per delta_M; a heat map over a 2-D grid; against the axis of an
+    insertion sweep (the initial tilt) or a tolerance sweep (the scale of the box).
 
     Points without an answer (infeasible, error) are left out of a line (marked x on the axis) and
     grey in a heat map; points where mu_M reached its bound mu_max are drawn hollow (the
@@ -312,8 +313,9 @@ def plot_sweep(result: dict, path: str | Path) -> dict:
     """
     plt = pyplot()
     insertion = result.get("axis") == "initial_tilt_deg"  # an insertion sweep: mu_M against the initial tilt
-    thetas = result["axes"]["initial_tilt_deg" if insertion else "theta_M_deg"]
-    deltas = [None] if insertion else result["axes"]["delta_M"]
+    tolerance = result.get("axis") == "tolerance_scale"  # a tolerance sweep: mu_M against the box's scale
+    thetas = result["axes"][result["axis"] if insertion or tolerance else "theta_M_deg"]
+    deltas = [None] if insertion or tolerance else result["axes"]["delta_M"]
     pts = result["points"]
     mu = np.array([np.nan if p["mu_M"] is None or p["status"] not in ("optimal", "inaccurate", "limit")
                    else p["mu_M"] for p in pts]).reshape(len(deltas), len(thetas))
@@ -345,6 +347,8 @@ def plot_sweep(result: dict, path: str | Path) -> dict:
             dev = result.get("device") or {}
             c = dev.get("max_condition")
             labels = ["whole insertion, condition <= " + ("1000 (default)" if c is None else f"{c:g}")]
+        elif tolerance:
+            labels = ["instant guarantee, " + ("no-jam (rigid model)" if result.get("no_jam") else "sliding model")]
         else:
             labels = [f"theta_M = {thetas[0]:g} deg"] if one_theta else [
                 "delta_M: the spec's own boxes" if d is None else f"delta_M = {d:g}" for d in deltas]
@@ -357,6 +361,8 @@ def plot_sweep(result: dict, path: str | Path) -> dict:
         ax.plot([], [], "o", mfc="none", color="grey", label="mu_M at mu_max (unbounded)")
         ax.plot([], [], "x", color="grey", label="infeasible")
         ax.set_xlabel("largest initial tilt (deg)" if insertion else
+                      f"scale of the tolerance box {result['tolerance']} (0: nominal drawing, 1: as written)"
+                      if tolerance else
                       "delta_M (lateral bound)" if one_theta else "theta_M (deg)")
         ax.set_ylabel("mu_M")
         ax.set_ylim(bottom=0)

@@ -494,12 +494,26 @@ def sweep_summary(rep: dict, out_path: str) -> str:
     """
     head = f"sweep      {len(rep['points'])} points" + (
         f" -> {out_path} and {Path(out_path).with_suffix('.csv')}" if out_path else "")
+    if rep.get("axis") == "tolerance_scale":
+        model = "no-jam, rigid model" if rep.get("no_jam") else "sliding model"
+        lines = [f"admsel {__version__}  {rep['name']}  sweep of the instant guarantee ({model}) over the scale of "
+                 f"the tolerance box {rep['tolerance']}", f"{'scale':>6} {_CHAIN_HEAD}  box"]
+        lines += [f"{pt['scale']:>6.3g} {_chain_cells(pt)}  {_box_words(pt['box'])}" for pt in rep["points"]]
+        lines += [f"refused    {pt['error']}" for pt in rep["points"] if pt.get("error")]
+        return "\n".join(lines + [head])
     if rep.get("axis") != "initial_tilt_deg":
         return "\n".join(cliff_lines(rep) + [head])
     lines = [f"admsel {__version__}  {rep['name']}  sweep of the insertion guarantee over the initial tilt",
              f"{'tilt':>6} {'Theta':>6} {_CHAIN_HEAD}"]
     lines += [f"{pt['initial_tilt_deg']:>6.3g} {pt['tilt_max_deg']:>6.3g} {_chain_cells(pt)}" for pt in rep["points"]]
     return "\n".join(lines + [head])
+
+
+def _box_words(box: dict) -> str:
+    """A tolerance sweep point's box in words: ``right_wall dx [-0.02, 0.02]`` per non-zero range."""
+    words = [f"{name} {ax} [{r[ax][0]:g}, {r[ax][1]:g}]" for name, r in box.items() for ax in ("dx", "dy")
+             if r[ax] != [0.0, 0.0]]
+    return ", ".join(words) or "nominal"
 
 
 def _funnel(report: dict) -> dict:

@@ -37,6 +37,13 @@ largest initial tilt instead (``--initial-tilt``, :func:`tilt_document`): each p
 insertion solve (its own certified set, tube and rows: there is no parametric NLP), with the
 problem's device limits (the condition limit 1000 by default), warm-started along the chain from
 its predecessor's solution as :mod:`admsel.front` does, journaled and resumable the same way.
+
+A tolerance box (``--tolerance NAME --scale START:STOP:N``) is swept the same way: each point's
+document is the spec's with the entry's ``dx``/``dy`` scaled by the point's factor
+(:func:`tolerance_document`: 0 the nominal drawing for that entry, 1 the spec's box), each point a
+whole solve of the instant guarantee over that box (``no_jam`` too; the states are the union over
+the box, so their number, and the rows', changes from point to point), with the problem's device
+limits, warm-started along the chain (:func:`solve_tolerance_point`).
 """
 
 from __future__ import annotations
@@ -71,6 +78,8 @@ CSV_FIELDS = ("theta_M_deg", "delta_M", "status", "mu_M", "mu_M_at_bound", "A11"
 INSERTION_CSV_FIELDS = ("initial_tilt_deg", "tilt_max_deg", "status", "mu_M", "condition_number", "force_scale",
                         "exact_check_passed", "A11", "A22", "A33", "A12", "A13", "A23", "time_s", "warm_start",
                         "ipopt_runs")
+TOLERANCE_CSV_FIELDS = ("scale", "status", "mu_M", "condition_number", "force_scale", "exact_check_passed", "A11",
+                        "A22", "A33", "A12", "A13", "A23", "time_s", "warm_start", "ipopt_runs")
 CHAIN_LENGTH = 8
 SWEEP_EXACT_GRID = (21, 21, 6)
 WARM_MAX_ITER = 60
@@ -158,6 +167,70 @@ def tilt_document(base: dict, tilt_deg: float) -> dict:
     if isinstance(spec_max, (int, float)) and not isinstance(spec_max, bool) and spec_max < tilt_deg:
         doc["theta_max_deg"] = float(tilt_deg)
     return doc
+
+
+def tolerance_names(base: dict, name: str) -> list[str]:
+    """The ``tolerances`` entries a tolerance sweep scales: the one named ``name``, or every one for ``all``.
+
+    ``all`` means every entry unless an entry is itself named ``all``.
+
+    Args:
+        base (dict): the spec document.
+        name (str): an entry's name, or ``all``.
+
+    Returns:
+        The entries' names, in the spec's order.
+
+    Raises:
+        UsageError: the spec has no ``tolerances`` block, or no entry of that name.
+    """
+    entries = base.get("tolerances") if isinstance(base, dict) else None
+    names = [e.get("name") for e in entries if isinstance(e, dict)] if isinstance(entries, list) else []
+    if not names:
+        raise UsageError(f"--tolerance {name}: the spec has no tolerances: block to scale")
+    if name in names:
+        return [name]
+    if name == "all":
+        return names
+    raise UsageError(f"--tolerance {name}: the spec's tolerances are " + ", ".join(map(str, names))
+                     + " (or all)")
+
+
+def tolerance_document(base: dict, name: str, scale: float) -> dict:
+    """The spec document of one point of a tolerance sweep: the entry ``name``'s box scaled by ``scale``.
+
+    ``dx: [lo, hi]`` becomes ``[scale * lo, scale * hi]``, ``dy`` the same (an axis not written stays
+    ``[0, 0]``); ``scale = 0`` is the nominal drawing for that entry, 1 the spec's box. Every other
+    entry is as written; ``name = "all"`` scales every entry (:func:`tolerance_names`).
+
+    Args:
+        base (dict): the spec document (not modified).
+        name (str): the entry's name, or ``all``.
+        scale (float): the factor, ``>= 0``.
+
+    Returns:
+        The point's document.
+
+    Raises:
+        UsageError: as :func:`tolerance_names`.
+    """
+    names = set(tolerance_names(base, name))
+    doc = copy.deepcopy(base)
+    for e in doc["tolerances"]:
+        if isinstance(e, dict) and e.get("name") in names:
+            for axis in ("dx", "dy"):
+                if isinstance(e.get(axis), list):
+                    e[axis] = [float(scale) * v + 0.0 if _number(v) else v for v in e[axis]]  # + 0.0: no -0.0
+    return doc
+
+
+def tolerance_box(doc: dict, names: list[str]) -> dict:
+    """The boxes of the entries ``names`` in a point's document: ``{name: {"dx": [lo, hi], "dy": [lo, hi]}}``."""
+    out = {}
+    for e in doc["tolerances"]:
+        if isinstance(e, dict) and e.get("name") in names:
+            out[e["name"]] = {axis: [float(v) for v in e.get(axis, (0.0, 0.0))] for axis in ("dx", "dy")}
+    return out
 
 
 def spec_delta(base: dict) -> float | None:
@@ -303,6 +376,32 @@ def _solve_point_printed(task: dict, g: Printed, spec, t0: float) -> dict:
     return {"point": point, "x": x_out}
 
 
+def _whole_point(task: dict) -> tuple[dict, dict, list | None]:
+    """A whole solve of one point (:func:`admsel.front.solve_point`), warm-started from the predecessor's ``x``.
+
+    The point's spec gets the problem's device limits (``task["device"]``); the warm start alone
+    first, then (unless it ended optimal and verified) the multistart with it as one more candidate.
+    Returns ``(report, the point's keys common to every whole-solve sweep, x)``.
+    """
+    t0 = time.perf_counter()
+    spec = dataclasses.replace(point_spec(task), device=task["device"])
+    g: Guarantee = task["guarantee"]
+    nt, nd, nm = task["exact_grid"]
+    settings = Settings(task["starts"], task["seed"], exact_grid={"n_theta": nt, "n_delta": nd, "n_mu": nm})
+    g.validate(spec, settings)  # before the build: a spec the guarantee refuses is refused as its solve does
+    warm = np.array(task["warm"], float) if task.get("warm") is not None else None
+    rep, sol, outcome, runs = solve_chained(spec, g, settings, g.build(spec), warm)
+    ok = rep.get("mu_M") is not None
+    point = {"status": rep["status"], "mu_M": rep.get("mu_M"), "A_normalized": rep.get("A_normalized"),
+             "condition_number": rep.get("condition_number"),
+             "force_scale": rep["force_scale"]["max_force"] if ok else None,
+             "exact_check_passed": rep["exact_check"]["passed"] if ok else None,
+             "rows": rep["constraints"]["total"] if ok and "constraints" in rep else None,
+             "active_bounds": rep.get("active_bounds", []), "warm_start": bool(outcome and outcome["used"]),
+             "ipopt_runs": runs, "time_s": time.perf_counter() - t0}
+    return rep, point, None if sol.x is None else [float(v) for v in sol.x]
+
+
 def solve_insertion_point(task: dict) -> dict:
     """One point of an insertion sweep: a whole insertion solve, warm-started from the predecessor's ``x``.
 
@@ -310,24 +409,34 @@ def solve_insertion_point(task: dict) -> dict:
     first, then (unless it ended optimal and verified) the multistart with it as one more candidate
     (:func:`admsel.front.solve_point`). Returns ``{"point": ..., "x": ...}`` as :func:`solve_point`.
     """
-    t0 = time.perf_counter()
-    spec = dataclasses.replace(point_spec(task), device=task["device"])
-    g: Insertion = task["guarantee"]
-    nt, nd, nm = task["exact_grid"]
-    settings = Settings(task["starts"], task["seed"], exact_grid={"n_theta": nt, "n_delta": nd, "n_mu": nm})
-    g.validate(spec, settings)
-    warm = np.array(task["warm"], float) if task.get("warm") is not None else None
-    rep, sol, outcome, runs = solve_chained(spec, g, settings, g.build(spec), warm)
-    ok = rep.get("mu_M") is not None
+    rep, keys, x = _whole_point(task)
     point = {"index": task["index"], "initial_tilt_deg": task["tilt"],
-             "tilt_max_deg": rep["insertion"]["tilt_max_deg"], "status": rep["status"], "mu_M": rep.get("mu_M"),
-             "A_normalized": rep.get("A_normalized"), "condition_number": rep.get("condition_number"),
-             "force_scale": rep["force_scale"]["max_force"] if ok else None,
-             "exact_check_passed": rep["exact_check"]["passed"] if ok else None,
-             "rows": rep["constraints"]["total"] if ok and "constraints" in rep else None,
-             "active_bounds": rep.get("active_bounds", []), "warm_start": bool(outcome and outcome["used"]),
-             "ipopt_runs": runs, "time_s": time.perf_counter() - t0}
-    return {"point": point, "x": None if sol.x is None else [float(v) for v in sol.x]}
+             "tilt_max_deg": rep["insertion"]["tilt_max_deg"], **keys}
+    return {"point": point, "x": x}
+
+
+REFUSED = {"status": "refused", "mu_M": None, "A_normalized": None, "condition_number": None, "force_scale": None,
+           "exact_check_passed": None, "rows": None, "active_bounds": [], "warm_start": False, "ipopt_runs": 0,
+           "time_s": 0.0}
+"""The keys of a tolerance sweep's point whose spec is refused at its scale (nothing is solved)."""
+
+
+def solve_tolerance_point(task: dict) -> dict:
+    """One point of a tolerance sweep: a whole solve of the instant guarantee over the scaled box.
+
+    As :func:`solve_insertion_point` (the device limits, the warm start from the predecessor's
+    ``x``, the multistart where it fails); the point is its ``scale`` and its ``box``
+    (:func:`tolerance_box`). A point whose spec is refused at that scale (``task["refused"]``, a
+    :class:`admsel.errors.SpecError`: the box breaks the part or the fixture, lets the part land
+    where the enumerator refuses, or its corners do not span the states of its interior) is
+    ``status: "refused"`` with the one-line ``error`` and nothing solved; its successor starts cold.
+    Returns ``{"point": ..., "x": ...}`` as :func:`solve_point`.
+    """
+    place = {"index": task["index"], "scale": task["scale"], "box": task["box"]}
+    if task.get("refused") is not None:
+        return {"point": {**place, **REFUSED, "error": str(task["refused"])}, "x": None}
+    _, keys, x = _whole_point(task)
+    return {"point": {**place, **keys}, "x": x}
 
 
 # ------------------------------------------------------------------------------------------------
@@ -428,20 +537,38 @@ class _Dask:
 
 POINT_KEYS = ("index", "theta_M_deg", "delta_M", "status", "mu_M", "A_normalized", "active_bounds", "warm_start",
               "ipopt_runs", "time_s")
+AXIS_KEYS = {"theta_M_deg": ("theta_M_deg", "delta_M"), "initial_tilt_deg": ("initial_tilt_deg", "tilt_max_deg"),
+             "tolerance_scale": ("scale", "box")}
+"""Per sweep axis, the keys that place a point on it (the rest of :data:`POINT_KEYS` every point has)."""
 
 
 def _number(v) -> bool:
     return isinstance(v, (int, float)) and not isinstance(v, bool)
 
 
-def _journal_point(pt, x, n_points: int) -> bool:
-    """A journaled point and decision vector as :func:`solve_point` returns them (what the sweep's JSON and CSV use)."""
-    if not isinstance(pt, dict) or any(k not in pt for k in POINT_KEYS):
+def _placed(pt: dict, axis: str) -> bool:
+    """The point's place on the sweep's ``axis`` is well formed (:data:`AXIS_KEYS`)."""
+    if axis == "theta_M_deg":
+        return _number(pt["theta_M_deg"]) and (pt["delta_M"] is None or _number(pt["delta_M"]))
+    if axis == "initial_tilt_deg":
+        return _number(pt["initial_tilt_deg"]) and _number(pt["tilt_max_deg"])
+    return _number(pt["scale"]) and isinstance(pt["box"], dict) and all(
+        isinstance(b, dict) and all(isinstance(b.get(k), list) and len(b[k]) == 2 and all(map(_number, b[k]))
+                                    for k in ("dx", "dy")) for b in pt["box"].values())
+
+
+def _journal_point(pt, x, n_points: int, axis: str = "theta_M_deg") -> bool:
+    """A journaled point and decision vector as the sweep's point solver returns them (what its JSON and CSV use).
+
+    ``axis``: the sweep's (:data:`AXIS_KEYS`): which keys place the point.
+    """
+    common = [k for k in POINT_KEYS if k not in AXIS_KEYS["theta_M_deg"]]
+    if not isinstance(pt, dict) or any(k not in pt for k in (*common, *AXIS_KEYS[axis])):
         return False
     a = pt["A_normalized"]
     return (isinstance(pt["index"], int) and not isinstance(pt["index"], bool) and 0 <= pt["index"] < n_points
-            and isinstance(pt["status"], str) and _number(pt["theta_M_deg"]) and _number(pt["time_s"])
-            and (pt["delta_M"] is None or _number(pt["delta_M"])) and (pt["mu_M"] is None or _number(pt["mu_M"]))
+            and isinstance(pt["status"], str) and _placed(pt, axis) and _number(pt["time_s"])
+            and (pt["mu_M"] is None or _number(pt["mu_M"]))
             and isinstance(pt["active_bounds"], list) and isinstance(pt["warm_start"], bool)
             and _number(pt["ipopt_runs"])
             and (a is None or (isinstance(a, list) and len(a) == 3 and all(
@@ -449,8 +576,8 @@ def _journal_point(pt, x, n_points: int) -> bool:
             and (x is None or (isinstance(x, list) and all(map(_number, x)))))
 
 
-def _read_journal(path: Path, key: dict, n_points: int) -> dict[int, dict]:
-    """The journaled points of this sweep (``key``), by index.
+def _read_journal(path: Path, key: dict, n_points: int, axis: str = "theta_M_deg") -> dict[int, dict]:
+    """The journaled points of this sweep (``key``, along ``axis``: :data:`AXIS_KEYS`), by index.
 
     A line that is not JSON is skipped (a line cut by a kill); a record of another sweep (another
     key) too. A line that is JSON but not a record, or a record of this sweep whose point is not
@@ -478,7 +605,7 @@ def _read_journal(path: Path, key: dict, n_points: int) -> dict[int, dict]:
         if rec["key"] != key:
             continue
         pt, x = rec.get("point"), rec.get("x")
-        if not _journal_point(pt, x, n_points):
+        if not _journal_point(pt, x, n_points, axis):
             raise SpecError(str(path), f"line {n}", "is a record of this sweep whose point is malformed",
                             "a point as the sweep journals it, or remove the line")
         done[pt["index"]] = {"point": pt, "x": x}
@@ -489,7 +616,8 @@ def run_sweep(base: dict, file: str, sha: str, thetas: list[float] | None, out: 
               overrides: dict[str, str] | None = None, deltas: list[float] | None = None, workers: int = 1,
               n_starts: int = 8, seed: int = 0, chain_length: int = CHAIN_LENGTH,
               exact_grid: tuple[int, int, int] = SWEEP_EXACT_GRID, dask=None, progress=None,
-              guarantee: Guarantee | None = None, tilts: list[float] | None = None, device=None) -> dict:
+              guarantee: Guarantee | None = None, tilts: list[float] | None = None, device=None,
+              tolerance: str | None = None, scales: list[float] | None = None) -> dict:
     """Solve every point (skipping journaled ones) and write the sweep JSON and CSV.
 
     ``base``, ``file``, ``sha``: the spec document, its name and hash (``overrides``: ``--set``
@@ -501,11 +629,18 @@ def run_sweep(base: dict, file: str, sha: str, thetas: list[float] | None, out: 
     says ``"conditions": "printed"``), or :class:`admsel.guarantee.Insertion` over the largest initial
     tilts ``tilts`` (degrees; None: the spec's own), with the ``device`` limits
     (:class:`admsel.spec.Device`) of the problem at every point (the axes checked by
-    :meth:`admsel.Problem.sweep`).
+    :meth:`admsel.Problem.sweep`). ``tolerance`` (an entry of the spec's ``tolerances``, or ``all``)
+    with ``scales``: the entry's box scaled by each factor (:func:`tolerance_document`), each point a
+    whole solve of the instant guarantee (``no_jam`` too) with the ``device`` limits, warm-started
+    along the chain (:func:`solve_tolerance_point`).
     """
     g = guarantee or Instant()
     insert = isinstance(g, Insertion)
-    if not isinstance(g, (Instant, Printed, Insertion)) or (isinstance(g, Instant) and g.no_jam):
+    tol = tolerance is not None
+    if tol and not (isinstance(g, Instant) and scales):
+        raise UsageError("a tolerance sweep solves the instant guarantee (sound conditions, no-jam or not) at the "
+                         "scales given")
+    if not tol and (not isinstance(g, (Instant, Printed, Insertion)) or (isinstance(g, Instant) and g.no_jam)):
         raise UsageError("a sweep solves the instant guarantee (sound or printed conditions, without no-jam) or the "
                          "insertion guarantee")
     printed = g.options() if isinstance(g, Printed) else None
@@ -519,6 +654,11 @@ def run_sweep(base: dict, file: str, sha: str, thetas: list[float] | None, out: 
             tilts = [float(max(map(abs, th0)))] if isinstance(th0, list) else [float(base.get("theta_max_deg", 0.0))]
         grid: list = [(t, None) for t in tilts]
         th_axis, d_axis = list(tilts), [None]
+    elif tol:
+        axis = "tolerance_scale"
+        names = tolerance_names(base, tolerance)
+        grid = [(float(v), None) for v in scales]
+        th_axis, d_axis = [float(v) for v in scales], [None]
     else:
         axis = "theta_M_deg"
         th_axis = thetas if thetas is not None else [float(base.get("theta_max_deg", 0.0))]
@@ -529,19 +669,33 @@ def run_sweep(base: dict, file: str, sha: str, thetas: list[float] | None, out: 
     for i, (th, d) in enumerate(grid):
         if insert:
             doc, dropped = tilt_document(base, th), []
+        elif tol:
+            doc, dropped = tolerance_document(base, tolerance, th), []
         else:
             doc, dropped = point_document(base, file, th, d if deltas is not None else None)
         task = {"index": i, "doc": doc, "file": file, "sha": sha, "theta": th, "delta": d, "dropped": dropped,
                 "starts": n_starts, "seed": seed, "exact_grid": list(exact_grid), "warm": None, "guarantee": g,
                 "overrides": overrides}
-        if insert:
-            task.update({"tilt": th, "device": device if device is not None else Device()})
-        spec = point_spec(task)  # every point's spec is valid before anything runs
+        if insert or tol:
+            task["device"] = device if device is not None else Device()
+            task.update({"tilt": th} if insert else {"scale": th})
+        try:
+            spec = point_spec(task)  # every point's spec is valid before anything runs
+        except SpecError as err:
+            if not tol:
+                raise
+            # a box too large for the spec (its geometry, its states): the point says so; the others run
+            spec, task["refused"] = None, SpecError(err.file, err.path, f"at the scale {th:g} of the tolerance box "
+                                                    f"{tolerance}: {err.what}", err.expected)
+        if tol:
+            task["box"] = tolerance_box(doc, names)
         first = first or spec
-        if spec.options.objective != "mu":
+        if spec is not None and spec.options.objective != "mu":
             raise SpecError(file, "options.objective", f"is {spec.options.objective!r}; a sweep maximises mu_M",
                             "objective: mu (solve the frictionless case point by point with admsel solve)")
         tasks.append(task)
+    if first is None:  # (a tolerance sweep) no point can be solved: the first refusal, before any work
+        raise tasks[0]["refused"]
     key = {"spec_sha256": sha, "thetas": th_axis, "deltas": d_axis, "starts": n_starts, "seed": seed,
            "chain_length": chain_length, "exact_grid": list(exact_grid), "warm_start": "chain"}
     if printed:  # (sound journals keep their key, so they resume as before)
@@ -550,10 +704,14 @@ def run_sweep(base: dict, file: str, sha: str, thetas: list[float] | None, out: 
         key.update({"guarantee": "insertion", "tilt_max": g.tilt_max, "funnel": g.funnel,
                     "tube": None if g.tube is None else [list(k) for k in g.tube],
                     "device": dataclasses.asdict(task["device"]) if tasks else None})
+    if tol:
+        key.update({"axis": axis, "tolerance": tolerance, "entries": names, "no_jam": g.no_jam,
+                    "no_jam_grid": g.no_jam_grid if g.no_jam else None,
+                    "device": dataclasses.asdict(task["device"]) if tasks else None})
     if overrides:
         key["overrides"] = dict(sorted(overrides.items()))
     journal = out.with_name(out.name + ".journal.jsonl")
-    done = _read_journal(journal, key, len(tasks))
+    done = _read_journal(journal, key, len(tasks), axis)
     out.parent.mkdir(parents=True, exist_ok=True)
     if journal.exists() and journal.stat().st_size and not journal.read_bytes().endswith(b"\n"):
         with open(journal, "a", encoding="utf-8") as fh:
@@ -579,7 +737,8 @@ def run_sweep(base: dict, file: str, sha: str, thetas: list[float] | None, out: 
                 if pos < len(ch):
                     task = dict(tasks[ch[pos]])
                     task["warm"] = done[ch[pos - 1]]["x"] if pos > 0 else None
-                    pending[ex.submit(solve_insertion_point if insert else solve_point, task)] = (ch, pos)
+                    fn = solve_insertion_point if insert else solve_tolerance_point if tol else solve_point
+                    pending[ex.submit(fn, task)] = (ch, pos)
 
             def drain() -> None:
                 while pending:
@@ -596,19 +755,23 @@ def run_sweep(base: dict, file: str, sha: str, thetas: list[float] | None, out: 
     finally:
         ex.close()
     points = [done[i]["point"] for i in range(len(tasks))]
-    axes = {"initial_tilt_deg": th_axis} if insert else {"theta_M_deg": th_axis, "delta_M": d_axis}
+    axes = {axis: th_axis} if insert or tol else {"theta_M_deg": th_axis, "delta_M": d_axis}
     result = {**header("admsel.sweep/1", first), "versions": versions(), "axis": axis, "axes": axes,
-              "order": "initial_tilt_deg" if insert else ORDER, "starts": n_starts, "seed": seed,
+              "order": axis if insert or tol else ORDER, "starts": n_starts, "seed": seed,
               "chain_length": chain_length, "exact_grid": list(exact_grid), "points": points}
     if insert:
         result.update({"guarantee": "insertion", "model": "rigid", "funnel": g.funnel or first.insertion.funnel,
                        "device": key["device"]})
+    if tol:
+        result.update({"guarantee": "instant", "model": g.model, "no_jam": g.no_jam, "tolerance": tolerance,
+                       "tolerance_entries": names, "device": key["device"]})
     if printed:
         result.update({"conditions": "printed", "printed": printed})
     if overrides:
         result["overrides"] = dict(sorted(overrides.items()))
     write_atomic(out, to_json(result))
-    write_atomic(out.with_suffix(".csv"), _insertion_csv(points) if insert else _csv(points))
+    write_atomic(out.with_suffix(".csv"), _insertion_csv(points) if insert else _tolerance_csv(points, names) if tol
+                 else _csv(points))
     return result
 
 
@@ -624,16 +787,32 @@ def _csv(points: list[dict]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _cell(v) -> str:
+    """A CSV cell: empty for None, ``true``/``false``, a string as it is, a number as ``repr`` (exact)."""
+    return "" if v is None else str(v).lower() if isinstance(v, bool) else v if isinstance(v, str) else repr(v)
+
+
+def _chain_row(p: dict, lead: tuple[str, ...]) -> list[str]:
+    """A whole-solve point's CSV cells: ``lead`` keys, A's six entries, then ``time_s``, ``warm_start``, ``ipopt_runs``."""
+    a = p["A_normalized"]
+    ent = ["" if a is None else repr(a[i][j]) for i, j in ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))]
+    return [_cell(p[k]) for k in lead] + ent + [f"{p['time_s']:.3f}", _cell(p["warm_start"]), str(p["ipopt_runs"])]
+
+
 def _insertion_csv(points: list[dict]) -> str:
     """An insertion sweep's points as CSV, :data:`INSERTION_CSV_FIELDS`."""
-    def cell(v):
-        return "" if v is None else str(v).lower() if isinstance(v, bool) else repr(v)
+    lines = [",".join(INSERTION_CSV_FIELDS)] + [",".join(_chain_row(p, INSERTION_CSV_FIELDS[:7])) for p in points]
+    return "\n".join(lines) + "\n"
 
-    lines = [",".join(INSERTION_CSV_FIELDS)]
+
+def _tolerance_csv(points: list[dict], names: list[str]) -> str:
+    """A tolerance sweep's points as CSV: :data:`TOLERANCE_CSV_FIELDS`, then each scaled entry's box.
+
+    The box columns are ``<entry>_dx_lo``, ``<entry>_dx_hi``, ``<entry>_dy_lo``, ``<entry>_dy_hi`` per entry.
+    """
+    box = [f"{n}_{ax}_{end}" for n in names for ax in ("dx", "dy") for end in ("lo", "hi")]
+    lines = [",".join((*TOLERANCE_CSV_FIELDS, *box))]
     for p in points:
-        a = p["A_normalized"]
-        ent = ["" if a is None else repr(a[i][j]) for i, j in ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))]
-        vals = [cell(p[k]) for k in INSERTION_CSV_FIELDS[:7]] + ent + [
-            f"{p['time_s']:.3f}", cell(p["warm_start"]), str(p["ipopt_runs"])]
-        lines.append(",".join(vals))
+        cells = [repr(v) for n in names for ax in ("dx", "dy") for v in p["box"][n][ax]]
+        lines.append(",".join(_chain_row(p, TOLERANCE_CSV_FIELDS[:6]) + cells))
     return "\n".join(lines) + "\n"
