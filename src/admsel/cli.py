@@ -243,8 +243,8 @@ def build_parser() -> argparse.ArgumentParser:
                    "(default 8)")
     w.add_argument("--exact-grid", default="21,21,6", metavar="NT,ND,NMU",
                    help="sampled eq. (7) check of each point (default 21,21,6)")
-    w.add_argument("--plot", metavar="PNG", help="also draw mu_M against theta_M (per delta_M), or a heat map "
-                   "for a 2-D grid (pip install 'admsel[plot]')")
+    w.add_argument("--plot", metavar="PNG", help="also draw mu_M against theta_M (per delta_M), a heat map "
+                   "for a 2-D grid, or against the initial tilt or the tolerance scale (pip install 'admsel[plot]')")
     _add_starts(w, 8, "starts per multistart")
     _add_conditions(w)
     _add_output(w, "results/<name>.sweep.json")
