@@ -357,9 +357,13 @@ def plot_sweep(result: dict, path: str | Path) -> dict:
             ok = ~np.isnan(y)
             ax.plot(xs[ok & ~b], y[ok & ~b], "o", color=line.get_color())
             ax.plot(xs[ok & b], y[ok & b], "o", mfc="none", color=line.get_color())
-            ax.plot(xs[~ok], np.zeros((~ok).sum()), "x", color=line.get_color())
+            refused = np.array([p["status"] == "refused" for p in pts]) if tolerance else np.zeros(len(y), bool)
+            ax.plot(xs[~ok & ~refused], np.zeros((~ok & ~refused).sum()), "x", color=line.get_color())
+            ax.plot(xs[refused], np.zeros(refused.sum()), "s", mfc="none", color=line.get_color())
         ax.plot([], [], "o", mfc="none", color="grey", label="mu_M at mu_max (unbounded)")
         ax.plot([], [], "x", color="grey", label="infeasible")
+        if tolerance and any(p["status"] == "refused" for p in pts):
+            ax.plot([], [], "s", mfc="none", color="grey", label="refused: the spec at that scale (see the report)")
         ax.set_xlabel("largest initial tilt (deg)" if insertion else
                       f"scale of the tolerance box {result['tolerance']} (0: nominal drawing, 1: as written)"
                       if tolerance else
