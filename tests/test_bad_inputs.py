@@ -335,7 +335,7 @@ def test_simulate_fall_past_fixture_is_no_success(missing_spec, work, capsys):
 @pytest.mark.slow
 def test_simulate_mujoco_fall_past_fixture_is_no_success(missing_spec, work):
     pytest.importorskip("mujoco")
-    rep = admsel.load(missing_spec).simulate(np.eye(3), 0.1, 2, engine="mujoco").to_dict()
+    rep = admsel.load(missing_spec).simulate(np.eye(3), 0.1, 2, engine="mujoco", trials_detail=True).to_dict()
     assert rep["success_rate"] == 0.0 and "success" not in rep["outcomes"]
 
 

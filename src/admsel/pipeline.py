@@ -216,7 +216,7 @@ def verify_over_box(spec: Spec, verify_one) -> dict:
     ``verify_one(spec_at_geometry)`` is a guarantee's verify; the result has its keys with
     ``samples`` summed, ``passed`` for all, the states of every geometry (named ``state (g<k>)``),
     ``largest_mu`` the smallest per model, and ``geometries`` (each one's ``passed``, ``violations``
-    and worst margin) with ``worst_geometry``, the one with the most violations, then the worst margin.
+    and worst margin: of eq. (7), or for the insertion the worst rate of its funnel) with ``worst_geometry``, the one with the most violations, then the worst margin.
     """
     geos = verify_geometries(spec)
     outs = [verify_one(geometry_spec(spec, g)) for g in geos]
@@ -231,8 +231,8 @@ def verify_over_box(spec: Spec, verify_one) -> dict:
         joined["largest_mu"] = {m: min(o["largest_mu"][m] for o in outs) for m in joined["largest_mu"]}
     rows = []
     for k, (g, o) in enumerate(zip(geos, outs)):
-        margins = [st["worst_margin"] for st in o["states"] if st.get("worst_margin") is not None
-                   and np.isfinite(st["worst_margin"])]
+        key = "worst_margin" if "worst_margin" in o["states"][0] else "worst_measure_rate"  # instant / insertion
+        margins = [st[key] for st in o["states"] if st.get(key) is not None and np.isfinite(st[key])]
         rows.append({"index": k, "geometry": describe(spec, g), "passed": o["passed"],
                      "violations": int(sum(st["violations"] for st in o["states"])),
                      "worst_margin": max(margins) if margins else None})
