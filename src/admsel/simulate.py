@@ -20,6 +20,7 @@ numpy); a trial's own random numbers come from ``numpy.random.default_rng(seed)`
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -31,6 +32,7 @@ from admsel.initial import InitialSet, start_poses
 from admsel.insertion import initial_set
 from admsel.mechanics import unit_wrench
 from admsel.spec import Spec
+from admsel.tolerances import at
 
 OUTCOMES = ("success", "missed", "jam", "no_solution", "no_progress", "tilted", "timeout")
 JAM_POLICIES = ("any", "if_no_slide")
@@ -63,6 +65,13 @@ def seated(spec: Spec, world: np.ndarray, depth_cut: float) -> np.ndarray:
     cross = (lo <= y) & (y <= hi) & (hi > lo)
     xc = p0[:, 0] + (y - p0[:, 1]) * (p1[:, 0] - p0[:, 0]) / np.where(rise != 0, rise, 1.0)
     return np.any(cross & (xc < x), axis=1) & np.any(cross & (xc > x), axis=1)
+
+
+def _seated(spec: Spec, specs: list[Spec] | None, rows: np.ndarray, world: np.ndarray, depth_cut: float) -> np.ndarray:
+    """:func:`seated` of the trials ``rows``, each at its own geometry where ``specs`` (one per trial) are given."""
+    if specs is None:
+        return seated(spec, world, depth_cut)
+    return np.array([bool(seated(specs[r], world[i:i + 1], depth_cut)[0]) for i, r in enumerate(rows)], bool)
 
 
 def _fixture(spec: Spec):
@@ -112,7 +121,9 @@ class _Scene:
     :func:`_fixture`). Convex corners (C), padded to two edges and two neighbours each: ``c``,
     ``cn``, ``ce`` (adjacent edges' normals and directions), ``cstart`` (the edge starts at the
     corner), ``cmask``, ``cnb`` (neighbour vertices). ``gap``, ``pen``: the contact tolerance and the
-    deepest penetration that still counts (``_GAP``, ``_PEN`` times ``length_scale``).
+    deepest penetration that still counts (``_GAP``, ``_PEN`` times ``length_scale``). Every array has a
+    leading geometry axis: 1 (one geometry for every trial, broadcast) or one row per trial
+    (:func:`_scenes`, ``simulate --tolerances``).
     """
 
     body: np.ndarray
@@ -159,8 +170,39 @@ def _scene(spec: Spec) -> _Scene:
     nv, ne = len(body), len(p0)
     feature = np.concatenate([np.repeat(np.arange(ne), nv), np.tile(ne + np.arange(nc), nv),
                               np.tile(ne + np.arange(nc), nv)])
-    return _Scene(body, body.copy(), re, m, plen, p0, e, n, flen, lo, hi, c, cn, ce, cstart, cmask, cnb, conflicts,
-                  feature, _GAP * spec.length_scale, _PEN * spec.length_scale)
+    arrays = (x[None] for x in (body, body.copy(), re, m, plen, p0, e, n, flen, lo, hi, c, cn, ce, cstart, cmask, cnb))
+    return _Scene(*arrays, conflicts, feature, _GAP * spec.length_scale, _PEN * spec.length_scale)
+
+
+_GEOMETRY_FIELDS = ("body", "q0", "re", "m", "plen", "p0", "e", "n", "flen", "lo", "hi", "c", "cn", "ce", "cstart",
+                    "cmask", "cnb")
+
+
+def _scenes(specs: list[Spec]) -> _Scene:
+    """One scene whose geometry arrays have a row per spec (a trial's own geometry, ``simulate --tolerances``).
+
+    Args:
+        specs (list[Spec]): one spec per trial, the same part and fixture up to where their vertices are.
+
+    Raises:
+        ValueError: two geometries whose contact candidates differ (a fixture corner convex in one, not in
+            another): the trials cannot share one contact search.
+    """
+    each = [_scene(s) for s in specs]
+    first = each[0]
+    for sc in each[1:]:
+        if (sc.conflicts.shape != first.conflicts.shape or not np.array_equal(sc.conflicts, first.conflicts)
+                or not np.array_equal(sc.feature, first.feature)):
+            raise ValueError("the geometries of the tolerance box differ in their convex fixture corners: simulate "
+                             "them one geometry at a time")
+    return dataclasses.replace(first, **{f: np.concatenate([getattr(sc, f) for sc in each]) for f in _GEOMETRY_FIELDS})
+
+
+def _rows(sc: _Scene, rows: np.ndarray) -> _Scene:
+    """The scene of trials ``rows`` (itself where every trial has the one geometry)."""
+    if sc.body.shape[0] == 1:
+        return sc
+    return dataclasses.replace(sc, **{f: getattr(sc, f)[rows] for f in _GEOMETRY_FIELDS})
 
 
 def _conflicts(n_vertices: int, n_edges: int, corner_edges: list[list[int]]) -> np.ndarray:
@@ -216,54 +258,57 @@ def _contacts(sc: _Scene, pose):
     """
     p, th = pose[:, :2], pose[:, 2]
     gp_, pen = sc.gap, sc.pen
-    T, V, C, E = len(th), len(sc.body), len(sc.c), len(sc.p0)
+    T, V, C, E = len(th), sc.body.shape[1], sc.c.shape[1], sc.p0.shape[1]
+    geo = np.zeros(T, int) if sc.body.shape[0] == 1 else np.arange(T)  # each trial's row of the geometry arrays
     t1 = th[:, None]
     cth, sth = np.cos(th), np.sin(th)
-    world = p[:, None, :] + rot(t1, sc.body[None])  # (T, V, 2)
+    world = p[:, None, :] + rot(t1, sc.body)  # (T, V, 2)
     # part vertex on fixture edge: (T, E, V)
-    rel = world[:, None] - sc.p0[None, :, None]
-    s_ve = _dot(rel, sc.e[None, :, None])
-    g = _dot(rel, sc.n[None, :, None])
-    ok = (s_ve > -sc.lo[None, :, None]) & (s_ve < (sc.flen + sc.hi)[None, :, None]) & (g <= gp_) & (g >= -pen)
+    rel = world[:, None] - sc.p0[:, :, None]
+    s_ve = _dot(rel, sc.e[:, :, None])
+    g = _dot(rel, sc.n[:, :, None])
+    ok = (s_ve > -sc.lo[:, :, None]) & (s_ve < (sc.flen + sc.hi)[:, :, None]) & (g <= gp_) & (g >= -pen)
     g_ve = np.where(ok, g, np.inf)
     # fixture corner on part edge: (T, V, C)
-    vb = rot_t(t1, sc.c[None] - p[:, None])  # corners in the body frame, (T, C, 2)
-    rel = vb[:, None] - sc.q0[None, :, None]
-    sev = _dot(rel, sc.re[None, :, None])
-    g = -_dot(rel, sc.m[None, :, None])  # distance of the corner outside the edge
-    ok = (sev > gp_) & (sev < sc.plen[None, :, None] - gp_) & (g <= gp_) & (g >= -pen)
+    vb = rot_t(t1, sc.c - p[:, None])  # corners in the body frame, (T, C, 2)
+    rel = vb[:, None] - sc.q0[:, :, None]
+    sev = _dot(rel, sc.re[:, :, None])
+    g = -_dot(rel, sc.m[:, :, None])  # distance of the corner outside the edge
+    ok = (sev > gp_) & (sev < sc.plen[:, :, None] - gp_) & (g <= gp_) & (g >= -pen)
     g_ev = np.where(ok, g, np.inf)
     # part vertex at fixture corner: (T, V, C), four candidate axes each, where within reach
-    d = world[:, :, None] - sc.c[None, None]  # (T, V, C, 2)
+    d = world[:, :, None] - sc.c[:, None]  # (T, V, C, 2)
     near = np.sqrt(_dot(d, d)) <= gp_ + pen
-    near &= (np.roll(sev, 1, axis=1) >= (np.roll(sc.plen, 1) - gp_)[None, :, None]) & (sev <= gp_)
+    near &= (np.roll(sev, 1, axis=1) >= (np.roll(sc.plen, 1, axis=1) - gp_)[:, :, None]) & (sev <= gp_)
     g_vv = np.full((T, V, C), np.inf)
     vv_t, vv_v, vv_c = np.nonzero(near)
     vv_fw = np.zeros((vv_t.size, 2))
     vv_tw = np.zeros((vv_t.size, 2))
     if vv_t.size:
         dk = d[vv_t, vv_v, vv_c][:, None, :]  # (n, 1, 2) against the corner's two edges
-        cn, ce, cmask = sc.cn[vv_c], sc.ce[vv_c], sc.cmask[vv_c]  # (n, 2, 2), (n, 2, 2), (n, 2)
+        vg = geo[vv_t]
+        cn, ce, cmask = sc.cn[vg, vv_c], sc.ce[vg, vv_c], sc.cmask[vg, vv_c]  # (n, 2, 2), (n, 2, 2), (n, 2)
         gf = _dot(dk, cn)  # (n, 2)
         wv = world[vv_t, vv_v]
         nbr = [world[vv_t, (vv_v - 1) % V], world[vv_t, (vv_v + 1) % V]]  # the vertex's neighbours
         vf = cmask & np.all([_dot((q - wv)[:, None], cn) >= -1e-12 for q in nbr], axis=0)
         along = _dot(dk, ce)
-        beyond = np.where(sc.cstart[vv_c], along <= gp_, along >= -gp_) | ~cmask
+        beyond = np.where(sc.cstart[vg, vv_c], along <= gp_, along >= -gp_) | ~cmask
         inside = np.all(beyond, axis=-1)
         ct, st_ = cth[vv_t][:, None], sth[vv_t][:, None]
 
         def world_dir(x):  # body directions of the part to world, per near triple
             return np.stack([ct * x[..., 0] - st_ * x[..., 1], st_ * x[..., 0] + ct * x[..., 1]], axis=-1)
 
-        m_edges = np.stack([sc.m[(vv_v - 1) % V], sc.m[vv_v]], axis=1)  # (n, 2 edges, 2)
+        m_edges = np.stack([sc.m[vg, (vv_v - 1) % V], sc.m[vg, vv_v]], axis=1)  # (n, 2 edges, 2)
         o = -world_dir(m_edges)  # outward normals of the vertex's two edges, world
         gp = -_dot(dk, o)  # (n, 2)
-        cnb = sc.cnb[vv_c] - sc.c[vv_c][:, None]  # (n, 2 nbrs, 2)
+        cnb = sc.cnb[vg, vv_c] - sc.c[vg, vv_c][:, None]  # (n, 2 nbrs, 2)
         vp = np.all(np.where(cmask[:, None, :], _dot(cnb[:, None, :, :], o[:, :, None, :]) >= -1e-12, True), axis=-1)
         gap, k = _vertex_vertex_axis(np.concatenate([gf, gp], -1), np.concatenate([vf, vp], -1))
         normals = np.concatenate([cn, -o], axis=1)  # force directions, (n, 4, 2)
-        tangents = np.concatenate([ce, world_dir(np.stack([sc.re[(vv_v - 1) % V], sc.re[vv_v]], axis=1))], axis=1)
+        re_v = np.stack([sc.re[vg, (vv_v - 1) % V], sc.re[vg, vv_v]], axis=1)
+        tangents = np.concatenate([ce, world_dir(re_v)], axis=1)
         rows = np.arange(vv_t.size)
         vv_fw, vv_tw = normals[rows, k], tangents[rows, k]
         ok = inside & (gap <= gp_) & (gap >= -pen)
@@ -293,18 +338,21 @@ def _contacts(sc: _Scene, pose):
     r, fn, ft, pw = (np.zeros((at.size, 2)) for _ in range(4))
     sel = ak < E * V  # vertex iv on fixture edge ie
     ie, iv = np.divmod(ak[sel], V)
-    r[sel], fn[sel], ft[sel], pw[sel] = sc.body[iv], to_body(at[sel], sc.n[ie]), to_body(at[sel], sc.e[ie]), sc.n[ie]
+    ga = geo[at[sel]]
+    r[sel], fn[sel], pw[sel] = sc.body[ga, iv], to_body(at[sel], sc.n[ga, ie]), sc.n[ga, ie]
+    ft[sel] = to_body(at[sel], sc.e[ga, ie])
     sel = (ak >= E * V) & (ak < E * V + V * C)  # fixture corner c on part edge j
     j, c = np.divmod(ak[sel] - E * V, C)
-    r[sel] = sc.q0[j] + sev[at[sel], j, c][:, None] * sc.re[j]
-    fn[sel], ft[sel], pw[sel] = sc.m[j], sc.re[j], to_world(at[sel], sc.m[j])
+    ga = geo[at[sel]]
+    r[sel] = sc.q0[ga, j] + sev[at[sel], j, c][:, None] * sc.re[ga, j]
+    fn[sel], ft[sel], pw[sel] = sc.m[ga, j], sc.re[ga, j], to_world(at[sel], sc.m[ga, j])
     sel = ak >= E * V + V * C  # vertex vi at fixture corner c
     if sel.any():
         vi, c = np.divmod(ak[sel] - E * V - V * C, C)
         lookup = {key: i for i, key in enumerate(zip(vv_t.tolist(), vv_v.tolist(), vv_c.tolist()))}
         k = np.array([lookup[key] for key in zip(at[sel].tolist(), vi.tolist(), c.tolist())], int)
-        r[sel], fn[sel], ft[sel], pw[sel] = (sc.body[vi], to_body(at[sel], vv_fw[k]), to_body(at[sel], vv_tw[k]),
-                                             vv_fw[k])
+        r[sel], fn[sel], ft[sel], pw[sel] = (sc.body[geo[at[sel]], vi], to_body(at[sel], vv_fw[k]),
+                                             to_body(at[sel], vv_tw[k]), vv_fw[k])
     wn[at, ak], wt[at, ak], push[at, ak] = unit_wrench(r, fn), unit_wrench(r, ft), pw
     return gap, wn, wt, push
 
@@ -338,7 +386,7 @@ def _pick(modes, prefer):
 def simulate(spec: Spec, a: np.ndarray, mu: float, trials: int = 100, seed: int = 0, depth_cut: float | None = None,
              step: float | None = None, max_steps: int = 4000, record: int = 3, init: np.ndarray | None = None,
              initial: InitialSet | None = None, mu_spread: bool = False,
-             feature_mu: np.ndarray | None = None, jam_policy: str = "any", history=None) -> dict:
+             feature_mu: np.ndarray | None = None, jam_policy: str = "any", history=None, geometry=None) -> dict:
     """Run ``trials`` insertions at friction ``mu``; returns outcome counts and a few trajectories.
 
     The initial poses are drawn from ``initial`` (default: the spec's initial set,
@@ -360,27 +408,36 @@ def simulate(spec: Spec, a: np.ndarray, mu: float, trials: int = 100, seed: int 
     recorded: ``peak_force`` gives percentiles over the trials of each trial's largest force.
     ``history`` (trial indices): also record every step of those trials, returned under
     ``history`` (:class:`admsel.history.History`, at ``t = k * step``; not a report key).
+    ``geometry`` (one tuple of ``(dx, dy)`` offsets per ``tolerances`` entry, per trial): each trial runs
+    at its own geometry of the spec's tolerance box (:func:`admsel.tolerances.at`; the contact search
+    holds every trial's fixture and part, :func:`_scenes`); the start poses and ``depth_cut`` stay those
+    of the spec as written.
     """
     if jam_policy not in JAM_POLICIES:
         raise ValueError(f"jam_policy {jam_policy!r}: expected one of {', '.join(JAM_POLICIES)}")
 
-    sc = _scene(spec)
+    if geometry is None:
+        sc, specs = _scene(spec), None
+    else:
+        specs = [at(spec, o) for o in geometry]
+        sc = _scenes(specs)
     ell = spec.length_scale
     if depth_cut is None:
         depth_cut = spec.enumeration.cut_off if spec.enumeration is not None else _DEPTH_CUT * ell
     if step is None:
         step = _STEP * ell / float(np.linalg.norm([spec.v0[0], spec.v0[1], spec.v0[2] * ell]))
-    body = np.array([spec.part_vertices[k] for k in spec.part_order])
-    fv = np.array(list(spec.fixture_vertices.values()))
-    bottom = float(fv[:, 1].min())
+    bottom = (float(np.array(list(spec.fixture_vertices.values()))[:, 1].min()) if specs is None else
+              np.array([min(v[1] for v in s.fixture_vertices.values()) for s in specs]))
     if init is None:
         initial = initial or initial_set(spec)
         pose = initial_poses(spec, initial, trials, seed)
     else:
         pose = np.array(init, float)
     trials = pose.shape[0]
+    if specs is not None and len(specs) != trials:
+        raise ValueError(f"geometry: {len(specs)} geometries for {trials} trials")
     pose0 = pose.copy()
-    n_feat = len(sc.p0) + len(sc.c)
+    n_feat = sc.p0.shape[1] + sc.c.shape[1]
     if feature_mu is None:
         feature_mu = (np.random.default_rng([seed, 1]).uniform(0.0, mu, (trials, n_feat)) if mu_spread
                       else np.full((trials, n_feat), float(mu)))
@@ -408,11 +465,12 @@ def simulate(spec: Spec, a: np.ndarray, mu: float, trials: int = 100, seed: int 
             break
         pz = pose[live]
         max_tilt[live] = np.maximum(max_tilt[live], np.abs(pz[:, 2]))  # also the pose that ends a trial
-        world = pz[:, None, :2] + rot(pz[:, 2][:, None], body[None])
+        world = pz[:, None, :2] + rot(pz[:, 2][:, None], _rows(sc, live).body)
         low = world[..., 1].min(axis=1)
-        done = low <= bottom + depth_cut
+        done = low <= (bottom if specs is None else bottom[live]) + depth_cut
         if done.any():
-            outcome[live[done]] = np.where(seated(spec, world[done], depth_cut), "success", "missed")
+            outcome[live[done]] = np.where(_seated(spec, specs, live[done], world[done], depth_cut), "success",
+                                           "missed")
         tilt = np.abs(pz[:, 2]) > np.radians(30)
         outcome[live[tilt & ~done]] = "tilted"
         live = live[~done & ~tilt]
@@ -424,7 +482,7 @@ def simulate(spec: Spec, a: np.ndarray, mu: float, trials: int = 100, seed: int 
         err = np.max(np.linalg.norm(wpts - feats[None], axis=-1), axis=1)
         err_grew[live] |= err > err_max[live] + _ERR_TOL * ell
         err_max[live] = np.minimum(err_max[live], err)
-        gaps, wn, wt, push = _contacts(sc, pz)
+        gaps, wn, wt, push = _contacts(_rows(sc, live), pz)
         order = np.argsort(gaps, axis=1)
         n_act = np.sum(np.isfinite(gaps), axis=1)
         crowded[live] += n_act > 2
@@ -463,7 +521,7 @@ def simulate(spec: Spec, a: np.ndarray, mu: float, trials: int = 100, seed: int 
         vel = np.concatenate([rot(pz[:, 2], v[:, :2]), v[:, 2:3]], axis=1)
         pose[live[move]] += step * vel[move]
         # push out of penetration along the active contacts' normals
-        gaps2, _, _, push2 = _contacts(sc, pose[live])
+        gaps2, _, _, push2 = _contacts(_rows(sc, live), pose[live])
         pen = np.where(np.isfinite(gaps2) & (gaps2 < 0), -gaps2, 0.0)
         pose[live, :2] += np.einsum("tc,tcj->tj", pen, push2)
         if rec is not None:
@@ -490,7 +548,7 @@ def simulate(spec: Spec, a: np.ndarray, mu: float, trials: int = 100, seed: int 
            "trials_with_more_than_two_contacts": int(np.sum(crowded > 0)),
            "outcomes": outcome.tolist(),
            "worst": _worst(spec, a, mu, pose0, fail, max_tilt, outcome, depth_cut, step, max_steps, init,
-                           feature_mu, jam_policy),
+                           feature_mu, jam_policy, geometry),
            "trajectories": traj, "jam_policy": jam_policy,
            "peak_force": {"per": "w = A^-1 (v - v0) for the A simulated and the spec's v0 (scale A by c: forces / c)",
                           **{f"p{q}": float(np.percentile(peak, q)) for q in (50, 90, 99)},
@@ -503,12 +561,14 @@ def simulate(spec: Spec, a: np.ndarray, mu: float, trials: int = 100, seed: int 
     return out
 
 
-def _worst(spec, a, mu, pose0, fail, max_tilt, outcome, depth_cut, step, max_steps, init, feature_mu, jam_policy):
-    """Replay the failed trial with the largest tilt and return its trajectory."""
+def _worst(spec, a, mu, pose0, fail, max_tilt, outcome, depth_cut, step, max_steps, init, feature_mu, jam_policy,
+           geometry=None):
+    """Replay the failed trial with the largest tilt (at its own geometry) and return its trajectory."""
     if not fail.size or init is not None:
         return None
     k = int(fail[np.argmax(max_tilt[fail])])
     rep = simulate(spec, a, mu, depth_cut=depth_cut, step=step, max_steps=max_steps, record=1,
-                   init=pose0[k:k + 1], feature_mu=feature_mu[k:k + 1], jam_policy=jam_policy)
+                   init=pose0[k:k + 1], feature_mu=feature_mu[k:k + 1], jam_policy=jam_policy,
+                   geometry=None if geometry is None else [geometry[k]])
     return {"trial": k, "outcome": str(outcome[k]), "max_tilt_deg": float(np.degrees(max_tilt[k])),
             "initial_pose": pose0[k].tolist(), "trajectory": rep["trajectories"][0]}
