@@ -41,8 +41,9 @@ from admsel.errors import MissingExtra, UsageError
 from admsel.geometry import rot
 from admsel.history import Recorder
 from admsel.initial import InitialSet, start_poses
-from admsel.simulate import seated
+from admsel.simulate import seated_each
 from admsel.spec import Enumeration, Spec
+from admsel.tolerances import at
 
 OUTCOMES = ("success", "missed", "no_progress", "tilted", "timeout")
 AVG = 20  # steps over which the law's residual is taken (5 ms at the default step)
@@ -262,8 +263,18 @@ def export_start(spec: Spec, initial: InitialSet, start: str) -> np.ndarray:
     return np.array([pose[0], pose[1], math.radians(pose[2])])
 
 
+def layer_z(i: int, settings: MujocoSettings) -> float:
+    """The z of part ``i``'s layer where every part has its own fixture (three thicknesses apart)."""
+    return 3.0 * settings.thickness * i
+
+
+def _part_polygon(spec: Spec) -> np.ndarray:
+    part = np.array([spec.part_vertices[k] for k in spec.part_order], float)
+    return part[::-1] if spec.orientation() < 0 else part
+
+
 def mjcf(spec: Spec, a: np.ndarray, mu: float, settings: MujocoSettings = MujocoSettings(), n_parts: int = 1,
-         start: np.ndarray | None = None) -> str:
+         start: np.ndarray | None = None, geometries: list[Spec] | None = None) -> str:
     """The MJCF scene: the fixture pieces and ``n_parts`` copies of the part on joints along B's eigen-twists.
 
     Part ``i`` (body ``part{i}``) has joints ``j{i}_{k}`` (:func:`joint_twists`) with damping ``d_k``,
@@ -273,12 +284,12 @@ def mjcf(spec: Spec, a: np.ndarray, mu: float, settings: MujocoSettings = Mujoco
     (x, y, theta): place part 0 there and add a keyframe ``start`` with the motors' controls and the
     nominal twist, for a scene that runs on its own, and the custom numerics the loop's stop test
     reads: ``part_xy`` (the part's polygon, body frame, x y pairs), ``bottom``
-    (:func:`fixture_bottom`) and ``cut_off`` (:func:`cut_off`).
+    (:func:`fixture_bottom`) and ``cut_off`` (:func:`cut_off`). ``geometries`` (one spec per part,
+    ``simulate --tolerances``): part ``i`` and its own copy of the fixture (``fixture{i}_{k}``) are
+    that spec's, in a layer of their own at ``z =`` :func:`layer_z` (a part touches only its fixture).
     """
     half = 0.5 * settings.thickness
-    part = np.array([spec.part_vertices[k] for k in spec.part_order], float)
-    if spec.orientation() < 0:
-        part = part[::-1]
+    part = _part_polygon(spec)
     st = dataclasses_replace(settings, v0=tuple(spec.v0))
     e, d, _ = joint_twists(a, st)
     fr = f"{mu:.12g} 0.005 0.0001"
@@ -292,11 +303,24 @@ def mjcf(spec: Spec, a: np.ndarray, mu: float, settings: MujocoSettings = Mujoco
              "  </default>",
              "  <asset>",
              f"    <mesh name=\"part\" vertex=\"{_prism(part, half)}\"/>"]
-    pieces = fixture_pieces(spec)
-    lines += [f"    <mesh name=\"fixture{k}\" vertex=\"{_prism(p, half)}\"/>" for k, p in enumerate(pieces)]
-    lines += ["  </asset>", "  <worldbody>"]
-    lines += [f"    <geom name=\"fixture{k}\" type=\"mesh\" mesh=\"fixture{k}\" contype=\"0\" conaffinity=\"1\"/>"
-              for k in range(len(pieces))]
+    if geometries is None:
+        pieces = fixture_pieces(spec)
+        lines += [f"    <mesh name=\"fixture{k}\" vertex=\"{_prism(p, half)}\"/>" for k, p in enumerate(pieces)]
+        lines += ["  </asset>", "  <worldbody>"]
+        lines += [f"    <geom name=\"fixture{k}\" type=\"mesh\" mesh=\"fixture{k}\" contype=\"0\" conaffinity=\"1\"/>"
+                  for k in range(len(pieces))]
+    else:
+        if len(geometries) != n_parts:
+            raise ValueError(f"geometries: {len(geometries)} for {n_parts} parts")
+        each = [fixture_pieces(g) for g in geometries]
+        lines += [f"    <mesh name=\"part{i}\" vertex=\"{_prism(_part_polygon(g), half)}\"/>"
+                  for i, g in enumerate(geometries)]
+        lines += [f"    <mesh name=\"fixture{i}_{k}\" vertex=\"{_prism(p, half)}\"/>"
+                  for i, pieces in enumerate(each) for k, p in enumerate(pieces)]
+        lines += ["  </asset>", "  <worldbody>"]
+        lines += [f"    <geom name=\"fixture{i}_{k}\" type=\"mesh\" mesh=\"fixture{i}_{k}\" "
+                  f"pos=\"0 0 {layer_z(i, settings):.12g}\" contype=\"0\" conaffinity=\"1\"/>"
+                  for i, pieces in enumerate(each) for k in range(len(pieces))]
     for i in range(n_parts):
         if start is not None and i == 0:
             x, y, th = (float(v) for v in start)
@@ -311,7 +335,8 @@ def mjcf(spec: Spec, a: np.ndarray, mu: float, settings: MujocoSettings = Mujoco
                 lines.append(f"      <joint {common} type=\"hinge\" axis=\"0 0 1\" pos=\"{px:.12g} {py:.12g} 0\"/>")
             else:
                 lines.append(f"      <joint {common} type=\"slide\" axis=\"{e[0, k]:.12g} {e[1, k]:.12g} 0\"/>")
-        lines += [f"      <geom name=\"part{i}\" type=\"mesh\" mesh=\"part\" mass=\"1e-9\""
+        mesh = "part" if geometries is None else f"part{i}"
+        lines += [f"      <geom name=\"part{i}\" type=\"mesh\" mesh=\"{mesh}\" mass=\"1e-9\""
                   " contype=\"1\" conaffinity=\"0\"/>",
                   "    </body>"]
     lines += ["  </worldbody>", "  <actuator>"]
@@ -344,12 +369,15 @@ def dataclasses_replace(settings: MujocoSettings, **kw) -> MujocoSettings:
 class _Batch:
     """One MuJoCo model with ``n`` parts, and the bookkeeping of the loop."""
 
-    def __init__(self, spec: Spec, a: np.ndarray, mu: float, settings: MujocoSettings, poses: np.ndarray):
+    def __init__(self, spec: Spec, a: np.ndarray, mu: float, settings: MujocoSettings, poses: np.ndarray,
+                 geometries: list[Spec] | None = None):
         mj = mujoco_module()
         settings = dataclasses_replace(settings, v0=tuple(spec.v0))
         self.mj, self.spec, self.settings = mj, spec, settings
         self.n = len(poses)
-        self.model = mj.MjModel.from_xml_string(mjcf(spec, a, mu, settings, self.n))
+        self.model = mj.MjModel.from_xml_string(mjcf(spec, a, mu, settings, self.n, geometries=geometries))
+        self.z = (np.zeros(self.n) if geometries is None else
+                  np.array([layer_z(i, settings) for i in range(self.n)]))  # each part's layer
         self.data = mj.MjData(self.model)
         self.e, self.d, self.g = joint_twists(a, settings)
         self.e_inv_t = np.linalg.inv(self.e).T  # generalized joint forces -> body wrench
@@ -370,7 +398,7 @@ class _Batch:
     def _place(self) -> None:
         self.model.body_pos[self.body, 0] = self.pose[:, 0]
         self.model.body_pos[self.body, 1] = self.pose[:, 1]
-        self.model.body_pos[self.body, 2] = 0.0
+        self.model.body_pos[self.body, 2] = self.z
         half = 0.5 * self.pose[:, 2]
         self.model.body_quat[self.body] = np.stack([np.cos(half), np.zeros(self.n), np.zeros(self.n), np.sin(half)], 1)
         self.data.qpos[self.qadr] = 0.0
@@ -409,7 +437,7 @@ class _Batch:
 
 def simulate_mujoco(spec: Spec, a: np.ndarray, mu: float, poses: np.ndarray,
                     settings: MujocoSettings = MujocoSettings(),
-                    depth_cut: float | None = None, record: int = 3, history=None) -> dict:
+                    depth_cut: float | None = None, record: int = 3, history=None, geometry=None) -> dict:
     """Run the insertions that start at ``poses`` (trials x 3) in MuJoCo; outcomes and law residuals.
 
     Returns the keys of :func:`admsel.simulate.simulate` that apply (``success_rate``, ``failures``,
@@ -417,12 +445,18 @@ def simulate_mujoco(spec: Spec, a: np.ndarray, mu: float, poses: np.ndarray,
     ``|v - v0 - c A' w| / |v0|``, the law MuJoCo realises, with v and w averaged over AVG steps during
     which the part stays in contact; every 200 steps), ``settings``. ``history`` (trial indices): also
     record those trials every 20 steps and at their end, returned under ``history``
-    (:class:`admsel.history.History`, at the simulated time; not a report key).
+    (:class:`admsel.history.History`, at the simulated time; not a report key). ``geometry`` (one tuple
+    of ``(dx, dy)`` offsets per ``tolerances`` entry, per trial): each trial at its own geometry of the
+    spec's tolerance box (:func:`admsel.tolerances.at`), the part with its own fixture in a layer of
+    its own (:func:`mjcf`).
     """
     depth_cut = cut_off(spec) if depth_cut is None else depth_cut
-    body = np.array([spec.part_vertices[k] for k in spec.part_order], float)
-    bottom = fixture_bottom(spec)
     n = len(poses)
+    specs = None if geometry is None else [at(spec, o) for o in geometry]
+    if specs is not None and len(specs) != n:
+        raise ValueError(f"geometry: {len(specs)} geometries for {n} trials")
+    body = np.array([[g.part_vertices[k] for k in g.part_order] for g in specs or [spec]], float)  # (1 or n, V, 2)
+    bottom = np.array([fixture_bottom(g) for g in specs or [spec]])
     outcome = np.full(n, "", dtype=object)
     max_tilt = np.abs(poses[:, 2]).copy()
     traj: list[list] = [[p.tolist()] for p in poses[:record]]
@@ -433,7 +467,8 @@ def simulate_mujoco(spec: Spec, a: np.ndarray, mu: float, poses: np.ndarray,
     rec = Recorder(n, history) if history is not None else None
     for lo in range(0, n, st.batch):
         idx = np.arange(lo, min(n, lo + st.batch))
-        bt = _Batch(spec, a, mu, st, poses[idx])
+        bt = _Batch(spec, a, mu, st, poses[idx], None if specs is None else specs[lo:lo + idx.size])
+        rows = np.zeros(idx.size, int) if specs is None else idx  # each trial's geometry
         best = poses[idx, 1].copy()
         since = np.zeros(idx.size, int)
         kept = [j for j, gi in enumerate(idx) if gi < record]
@@ -446,7 +481,7 @@ def simulate_mujoco(spec: Spec, a: np.ndarray, mu: float, poses: np.ndarray,
             if live.size == 0:
                 break
             max_tilt[idx[live]] = np.maximum(max_tilt[idx[live]], np.abs(q[live, 2]))
-            world = q[live, None, :2] + rot(q[live, 2][:, None], body[None])
+            world = q[live, None, :2] + rot(q[live, 2][:, None], body[rows[live]])
             low = world[..., 1].min(axis=1)
             improved = q[live, 1] < best[live] - st.progress
             best[live] = np.where(improved, q[live, 1], best[live])
@@ -465,8 +500,10 @@ def simulate_mujoco(spec: Spec, a: np.ndarray, mu: float, poses: np.ndarray,
                 for j in kept:
                     if bt.active[j]:
                         traj[idx[j]].append(q[j].tolist())
-            deep = low <= bottom + depth_cut
-            ok = deep & seated(spec, world, depth_cut)
+            deep = low <= bottom[rows[live]] + depth_cut
+            ok = deep.copy()
+            if deep.any():
+                ok[deep] = seated_each(spec, specs, idx[live[deep]], world[deep], depth_cut)
             tilted = ~deep & (np.abs(q[live, 2]) > math.radians(30))
             stuck = ~deep & ~tilted & (since[live] > window)
             if rec is not None:  # every 20 steps, and where a trial ends

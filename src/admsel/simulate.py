@@ -67,8 +67,20 @@ def seated(spec: Spec, world: np.ndarray, depth_cut: float) -> np.ndarray:
     return np.any(cross & (xc < x), axis=1) & np.any(cross & (xc > x), axis=1)
 
 
-def _seated(spec: Spec, specs: list[Spec] | None, rows: np.ndarray, world: np.ndarray, depth_cut: float) -> np.ndarray:
-    """:func:`seated` of the trials ``rows``, each at its own geometry where ``specs`` (one per trial) are given."""
+def seated_each(spec: Spec, specs: list[Spec] | None, rows: np.ndarray, world: np.ndarray,
+                depth_cut: float) -> np.ndarray:
+    """:func:`seated` of the trials ``rows``, each at its own geometry where ``specs`` (one per trial) are given.
+
+    Args:
+        spec (Spec): the spec (the one geometry where ``specs`` is None).
+        specs (list[Spec] | None): every trial's geometry (:func:`admsel.tolerances.at`), or None.
+        rows (np.ndarray): the trials of ``world``'s rows (indices into ``specs``).
+        world (np.ndarray): (len(rows), vertices, 2) their parts' vertices in the world frame.
+        depth_cut (float): as :func:`seated`.
+
+    Returns:
+        Which of them are seated.
+    """
     if specs is None:
         return seated(spec, world, depth_cut)
     return np.array([bool(seated(specs[r], world[i:i + 1], depth_cut)[0]) for i, r in enumerate(rows)], bool)
@@ -469,7 +481,7 @@ def simulate(spec: Spec, a: np.ndarray, mu: float, trials: int = 100, seed: int 
         low = world[..., 1].min(axis=1)
         done = low <= (bottom if specs is None else bottom[live]) + depth_cut
         if done.any():
-            outcome[live[done]] = np.where(_seated(spec, specs, live[done], world[done], depth_cut), "success",
+            outcome[live[done]] = np.where(seated_each(spec, specs, live[done], world[done], depth_cut), "success",
                                            "missed")
         tilt = np.abs(pz[:, 2]) > np.radians(30)
         outcome[live[tilt & ~done]] = "tilted"
