@@ -43,6 +43,7 @@ from admsel.simulate import initial_poses, simulate
 from admsel.solve import SOLVERS
 from admsel.spec import DEVICE_BOUNDS, MAX_ABS, Spec, device_limit, load_document, parse_spec
 from admsel.sweep import run_sweep
+from admsel.tolerances import DRAWS, drawn, simulate_keys
 from admsel.verify import DEFAULT_GRID, check_matrix, load_matrix, load_target, report_funnel, report_guarantee
 from admsel.version import versions
 
@@ -54,7 +55,7 @@ __all__ = ["Problem", "Result", "Report", "Bound", "Verification", "Simulation",
 
 SIMULATE_SCHEMA = "admsel.simulate/1"
 ENGINES = ("quasi-static", "mujoco")
-TRIALS_DETAIL = ("outcomes", "trajectories", "force_trajectories")
+TRIALS_DETAIL = ("outcomes", "trajectories", "force_trajectories", "geometries")
 """The per-trial keys of a simulate report, written only with ``trials_detail`` (and ``worst.trajectory``)."""
 
 
@@ -829,7 +830,7 @@ class Problem:
     def simulate(self, A, mu: float, trials: int = 100, seed: int = 0, *, engine: str = "quasi-static",  # noqa: N803
                  initial: InitialSet | None = None, poses: np.ndarray | None = None, mu_spread: bool = False,
                  jam_policy: str = "any", record: int = 3, mujoco: Any = None, trials_detail: bool = False,
-                 history: bool = False) -> Simulation:
+                 history: bool = False, tolerances: str | None = None) -> Simulation:
         """Quasi-static (rigid contacts, every mode) or MuJoCo insertions from the initial set (or ``poses``).
 
         Args:
@@ -850,6 +851,11 @@ class Problem:
             history (bool): record every step of every trial (:attr:`Simulation.history`, for
                 :meth:`Simulation.write_trajectories` and :meth:`Simulation.animate`; memory grows with
                 trials times steps); by default only the first ``record`` trials'.
+            tolerances (str | None): draw every trial's geometry from the spec's tolerance box as well
+                as its start: ``uniform`` (each offset uniform in its range, from a stream of ``seed``
+                of its own, so the starts are those of the run without it) or ``corners`` (the trials
+                cycle over the box's corners); the initial set stays the one of the spec as written
+                (``simulate --tolerances``). Default: every trial at the nominal drawing.
 
         Returns:
             The simulate report, with its header (schema, name, spec file and hash, A).
@@ -879,6 +885,14 @@ class Problem:
         elif report_initial is not None:
             _check_initial(report_initial, self.spec, str(A))
         initial = initial or report_initial
+        if tolerances is not None:
+            if tolerances not in DRAWS:
+                raise UsageError(f"tolerances {tolerances!r}: expected one of {', '.join(DRAWS)}")
+            if not self.spec.tolerances:
+                raise UsageError(f"--tolerances: the spec {self.spec.name} has no tolerances: block to draw "
+                                 "geometries from (docs/spec.md)")
+        n = trials if poses is None else len(poses)
+        geometry = None if tolerances is None else drawn(self.spec, n, seed, tolerances)
         head = {**header(SIMULATE_SCHEMA, self.spec), "A": a.tolist(), "versions": versions()}
         if engine == "mujoco":
             if mu_spread or jam_policy != "any":
@@ -888,13 +902,18 @@ class Problem:
             ini = initial or self.initial_set()
             start = poses if poses is not None else self.start_poses(trials, seed, ini)
             data = simulate_mujoco(self.spec, a, mu, start, mujoco or MujocoSettings(), record=record,
-                                   history=range(len(start) if history else min(record, len(start))))
+                                   history=range(len(start) if history else min(record, len(start))),
+                                   geometry=geometry)
             data.update({"seed": seed, "initial_set": ini.as_dict()} if poses is None else {})
         else:
-            n = trials if poses is None else len(poses)
             data = simulate(self.spec, a, mu, trials=trials, seed=seed, initial=initial, init=poses,
                             mu_spread=mu_spread, jam_policy=jam_policy, record=record,
-                            history=range(n if history else min(record, n)))
+                            history=range(n if history else min(record, n)), geometry=geometry)
+        if geometry is not None:
+            keys, per = simulate_keys(self.spec, tolerances, seed, geometry)
+            data.update(keys, **per)
+            if data.get("worst"):
+                data["worst"]["offsets"] = per["geometries"][data["worst"]["trial"]]
         hist = data.pop("history")
         full = {**head, **data, "trials_detail": bool(trials_detail)}
         return Simulation(full if trials_detail else _summary_only(full), self.spec, full, hist)

@@ -307,6 +307,10 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("--jam-policy", choices=("any", "if_no_slide"), default="any",
                    help="any (default): a consistent jam ends the trial, also where sliding is consistent too; "
                    "if_no_slide: only where no sliding or free motion is consistent")
+    m.add_argument("--tolerances", nargs="?", const="uniform", choices=("uniform", "corners"), default=None,
+                   help="draw every trial's geometry from the spec's tolerances: box as well as its start: uniform "
+                   "(the default of the flag; the same starts as without it) or corners (the trials cycle over the "
+                   "box's corners); the initial set stays the nominal drawing's")
     m.add_argument("--trials", type=_positive, default=100, metavar="N", help="number of trials (default 100)")
     m.add_argument("--seed", type=_seed, default=0, metavar="S", help="seed of the initial poses (default 0)")
     m.add_argument("-o", "--output", metavar="PATH", help="report path (default results/<name>.simulate.json)")
@@ -610,7 +614,7 @@ def _simulate(args) -> int:
         _need("mujoco", "--engine mujoco")
     sim = p.simulate(args.a_file, args.mu, args.trials, args.seed, engine=args.engine, mu_spread=args.mu_spread,
                      jam_policy=args.jam_policy, trials_detail=args.trials_detail,
-                     history=bool(args.trajectories or args.animate))
+                     history=bool(args.trajectories or args.animate), tolerances=args.tolerances)
     sim.write(out)
     if args.plot:
         sim.plot(args.plot)

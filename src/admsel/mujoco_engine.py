@@ -468,7 +468,7 @@ def simulate_mujoco(spec: Spec, a: np.ndarray, mu: float, poses: np.ndarray,
     for lo in range(0, n, st.batch):
         idx = np.arange(lo, min(n, lo + st.batch))
         bt = _Batch(spec, a, mu, st, poses[idx], None if specs is None else specs[lo:lo + idx.size])
-        rows = np.zeros(idx.size, int) if specs is None else idx  # each trial's geometry
+        geo_of = np.zeros(idx.size, int) if specs is None else idx  # each trial's row of body and bottom
         best = poses[idx, 1].copy()
         since = np.zeros(idx.size, int)
         kept = [j for j, gi in enumerate(idx) if gi < record]
@@ -481,7 +481,7 @@ def simulate_mujoco(spec: Spec, a: np.ndarray, mu: float, poses: np.ndarray,
             if live.size == 0:
                 break
             max_tilt[idx[live]] = np.maximum(max_tilt[idx[live]], np.abs(q[live, 2]))
-            world = q[live, None, :2] + rot(q[live, 2][:, None], body[rows[live]])
+            world = q[live, None, :2] + rot(q[live, 2][:, None], body[geo_of[live]])
             low = world[..., 1].min(axis=1)
             improved = q[live, 1] < best[live] - st.progress
             best[live] = np.where(improved, q[live, 1], best[live])
@@ -500,7 +500,7 @@ def simulate_mujoco(spec: Spec, a: np.ndarray, mu: float, poses: np.ndarray,
                 for j in kept:
                     if bt.active[j]:
                         traj[idx[j]].append(q[j].tolist())
-            deep = low <= bottom[rows[live]] + depth_cut
+            deep = low <= bottom[geo_of[live]] + depth_cut
             ok = deep.copy()
             if deep.any():
                 ok[deep] = seated_each(spec, specs, idx[live[deep]], world[deep], depth_cut)

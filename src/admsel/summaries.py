@@ -314,6 +314,11 @@ def simulate_summary(rep: dict, out_path: str) -> str:
              f"initial    tilt [{ini['theta_deg'][0]:.4g}, {ini['theta_deg'][1]:.4g}] deg, lateral "
              f"[{ini['lateral'][0]:.4g}, {ini['lateral'][1]:.4g}], {ini['height']:.4g} above the fixture",
              f"success    {rep['success_rate']:.3f}; failures: {fails}"]
+    tol = rep.get("tolerances")
+    if tol:
+        how = ("uniformly from the tolerance box" if tol["drawn"] == "uniform" else "over the tolerance box's corners")
+        lines.insert(2, f"geometry   each trial's own, drawn {how} ({', '.join(e['name'] for e in tol['entries'])}; "
+                        f"seed {tol['seed']}); the initial set the nominal drawing's")
     if rep.get("engine") == "mujoco":
         lr = rep["law_residual"]
         lines.append(f"law        |v - v0 - c A' w| / |v0| in contact: median {lr['p50']:.3g}, p90 {lr['p90']:.3g} "

@@ -172,6 +172,12 @@ def over_box(spec: Spec, check) -> list:
     return out
 
 
+def _entries(spec: Spec) -> list[dict]:
+    """The ``tolerances`` entries as a report lists them."""
+    return [{"name": t.name, "body": t.body, "vertices": list(t.vertices), "dx": list(t.dx), "dy": list(t.dy)}
+            for t in spec.tolerances]
+
+
 def report_keys(spec: Spec) -> dict:
     """The report's ``tolerances``: the box, its corners and what the certificate covers (empty without a box).
 
@@ -186,8 +192,7 @@ def report_keys(spec: Spec) -> dict:
     cs = corners(spec)
     union = spec.box_union or {}
     return {"tolerances": {
-        "entries": [{"name": t.name, "body": t.body, "vertices": list(t.vertices), "dx": list(t.dx),
-                     "dy": list(t.dy)} for t in spec.tolerances],
+        "entries": _entries(spec),
         "corners": [{"index": k, "geometry": describe(spec, c), "offsets": {t.name: list(o) for t, o in
                                                                           zip(spec.tolerances, c)}}
                     for k, c in enumerate(cs)],
@@ -209,3 +214,44 @@ def verify_geometries(spec: Spec) -> list[tuple[tuple[float, float], ...]]:
     if nominal(spec) not in geos:
         geos.append(nominal(spec))
     return geos
+
+
+DRAWS = ("uniform", "corners")
+"""How ``simulate --tolerances`` draws each trial's geometry: uniform over the box, or the box's corners in turn."""
+
+
+def drawn(spec: Spec, trials: int, seed: int, how: str = "uniform") -> list[tuple[tuple[float, float], ...]]:
+    """Every trial's geometry of a ``simulate --tolerances`` run.
+
+    Args:
+        spec (Spec): a spec with a ``tolerances`` block.
+        trials (int): number of trials.
+        seed (int): the run's seed; the geometries come from their own stream of it (``[seed, 2]``), so
+            the start poses (and spread frictions) are those of the same run without tolerances.
+        how (str): ``uniform`` (each offset uniform in its range, independently) or ``corners`` (trial
+            ``k`` at corner ``k mod 2^n`` of :func:`corners`).
+
+    Returns:
+        One tuple of ``(dx, dy)`` per entry, per trial.
+    """
+    if how == "corners":
+        cs = corners(spec)
+        return [cs[k % len(cs)] for k in range(trials)]
+    u = np.random.default_rng([seed, 2]).random((trials, len(ranges(spec))))
+    return [offsets_at(spec, row) for row in u]
+
+
+def simulate_keys(spec: Spec, how: str, seed: int, geometry) -> tuple[dict, dict]:
+    """The simulate report's ``tolerances`` key, and its per-trial ``geometries`` (a ``--trials-detail`` key).
+
+    Args:
+        spec (Spec): the spec.
+        how (str): one of :data:`DRAWS`.
+        seed (int): the run's seed.
+        geometry (Sequence[tuple[tuple[float, float], ...]]): every trial's offsets (:func:`drawn`).
+
+    Returns:
+        ``({"tolerances": {"drawn", "seed", "entries"}}, {"geometries": [{entry name: [dx, dy]}, ...]})``.
+    """
+    per = [{t.name: list(o) for t, o in zip(spec.tolerances, g)} for g in geometry]
+    return {"tolerances": {"drawn": how, "seed": seed, "entries": _entries(spec)}}, {"geometries": per}
