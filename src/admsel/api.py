@@ -55,8 +55,9 @@ __all__ = ["Problem", "Result", "Report", "Bound", "Verification", "Simulation",
 
 SIMULATE_SCHEMA = "admsel.simulate/1"
 ENGINES = ("quasi-static", "mujoco")
-TRIALS_DETAIL = ("outcomes", "trajectories", "force_trajectories", "geometries")
-"""The per-trial keys of a simulate report, written only with ``trials_detail`` (and ``worst.trajectory``)."""
+TRIALS_DETAIL = ("outcomes", "trajectories", "force_trajectories")
+"""The per-trial keys of a simulate report, written only with ``trials_detail`` (and ``worst.trajectory``, and
+``geometries`` of a ``tolerances`` run)."""
 
 
 class Report:
@@ -1092,8 +1093,8 @@ class Problem:
 
 
 def _summary_only(report: dict) -> dict:
-    """A simulate report without its per-trial keys (:data:`TRIALS_DETAIL`, ``worst.trajectory``)."""
-    out = {k: v for k, v in report.items() if k not in TRIALS_DETAIL}
+    """A simulate report without its per-trial keys (:data:`TRIALS_DETAIL`, ``geometries``, ``worst.trajectory``)."""
+    out = {k: v for k, v in report.items() if k not in TRIALS_DETAIL and k != "geometries"}
     if out.get("worst"):
         out["worst"] = {k: v for k, v in out["worst"].items() if k != "trajectory"}
     return out
