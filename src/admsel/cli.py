@@ -214,7 +214,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="delta_M grid: the lateral bound parameters.lateral_max of a generator spec "
                    "(default: the spec's)")
     w.add_argument("--guarantee", choices=("instant", "insertion"), default="instant",
-                   help="instant (default): the max-mu_M problem over theta_M / delta_M; insertion: the whole-insertion "
+                   help="instant (default): the max-mu_M problem over theta_M / delta_M; insertion: the "
+                   "whole-insertion "
                    "guarantee over the largest initial tilt (--initial-tilt), each point a whole solve")
     w.add_argument("--initial-tilt", metavar="START:STOP:N",
                    help="--guarantee insertion: the largest initial tilts in degrees (the initial set's theta_deg is "

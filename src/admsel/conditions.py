@@ -48,7 +48,8 @@ from admsel.units import monomial_scales
 E3 = np.array([0.0, 0.0, 1.0])
 
 __all__ = ["ConditionError", "GeometricCheck", "RowBlock", "build_rows", "census", "f1p_forms", "f2p_forms",
-           "frictionless_rows", "monomials", "nojam_samples", "tolerance_rows", "prop1_edge_vertex", "prop2_vertex_edge",
+           "frictionless_rows", "monomials", "nojam_samples", "tolerance_rows", "prop1_edge_vertex",
+           "prop2_vertex_edge",
            "prop3_ev_ve", "prop4_ev_ev", "prop5_ve_ve", "rows_numpy", "sampled_rows", "solved_rows", "sym_vec",
            "tilt_form"]
 

@@ -216,7 +216,8 @@ def verify_over_box(spec: Spec, verify_one) -> dict:
     ``verify_one(spec_at_geometry)`` is a guarantee's verify; the result has its keys with
     ``samples`` summed, ``passed`` for all, the states of every geometry (named ``state (g<k>)``),
     ``largest_mu`` the smallest per model, and ``geometries`` (each one's ``passed``, ``violations``
-    and worst margin: of eq. (7), or for the insertion the worst rate of its funnel) with ``worst_geometry``, the one with the most violations, then the worst margin.
+    and worst margin: of eq. (7), or for the insertion the worst rate of its funnel) with
+    ``worst_geometry``, the one with the most violations, then the worst margin.
     """
     geos = verify_geometries(spec)
     outs = [verify_one(geometry_spec(spec, g)) for g in geos]

@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import shapely
 import yaml
 
 from admsel.errors import SpecError
@@ -628,7 +629,8 @@ def _tolerances(v: _V, x: Any, pverts: dict, fverts: dict, fedges: dict) -> tupl
         names = tuple(v.name(n, f"{p}.vertices[{j}]", both, "part or fixture vertex") for j, n in enumerate(vs))
         bodies = {"part" if n in pverts else "fixture" for n in names}
         if len(bodies) > 1:
-            v.fail(f"{p}.vertices", "mixes part and fixture vertices", "vertices of the part only or of the fixture only")
+            v.fail(f"{p}.vertices", "mixes part and fixture vertices",
+                   "vertices of the part only or of the fixture only")
         for j, n in enumerate(names):
             if n in owner:
                 v.fail(f"{p}.vertices[{j}]", f"'{n}' is also in tolerance '{owner[n]}'", "each vertex in one entry")
@@ -647,7 +649,7 @@ def _tolerances(v: _V, x: Any, pverts: dict, fverts: dict, fedges: dict) -> tupl
     if n > MAX_TOLERANCE_RANGES:
         v.fail("tolerances", f"has {n} non-zero ranges", f"at most {MAX_TOLERANCE_RANGES} (the box's corners are "
                "each a geometry)")
-    for corner in _tolerance_corners(out):
+    for corner in tolerance_corners(out):
         moved_p, moved_f = moved_vertices(pverts, fverts, out, corner)
         where = ", ".join(f"{t.name} ({o[0]:g}, {o[1]:g})" for t, o in zip(out, corner))
         try:
@@ -662,8 +664,12 @@ def _tolerances(v: _V, x: Any, pverts: dict, fverts: dict, fedges: dict) -> tupl
     return tuple(out)
 
 
-def _tolerance_corners(entries) -> list[tuple[tuple[float, float], ...]]:
-    """Every corner of the tolerance box (per entry its (dx, dy)), the nominal geometry's offsets if there are none."""
+def tolerance_corners(entries) -> list[tuple[tuple[float, float], ...]]:
+    """Every corner of the tolerance box, each as the offsets ``(dx, dy)`` of every entry, lo before hi.
+
+    ``2^n`` corners for ``n`` non-zero ranges (a zero-width range keeps its one value); ``[()]``
+    without entries. :func:`admsel.tolerances.corners` of a spec.
+    """
     axes = [(t.dx, t.dy) for t in entries]
     choices = [[(x, y) for x in sorted(set(dx)) for y in sorted(set(dy))] for dx, dy in axes]
     return [tuple(c) for c in product(*choices)] if choices else [()]
@@ -680,31 +686,16 @@ def moved_vertices(pverts: dict, fverts: dict, entries, offsets) -> tuple[dict, 
 
 
 def _crossing_edges(fverts: dict, fedges: dict) -> tuple[str, str] | None:
-    """Two fixture edges that cross (or one of zero length), sharing no vertex; None if none."""
+    """Two fixture edges that meet without sharing a vertex (or one of zero length); None if none."""
+    lines = {n: shapely.LineString([fverts[a], fverts[b]]) for n, (a, b) in fedges.items()}
     names = list(fedges)
     for i, a in enumerate(names):
-        pa, pb = (np.array(fverts[k]) for k in fedges[a])
-        if np.allclose(pa, pb):
+        if lines[a].length == 0:
             return a, a
         for b in names[i + 1:]:
-            if set(fedges[a]) & set(fedges[b]):
-                continue
-            qa, qb = (np.array(fverts[k]) for k in fedges[b])
-            if _segments_cross(pa, pb, qa, qb):
+            if not set(fedges[a]) & set(fedges[b]) and lines[a].intersects(lines[b]):
                 return a, b
     return None
-
-
-def _segments_cross(p1, p2, q1, q2) -> bool:
-    def cross(o, a, b):
-        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
-
-    d1, d2, d3, d4 = cross(q1, q2, p1), cross(q1, q2, p2), cross(p1, p2, q1), cross(p1, p2, q2)
-    if d1 == d2 == d3 == d4 == 0:  # collinear: they cross where their extents overlap
-        axis = np.argmax(np.abs(np.subtract(p2, p1)))
-        return max(min(p1[axis], p2[axis]), min(q1[axis], q2[axis])) <= min(max(p1[axis], p2[axis]),
-                                                                             max(q1[axis], q2[axis]))
-    return d1 * d2 <= 0 and d3 * d4 <= 0
 
 
 GENERATOR_PARAMETERS = {"depth", "chamfer", "cut", "two_point_delta_box", "lateral_max"}

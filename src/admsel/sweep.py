@@ -793,7 +793,7 @@ def _cell(v) -> str:
 
 
 def _chain_row(p: dict, lead: tuple[str, ...]) -> list[str]:
-    """A whole-solve point's CSV cells: ``lead`` keys, A's six entries, then ``time_s``, ``warm_start``, ``ipopt_runs``."""
+    """A whole-solve point's CSV cells: ``lead`` keys, A's six entries, ``time_s``, ``warm_start``, ``ipopt_runs``."""
     a = p["A_normalized"]
     ent = ["" if a is None else repr(a[i][j]) for i, j in ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))]
     return [_cell(p[k]) for k in lead] + ent + [f"{p['time_s']:.3f}", _cell(p["warm_start"]), str(p["ipopt_runs"])]

@@ -37,7 +37,7 @@ from itertools import product
 import numpy as np
 
 from admsel.errors import SpecError
-from admsel.spec import Spec, moved_vertices
+from admsel.spec import Spec, moved_vertices, tolerance_corners
 
 def ranges(spec: Spec) -> list[tuple[int, int, float, float]]:
     """The non-zero ranges of the tolerance box: ``(entry index, axis (0 = dx, 1 = dy), lo, hi)``."""
@@ -57,8 +57,7 @@ def offsets_at(spec: Spec, u: np.ndarray) -> tuple[tuple[float, float], ...]:
 
 def corners(spec: Spec) -> list[tuple[tuple[float, float], ...]]:
     """The offsets at every corner of the tolerance box (``2^n`` for ``n`` non-zero ranges), lo first."""
-    n = len(ranges(spec))
-    return [offsets_at(spec, np.array(c, float)) for c in product((0, 1), repeat=n)]
+    return tolerance_corners(spec.tolerances)
 
 
 def nominal(spec: Spec) -> tuple[tuple[float, float], ...]:

@@ -70,7 +70,8 @@ from admsel.version import __version__
 
 __all__ = ["Box", "Context", "Enumeration", "EnumerationProblem", "Feature", "State", "auto_entries",
            "bisect_changes", "context", "edge_chain", "enumerate_states", "enumeration_of", "enumeration_problem",
-           "expand", "features", "fixture_solid", "union_entries", "one_point_reachable", "pressing", "problem_of", "round_out",
+           "expand", "features", "fixture_solid", "union_entries", "one_point_reachable", "pressing", "problem_of",
+           "round_out",
            "two_point_pose", "two_point_state"]
 
 

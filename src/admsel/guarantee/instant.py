@@ -79,7 +79,6 @@ class Instant(Guarantee):
         Raises:
             ConditionError: a state whose conditions can never hold.
         """
-        require_covered(spec)  # a tolerance box: the rows of every geometry (docs/conditions.md, section 8)
         all_blocks, blocks, checks = solved_rows(spec)  # blocks: the rows imposed (objective margin: mu = 0)
         nojam = nojam_samples(spec, self.no_jam_grid) if self.no_jam else None
         blocks, cones = with_force_limit(spec, blocks)
