@@ -60,6 +60,35 @@ def corners(spec: Spec) -> list[tuple[tuple[float, float], ...]]:
     return tolerance_corners(spec.tolerances)
 
 
+def corner_specs(spec: Spec) -> list[Spec]:
+    """The spec at every corner of its tolerance box (:func:`at`, in :func:`corners` order); ``[spec]`` without one.
+
+    What a sampled or bounded quantity that is affine in the offsets (an origin height, a contact's
+    position along an edge, at a fixed configuration) needs: its extremes over the box are among
+    these geometries' values.
+
+    Args:
+        spec (Spec): the spec (its states are kept at every corner).
+
+    Returns:
+        One spec per corner, without ``tolerances``.
+    """
+    return [at(spec, c) for c in corners(spec)] if spec.tolerances else [spec]
+
+
+def box_geometries(spec: Spec) -> list[tuple[tuple[float, float], ...]]:
+    """The nominal drawing's offsets, then every corner's that differs from them (what the union is enumerated at).
+
+    Args:
+        spec (Spec): a spec with ``tolerances``.
+
+    Returns:
+        The offsets, nominal first.
+    """
+    nom = nominal(spec)
+    return [nom] + [c for c in corners(spec) if c != nom]
+
+
 def nominal(spec: Spec) -> tuple[tuple[float, float], ...]:
     """The offsets of the nominal drawing: zero for every entry (even where 0 is outside an entry's range)."""
     return tuple((0.0, 0.0) for _ in spec.tolerances)
@@ -177,11 +206,12 @@ def _entries(spec: Spec) -> list[dict]:
             for t in spec.tolerances]
 
 
-def report_keys(spec: Spec) -> dict:
+def report_keys(spec: Spec, covers: str | None = None) -> dict:
     """The report's ``tolerances``: the box, its corners and what the certificate covers (empty without a box).
 
     Args:
         spec (Spec): the spec (its states expanded over the box).
+        covers (str | None): what the certificate covers, in words (default: the instant guarantee's).
 
     Returns:
         ``{"tolerances": ...}``, or ``{}`` for a spec without ``tolerances``.
@@ -196,10 +226,11 @@ def report_keys(spec: Spec) -> dict:
                                                                           zip(spec.tolerances, c)}}
                     for k, c in enumerate(cs)],
         "union": union,
-        "covers": (f"every geometry of the box: the Proposition 1 and 2 rows (affine in the offsets) at its {len(cs)} "
-                   "corners, every other row (independent of them) once, on the union of the states over "
-                   f"{union.get('geometries', '?')} geometries ({union.get('checked', 0)} interior ones checked); the "
-                   "sampled check at every corner")}}
+        "covers": covers or (
+            f"every geometry of the box: the Proposition 1 and 2 rows (affine in the offsets) at its {len(cs)} "
+            "corners, every other row (independent of them) once, on the union of the states over "
+            f"{union.get('geometries', '?')} geometries ({union.get('checked', 0)} interior ones checked); the "
+            "sampled check at every corner")}}
 
 
 VERIFY_GRID_RANGES = 3

@@ -65,7 +65,7 @@ from admsel.enumerate.states import (Enumeration, State, dump_document, enumerat
                                      state_entries, states_document)
 from admsel.errors import SpecError
 from admsel.spec import Spec, with_states
-from admsel.tolerances import at, corners, describe, interior, nominal
+from admsel.tolerances import at, box_geometries, describe, interior
 from admsel.version import __version__
 
 __all__ = ["Box", "Context", "Enumeration", "EnumerationProblem", "Feature", "State", "auto_entries",
@@ -167,16 +167,16 @@ def _contains(outer: dict, inner: dict, tmd: float, tol: float) -> bool:
                for co, ci in zip(outer["contacts"], inner["contacts"]))
 
 
-def _entries_at(spec: Spec, offsets) -> list[dict]:
+def _entries_at(spec: Spec, offsets, theta_max_deg: float | None = None) -> list[dict]:
     """:func:`admsel.enumerate.auto_entries` at one geometry; its refusal names the geometry."""
     try:
-        return auto_entries(at(spec, offsets))
+        return auto_entries(at(spec, offsets), theta_max_deg)
     except SpecError as err:
         raise SpecError(err.file, err.path, f"at the geometry {describe(spec, offsets)} of the tolerance box: "
                         f"{err.what}", err.expected) from None
 
 
-def union_entries(spec: Spec) -> tuple[list[dict], dict]:
+def union_entries(spec: Spec, theta_max_deg: float | None = None) -> tuple[list[dict], dict]:
     """The contact states of every geometry of the box, one per state with the union of its boxes.
 
     The spec's enumeration (:func:`admsel.enumerate.auto_entries`) at the nominal drawing and at
@@ -186,6 +186,8 @@ def union_entries(spec: Spec) -> tuple[list[dict], dict]:
 
     Args:
         spec (Spec): a spec with ``tolerances`` and an ``enumeration`` block.
+        theta_max_deg (float | None): enumerate up to this tilt (default the spec's theta_max; the
+            insertion guarantee's Theta).
 
     Returns:
         ``(entries, info)``: the ``contact_states`` entries, and ``geometries`` (enumerated into the
@@ -194,11 +196,11 @@ def union_entries(spec: Spec) -> tuple[list[dict], dict]:
     Raises:
         SpecError: as :func:`admsel.enumerate.auto_entries`, at any of those geometries.
     """
-    tmd = math.degrees(spec.theta_max)
+    tmd = math.degrees(spec.theta_max) if theta_max_deg is None else float(theta_max_deg)
     merged: dict[tuple, dict] = {}
-    geos = [nominal(spec)] + [c for c in corners(spec) if c != nominal(spec)]
+    geos = box_geometries(spec)
     for g in geos:
-        for e in _entries_at(spec, g):
+        for e in _entries_at(spec, g, theta_max_deg):
             k = _key(e)
             if k not in merged:
                 merged[k] = {**e, "theta_deg": list(_theta(e, tmd)),
@@ -225,7 +227,7 @@ def union_entries(spec: Spec) -> tuple[list[dict], dict]:
     outside = 0
     checked = interior(spec, INTERIOR_SAMPLES, INTERIOR_SEED)
     for g in checked:
-        for e in _entries_at(spec, g):
+        for e in _entries_at(spec, g, theta_max_deg):
             m = merged.get(_key(e))
             if m is None or not _contains(m, e, tmd, tol):
                 outside += 1

@@ -18,6 +18,15 @@ from admsel.report import constraint_summary, nojam_keys
 from admsel.rows import largest_mu_where
 from admsel.solve import Solution
 from admsel.spec import FUNNELS, Spec
+from admsel.tolerances import report_keys as tolerance_keys
+from admsel.tolerances import require_covered
+
+COVERS = ("every geometry of the box: the states are the union over the box's corners (and the nominal drawing), "
+          "every row is independent of the offsets at a fixed configuration, and what moves with them (the origin "
+          "heights of the tube and the measure, the two-point curves and their deltas, the pruning, the initial set's "
+          "lateral range) is bounded by its extremes over the corners, where an affine function of the offsets "
+          "takes them (docs/insertion.md, \"Over a tolerance box\"); the landing checked at a 3-point grid of the box; "
+          "the sampled check at every corner, each with its own states")
 
 
 DEFAULT_MAX_CONDITION = 1000.0
@@ -97,17 +106,16 @@ class Insertion(Guarantee):
             settings: the multistart and the solver.
 
         Raises:
-            SpecError: ``options.objective`` is not ``mu``.
-            UsageError: an unknown solver, or ``tolerances`` (not certified over a box yet).
+            SpecError: ``options.objective`` is not ``mu``; ``tolerances`` outside what the certificate
+                covers (:func:`admsel.tolerances.certificate_scope`).
+            UsageError: an unknown solver.
         """
         super().validate(spec, settings)
         if spec.options.objective != "mu":
             raise SpecError(spec.file, "options.objective", f"is {spec.options.objective!r}",
                             "'mu' with --guarantee insertion (the margin objective is the frictionless instant case)")
-        if spec.tolerances:
-            raise UsageError("tolerances: --guarantee insertion over a tolerance box is not certified yet (the tube's "
-                             "heights and the two-point poses move with the offsets: docs/limitations.md); the instant "
-                             "guarantee certifies the box, and admsel verify --guarantee insertion samples it")
+        if spec.tolerances:  # the states are enumerated over the box by the certified set, whatever the spec lists
+            require_covered(replace(spec, auto_states=True))
 
     def certified(self, spec: Spec) -> insertion.Certified:
         """The certified set (:func:`admsel.insertion.prepare`) with this Theta.
@@ -166,7 +174,8 @@ class Insertion(Guarantee):
                 "insertion": {"tilt_max_deg": float(np.degrees(cert.measure.tilt_max)),
                               "descent": spec.insertion.descent, "nojam_pieces": spec.insertion.nojam_pieces,
                               "funnel": "tube" if cert.tube is not None else "measure"},
-                **cert.as_dict(), "paper": {**paper_comparison(built.blocks), "example": is_paper_example(spec)}}
+                **cert.as_dict(), "paper": {**paper_comparison(built.blocks), "example": is_paper_example(spec)},
+                **tolerance_keys(cert.spec, COVERS)}
 
     def check(self, built: Built, a: np.ndarray, mu: float, grid: dict, status: str) -> Check:
         """The exact insertion check over the certified set (:func:`admsel.insertion.check_insertion`).
@@ -178,10 +187,17 @@ class Insertion(Guarantee):
             grid: the sampled check's grid (``n_theta``, ``n_delta``, ``n_mu``).
             status: the solve's status so far.
 
+        Over a tolerance box, at every corner of it, each with its own states cut to the common
+        funnel (:func:`admsel.insertion.corner_sets`), the states named ``state (g<k>)``.
+
         Returns:
             The check (``exact_check``); status ``error`` if it failed.
         """
-        ex = insertion.check_insertion(built.spec, built.extra["cert"].funnel, a, mu, **grid)
+        cert = built.extra["cert"]
+        ex = []
+        for k, sp in enumerate(insertion.corner_sets(cert)):  # over a tolerance box: at every corner, its own states
+            got = insertion.check_insertion(sp, cert.funnel, a, mu, **grid)
+            ex += [replace(e, state=f"{e.state} (g{k})") for e in got] if built.spec.tolerances else got
         passed = all(e.violations == 0 for e in ex)
         keys = {"exact_check": exact_check_keys("rigid", grid, ex, guarantee="insertion")}
         return Check(passed, keys, status if passed else "error")

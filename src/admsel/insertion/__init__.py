@@ -44,10 +44,12 @@ no-jam pieces) and :mod:`admsel.insertion.check` (the sampled check). Every name
 from __future__ import annotations
 
 from admsel.insertion.certified import (DEFAULT_TILT_MARGIN_DEG, DEFAULT_TUBE, DEFAULT_TUBE_MARGIN_DEG, Certified,
-                                        Measure, box_heights, certified_set_dict, certified_spec, funnel_spec,
+                                        Measure, box_heights, box_landing_problems, certified_set_dict,
+                                        certified_spec, corner_sets, funnel_spec,
                                         initial_set, measure_for, prepare, report_initial_set, state_tilt_bound,
                                         tilt_max, tube_for)
-from admsel.insertion.tube import Tube, classify_boxes, tube_spec
+from admsel.insertion.tube import (Tube, box_height_bounds, box_penetrated, box_two_point_cut, classify_boxes,
+                                   crossing_bands, tube_spec)
 from admsel.insertion.check import InsertionCheck, check_insertion
 from admsel.insertion.rows import (BACKWARD, FORWARD, NoJamPiece, insertion_rows, nojam_pieces, one_point_forms,
                                    one_point_rows, two_point_direction, two_point_geometry, two_point_phi_forms,
@@ -56,10 +58,11 @@ from admsel.insertion.rows import (BACKWARD, FORWARD, NoJamPiece, insertion_rows
 __all__ = [
     # the certified set (admsel.insertion.certified)
     "DEFAULT_TILT_MARGIN_DEG", "DEFAULT_TUBE", "DEFAULT_TUBE_MARGIN_DEG", "Certified", "Measure", "box_heights",
-    "certified_set_dict", "certified_spec", "funnel_spec", "initial_set", "measure_for", "prepare",
+    "box_landing_problems", "certified_set_dict", "certified_spec", "corner_sets", "funnel_spec", "initial_set", "measure_for", "prepare",
     "report_initial_set", "state_tilt_bound", "tilt_max", "tube_for",
     # the tilt tube (admsel.insertion.tube)
-    "Tube", "classify_boxes", "tube_spec",
+    "Tube", "box_height_bounds", "box_penetrated", "box_two_point_cut", "classify_boxes", "crossing_bands",
+    "tube_spec",
     # the sampled check (admsel.insertion.check)
     "InsertionCheck", "check_insertion",
     # the forms, the rows and the no-jam pieces (admsel.insertion.rows)

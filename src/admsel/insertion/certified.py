@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from admsel.enumerate import auto_entries
+from admsel.enumerate import auto_entries, union_entries
 from admsel.errors import SpecError
 from admsel.files import report_document
 from admsel.geometry import rot, two_point_pose
@@ -25,6 +25,8 @@ from admsel.initial import (DEFAULT_HEIGHT, InitialSet, corner_boxes, corner_lim
 from admsel.insertion.tube import Tube, tube_spec
 from admsel.insertion.face import face_contacts
 from admsel.spec import MAX_ABS, Spec, StateSpec, with_states
+from admsel.tolerances import (at, box_geometries, corner_specs, corners, describe, require_covered,
+                                verify_geometries)
 
 DEFAULT_TILT_MARGIN_DEG = 1.5  # default Theta of the measure: this much above the largest initial tilt
 DEFAULT_TUBE_MARGIN_DEG = 2.0  # default Theta of the tube (its cap): this much above the largest initial tilt
@@ -39,15 +41,24 @@ def certified_spec(spec: Spec, tilt_max_deg: float) -> Spec:
     """The spec with its states enumerated up to ``|theta| <= tilt_max_deg`` (the certified set's states).
 
     Uses the spec's ``enumeration`` block (lateral bound, cut-off, rounding) with theta_M =
-    Theta; the part, fixture, options and everything else are the spec's.
+    Theta; the part, fixture, options and everything else are the spec's. A spec with
+    ``tolerances`` gets the union of the states over its box
+    (:func:`admsel.enumerate.union_entries`) and keeps its box: the certified set's geometric
+    bounds are then taken over the box's corners (docs/insertion.md, "Over a tolerance box").
 
     Raises:
-        SpecError: no ``enumeration`` block, or the enumerator finds nothing.
+        SpecError: no ``enumeration`` block, or the enumerator finds nothing; a tolerance box the
+            certificate does not cover (:func:`admsel.tolerances.require_covered`).
     """
     if spec.enumeration is None:
         raise SpecError(spec.file, "enumeration", "is missing",
                         "lateral and cut_off, which --guarantee insertion needs to enumerate the states "
                         "up to the certified tilt")
+    if spec.tolerances:
+        require_covered(dataclasses.replace(spec, auto_states=True))  # the states are enumerated here anyway
+        entries, info = union_entries(spec, tilt_max_deg)
+        out = with_states(spec, entries, "contact_states (insertion, over the tolerance box)", tilt_max_deg)
+        return dataclasses.replace(out, auto_states=True, box_union=info)
     entries = auto_entries(spec, tilt_max_deg)
     out = with_states(spec, entries, "contact_states (insertion)", tilt_max_deg)
     return dataclasses.replace(out, auto_states=True)
@@ -78,6 +89,11 @@ def initial_set(spec: Spec, spec_e: Spec | None = None) -> InitialSet:
     Raises:
         SpecError: the enumeration fails (as for :func:`certified_spec`), where it is needed.
     """
+    if spec.tolerances and spec.initial.lateral is None:
+        # over a tolerance box: the default range at the nominal drawing and at every corner, intersected
+        sets = [initial_set(at(spec, g), None if spec_e is None else at(spec_e, g)) for g in box_geometries(spec)]
+        lo, hi = max(x.lateral[0] for x in sets), min(x.lateral[1] for x in sets)
+        return InitialSet(sets[0].theta, (lo, hi) if lo <= hi else (0.0, 0.0), sets[0].height)
     ini = spec.initial
     th = _initial_tilts(spec)
     h = ini.height if ini.height is not None else DEFAULT_HEIGHT
@@ -151,7 +167,14 @@ class Measure:
 
 
 def box_heights(spec: Spec, n: int = 41) -> np.ndarray:
-    """Heights of the body origin over every state's box (a grid of ``n`` per variable, its corners included)."""
+    """Heights of the body origin over every state's box (a grid of ``n`` per variable, its corners included).
+
+    Over a tolerance box, at every corner geometry: at a fixed configuration the origin height is
+    affine in the offsets (docs/insertion.md, "Over a tolerance box"), so its extremes over the box
+    are among the corners' values.
+    """
+    if spec.tolerances:
+        return np.concatenate([box_heights(g, n) for g in corner_specs(spec)])
     out = []
     for st in spec.states:
         th = np.linspace(*st.theta, n)
@@ -184,7 +207,8 @@ def measure_for(spec_c: Spec, init: InitialSet, descent: float) -> Measure:
                          f"the certified tilt {math.degrees(big):.4g} deg")
     h_min = float(box_heights(spec_c).min()) - _H_PAD * spec_c.length_scale
     th0 = np.linspace(*init.theta, 401)
-    h0 = height(spec_c, start_poses(spec_c, init, th0, np.zeros_like(th0))[:, :2]) + _H_PAD * spec_c.length_scale
+    h0 = np.max([height(g, start_poses(g, init, th0, np.zeros_like(th0))[:, :2]) for g in corner_specs(spec_c)],
+                axis=0) + _H_PAD * spec_c.length_scale
     lo, hi = 0.0, 1.0
     while np.max(np.abs(th0) + hi * (h0 - h_min)) < big:
         hi *= 2.0
@@ -232,12 +256,16 @@ def _two_point_funnel(spec_c: Spec, st: StateSpec, meas: Measure, lo: float, hi:
     crossing (sampled at ``n`` thetas, bisected to 1e-12 rad), rounded outward by ``_H_PAD * k``
     for the sampling of the heights. Returns ``(lo, hi)``; ``lo >= hi`` if nothing is inside.
     """
-    c1, c2 = (spec_c.contact(st, c) for c in st.contacts)
+    geos = corner_specs(spec_c)  # over a tolerance box: inside for some geometry (the slack is affine in the offsets)
+    pairs = [tuple(g.contact(st, c) for c in st.contacts) for g in geos]
     h_pad = _H_PAD * spec_c.length_scale
 
     def slack(t: float) -> float:  # > 0 inside the funnel
-        p = two_point_pose(c1, c2, t)
-        return np.inf if p is None else float(meas.v_max - meas.k * (height(spec_c, p[0]) - h_pad) - abs(t))
+        out = -np.inf
+        for g, (c1, c2) in zip(geos, pairs):
+            p = two_point_pose(c1, c2, t)
+            out = max(out, np.inf if p is None else float(meas.v_max - meas.k * (height(g, p[0]) - h_pad) - abs(t)))
+        return out
 
     ts = np.linspace(lo, hi, n)
     ok = np.array([slack(float(t)) >= 0 for t in ts])
@@ -320,6 +348,32 @@ def tube_for(spec_e: Spec, init: InitialSet, meas: Measure, knots=None):
                 meas.h0_max, meas.descent, meas.v0_norm)
 
 
+def box_landing_problems(spec: Spec, spec_e: Spec, init: InitialSet) -> list[str]:
+    """:func:`admsel.initial.landing_problems` of the initial set, at every geometry verify samples of a tolerance box.
+
+    Without ``tolerances``, the landing check of the spec itself. Over a box, the first touch is
+    checked on the same grid of start poses at every geometry of
+    :func:`admsel.tolerances.verify_geometries` (a 3-point grid of the box, the nominal drawing
+    too), each with the states' boxes (the union) at that geometry; a problem names its geometry.
+    The landing check is sampled, over the box as it is over the initial set.
+
+    Args:
+        spec: the spec.
+        spec_e: its states enumerated up to Theta (over a box: the union).
+        init: the initial set.
+
+    Returns:
+        The problems (empty: every start lands on a state at every geometry checked).
+    """
+    if not spec.tolerances:
+        return landing_problems(spec, init, corners=corner_boxes(spec_e))
+    out = []
+    for g in verify_geometries(spec):
+        out += [f"at the geometry {describe(spec, g)} of the tolerance box: {p}"
+                for p in landing_problems(at(spec, g), init, corners=corner_boxes(at(spec_e, g)))]
+    return out
+
+
 def prepare(spec: Spec, tilt_max_deg: float | None = None, funnel: str | None = None, tube=None) -> Certified:
     """The certified set of a spec: initial set (landing checked), states up to Theta, measure, funnel.
 
@@ -341,7 +395,7 @@ def prepare(spec: Spec, tilt_max_deg: float | None = None, funnel: str | None = 
     big = math.radians(tilt_max_deg) if tilt_max_deg is not None else tilt_max(spec, tilts, funnel)
     spec_e = certified_spec(spec, math.degrees(big))
     init = initial_set(spec, spec_e)
-    landing = landing_problems(spec, init, corners=corner_boxes(spec_e))
+    landing = box_landing_problems(spec, spec_e, init)
     if landing:
         own = "(expected" in landing[0]  # the reason says what it expected itself: no second clause
         raise SpecError(spec.file, "initial", f"{landing[0]} ({len(landing)} of the checked start poses)",
@@ -354,13 +408,56 @@ def prepare(spec: Spec, tilt_max_deg: float | None = None, funnel: str | None = 
         raise SpecError(spec.file, "insertion.tilt_max_deg", str(err),
                         "a certified tilt at least the largest initial tilt") from None
     if funnel == "measure":
-        return Certified(init, spec_e, meas, funnel_spec(spec_e, meas))
+        return _no_face_over_box(Certified(init, spec_e, meas, funnel_spec(spec_e, meas)))
     try:
         tb = tube_for(spec_e, init, meas, tube if tube is not None else spec.insertion.tube)
     except ValueError as err:
         raise SpecError(spec.file, "insertion.tube", str(err),
                         "knots from the largest initial tilt up to the certified tilt") from None
-    return Certified(init, spec_e, meas, tube_spec(spec_e, tb), tb)
+    return _no_face_over_box(Certified(init, spec_e, meas, tube_spec(spec_e, tb), tb))
+
+
+def corner_sets(cert: Certified) -> list[Spec]:
+    """The certified set at every corner of a tolerance box: that geometry's own states, cut to the common funnel.
+
+    What the sampled check judges at each corner (:func:`admsel.insertion.check_insertion`): the
+    configurations that part and fixture can reach (its own enumeration up to Theta, not the
+    union's wider boxes, which another geometry reaches), with the tube or measure certified over
+    the box. ``[cert.spec]`` without ``tolerances``.
+
+    Args:
+        cert: the certified set (over the box).
+
+    Returns:
+        One spec per corner of :func:`admsel.tolerances.corners`, without ``tolerances``.
+    """
+    sp = cert.spec
+    if not sp.tolerances:
+        return [sp]
+    out = []
+    for g in corners(sp):
+        own = certified_spec(at(dataclasses.replace(cert.enumerated, states=(), box_union=None), g),
+                             math.degrees(sp.theta_max))
+        out.append(tube_spec(own, cert.tube) if cert.tube is not None else funnel_spec(own, cert.measure))
+    return out
+
+
+def _no_face_over_box(cert: Certified) -> Certified:
+    """The certified set, unless a face contact (:mod:`admsel.insertion.face`) occurs at a corner of a tolerance box.
+
+    Raises:
+        SpecError: on ``tolerances``: the face contact's segment moves with the offsets, which its
+            rows do not cover yet.
+    """
+    sp = cert.spec
+    if sp.tolerances:
+        for g in corner_specs(sp):
+            faces = face_contacts(g)
+            if faces:
+                raise SpecError(sp.file, "tolerances", f"the face contact {faces[0].state.name} (a part edge flush on "
+                                "a loaded fixture edge) is certified at one geometry only", "a tolerance box without "
+                                "face contacts for --guarantee insertion (admsel verify samples any box)")
+    return cert
 
 
 

@@ -22,10 +22,11 @@ from admsel.errors import SpecError
 from admsel.geometry import Contact, two_point_pose, wrenches
 from admsel.initial import motion_axes
 from admsel.insertion.certified import Measure
-from admsel.insertion.tube import Tube, classify_boxes, two_point_cut
+from admsel.insertion.tube import Tube, classify_boxes, crossing_bands
 from admsel.insertion.face import face_rows
 from admsel.rows import SL_A, SL_AA, SL_MU2AA, SL_MUA, SL_MUAA, K, GeometricCheck, RowBlock, block, flatten, lin, mesh
 from admsel.spec import Spec, StateSpec
+from admsel.tolerances import corner_specs
 
 # --------------------------------------------------------------------------------------------
 # The forms (coefficients over a = (A11, A22, A33, A12, A13, A23))
@@ -284,15 +285,21 @@ def tube_crossing_checks(spec: Spec, state: StateSpec, tube: Tube) -> list[Geome
     is a geometric check, certified by Bernstein over a theta box of half-width TUBE_CROSSING_BOX
     around each crossing (:func:`admsel.insertion.tube.two_point_cut`) with the state's delta
     boxes, and ``s`` the tube's smallest slope over the heights of the curve in that box (sampled
-    at 21 thetas and padded by 1e-6 of the height scale).
+    at 21 thetas and padded by 1e-6 of the height scale). Over a tolerance box, around each band
+    of thetas where some geometry's curve crosses (:func:`admsel.insertion.tube.crossing_bands`),
+    with the heights of every corner's curve (the wrenches at a fixed ``(theta, delta)``, hence the
+    check itself, do not depend on the offsets).
     """
     c1, c2 = (spec.contact(state, c) for c in state.contacts)
     kinds = tuple(c.kind for c in state.contacts)
     m, _ = motion_axes(spec)
+    pairs = [tuple(g.contact(state, c) for c in state.contacts) for g in corner_specs(spec)]
     out = []
-    for t in two_point_cut(spec, state, tube)[2]:
-        tb = (t - TUBE_CROSSING_BOX, t + TUBE_CROSSING_BOX)
-        hs = [float(-(two_point_pose(c1, c2, float(x))[0] @ m)) for x in np.linspace(*tb, 21)]
+    for t_lo, t_hi in crossing_bands(spec, state, tube):
+        tb = (t_lo - TUBE_CROSSING_BOX, t_hi + TUBE_CROSSING_BOX)
+        n = 21 + int(math.ceil((t_hi - t_lo) / TUBE_CROSSING_BOX))  # the spacing of a single crossing's box at most
+        hs = [float(-(p[0] @ m)) for g1, g2 in pairs for x in np.linspace(*tb, n)
+              if (p := two_point_pose(g1, g2, float(x))) is not None]
         pad = 1e-6 * max(1.0, abs(tube.h0_max))
         slope = tube.slope_min(min(hs) - pad, max(hs) + pad)
         dbs = [c.delta for c in state.contacts]
@@ -361,22 +368,28 @@ def nojam_pieces(spec: Spec, n_pieces: int, n_along: int = 65) -> list[NoJamPiec
 
     On each interval the deltas follow the state's curve (both contacts held,
     :func:`admsel.geometry.two_point_pose`); their ranges are sampled at ``n_along`` thetas and
-    widened by the largest step between samples (a delta moves less than that between them).
+    widened by the largest step between samples (a delta moves less than that between them). Over a
+    tolerance box, the ranges of every corner's curve joined: at a fixed theta both deltas are affine
+    in the offsets, so every geometry's lie between the corners'.
     """
     out = []
     for st in spec.states:
         if len(st.contacts) != 2:
             continue
         c1, c2 = (spec.contact(st, c) for c in st.contacts)
+        pairs = [tuple(g.contact(st, c) for c in st.contacts) for g in corner_specs(spec)]
         for k, (lo, hi) in enumerate(bz.split(*st.theta, n_pieces)):
             ths = np.linspace(lo, hi, n_along)
-            poses = [two_point_pose(c1, c2, float(t)) for t in ths]
-            if any(p is None for p in poses):
-                raise SpecError(spec.file, f"contact_states: {st.name}", "the two contacts do not fix the pose",
-                                "two contacts whose lines are not parallel")
-            d = np.array([[p[1], p[2]] for p in poses])
-            pad = np.max(np.abs(np.diff(d, axis=0)), axis=0) if n_along > 1 else np.zeros(2)
-            dr = tuple((float(d[:, i].min() - pad[i]), float(d[:, i].max() + pad[i])) for i in range(2))
+            ranges = []
+            for g1, g2 in pairs:  # over a tolerance box: every corner's curve (the deltas are affine in the offsets)
+                poses = [two_point_pose(g1, g2, float(t)) for t in ths]
+                if any(p is None for p in poses):
+                    raise SpecError(spec.file, f"contact_states: {st.name}", "the two contacts do not fix the pose",
+                                    "two contacts whose lines are not parallel")
+                d = np.array([[p[1], p[2]] for p in poses])
+                pad = np.max(np.abs(np.diff(d, axis=0)), axis=0) if n_along > 1 else np.zeros(2)
+                ranges.append([(float(d[:, i].min() - pad[i]), float(d[:, i].max() + pad[i])) for i in range(2)])
+            dr = tuple((min(r[i][0] for r in ranges), max(r[i][1] for r in ranges)) for i in range(2))
             gens = []
             for ci, con in enumerate((c1, c2)):
                 if con.kind == "v-e":

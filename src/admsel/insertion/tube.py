@@ -32,6 +32,7 @@ from admsel import bernstein as bz
 from admsel.geometry import Contact, two_point_pose
 from admsel.initial import height
 from admsel.spec import Spec, StateSpec
+from admsel.tolerances import corner_specs
 
 EDGE_THETA_DEG = 0.25  # edge boxes are bisected until their theta width is at most this (degrees) ...
 PENETRATION_TOL = 1e-9  # a cross product (length^2, over length_scale^2) above this is strictly inside
@@ -135,6 +136,17 @@ def origin_height_bounds(spec: Spec, con: Contact, tb: tuple[float, float], db: 
     return float(np.min(b)), float(np.max(b))
 
 
+def box_height_bounds(spec: Spec, state: StateSpec, tb: tuple[float, float], db: tuple[float, float]):
+    """:func:`origin_height_bounds` of a one-point sub-box over a tolerance box: the extremes over its corners.
+
+    At a fixed ``(theta, delta)`` the origin height is affine in the offsets (the contact point moves
+    with its group, the part does not), so its bounds over the box are the corners' extremes. Without
+    ``tolerances``, the spec's own bounds.
+    """
+    b = [origin_height_bounds(g, g.contact(state, state.contacts[0]), tb, db) for g in corner_specs(spec)]
+    return min(x[0] for x in b), max(x[1] for x in b)
+
+
 def _part_polygon(spec: Spec) -> np.ndarray | None:
     """The part's vertices counter-clockwise (body frame), or None if the part is not strictly convex."""
     pts = np.array([spec.part_vertices[k] for k in spec.part_order], float)
@@ -158,16 +170,22 @@ def penetrated(spec: Spec, con: Contact, tb: tuple[float, float], db: tuple[floa
     the cross product is 0 exactly and its coefficients are 0 up to rounding, 1e-17 say, which must
     not count as inside). A part that is not strictly convex is never pruned.
     """
+    return bool(penetrating_vertices(spec, con, tb, db))
+
+
+def penetrating_vertices(spec: Spec, con: Contact, tb: tuple[float, float], db: tuple[float, float]) -> set[str]:
+    """The fixture vertices certified strictly inside the part at every pose of a one-point sub-box (:func:`penetrated`)."""
     poly = _part_polygon(spec)
     if poly is None:
-        return False
+        return set()
     tol = PENETRATION_TOL * spec.length_scale ** 2  # the contact's own vertex lies on an edge: f = 0 up to rounding
     axes = [bz.PolyAxis(*db, 1), bz.TrigAxis(*tb, 1)]
     dg, tg = np.meshgrid(axes[0].nodes(), axes[1].nodes(), indexing="ij")
     r, _, _, c = con.frame(tg, dg)
     cs, sn = np.cos(tg), np.sin(tg)
     edges = [(poly[i], poly[(i + 1) % len(poly)]) for i in range(len(poly))]
-    for v in spec.fixture_vertices.values():
+    out = set()
+    for name, v in spec.fixture_vertices.items():
         d = np.asarray(v, float) - c
         vb = np.stack([cs * d[..., 0] + sn * d[..., 1], -sn * d[..., 0] + cs * d[..., 1]], axis=-1) + r
         inside = True
@@ -177,8 +195,24 @@ def penetrated(spec: Spec, con: Contact, tb: tuple[float, float], db: tuple[floa
                 inside = False
                 break
         if inside:
-            return True
-    return False
+            out.add(name)
+    return out
+
+
+def box_penetrated(spec: Spec, state: StateSpec, tb: tuple[float, float], db: tuple[float, float]) -> bool:
+    """:func:`penetrated` over a tolerance box: one fixture vertex inside the part at every pose and every geometry.
+
+    At a fixed pose the vertex's position in the body frame, hence each edge's cross product and its
+    Bernstein coefficients, are affine in the offsets: positive at every corner of the box means
+    positive on the whole box. The same vertex must be inside at every corner.
+    """
+    common = None
+    for g in corner_specs(spec):
+        names = penetrating_vertices(g, g.contact(state, state.contacts[0]), tb, db)
+        common = names if common is None else common & names
+        if not common:
+            return False
+    return True
 
 
 def abs_theta_bounds(tb: tuple[float, float]) -> tuple[float, float]:
@@ -195,16 +229,17 @@ def classify_boxes(spec: Spec, state: StateSpec, tube: Tube, boxes):
     Yields ``(tag, theta box, [delta box], slope)`` for every box in the tube, ``slope`` None for
     a box strictly inside and the rate row's slope for an edge box. Edge boxes are bisected (in
     theta while wider than EDGE_THETA_DEG, else in delta; at most EDGE_DEPTH times); out boxes are
-    dropped. Boxes never straddle theta = 0 if the input boxes do not.
+    dropped. Boxes never straddle theta = 0 if the input boxes do not. Over a tolerance box, the
+    heights and the pruning hold for every geometry of the box (:func:`box_height_bounds`,
+    :func:`box_penetrated`).
     """
-    con = spec.contact(state, state.contacts[0])
     stack = [(tag, tb, dbs[0], 0) for tag, tb, dbs in boxes][::-1]
     while stack:
         tag, tb, db, depth = stack.pop()
         a_lo, a_hi = abs_theta_bounds(tb)
-        h_lo, h_hi = origin_height_bounds(spec, con, tb, db)
+        h_lo, h_hi = box_height_bounds(spec, state, tb, db)  # over a tolerance box too
         inside, slope = tube.classify(a_lo, a_hi, h_lo, h_hi)
-        if not inside or penetrated(spec, con, tb, db):
+        if not inside or box_penetrated(spec, state, tb, db):
             continue
         if slope is None or depth >= EDGE_DEPTH:
             yield tag, tb, [db], slope
@@ -267,23 +302,64 @@ def two_point_cut(spec: Spec, state: StateSpec, tube: Tube, n: int = 401) -> tup
     return max(lo, new_lo - pad), min(hi, new_hi + pad), crossings
 
 
+def box_two_point_cut(spec: Spec, state: StateSpec, tube: Tube) -> tuple[float, float]:
+    """:func:`two_point_cut`'s range over a tolerance box: the hull of every corner geometry's range.
+
+    At a fixed theta the curve's origin height is affine in the offsets (both contacts' equations
+    are linear in the pose with right-hand sides affine in them), so ``Theta(h) - |theta|`` over the
+    box lies between the corners' values: a theta inside the tube at some geometry is inside at
+    some corner, hence in that corner's range.
+    """
+    cuts = [two_point_cut(g, state, tube) for g in corner_specs(spec)]
+    kept = [(lo, hi) for lo, hi, _ in cuts if hi > lo]
+    if not kept:
+        return state.theta[0], state.theta[0]
+    return min(k[0] for k in kept), max(k[1] for k in kept)
+
+
+def crossing_bands(spec: Spec, state: StateSpec, tube: Tube) -> list[tuple[float, float]]:
+    """The thetas where a two-point state's curve meets the tube's boundary at some geometry of the box.
+
+    Without ``tolerances``: each crossing of :func:`two_point_cut` as ``(t, t)``. Over a box, the
+    slack ``g(theta, o) = Theta(h(theta, o)) - |theta|`` lies between its smallest and largest values
+    over the corners (``h`` affine in the offsets, ``Theta`` monotone), so a crossing of any
+    geometry lies where ``min_corners g <= 0 <= max_corners g``. Between two consecutive corner
+    crossings no corner's slack changes sign, so that condition holds on the whole open interval
+    or nowhere on it: one midpoint decides. The bands are the corner crossings joined by the
+    intervals where it holds.
+    """
+    geos = corner_specs(spec)
+    pairs = [tuple(g.contact(state, c) for c in state.contacts) for g in geos]
+    cross = sorted({t for g in geos for t in two_point_cut(g, state, tube)[2]})
+    if not cross:
+        return []
+    bands = [[cross[0], cross[0]]]
+    for a, b in zip(cross, cross[1:]):
+        sl = [two_point_slack(g, c1, c2, tube, 0.5 * (a + b)) for g, (c1, c2) in zip(geos, pairs)]
+        if min(sl) <= 0.0 <= max(sl):
+            bands[-1][1] = b
+        else:
+            bands.append([b, b])
+    return [(lo, hi) for lo, hi in bands]
+
+
 def tube_spec(spec_e: Spec, tube: Tube) -> Spec:
     """The enumerated states cut to the tube's widest extent over each state.
 
     A one-point state's theta box is cut to ``+-Theta(h_min(state))`` (the tube's largest bound over
     the state's heights; :func:`classify_boxes` then drops the sub-boxes outside); a two-point
     state's range to its part of the curve inside the tube (:func:`two_point_cut`). A state with
-    nothing left is dropped.
+    nothing left is dropped. Over a tolerance box, the widest extent at any of its geometries
+    (:func:`box_height_bounds`, :func:`box_two_point_cut`).
     """
     out = []
     for st in spec_e.states:
         if len(st.contacts) == 1:
-            con = spec_e.contact(st, st.contacts[0])
-            h_lo, _ = origin_height_bounds(spec_e, con, st.theta, st.contacts[0].delta)
+            h_lo, _ = box_height_bounds(spec_e, st, st.theta, st.contacts[0].delta)
             b = float(tube.bound(h_lo))
             lo, hi = max(st.theta[0], -b), min(st.theta[1], b)
         else:
-            lo, hi, _ = two_point_cut(spec_e, st, tube)
+            lo, hi = box_two_point_cut(spec_e, st, tube)
         if hi - lo > 1e-9:
             out.append(dataclasses.replace(st, theta=(lo, hi)))
     return dataclasses.replace(spec_e, states=tuple(out))
