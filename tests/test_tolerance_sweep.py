@@ -38,8 +38,6 @@ def test_tolerance_document_scales_the_one_entry():
     (TOL, ["--tolerance", "right_wall", "--scale", "0:1:2", "--delta-max", "0:0.1:2"], "not --theta-max"),
     (TOL, ["--tolerance", "right_wall", "--scale", "0:1:2", "--guarantee", "insertion", "--initial-tilt", "2:3:2"],
      "not --theta-max"),
-    (TOL, ["--tolerance", "right_wall", "--scale", "0:1:2", "--guarantee", "insertion"],
-     "--guarantee insertion over a tolerance box is not certified yet"),  # the solve's own refusal
     (TOL, ["--tolerance", "right_wall", "--scale", "0:1:2", "--conditions", "printed"], "not with --conditions printed"),
     (TOL, ["--tolerance", "right_wall"], "expected --scale"),
     (TOL, ["--scale", "0:1:2"], "apply to --tolerance"),

@@ -16,9 +16,12 @@ import pytest
 import yaml
 
 import admsel
-from admsel import exact, tolerances
+from admsel import exact, insertion, tolerances
 from admsel.conditions import AFFINE_FAMILIES, solved_rows
 from admsel.enumerate import expand
+from admsel.geometry import two_point_pose
+from admsel.initial import corner_boxes, landing_problems
+from admsel.insertion.tube import origin_height_at, two_point_cut
 from admsel.pipeline import geometry_spec
 from admsel.spec import load_spec, parse_spec
 from problems import ROOT
@@ -145,12 +148,96 @@ def test_hand_written_states_are_refused_with_a_box():
         admsel.from_document(doc, "<hand>").solve(1)
 
 
-def test_a_box_is_refused_by_the_insertion_and_printed_guarantees():
+def test_a_box_is_refused_by_the_printed_guarantee_and_a_grip_by_the_insertion():
     p = admsel.load(SPEC)
-    with pytest.raises(admsel.UsageError, match="not certified yet"):
-        p.solve(1, guarantee="insertion")
     with pytest.raises(admsel.UsageError, match="not with --conditions printed"):
         p.solve(1, guarantee=admsel.Printed())
+    grip = admsel.from_document(_with([{"name": "grip", "vertices": ["B1", "B2", "B3", "B4"], "dy": [-0.01, 0.01]}]),
+                                "<grip>")
+    with pytest.raises(admsel.SpecError, match="moves part vertices"):
+        grip.solve(1, guarantee="insertion")
+
+
+# --------------------------------------------------------------------------------------------
+# The whole-insertion guarantee over the box (docs/insertion.md, "Over a tolerance box"): every row is
+# independent of the offsets at a fixed configuration; what moves with them is bounded by its extremes
+# over the corners. These tests check each bound against geometries drawn inside the box.
+
+
+@pytest.fixture(scope="module")
+def cert():
+    return insertion.prepare(load_spec(SPEC))
+
+
+def test_the_origin_heights_over_the_box_lie_between_the_corners(cert):
+    """At every sampled configuration of every state the origin height of an interior geometry lies between the
+    corners' (it is affine in the offsets), and the one-point sub-boxes' bounds contain it."""
+    corner = insertion.box_heights(cert.enumerated).reshape(4, -1)
+    rng = np.random.default_rng(3)
+    for offsets in tolerances.interior(cert.spec, 3, seed=5):
+        inner = insertion.box_heights(tolerances.at(cert.enumerated, offsets))
+        tol = 1e-12 * (1.0 + np.abs(corner).max())
+        assert np.all(inner >= corner.min(axis=0) - tol) and np.all(inner <= corner.max(axis=0) + tol)
+        g = tolerances.at(cert.spec, offsets)
+        for st in cert.spec.states:
+            if len(st.contacts) != 1:
+                continue
+            con = g.contact(st, st.contacts[0])
+            for _tag, tb, dbs, _slope in insertion.classify_boxes(cert.spec, st, cert.tube,
+                                                                  [("t", st.theta, [st.contacts[0].delta])]):
+                lo, hi = insertion.box_height_bounds(cert.spec, st, tb, dbs[0])
+                th, de = rng.uniform(*tb, 50), rng.uniform(*dbs[0], 50)
+                h = origin_height_at(g, con, th, de)
+                assert np.all(h >= lo - tol) and np.all(h <= hi + tol), st.name
+
+
+def test_the_two_point_curves_of_interior_geometries_stay_in_what_is_certified(cert):
+    """An interior geometry's two-point curve: its tube crossings lie in the crossing bands the rate check covers,
+    its part inside the tube within the certified theta range, and its deltas inside the no-jam pieces' ranges."""
+    two = [st for st in cert.spec.states if len(st.contacts) == 2]
+    assert len(two) == 2
+    pieces = insertion.nojam_pieces(cert.spec, cert.spec.insertion.nojam_pieces)
+    for offsets in tolerances.interior(cert.spec, 4, seed=9):
+        g = tolerances.at(cert.spec, offsets)
+        for st in two:
+            bands = insertion.crossing_bands(cert.spec, st, cert.tube)
+            lo, hi, crossings = two_point_cut(g, st, cert.tube)
+            assert crossings and all(any(a - 1e-9 <= t <= b + 1e-9 for a, b in bands) for t in crossings)
+            assert st.theta[0] - 1e-9 <= lo and hi <= st.theta[1] + 1e-9
+            c1, c2 = (g.contact(st, c) for c in st.contacts)
+            for pc in (p for p in pieces if p.label.startswith(st.name + "|")):
+                for t in np.linspace(*pc.theta, 23):
+                    _, d1, d2 = two_point_pose(c1, c2, float(t))
+                    assert pc.deltas[0][0] <= d1 <= pc.deltas[0][1] and pc.deltas[1][0] <= d2 <= pc.deltas[1][1]
+
+
+def test_the_initial_set_lands_on_a_state_at_interior_geometries(cert):
+    """The landing is checked at a 3-point grid of the box; geometries between the grid's land covered too."""
+    for offsets in tolerances.interior(cert.spec, 3, seed=13):
+        g = tolerances.at(cert.enumerated, offsets)
+        assert landing_problems(tolerances.at(load_spec(SPEC), offsets), cert.initial,
+                                corners=corner_boxes(g)) == []
+
+
+@pytest.fixture(scope="module")
+def solved_insertion():
+    return admsel.load(SPEC).solve(1, guarantee="insertion", exact_grid={"n_theta": 17, "n_delta": 17, "n_mu": 5})
+
+
+@pytest.mark.slow
+def test_the_insertion_certificate_holds_inside_the_box(solved_insertion):
+    """The insertion optimum over the box passes the rigid insertion check at interior geometries, each with its own
+    states and the certified tube (sampled), and its report names the box."""
+    r = solved_insertion
+    assert r.status == "optimal" and r["tolerances"]["covers"].startswith("every geometry of the box")
+    assert r["exact_check"]["passed"] and any("(g3)" in st["state"] for st in r["exact_check"]["states"])
+    a = np.array(r["A_normalized"])
+    knots = tuple((k["depth"], k["theta_deg"]) for k in r["certified_set"]["tube"]["knots"])
+    g = admsel.Insertion(r["insertion"]["tilt_max_deg"], "tube", knots)
+    box = load_spec(SPEC)
+    for offsets in tolerances.interior(box, 2, seed=17):
+        v = g.verify(geometry_spec(box, offsets), a, r.mu_M, model=None, grid=(17, 17, 5), largest_mu=False)
+        assert v["passed"] and v["samples"] > 10000, tolerances.describe(box, offsets)
 
 
 def test_a_zero_box_is_the_nominal_drawing():
