@@ -95,6 +95,10 @@ results: $(STAMP)
 	$(BIN)/admsel solve problems/peg-tolerances.yaml --no-jam -o results/peg-tolerances-nojam.json --quiet
 	$(BIN)/admsel verify results/peg-tolerances.json --quiet
 	$(BIN)/admsel verify results/peg-tolerances-nojam.json --quiet
+	@# the whole insertion over the same box (docs/insertion.md, "Over a tolerance box")
+	$(BIN)/admsel solve problems/peg-tolerances.yaml --guarantee insertion -o results/peg-tolerances-insertion.json \
+	  --quiet
+	$(BIN)/admsel verify results/peg-tolerances-insertion.json -o results/peg-tolerances-insertion.verify.json --quiet
 
 clean:
 	rm -rf $(VENV) site

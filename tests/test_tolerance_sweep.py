@@ -38,6 +38,8 @@ def test_tolerance_document_scales_the_one_entry():
     (TOL, ["--tolerance", "right_wall", "--scale", "0:1:2", "--delta-max", "0:0.1:2"], "not --theta-max"),
     (TOL, ["--tolerance", "right_wall", "--scale", "0:1:2", "--guarantee", "insertion", "--initial-tilt", "2:3:2"],
      "not --theta-max"),
+    (TOL, ["--tolerance", "right_wall", "--scale", "0:1:2", "--guarantee", "insertion"],
+     "a tolerance sweep solves the instant guarantee, not the"),  # the insertion solve certifies a box, its sweep not
     (TOL, ["--tolerance", "right_wall", "--scale", "0:1:2", "--conditions", "printed"], "not with --conditions printed"),
     (TOL, ["--tolerance", "right_wall"], "expected --scale"),
     (TOL, ["--scale", "0:1:2"], "apply to --tolerance"),

@@ -112,10 +112,15 @@ class InsertionSpec:
 
 @dataclass(frozen=True)
 class Tolerance:
-    """One entry of the ``tolerances:`` block: a group of vertices translated rigidly within a box.
+    """One entry of the ``tolerances:`` block: a group of vertices translated rigidly within a box, or an edge offset.
 
     Part vertices move in the body frame (the part in the gripper), fixture vertices in the world
-    frame; entries are independent of each other (:mod:`admsel.tolerances`).
+    frame; entries are independent of each other (:mod:`admsel.tolerances`). An edge offset
+    (``edge``) moves one fixture edge along its normal by ``offset``, its two ends sliding along
+    their neighbouring edges (at an end of the chain, along the fixture's top surface): a chamfer
+    made wider or narrower at its angle. Its one parameter sits in the first slot of the entry's
+    offsets (:attr:`ranges`); its ends move by ``offset * directions[k]``. Displacements of a
+    vertex by several entries add up.
     """
 
     name: str
@@ -126,6 +131,31 @@ class Tolerance:
     """Range of the group's translation along x, in the spec's length unit (``lo <= hi``)."""
     dy: tuple[float, float] = (0.0, 0.0)
     """Range of the group's translation along y."""
+    edge: str | None = None
+    """An edge offset: the fixture edge moved (``vertices`` are its two ends); None for a translation."""
+    offset: tuple[float, float] = (0.0, 0.0)
+    """An edge offset's range along the edge's normal, positive into the free space (the solid grows)."""
+    directions: tuple[tuple[float, float], ...] = ()
+    """An edge offset: each end's displacement per unit offset (along its other edge; normal component 1)."""
+
+    @property
+    def ranges(self) -> tuple[tuple[float, float], tuple[float, float]]:
+        """The entry's two parameter ranges: ``(dx, dy)``, or ``(offset, (0, 0))`` for an edge offset."""
+        return (self.offset, (0.0, 0.0)) if self.edge is not None else (self.dx, self.dy)
+
+    @property
+    def axes(self) -> tuple[str, str]:
+        """The names of the two parameters: ``("dx", "dy")``, or ``("offset", "-")``."""
+        return ("offset", "-") if self.edge is not None else ("dx", "dy")
+
+    def displacement(self, vertex: str, values: tuple[float, float]) -> tuple[float, float]:
+        """How far this entry moves ``vertex`` at the parameter values ``values`` (0 for a vertex not in it)."""
+        if vertex not in self.vertices:
+            return 0.0, 0.0
+        if self.edge is None:
+            return float(values[0]), float(values[1])
+        d = self.directions[self.vertices.index(vertex)]
+        return float(values[0]) * d[0], float(values[0]) * d[1]
 
 
 MAX_TOLERANCE_RANGES = 8
@@ -469,7 +499,7 @@ def parse_spec(doc: Any, file: str, sha256: str = "", overrides: dict[str, str] 
     initial = _initial(v, top["initial"] if "initial" in top else {}, theta_max, length_scale)
     insertion = _insertion(v, top["insertion"]) if "insertion" in top else InsertionSpec()
     device = _device(v, top["device"]) if "device" in top else Device()
-    tolerances = _tolerances(v, top["tolerances"], pverts, fverts, fedges) if "tolerances" in top else ()
+    tolerances = _tolerances(v, top["tolerances"], pverts, fverts, fedges, v0) if "tolerances" in top else ()
 
     states_raw = top["contact_states"] if with_states else []
     where = "contact_states"
@@ -500,11 +530,13 @@ def parse_spec(doc: Any, file: str, sha256: str = "", overrides: dict[str, str] 
     return spec
 
 
-def with_states(spec: Spec, entries: list[dict], where: str, theta_max_deg: float | None = None) -> Spec:
+def with_states(spec: Spec, entries: list[dict], where: str, theta_max_deg: float | None = None,
+                edge_lengths: dict | None = None) -> Spec:
     """The spec with these ``contact_states`` entries, validated as hand-written ones are.
 
     ``where`` names them in error messages (e.g. ``contact_states (auto)``); ``theta_max_deg``
-    sets theta_M (default: the spec's).
+    sets theta_M (default: the spec's); ``edge_lengths`` the length of each fixture edge a box may
+    reach along (default: the drawing's; over a tolerance box, the longest at any corner).
 
     Raises:
         SpecError: an entry is invalid, or a name is used twice.
@@ -516,7 +548,7 @@ def with_states(spec: Spec, entries: list[dict], where: str, theta_max_deg: floa
     states, seen = [], set()
     for i, e in enumerate(entries):
         st = _state(v, e, f"{where}[{i}]", spec.part_vertices, spec.part_order, spec.fixture_vertices,
-                    spec.fixture_edges, tmd, spec.options)
+                    spec.fixture_edges, tmd, spec.options, edge_lengths)
         if st.name in seen:
             v.fail(f"{where}[{i}].name", f"'{st.name}' is used twice", "unique state names")
         seen.add(st.name)
@@ -607,21 +639,59 @@ def _device(v: _V, x: Any) -> Device:
     return Device(**out)
 
 
-def _tolerances(v: _V, x: Any, pverts: dict, fverts: dict, fedges: dict) -> tuple[Tolerance, ...]:
+def _edge_offset(v: _V, e: dict, p: str, name: str, fverts: dict, fedges: dict, v0) -> Tolerance:
+    """An edge-offset entry ``{name, edge, offset}``: the edge's ends and how each moves per unit offset.
+
+    The edge's normal points into the free space (on the left of the edge as walked); each end
+    slides along its other edge of the chain, or at an end of the chain along the lateral axis
+    (the fixture's top surface there, as :func:`admsel.enumerate.fixture_solid` closes it).
+    """
+    edge = e["edge"]
+    if not isinstance(edge, str) or edge not in fedges:
+        v.fail(f"{p}.edge", f"is {_kind(edge)}" if not isinstance(edge, str) else f"'{edge}' is not a fixture edge",
+               "the name of a fixture edge")
+    lo, hi = v.vector(e["offset"], f"{p}.offset", 2)
+    if lo > hi:
+        v.fail(f"{p}.offset", f"[{lo}, {hi}] is reversed", "[lo, hi] with lo <= hi")
+    a, b = fedges[edge]
+    d = np.subtract(fverts[b], fverts[a], dtype=float)
+    n = np.array([-d[1], d[0]]) / np.linalg.norm(d)  # left of the walk: the free space
+    m = np.array(v0[:2], float) / math.hypot(v0[0], v0[1])
+    dirs = []
+    for end in (a, b):
+        other = [x for k, x in fedges.items() if k != edge and end in x]
+        if other:
+            o = other[0]
+            u = np.subtract(fverts[o[1]], fverts[o[0]], dtype=float)
+        else:
+            u = np.array([-m[1], m[0]])
+        if abs(n @ u) < 1e-9 * np.linalg.norm(u):
+            v.fail(f"{p}.edge", f"'{edge}' is parallel to the edge its end {end} slides along",
+                   "an edge whose ends slide along edges that are not parallel to it")
+        dirs.append(tuple(float(c) for c in u / (n @ u)))
+    return Tolerance(name, "fixture", (a, b), edge=edge, offset=(lo, hi), directions=tuple(dirs))
+
+
+def _tolerances(v: _V, x: Any, pverts: dict, fverts: dict, fedges: dict, v0=(0.0, -1.0, 0.0)) -> tuple[Tolerance, ...]:
     """The ``tolerances:`` block: entries validated, then the part and fixture checked at every corner of the box."""
     if not isinstance(x, list) or not x:
         v.fail("tolerances", "is an empty list" if x == [] else f"is {_kind(x)}",
-               "a non-empty list of {name, vertices, dx, dy} entries")
+               "a non-empty list of {name, vertices, dx, dy} or {name, edge, offset} entries")
     out: list[Tolerance] = []
     owner: dict[str, str] = {}
     for i, raw in enumerate(x):
         p = f"tolerances[{i}]"
-        e = v.mapping(raw, p, {"name", "vertices"}, {"dx", "dy"})
+        edge_entry = isinstance(raw, dict) and "edge" in raw
+        e = (v.mapping(raw, p, {"name", "edge", "offset"}, set()) if edge_entry else
+             v.mapping(raw, p, {"name", "vertices"}, {"dx", "dy"}))
         name = e["name"]
         if not isinstance(name, str) or not name or not all(ch.isalnum() or ch in "-_" for ch in name):
             v.fail(f"{p}.name", f"is {_kind(name)}", "a non-empty name of letters, digits, '-' or '_'")
         if any(t.name == name for t in out):
             v.fail(f"{p}.name", f"'{name}' is used twice", "unique tolerance names")
+        if edge_entry:  # its ends may also be translated by a group: the displacements add up
+            out.append(_edge_offset(v, e, p, name, fverts, fedges, v0))
+            continue
         vs = e["vertices"]
         if not isinstance(vs, list) or not vs:
             v.fail(f"{p}.vertices", f"is {_kind(vs)}", "a non-empty list of vertex names")
@@ -645,13 +715,14 @@ def _tolerances(v: _V, x: Any, pverts: dict, fverts: dict, fedges: dict) -> tupl
                 v.fail(f"{p}.{axis}", f"[{lo}, {hi}] is reversed", "[lo, hi] with lo <= hi")
             ranges.append((lo, hi))
         out.append(Tolerance(name, bodies.pop(), names, ranges[0], ranges[1]))
-    n = sum(lo != hi for t in out for lo, hi in (t.dx, t.dy))
+    n = sum(lo != hi for t in out for lo, hi in t.ranges)
     if n > MAX_TOLERANCE_RANGES:
         v.fail("tolerances", f"has {n} non-zero ranges", f"at most {MAX_TOLERANCE_RANGES} (the box's corners are "
                "each a geometry)")
     for corner in tolerance_corners(out):
         moved_p, moved_f = moved_vertices(pverts, fverts, out, corner)
-        where = ", ".join(f"{t.name} ({o[0]:g}, {o[1]:g})" for t, o in zip(out, corner))
+        where = ", ".join(f"{t.name} {o[0]:g}" if t.edge else f"{t.name} ({o[0]:g}, {o[1]:g})"
+                          for t, o in zip(out, corner))
         try:
             _check_polygon(_V(v.file), moved_p, "part.vertices")
         except SpecError as err:
@@ -670,17 +741,18 @@ def tolerance_corners(entries) -> list[tuple[tuple[float, float], ...]]:
     ``2^n`` corners for ``n`` non-zero ranges (a zero-width range keeps its one value); ``[()]``
     without entries. :func:`admsel.tolerances.corners` of a spec.
     """
-    axes = [(t.dx, t.dy) for t in entries]
+    axes = [t.ranges for t in entries]
     choices = [[(x, y) for x in sorted(set(dx)) for y in sorted(set(dy))] for dx, dy in axes]
     return [tuple(c) for c in product(*choices)] if choices else [()]
 
 
 def moved_vertices(pverts: dict, fverts: dict, entries, offsets) -> tuple[dict, dict]:
-    """The part's and the fixture's vertices with every entry's group translated by its offset ``(dx, dy)``."""
+    """The part's and the fixture's vertices with every entry's displacement at its offsets (:meth:`Tolerance.displacement`)."""
     p, f = dict(pverts), dict(fverts)
-    for t, (dx, dy) in zip(entries, offsets):
+    for t, o in zip(entries, offsets):
         d = p if t.body == "part" else f
         for n in t.vertices:
+            dx, dy = t.displacement(n, o)
             d[n] = (d[n][0] + dx, d[n][1] + dy)
     return p, f
 
@@ -822,7 +894,7 @@ def _theta_value(v: _V, x: Any, path: str, theta_max: float) -> float:
 
 
 def _state(v: _V, s: Any, path: str, pverts, order, fverts, fedges, theta_max: float,
-           opts: Options) -> StateSpec:
+           opts: Options, edge_lengths: dict | None = None) -> StateSpec:
     s = v.mapping(s, path, {"name", "type", "contacts", "theta_deg", "slide"},
                   {"rotation", "sub_boxes", "note"})
     name = s["name"]
@@ -871,7 +943,7 @@ def _state(v: _V, s: Any, path: str, pverts, order, fverts, fedges, theta_max: f
             part = v.name(c["part_vertex"], f"{cp}.part_vertex", pverts, "part vertex")
             fx = v.name(c["fixture_edge"], f"{cp}.fixture_edge", fedges, "fixture edge")
             a, b = (np.array(fverts[q]) for q in fedges[fx])
-            length = float(np.linalg.norm(b - a))
+            length = float(np.linalg.norm(b - a)) if edge_lengths is None else edge_lengths[fx]
         else:
             c = v.mapping(c, cp, {"part_edge", "fixture_vertex", "delta"}, {"slide"})
             pe = c["part_edge"]

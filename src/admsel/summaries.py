@@ -61,8 +61,9 @@ def solve_summary(report: dict, out_path: str) -> str:
                          + ("" if cond is None else f"; condition number {cond:.4g}"))
     if "tolerances" in report:
         tb = report["tolerances"]
-        box = "; ".join(f"{e['name']} " + ", ".join(f"{ax} [{e[ax][0]:g}, {e[ax][1]:g}]" for ax in ("dx", "dy")
-                                                    if e[ax] != [0.0, 0.0]) for e in tb["entries"])
+        box = "; ".join(f"{e['name']} " + ", ".join(f"{ax} [{e[ax][0]:g}, {e[ax][1]:g}]"
+                                                    for ax in ("dx", "dy", "offset") if e.get(ax, [0.0, 0.0]) != [0.0, 0.0])
+                        for e in tb["entries"])
         lines.append(f"tolerances {box}: certified at every geometry of the box ({len(tb['corners'])} corners)")
     if report.get("device") is not None and limits_line(report["device"]):
         lines.append("limits     " + limits_line(report["device"]))
@@ -516,8 +517,8 @@ def sweep_summary(rep: dict, out_path: str) -> str:
 
 def _box_words(box: dict) -> str:
     """A tolerance sweep point's box in words: ``right_wall dx [-0.02, 0.02]`` per non-zero range."""
-    words = [f"{name} {ax} [{r[ax][0]:g}, {r[ax][1]:g}]" for name, r in box.items() for ax in ("dx", "dy")
-             if r[ax] != [0.0, 0.0]]
+    words = [f"{name} {ax} [{r[ax][0]:g}, {r[ax][1]:g}]" for name, r in box.items() for ax in ("dx", "dy", "offset")
+             if r.get(ax, [0.0, 0.0]) != [0.0, 0.0]]
     return ", ".join(words) or "nominal"
 
 

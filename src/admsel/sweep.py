@@ -218,18 +218,22 @@ def tolerance_document(base: dict, name: str, scale: float) -> dict:
     doc = copy.deepcopy(base)
     for e in doc["tolerances"]:
         if isinstance(e, dict) and e.get("name") in names:
-            for axis in ("dx", "dy"):
+            for axis in ("dx", "dy", "offset"):
                 if isinstance(e.get(axis), list):
                     e[axis] = [float(scale) * v + 0.0 if _number(v) else v for v in e[axis]]  # + 0.0: no -0.0
     return doc
 
 
 def tolerance_box(doc: dict, names: list[str]) -> dict:
-    """The boxes of the entries ``names`` in a point's document: ``{name: {"dx": [lo, hi], "dy": [lo, hi]}}``."""
+    """The boxes of the entries ``names`` in a point's document: ``{name: {"dx": [lo, hi], "dy": [lo, hi]}}``.
+
+    An edge offset (``{name, edge, offset}``) has ``dx`` and ``dy`` ``[0, 0]`` and its ``offset`` too.
+    """
     out = {}
     for e in doc["tolerances"]:
         if isinstance(e, dict) and e.get("name") in names:
-            out[e["name"]] = {axis: [float(v) for v in e.get(axis, (0.0, 0.0))] for axis in ("dx", "dy")}
+            axes = ("dx", "dy", "offset") if "edge" in e else ("dx", "dy")
+            out[e["name"]] = {axis: [float(v) for v in e.get(axis, (0.0, 0.0))] for axis in axes}
     return out
 
 
@@ -810,9 +814,11 @@ def _tolerance_csv(points: list[dict], names: list[str]) -> str:
 
     The box columns are ``<entry>_dx_lo``, ``<entry>_dx_hi``, ``<entry>_dy_lo``, ``<entry>_dy_hi`` per entry.
     """
-    box = [f"{n}_{ax}_{end}" for n in names for ax in ("dx", "dy") for end in ("lo", "hi")]
+    offset = {n for p in points for n in names if "offset" in p["box"][n]}  # edge offsets: their offset too
+    axes = {n: ("dx", "dy", "offset") if n in offset else ("dx", "dy") for n in names}
+    box = [f"{n}_{ax}_{end}" for n in names for ax in axes[n] for end in ("lo", "hi")]
     lines = [",".join((*TOLERANCE_CSV_FIELDS, *box))]
     for p in points:
-        cells = [repr(v) for n in names for ax in ("dx", "dy") for v in p["box"][n][ax]]
+        cells = [repr(v) for n in names for ax in axes[n] for v in p["box"][n][ax]]
         lines.append(",".join(_chain_row(p, TOLERANCE_CSV_FIELDS[:6]) + cells))
     return "\n".join(lines) + "\n"

@@ -41,7 +41,7 @@ from admsel.spec import Spec, moved_vertices, tolerance_corners
 
 def ranges(spec: Spec) -> list[tuple[int, int, float, float]]:
     """The non-zero ranges of the tolerance box: ``(entry index, axis (0 = dx, 1 = dy), lo, hi)``."""
-    return [(i, k, *r) for i, t in enumerate(spec.tolerances) for k, r in enumerate((t.dx, t.dy)) if r[0] != r[1]]
+    return [(i, k, *r) for i, t in enumerate(spec.tolerances) for k, r in enumerate(t.ranges) if r[0] != r[1]]
 
 
 def offsets_at(spec: Spec, u: np.ndarray) -> tuple[tuple[float, float], ...]:
@@ -49,7 +49,7 @@ def offsets_at(spec: Spec, u: np.ndarray) -> tuple[tuple[float, float], ...]:
 
     A zero-width range sits at its single value.
     """
-    out = [[t.dx[0], t.dy[0]] for t in spec.tolerances]
+    out = [[t.ranges[0][0], t.ranges[1][0]] for t in spec.tolerances]
     for (i, k, lo, hi), x in zip(ranges(spec), u):
         out[i][k] = lo + float(x) * (hi - lo)
     return tuple((float(a), float(b)) for a, b in out)
@@ -89,6 +89,27 @@ def box_geometries(spec: Spec) -> list[tuple[tuple[float, float], ...]]:
     return [nom] + [c for c in corners(spec) if c != nom]
 
 
+def edge_lengths(spec: Spec) -> dict[str, float]:
+    """The longest each fixture edge gets at any corner of the box (or the nominal drawing): how far its boxes reach.
+
+    An edge whose ends move apart along it (the bottom of a hole whose walls move, a wall below a
+    shorter chamfer) is longer at some geometries; the union's boxes cover those (an edge's length is
+    a convex function of the offsets, so its largest value is at a corner).
+
+    Args:
+        spec (Spec): the spec.
+
+    Returns:
+        ``{edge name: length}``.
+    """
+    out = {}
+    for g in [spec, *corner_specs(spec)]:
+        for name, (a, b) in g.fixture_edges.items():
+            out[name] = max(out.get(name, 0.0), float(np.linalg.norm(np.subtract(g.fixture_vertices[b],
+                                                                                 g.fixture_vertices[a]))))
+    return out
+
+
 def nominal(spec: Spec) -> tuple[tuple[float, float], ...]:
     """The offsets of the nominal drawing: zero for every entry (even where 0 is outside an entry's range)."""
     return tuple((0.0, 0.0) for _ in spec.tolerances)
@@ -124,7 +145,7 @@ def at(spec: Spec, offsets) -> Spec:
 
 def describe(spec: Spec, offsets) -> str:
     """A geometry in words: ``right_wall dx +0.02, left_wall dx -0.02`` (``nominal`` for no offset)."""
-    words = [f"{t.name} {ax} {v:+.6g}" for t, o in zip(spec.tolerances, offsets) for ax, v in zip(("dx", "dy"), o)
+    words = [f"{t.name} {ax} {v:+.6g}" for t, o in zip(spec.tolerances, offsets) for ax, v in zip(t.axes, o)
              if v != 0.0]
     return ", ".join(words) or "nominal"
 
@@ -137,22 +158,22 @@ def certificate_scope(spec: Spec) -> list[str]:
     its direction.
     """
     why = []
-    group = {v: i for i, t in enumerate(spec.tolerances) for v in t.vertices}
     for i, t in enumerate(spec.tolerances):
         if t.body == "part" and (t.dx != (0.0, 0.0) or t.dy != (0.0, 0.0)):
             why.append(f"tolerances[{i}] ({t.name}) moves part vertices: the conditions are then polynomial, not "
                        "affine, in the offset")
     for name, (a, b) in spec.fixture_edges.items():
-        ga, gb = group.get(a), group.get(b)
-        if ga == gb:
-            continue
         e = np.subtract(spec.fixture_vertices[b], spec.fixture_vertices[a])
         n = np.array([-e[1], e[0]]) / np.linalg.norm(e)
-        for g in (ga, gb):
-            if g is None:
+        for g, t in enumerate(spec.tolerances):
+            if t.body != "fixture" or not ({a, b} & set(t.vertices)):
                 continue
-            t = spec.tolerances[g]
-            across = max(abs(n[0]) * max(map(abs, t.dx)), abs(n[1]) * max(map(abs, t.dy)))
+            # the edge turns unless its two ends move alike across it, for every parameter of the entry
+            across = 0.0
+            for k, (lo, hi) in enumerate(t.ranges):
+                unit = tuple(1.0 if j == k else 0.0 for j in range(2))
+                da, db = np.subtract(t.displacement(a, unit), t.displacement(b, unit))
+                across = max(across, abs(n[0] * da + n[1] * db) * max(abs(lo), abs(hi)))
             if across > 1e-12 * spec.length_scale:
                 why.append(f"tolerances[{g}] ({t.name}) moves one end of the fixture edge {name} across it (the edge "
                            "turns, and the contact's wrenches with it)")
@@ -202,7 +223,9 @@ def over_box(spec: Spec, check) -> list:
 
 def _entries(spec: Spec) -> list[dict]:
     """The ``tolerances`` entries as a report lists them."""
-    return [{"name": t.name, "body": t.body, "vertices": list(t.vertices), "dx": list(t.dx), "dy": list(t.dy)}
+    return [{"name": t.name, "body": t.body, "vertices": list(t.vertices), "dx": list(t.dx), "dy": list(t.dy),
+             **({"edge": t.edge, "offset": list(t.offset), "directions": [list(d) for d in t.directions]}
+                if t.edge is not None else {})}
             for t in spec.tolerances]
 
 

@@ -65,7 +65,7 @@ from admsel.enumerate.states import (Enumeration, State, dump_document, enumerat
                                      state_entries, states_document)
 from admsel.errors import SpecError
 from admsel.spec import Spec, with_states
-from admsel.tolerances import at, box_geometries, describe, interior
+from admsel.tolerances import at, box_geometries, describe, edge_lengths, interior
 from admsel.version import __version__
 
 __all__ = ["Box", "Context", "Enumeration", "EnumerationProblem", "Feature", "State", "auto_entries",
@@ -131,7 +131,8 @@ def expand(spec):
         return spec
     if spec.tolerances:
         entries, info = union_entries(spec)
-        out = with_states(spec, entries, "contact_states (auto, over the tolerance box)")
+        out = with_states(spec, entries, "contact_states (auto, over the tolerance box)",
+                          edge_lengths=edge_lengths(spec))
         return dataclasses.replace(out, box_union=info)
     return with_states(spec, auto_entries(spec), "contact_states (auto)")
 
@@ -159,9 +160,9 @@ def _theta(entry: dict, tmd: float) -> tuple[float, float]:
     return val(entry["theta_deg"][0]), val(entry["theta_deg"][1])
 
 
-def _contains(outer: dict, inner: dict, tmd: float, tol: float) -> bool:
+def _contains(outer: dict, inner: dict, tmd: float, tol: float, tol_theta: float = 1e-9) -> bool:
     (a, b), (c, d) = _theta(outer, tmd), _theta(inner, tmd)
-    if c < a - 1e-9 or d > b + 1e-9:
+    if c < a - tol_theta or d > b + tol_theta:
         return False
     return all(ci["delta"][0] >= co["delta"][0] - tol and ci["delta"][1] <= co["delta"][1] + tol
                for co, ci in zip(outer["contacts"], inner["contacts"]))
@@ -176,13 +177,24 @@ def _entries_at(spec: Spec, offsets, theta_max_deg: float | None = None) -> list
                         f"{err.what}", err.expected) from None
 
 
+def _join(m: dict, e: dict, tmd: float) -> None:
+    """Join the box of entry ``e`` into the union's entry ``m`` of the same state, in place."""
+    lo, hi = _theta(e, tmd)
+    m["theta_deg"] = [min(m["theta_deg"][0], lo), max(m["theta_deg"][1], hi)]
+    for cm, ce in zip(m["contacts"], e["contacts"]):
+        cm["delta"] = [min(cm["delta"][0], ce["delta"][0]), max(cm["delta"][1], ce["delta"][1])]
+
+
 def union_entries(spec: Spec, theta_max_deg: float | None = None) -> tuple[list[dict], dict]:
     """The contact states of every geometry of the box, one per state with the union of its boxes.
 
     The spec's enumeration (:func:`admsel.enumerate.auto_entries`) at the nominal drawing and at
     every corner of the box; entries that are the same state (:func:`_key`: theta slabs of one
     contact included) are joined into their bounding box. Then :data:`INTERIOR_SAMPLES` seeded
-    interior geometries are enumerated as a check: each of their boxes must lie in the union.
+    interior geometries are enumerated as a check: each of their boxes must lie in the union. A box
+    that leaves it by at most one rounding step (``enumeration.round``: each geometry rounds its
+    bounds outward on its own, so an interior box may start one step below every corner's) is
+    joined into it and counted as ``widened``; one that leaves it by more is refused.
 
     Args:
         spec (Spec): a spec with ``tolerances`` and an ``enumeration`` block.
@@ -191,7 +203,8 @@ def union_entries(spec: Spec, theta_max_deg: float | None = None) -> tuple[list[
 
     Returns:
         ``(entries, info)``: the ``contact_states`` entries, and ``geometries`` (enumerated into the
-        union), ``checked`` (interior geometries) and ``outside`` (their boxes not in the union).
+        union), ``checked`` (interior geometries), ``outside`` (their boxes not in the union) and
+        ``widened`` (their boxes joined into it, a rounding step off).
 
     Raises:
         SpecError: as :func:`admsel.enumerate.auto_entries`, at any of those geometries.
@@ -206,11 +219,26 @@ def union_entries(spec: Spec, theta_max_deg: float | None = None) -> tuple[list[
                 merged[k] = {**e, "theta_deg": list(_theta(e, tmd)),
                              "contacts": [dict(c, delta=list(c["delta"])) for c in e["contacts"]]}
                 continue
-            m = merged[k]
-            lo, hi = _theta(e, tmd)
-            m["theta_deg"] = [min(m["theta_deg"][0], lo), max(m["theta_deg"][1], hi)]
-            for cm, ce in zip(m["contacts"], e["contacts"]):
-                cm["delta"] = [min(cm["delta"][0], ce["delta"][0]), max(cm["delta"][1], ce["delta"][1])]
+            _join(merged[k], e, tmd)
+    tol = 1e-9 * spec.length_scale
+    rnd = spec.enumeration.round
+    outside = widened = 0
+    checked = interior(spec, INTERIOR_SAMPLES, INTERIOR_SEED)
+    for g in checked:
+        for e in _entries_at(spec, g, theta_max_deg):
+            m = merged.get(_key(e))
+            if m is not None and _contains(m, e, tmd, tol):
+                continue
+            if m is not None and _contains(m, e, tmd, rnd * spec.length_scale + tol, rnd + 1e-9):
+                _join(m, e, tmd)  # a rounding step off (each geometry rounds its bounds outward on its own)
+                widened += 1
+                continue
+            outside += 1
+    if outside:
+        raise SpecError(spec.file, "tolerances", f"the union of the states over the box's corners misses {outside} "
+                        f"box(es) enumerated at {len(checked)} interior geometries (the reachable set is not spanned "
+                        "by the corners)", "a tolerance box whose corners span the states of its interior (a "
+                        "smaller box)")
     entries = []
     taken: set[str] = set()
     for m in merged.values():
@@ -223,20 +251,7 @@ def union_entries(spec: Spec, theta_max_deg: float | None = None) -> tuple[list[
         th = ["-theta_max" if abs(lo + tmd) < 1e-9 else lo, "theta_max" if abs(hi - tmd) < 1e-9 else hi]
         entries.append({**m, "theta_deg": th,
                         "note": f"the union over {len(geos)} geometries of the tolerance box ({m.get('note', '')})"})
-    tol = 1e-9 * spec.length_scale
-    outside = 0
-    checked = interior(spec, INTERIOR_SAMPLES, INTERIOR_SEED)
-    for g in checked:
-        for e in _entries_at(spec, g, theta_max_deg):
-            m = merged.get(_key(e))
-            if m is None or not _contains(m, e, tmd, tol):
-                outside += 1
-    if outside:
-        raise SpecError(spec.file, "tolerances", f"the union of the states over the box's corners misses {outside} "
-                        f"box(es) enumerated at {len(checked)} interior geometries (the reachable set is not spanned "
-                        "by the corners)", "a tolerance box whose corners span the states of its interior (a "
-                        "smaller box)")
-    return entries, {"geometries": len(geos), "checked": len(checked), "outside": outside}
+    return entries, {"geometries": len(geos), "checked": len(checked), "outside": outside, "widened": widened}
 
 
 

@@ -25,7 +25,7 @@ from admsel.initial import (DEFAULT_HEIGHT, InitialSet, corner_boxes, corner_lim
 from admsel.insertion.tube import Tube, tube_spec
 from admsel.insertion.face import face_contacts
 from admsel.spec import MAX_ABS, Spec, StateSpec, with_states
-from admsel.tolerances import (at, box_geometries, corner_specs, corners, describe, require_covered,
+from admsel.tolerances import (at, box_geometries, corner_specs, corners, describe, edge_lengths, require_covered,
                                 verify_geometries)
 
 DEFAULT_TILT_MARGIN_DEG = 1.5  # default Theta of the measure: this much above the largest initial tilt
@@ -57,7 +57,8 @@ def certified_spec(spec: Spec, tilt_max_deg: float) -> Spec:
     if spec.tolerances:
         require_covered(dataclasses.replace(spec, auto_states=True))  # the states are enumerated here anyway
         entries, info = union_entries(spec, tilt_max_deg)
-        out = with_states(spec, entries, "contact_states (insertion, over the tolerance box)", tilt_max_deg)
+        out = with_states(spec, entries, "contact_states (insertion, over the tolerance box)", tilt_max_deg,
+                          edge_lengths(spec))
         return dataclasses.replace(out, auto_states=True, box_union=info)
     entries = auto_entries(spec, tilt_max_deg)
     out = with_states(spec, entries, "contact_states (insertion)", tilt_max_deg)
