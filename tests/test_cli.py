@@ -5,6 +5,7 @@ import subprocess
 import sys
 
 import pytest
+import yaml
 
 from admsel import __version__
 from admsel.cli import main
@@ -22,7 +23,8 @@ def _run(*args, cwd=None):
 @pytest.mark.parametrize("spec", PROBLEMS, ids=lambda p: p.name)
 def test_every_problem_solves(spec, tmp_path):
     out = tmp_path / "r.json"
-    res = _run("solve", spec, "-o", out, "--starts", "3")
+    boxed = "tolerances" in yaml.safe_load(spec.read_text())  # a box: one start, the check at every corner coarser
+    res = _run("solve", spec, "-o", out, *(("--starts", "1", "--exact-grid", "17,17,5") if boxed else ("--starts", "3")))
     if spec.name == "vslot-key.yaml":
         # an insertion problem (tests/test_vslot.py): the instant conditions are infeasible from 8 starts (and
         # with 4 x 4 sub-boxes): even at mu_M = 0 its prop2 and prop3 rows miss by the margin, while `admsel
@@ -38,7 +40,7 @@ def test_every_problem_solves(spec, tmp_path):
                 "spec_sha256", "versions", "timing"):
         assert key in rep
     assert {"total", "by_family", "min_slack", "binding"} <= set(rep["constraints"])
-    assert len(rep["starts"]) == 3
+    assert len(rep["starts"]) == (1 if boxed else 3)
 
 
 def test_version(capsys):

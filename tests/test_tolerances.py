@@ -250,3 +250,50 @@ def test_a_zero_box_is_the_nominal_drawing():
     a = _unscaled(solved_rows(spec)[0], ("prop2", "prop3", "cond8", "slide"))
     b = _unscaled(solved_rows(expand(parse_spec(plain, "<plain>")))[0], ("prop2", "prop3", "cond8", "slide"))
     assert {k.replace("g0|", "|") for k in a} == set(b)
+
+
+# --------------------------------------------------------------------------------------------
+# Edge offsets ({name, edge, offset}): a chamfer made wider or narrower at its angle
+
+
+CHAMFER = ROOT / "problems" / "peg-tolerances-chamfer.yaml"
+
+
+def test_an_edge_offset_moves_a_chamfer_along_its_normal_at_its_angle():
+    """At every corner the chamfers keep their 45 degrees and are 0.25 +- 0.05 long, the walls stay vertical (they
+    stretch), and nothing turns: the box is inside what the certificate covers."""
+    spec = load_spec(CHAMFER)
+    assert tolerances.certificate_scope(spec) == [] and len(tolerances.corners(spec)) == 16
+    lengths = set()
+    for g in tolerances.corner_specs(spec):
+        f = g.fixture_vertices
+        for a, b in (("TL", "LC"), ("RC", "TR")):
+            d = np.subtract(f[b], f[a])
+            assert abs(abs(d[0]) - abs(d[1])) < 1e-12  # 45 degrees
+            lengths.add(round(float(np.hypot(*d)), 9))
+        assert f["LC"][0] == pytest.approx(f["LB"][0], abs=1e-12) and f["RC"][0] == pytest.approx(f["RB"][0], abs=1e-12)
+        assert f["TL"][1] == pytest.approx(1.5, abs=1e-12) and f["TR"][1] == pytest.approx(1.5, abs=1e-12)
+    assert lengths == {0.2, 0.3}
+    turned = yaml.safe_load(CHAMFER.read_text())
+    turned["tolerances"].append({"name": "tip", "vertices": ["TR"], "dy": [0.0, 0.01]})  # TR alone: the chamfer turns
+    turned["tolerances"][0]["vertices"] = ["RB", "RC"]
+    why = tolerances.certificate_scope(parse_spec(turned, "<turned>"))
+    assert any("right_chamfer across it" in w for w in why)
+
+
+def test_the_rows_of_propositions_1_and_2_are_affine_in_an_edge_offset():
+    """One chamfer's offset alone: at a random offset every Proposition 1-2 row is the interpolation of its two
+    corner rows (to 1e-9 relative), as for a translation."""
+    doc = yaml.safe_load(CHAMFER.read_text())
+    doc["tolerances"] = [doc["tolerances"][2]]  # left_chamfer
+    spec = expand(parse_spec(doc, "<chamfer>"))
+    lo, hi = (_unscaled(solved_rows(tolerances.at(spec, c))[0], AFFINE_FAMILIES) for c in tolerances.corners(spec))
+    u = float(np.random.default_rng(5).random())
+    inner = _unscaled(solved_rows(tolerances.at(spec, tolerances.offsets_at(spec, [u])))[0], AFFINE_FAMILIES)
+    assert inner.keys() == lo.keys() and len(inner) > 400
+    moved = 0
+    for lab, row in inner.items():
+        interp = (1 - u) * lo[lab] + u * hi[lab]
+        assert np.allclose(row, interp, rtol=1e-9, atol=1e-9 * np.abs(interp).max()), lab
+        moved += not np.allclose(lo[lab], hi[lab], rtol=1e-9, atol=1e-12)
+    assert moved > 0  # the offset does move them
