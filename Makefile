@@ -99,6 +99,15 @@ results: $(STAMP)
 	$(BIN)/admsel solve problems/peg-tolerances.yaml --guarantee insertion -o results/peg-tolerances-insertion.json \
 	  --quiet
 	$(BIN)/admsel verify results/peg-tolerances-insertion.json -o results/peg-tolerances-insertion.verify.json --quiet
+	@# walls and chamfers (edge offsets): 16 corners, each optimum verified at them and the nominal drawing
+	$(BIN)/admsel solve problems/peg-tolerances-chamfer.yaml --quiet
+	$(BIN)/admsel solve problems/peg-tolerances-chamfer.yaml --no-jam -o results/peg-tolerances-chamfer-nojam.json --quiet
+	$(BIN)/admsel solve problems/peg-tolerances-chamfer.yaml --guarantee insertion \
+	  -o results/peg-tolerances-chamfer-insertion.json --quiet
+	$(BIN)/admsel verify results/peg-tolerances-chamfer.json --quiet
+	$(BIN)/admsel verify results/peg-tolerances-chamfer-nojam.json --quiet
+	$(BIN)/admsel verify results/peg-tolerances-chamfer-insertion.json \
+	  -o results/peg-tolerances-chamfer-insertion.verify.json --quiet
 
 clean:
 	rm -rf $(VENV) site
