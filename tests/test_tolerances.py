@@ -127,7 +127,7 @@ def _with(doc_tolerances, contact_states="auto"):
 
 
 @pytest.mark.parametrize("tol, words", [
-    ([{"name": "grip", "vertices": ["B1", "B2", "B3", "B4"], "dy": [-0.01, 0.01]}], "moves part vertices"),
+    ([{"name": "side", "vertices": ["B1", "B2"], "dx": [0.0, 0.01]}], "moves some part vertices but not all"),
     ([{"name": "chamfer", "vertices": ["TR"], "dx": [0.0, 0.03]}], "moves one end of the fixture edge right_chamfer"),
 ])
 def test_a_box_outside_the_certificate_is_refused_naming_why(tol, words):

@@ -39,6 +39,7 @@ import numpy as np
 from admsel import bernstein as bz
 from admsel.errors import ConditionError
 from admsel.geometry import Contact, error_line_vectors, wrenches
+from admsel.grip import grip_blocks, grip_entries
 from admsel.rows import (SL_A, SL_AA, SL_MU2AA, SL_MUA, SL_MUAA, K, GeometricCheck, RowBlock, block, census, flatten,
                          lin, mesh, monomials, quad, rows_numpy, sym_vec)
 from admsel.spec import Spec, StateSpec
@@ -429,7 +430,11 @@ def tolerance_rows(spec: Spec) -> tuple[list[RowBlock], list[RowBlock], list[Geo
     of :data:`AFFINE_FAMILIES` are built at every corner of the box (an affine function is
     negative on a box where it is negative at its corners), tagged ``g<k>`` in their sub-box field
     (``t0d0g1``: corner k of :func:`admsel.tolerances.corners`), and every other row once, at the
-    nominal drawing; the geometric checks of the features (``no_force``) at every corner too.
+    nominal drawing; the geometric checks of the features (``no_force``) at every corner too. A grip
+    group (every part vertex, :mod:`admsel.grip`): all of those rows are built in the part's frame (the
+    grip at 0) and each is replaced by its Bernstein coefficients over the grip box
+    (:func:`admsel.grip.grip_blocks`, ``o:b<k>`` in the sub-box field); with fixture groups too, at each of
+    their corners (the row is affine in the fixture offsets for every grip offset).
 
     Args:
         spec (Spec): a spec with ``tolerances`` and its states expanded.
@@ -445,6 +450,14 @@ def tolerance_rows(spec: Spec) -> tuple[list[RowBlock], list[RowBlock], list[Geo
             labs.append("|".join(f))
         return RowBlock(b.family, b.state, b.coeffs, tuple(labs), b.scale)
 
+    grips = grip_entries(spec)
+    if grips:  # the rows in the part's frame (the grip at 0), then over the grip box (admsel.grip)
+        g = grips[0]  # a part vertex is in one entry: at most one grip group
+        frame = dataclasses.replace(spec, tolerances=tuple(dataclasses.replace(t, dx=(0.0, 0.0), dy=(0.0, 0.0))
+                                                           if i == g else t for i, t in enumerate(spec.tolerances)))
+        all_b, solved_b, checks = tolerance_rows(frame)
+        d = monomial_scales(spec.length_scale)
+        return grip_blocks(spec, all_b, g, d), grip_blocks(spec, solved_b, g, d), checks
     base = at(spec, nominal(spec))
     all_b, solved_b, checks = solved_rows(base)
     keep = [b for b in all_b if b.family not in AFFINE_FAMILIES]

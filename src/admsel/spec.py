@@ -676,12 +676,22 @@ def tolerance_corners(entries) -> list[tuple[tuple[float, float], ...]]:
 
 
 def moved_vertices(pverts: dict, fverts: dict, entries, offsets) -> tuple[dict, dict]:
-    """The part's and the fixture's vertices with every entry's group translated by its offset ``(dx, dy)``."""
+    """The part's and the fixture's vertices with every entry's group translated by its offset ``(dx, dy)``.
+
+    A group of *every* part vertex (a grip offset, :mod:`admsel.grip`) translates the fixture by the same offset
+    too: the frames are then the gripper's, at the pose where the part is mated in the (unmoved) fixture, so the
+    part's mated locations (its feature points' coordinates) stay where the fixture puts them.
+    """
     p, f = dict(pverts), dict(fverts)
+    sx = sy = 0.0
     for t, (dx, dy) in zip(entries, offsets):
         d = p if t.body == "part" else f
         for n in t.vertices:
             d[n] = (d[n][0] + dx, d[n][1] + dy)
+        if t.body == "part" and set(t.vertices) == set(pverts):
+            sx, sy = sx + dx, sy + dy
+    if sx or sy:
+        f = {n: (x + sx, y + sy) for n, (x, y) in f.items()}
     return p, f
 
 

@@ -103,16 +103,28 @@ def describe(spec: Spec, offsets) -> str:
 def certificate_scope(spec: Spec) -> list[str]:
     """Why the spec's tolerance box is outside what the certificate covers (empty: it is covered).
 
-    Covered: fixture groups whose offsets translate every fixture edge they touch without turning it
-    (module docstring). Not covered: part groups, and a group that moves one end of an edge across
-    its direction.
+    Covered: fixture groups whose offsets translate every fixture edge they touch without turning it, and
+    a grip group (every part vertex, :mod:`admsel.grip`) with a ``v0`` that does not turn (module
+    docstring). Not covered: a part group of some of its vertices (the part changes shape), a grip group
+    with ``v0[2] != 0``, and a group that moves one end of a fixture edge across its direction.
+
+    Args:
+        spec (Spec): the spec.
+
+    Returns:
+        (list[str]): One reason per entry outside the certificate.
     """
     why = []
     group = {v: i for i, t in enumerate(spec.tolerances) for v in t.vertices}
     for i, t in enumerate(spec.tolerances):
-        if t.body == "part" and (t.dx != (0.0, 0.0) or t.dy != (0.0, 0.0)):
-            why.append(f"tolerances[{i}] ({t.name}) moves part vertices: the conditions are then polynomial, not "
-                       "affine, in the offset")
+        if t.body != "part" or (t.dx == (0.0, 0.0) and t.dy == (0.0, 0.0)):
+            continue
+        if set(t.vertices) != set(spec.part_vertices):
+            why.append(f"tolerances[{i}] ({t.name}) moves some part vertices but not all (the part changes shape: "
+                       "its edges turn, and the contacts' wrenches with them)")
+        elif spec.v0[2] != 0.0:
+            why.append(f"tolerances[{i}] ({t.name}) offsets the part in the gripper while v0 turns (v0[2] = "
+                       f"{spec.v0[2]:g}): the nominal twist about the part's origin then moves with the offset")
     for name, (a, b) in spec.fixture_edges.items():
         ga, gb = group.get(a), group.get(b)
         if ga == gb:
@@ -148,8 +160,8 @@ def require_covered(spec: Spec) -> None:
     why = certificate_scope(spec)
     if why:
         raise SpecError(spec.file, "tolerances", why[0] + (f" (and {len(why) - 1} more)" if len(why) > 1 else ""),
-                        "fixture groups that translate whole edges, for a certificate (admsel verify and admsel "
-                        "simulate --tolerances sample any tolerance box)")
+                        "fixture groups that translate whole edges and a grip group of every part vertex, for a "
+                        "certificate (admsel verify and admsel simulate --tolerances sample any tolerance box)")
 
 
 def over_box(spec: Spec, check) -> list:
