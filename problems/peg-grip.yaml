@@ -1,7 +1,7 @@
 # The peg of problems/peg-tolerances.yaml (both walls each within +-0.02 of the drawing) held in the gripper
 # within +-0.01 of its drawn place along the insertion axis: one admittance certified for every geometry of
 # that box (the walls at the corners of their box, the grip by the change of frame of docs/conditions.md
-# section 8.2).
+# section 8.1).
 #
 #  T1, T2 as peg-tolerances.yaml (each wall with its chamfer translated by dx in [-0.02, 0.02]).
 #  T4 grip: every part vertex translated by dy in [-0.01, 0.01] in the gripper (the body frame): the law acts

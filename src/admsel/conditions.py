@@ -477,8 +477,19 @@ def nojam_samples(spec: Spec, n: int = 11) -> list[tuple[str, np.ndarray]]:
     A grid of ``n`` values of each variable the wrenches depend on (theta for v-e contacts, delta
     for e-v contacts). Returns ``(label, g)`` with ``g`` (4, 3, 2): the cone generators
     ``wn_i +- mu wt_i`` as (base, slope) pairs. This is a *sampled* condition: between samples a
-    jam is not excluded by proof; ``admsel verify --model rigid`` checks a finer grid.
+    jam is not excluded by proof; ``admsel verify --model rigid`` checks a finer grid. With a grip
+    group (:mod:`admsel.grip`) the generators, in the gripper's frame, move with the grip offset: the
+    samples are taken at its two ends and its centre (each range; ``,o=(dx,dy)`` in the label); fixture
+    groups do not move them.
     """
+    grips = grip_entries(spec)
+    if grips:
+        t = spec.tolerances[grips[0]]
+        out = []
+        for o in product(*[sorted({r[0], 0.5 * (r[0] + r[1]), r[1]}) for r in (t.dx, t.dy)]):
+            offsets = tuple(o if i == grips[0] else (0.0, 0.0) for i in range(len(spec.tolerances)))
+            out += [(f"{lab},o=({o[0]:.6g},{o[1]:.6g})", g) for lab, g in nojam_samples(at(spec, offsets), n)]
+        return out
     out = []
     for st in spec.states:
         if len(st.contacts) != 2:

@@ -17,9 +17,9 @@ at the offset ``o`` is the nominal row with ``a`` replaced by ``a'(o) = P(o) a``
 The entries of ``P`` are polynomials of degree at most 2 in ``o``, so a row linear in ``a`` is of
 degree 2 in each offset coordinate and a row quadratic in ``a`` of degree 4. Their tensor Bernstein
 coefficients over the grip box (:func:`grip_blocks`), each again a row over the monomials
-``z(A, mu)`` of :mod:`admsel.rows`, are all negative only if the row is negative at every offset of
-the box (the Bernstein enclosure): a sound certificate for the whole box. docs/conditions.md section
-8.2 has the argument.
+``z(A, mu)`` of :mod:`admsel.rows`, bound it: if they are all negative, the row is negative at every
+offset of the box (the Bernstein enclosure), a sound certificate for the whole box. docs/conditions.md section
+8.1 has the argument.
 """
 
 from __future__ import annotations
@@ -134,8 +134,8 @@ def grip_blocks(spec: Spec, blocks: list[RowBlock], entry: int, col_scale: np.nd
 
     A row ``c . z(A', mu)`` with ``A' = T(o) A T(o)^T`` is ``c M(o) . z(A, mu)`` (:func:`z_map`), a polynomial in
     ``o`` of degree 2 per coordinate (a row linear in ``a``) or 4 (quadratic). Its tensor Bernstein coefficients
-    over the entry's ranges, rows over the same ``z``, are negative only if the row is negative for every ``o`` in
-    the box. Labels gain the Bernstein index in their sub-box field (``t0d0`` -> ``t0d0o:b2``).
+    over the entry's ranges, rows over the same ``z``, bound it: all negative, it is negative for every ``o`` in the
+    box. Labels gain the Bernstein index in their sub-box field (``t0d0`` -> ``t0d0o:b2``).
 
     Args:
         spec (Spec): the spec with the grip entry.

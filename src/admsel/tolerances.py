@@ -3,7 +3,9 @@
 A spec's ``tolerances:`` block (:class:`admsel.spec.Tolerance`) lists groups of vertices, each
 translated rigidly by an offset ``o = (dx, dy)`` within its own box, independently of the others;
 part groups move in the body frame, fixture groups in the world frame. The nominal drawing is the
-offset 0; the mated locations of the feature points stay where the nominal drawing puts them.
+offset 0; the mated locations of the feature points are the feature points' body coordinates (the
+world frame is the body frame at the mated pose), so a fixture group leaves them where the nominal
+drawing puts them and a grip group moves the frames (below).
 
 **Why the corners suffice (the instant guarantee, fixture groups that translate whole edges).**
 Take a fixture group whose offset moves every fixture edge it touches without turning it: both
@@ -22,10 +24,21 @@ A certificate row is a Bernstein coefficient of F1p over a state's box, a linear
 is affine in ``o`` too, and an affine function is negative on the box of offsets if it is negative
 at its corners. So the rows of Propositions 1 and 2 are imposed at every corner of the tolerance
 box (:func:`corners`), every other row once, and the states' boxes are the union over the box
-(:func:`admsel.enumerate.union.union_entries`): what the part can reach at *some* geometry of the box. Part groups (a
-grip offset) make F1p cubic and F2p quartic in ``o``, and a group that turns an edge (a chamfer's
-angle) makes the wrenches rational in it: those are checked by sampling (``admsel verify``,
-``admsel simulate --tolerances``) but not certified (:func:`certificate_scope` says which).
+(:func:`admsel.enumerate.union.union_entries`): what the part can reach at *some* geometry of the box.
+
+**A grip group (every part vertex: the part offset in the gripper) is a change of frame.** The part,
+the fixture and the mated locations do not move; only the gripper point the law acts about does.
+:func:`at` writes such a geometry in the gripper's frame at the pose where the part is mated (the
+fixture translated by the grip offset too, so the feature points' mated locations stay where the
+fixture puts them). In the part's frame the twists are ``v' = T(o) v`` and the wrenches ``w' = T^-T w``,
+so the law is ``v' = v0 + T A T^T w'`` (``v0`` without rotation), and every row at the offset is the
+row of the part's frame at ``A' = T A T^T``: polynomial in ``o`` (degree 2 or 4), imposed through its
+Bernstein coefficients over the grip box (:mod:`admsel.grip`), at each fixture corner if there are
+fixture groups too. The states, the error vectors and the lateral bounds are those of the part's
+frame; the device limits act on ``A``. A part group of *some* vertices changes the part's shape, and a
+group that turns a fixture edge (a chamfer's angle) makes the wrenches rational in the offset: those
+are checked by sampling (``admsel verify``, ``admsel simulate --tolerances``) but not certified
+(:func:`certificate_scope` says which).
 """
 
 from __future__ import annotations
@@ -202,16 +215,21 @@ def report_keys(spec: Spec) -> dict:
         return {}
     cs = corners(spec)
     union = spec.box_union or {}
+    grips = [t.name for t in spec.tolerances if t.body == "part" and set(t.vertices) == set(spec.part_vertices)
+             and (t.dx != (0.0, 0.0) or t.dy != (0.0, 0.0))]
+    n_fix = len(tolerance_corners([t for t in spec.tolerances if t.name not in grips]))
+    grip = (f"; every row, in the part's frame, by its Bernstein coefficients over the grip offset of {grips[0]} (a "
+            "change of frame, A -> T A T^T)") if grips else ""
     return {"tolerances": {
         "entries": _entries(spec),
         "corners": [{"index": k, "geometry": describe(spec, c), "offsets": {t.name: list(o) for t, o in
                                                                           zip(spec.tolerances, c)}}
                     for k, c in enumerate(cs)],
         "union": union,
-        "covers": (f"every geometry of the box: the Proposition 1 and 2 rows (affine in the offsets) at its {len(cs)} "
-                   "corners, every other row (independent of them) once, on the union of the states over "
-                   f"{union.get('geometries', '?')} geometries ({union.get('checked', 0)} interior ones checked); the "
-                   "sampled check at every corner")}}
+        "covers": (f"every geometry of the box: the Proposition 1 and 2 rows (affine in the offsets) at its {n_fix} "
+                   f"corners{' of the fixture groups' if grips else ''}, every other row (independent of them) once, on the union of the states over "
+                   f"{union.get('geometries', '?')} geometries ({union.get('checked', 0)} interior ones checked)"
+                   f"{grip}; the sampled check at every corner")}}
 
 
 VERIFY_GRID_RANGES = 3
