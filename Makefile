@@ -95,6 +95,11 @@ results: $(STAMP)
 	$(BIN)/admsel solve problems/peg-tolerances.yaml --no-jam -o results/peg-tolerances-nojam.json --quiet
 	$(BIN)/admsel verify results/peg-tolerances.json --quiet
 	$(BIN)/admsel verify results/peg-tolerances-nojam.json --quiet
+	@# the same walls and the peg within dy +-0.01 in the gripper (docs/conditions.md, section 8.1): 27 geometries
+	$(BIN)/admsel solve problems/peg-grip.yaml --quiet
+	$(BIN)/admsel solve problems/peg-grip.yaml --no-jam -o results/peg-grip-nojam.json --quiet
+	$(BIN)/admsel verify results/peg-grip.json --quiet
+	$(BIN)/admsel verify results/peg-grip-nojam.json --quiet
 
 clean:
 	rm -rf $(VENV) site
