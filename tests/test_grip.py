@@ -208,3 +208,11 @@ def test_the_spec_at_a_grip_offset_is_the_nominal_one_translated(grip_only):
     moved = dataclasses.replace(n, part_vertices={k: (x + o[0], y + o[1]) for k, (x, y) in n.part_vertices.items()},
                                 fixture_vertices={k: (x + o[0], y + o[1]) for k, (x, y) in n.fixture_vertices.items()})
     assert g == moved
+
+
+def test_a_grip_box_under_a_force_limit_is_refused():
+    """The force cones are built at the part's frame with the gripper's trace(A): not carried over the grip box."""
+    p = admsel.load(SPEC).with_device(max_force=50.0)
+    with pytest.raises(admsel.SpecError, match=r"tolerances\[2\] \(grip\) offsets the part in the gripper under a "
+                                               r"force limit \(device.max_force, --max-force\)"):
+        p.solve(1)

@@ -35,7 +35,7 @@ so the law is ``v' = v0 + T A T^T w'`` (``v0`` without rotation), and every row 
 row of the part's frame at ``A' = T A T^T``: polynomial in ``o`` (degree 2 or 4), imposed through its
 Bernstein coefficients over the grip box (:mod:`admsel.grip`), at each fixture corner if there are
 fixture groups too. The states, the error vectors and the lateral bounds are those of the part's
-frame; the device limits act on ``A``. A part group of *some* vertices changes the part's shape, and a
+frame; the condition number bound acts on ``A`` itself (a force limit with a grip box is refused). A part group of *some* vertices changes the part's shape, and a
 group that turns a fixture edge (a chamfer's angle) makes the wrenches rational in the offset: those
 are checked by sampling (``admsel verify``, ``admsel simulate --tolerances``) but not certified
 (:func:`certificate_scope` says which).
@@ -119,7 +119,9 @@ def certificate_scope(spec: Spec) -> list[str]:
     Covered: fixture groups whose offsets translate every fixture edge they touch without turning it, and
     a grip group (every part vertex, :mod:`admsel.grip`) with a ``v0`` that does not turn (module
     docstring). Not covered: a part group of some of its vertices (the part changes shape), a grip group
-    with ``v0[2] != 0``, and a group that moves one end of a fixture edge across its direction.
+    with ``v0[2] != 0`` or under a force limit (the contact force's denominator moves with the frame,
+    its homogenising ``trace(A)`` does not), and a group that moves one end of a fixture edge across its
+    direction.
 
     Args:
         spec (Spec): the spec.
@@ -138,6 +140,9 @@ def certificate_scope(spec: Spec) -> list[str]:
         elif spec.v0[2] != 0.0:
             why.append(f"tolerances[{i}] ({t.name}) offsets the part in the gripper while v0 turns (v0[2] = "
                        f"{spec.v0[2]:g}): the nominal twist about the part's origin then moves with the offset")
+        elif "max_force" in spec.device.limits():
+            why.append(f"tolerances[{i}] ({t.name}) offsets the part in the gripper under a force limit "
+                       "(device.max_force, --max-force): its cones are not carried over the grip box yet")
     for name, (a, b) in spec.fixture_edges.items():
         ga, gb = group.get(a), group.get(b)
         if ga == gb:
