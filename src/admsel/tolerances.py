@@ -35,10 +35,10 @@ so the law is ``v' = v0 + T A T^T w'`` (``v0`` without rotation), and every row 
 row of the part's frame at ``A' = T A T^T``: polynomial in ``o`` (degree 2 or 4), imposed through its
 Bernstein coefficients over the grip box (:mod:`admsel.grip`), at each fixture corner if there are
 fixture groups too. The states, the error vectors and the lateral bounds are those of the part's
-frame; the condition number bound acts on ``A`` itself (a force limit with a grip box is refused). A part group of *some* vertices changes the part's shape, and a
-group that turns a fixture edge (a chamfer's angle) makes the wrenches rational in the offset: those
-are checked by sampling (``admsel verify``, ``admsel simulate --tolerances``) but not certified
-(:func:`certificate_scope` says which).
+frame; the condition number bound acts on ``A`` itself (a force limit with a grip box is refused).
+A part group of *some* vertices changes the part's shape, and a group that turns a fixture edge (a
+chamfer's angle) makes the wrenches rational in the offset: those are checked by sampling
+(``admsel verify``, ``admsel simulate --tolerances``) but not certified (:func:`certificate_scope` says which).
 """
 
 from __future__ import annotations
@@ -232,7 +232,8 @@ def report_keys(spec: Spec) -> dict:
                     for k, c in enumerate(cs)],
         "union": union,
         "covers": (f"every geometry of the box: the Proposition 1 and 2 rows (affine in the offsets) at its {n_fix} "
-                   f"corners{' of the fixture groups' if grips else ''}, every other row (independent of them) once, on the union of the states over "
+                   f"corners{' of the fixture groups' if grips else ''}, every other row (independent of them) once, "
+                   "on the union of the states over "
                    f"{union.get('geometries', '?')} geometries ({union.get('checked', 0)} interior ones checked)"
                    f"{grip}; the sampled check at every corner")}}
 
