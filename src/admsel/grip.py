@@ -29,7 +29,7 @@ from itertools import product
 import numpy as np
 
 from admsel import bernstein as bz
-from admsel.rows import N_LIN, PAIRS, SL_A, SL_AA, SL_MU2AA, SL_MUA, SL_MUAA, SYM, RowBlock, block, mesh
+from admsel.rows import N_LIN, PAIRS, K, SL_A, SL_AA, SL_MU2AA, SL_MUA, SL_MUAA, SYM, RowBlock, block, mesh
 from admsel.spec import Spec, Tolerance
 
 __all__ = ["grip_blocks", "grip_entries", "is_grip", "lin_map", "twist_map", "z_map"]
@@ -110,7 +110,7 @@ def z_map(o) -> np.ndarray:
                 c = p[i, k] * p[j, m]
                 if c:
                     q[r, PAIRS.index((min(k, m), max(k, m)))] += c
-    z = np.zeros((75, 75))
+    z = np.zeros((K, K))
     for sl in (SL_A, SL_MUA):
         z[sl, sl] = p
     for sl in (SL_AA, SL_MUAA, SL_MU2AA):
@@ -158,12 +158,12 @@ def grip_blocks(spec: Spec, blocks: list[RowBlock], entry: int, col_scale: np.nd
             pts = np.zeros(grids[0].shape + (2,))
             for g, k in zip(grids, which):
                 pts[..., k] = g
-            maps = np.array([z_map(o) for o in pts.reshape(-1, 2)]).reshape(grids[0].shape + (75, 75))
+            maps = np.array([z_map(o) for o in pts.reshape(-1, 2)]).reshape(grids[0].shape + (K, K))
             labs = [",".join(x) for x in product(*[ax.labels() for ax in axes])]  # the C order of the mesh
             cache[deg] = (axes, maps, labs)
         axes, maps, labs = cache[deg]
         vals = np.einsum("rk,...kl->...rl", c, maps)  # each row at every node of the grip box
-        bern = bz.certificate(vals, axes).reshape(-1, c.shape[0], 75)
+        bern = bz.certificate(vals, axes).reshape(-1, c.shape[0], K)
         rows, labels = [], []
         for j, lab in enumerate(labs):
             rows.append(bern[j])
