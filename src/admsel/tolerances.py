@@ -3,7 +3,9 @@
 A spec's ``tolerances:`` block (:class:`admsel.spec.Tolerance`) lists groups of vertices, each
 translated rigidly by an offset ``o = (dx, dy)`` within its own box, independently of the others;
 part groups move in the body frame, fixture groups in the world frame. The nominal drawing is the
-offset 0; the mated locations of the feature points stay where the nominal drawing puts them.
+offset 0; the mated locations of the feature points are the feature points' body coordinates (the
+world frame is the body frame at the mated pose), so a fixture group leaves them where the nominal
+drawing puts them and a grip group moves the frames (below).
 
 **Why the corners suffice (the instant guarantee, fixture groups that translate whole edges).**
 Take a fixture group whose offset moves every fixture edge it touches without turning it: both
@@ -22,10 +24,21 @@ A certificate row is a Bernstein coefficient of F1p over a state's box, a linear
 is affine in ``o`` too, and an affine function is negative on the box of offsets if it is negative
 at its corners. So the rows of Propositions 1 and 2 are imposed at every corner of the tolerance
 box (:func:`corners`), every other row once, and the states' boxes are the union over the box
-(:func:`admsel.enumerate.union.union_entries`): what the part can reach at *some* geometry of the box. Part groups (a
-grip offset) make F1p cubic and F2p quartic in ``o``, and a group that turns an edge (a chamfer's
-angle) makes the wrenches rational in it: those are checked by sampling (``admsel verify``,
-``admsel simulate --tolerances``) but not certified (:func:`certificate_scope` says which).
+(:func:`admsel.enumerate.union.union_entries`): what the part can reach at *some* geometry of the box.
+
+**A grip group (every part vertex: the part offset in the gripper) is a change of frame.** The part,
+the fixture and the mated locations do not move; only the gripper point the law acts about does.
+:func:`at` writes such a geometry in the gripper's frame at the pose where the part is mated (the
+fixture translated by the grip offset too, so the feature points' mated locations stay where the
+fixture puts them). In the part's frame the twists are ``v' = T(o) v`` and the wrenches ``w' = T^-T w``,
+so the law is ``v' = v0 + T A T^T w'`` (``v0`` without rotation), and every row at the offset is the
+row of the part's frame at ``A' = T A T^T``: polynomial in ``o`` (degree 2 or 4), imposed through its
+Bernstein coefficients over the grip box (:mod:`admsel.grip`), at each fixture corner if there are
+fixture groups too. The states, the error vectors and the lateral bounds are those of the part's
+frame; the condition number bound acts on ``A`` itself (a force limit with a grip box is refused).
+A part group of *some* vertices changes the part's shape, and a group that turns a fixture edge (a
+chamfer's angle) makes the wrenches rational in the offset: those are checked by sampling
+(``admsel verify``, ``admsel simulate --tolerances``) but not certified (:func:`certificate_scope` says which).
 """
 
 from __future__ import annotations
@@ -153,15 +166,32 @@ def describe(spec: Spec, offsets) -> str:
 def certificate_scope(spec: Spec) -> list[str]:
     """Why the spec's tolerance box is outside what the certificate covers (empty: it is covered).
 
-    Covered: fixture groups whose offsets translate every fixture edge they touch without turning it
-    (module docstring). Not covered: part groups, and a group that moves one end of an edge across
-    its direction.
+    Covered: fixture groups whose offsets translate every fixture edge they touch without turning it, and
+    a grip group (every part vertex, :mod:`admsel.grip`) with a ``v0`` that does not turn (module
+    docstring). Not covered: a part group of some of its vertices (the part changes shape), a grip group
+    with ``v0[2] != 0`` or under a force limit (the contact force's denominator moves with the frame,
+    its homogenising ``trace(A)`` does not), and a group that moves one end of a fixture edge across its
+    direction.
+
+    Args:
+        spec (Spec): the spec.
+
+    Returns:
+        (list[str]): One reason per entry outside the certificate.
     """
     why = []
     for i, t in enumerate(spec.tolerances):
-        if t.body == "part" and (t.dx != (0.0, 0.0) or t.dy != (0.0, 0.0)):
-            why.append(f"tolerances[{i}] ({t.name}) moves part vertices: the conditions are then polynomial, not "
-                       "affine, in the offset")
+        if t.body != "part" or (t.dx == (0.0, 0.0) and t.dy == (0.0, 0.0)):
+            continue
+        if set(t.vertices) != set(spec.part_vertices):
+            why.append(f"tolerances[{i}] ({t.name}) moves some part vertices but not all (the part changes shape: "
+                       "its edges turn, and the contacts' wrenches with them)")
+        elif spec.v0[2] != 0.0:
+            why.append(f"tolerances[{i}] ({t.name}) offsets the part in the gripper while v0 turns (v0[2] = "
+                       f"{spec.v0[2]:g}): the nominal twist about the part's origin then moves with the offset")
+        elif "max_force" in spec.device.limits():
+            why.append(f"tolerances[{i}] ({t.name}) offsets the part in the gripper under a force limit "
+                       "(device.max_force, --max-force): its cones are not carried over the grip box yet")
     for name, (a, b) in spec.fixture_edges.items():
         e = np.subtract(spec.fixture_vertices[b], spec.fixture_vertices[a])
         n = np.array([-e[1], e[0]]) / np.linalg.norm(e)
@@ -198,8 +228,8 @@ def require_covered(spec: Spec) -> None:
     why = certificate_scope(spec)
     if why:
         raise SpecError(spec.file, "tolerances", why[0] + (f" (and {len(why) - 1} more)" if len(why) > 1 else ""),
-                        "fixture groups that translate whole edges, for a certificate (admsel verify and admsel "
-                        "simulate --tolerances sample any tolerance box)")
+                        "fixture groups that translate whole edges and a grip group of every part vertex, for a "
+                        "certificate (admsel verify and admsel simulate --tolerances sample any tolerance box)")
 
 
 def over_box(spec: Spec, check) -> list:
@@ -243,6 +273,11 @@ def report_keys(spec: Spec, covers: str | None = None) -> dict:
         return {}
     cs = corners(spec)
     union = spec.box_union or {}
+    grips = [t.name for t in spec.tolerances if t.body == "part" and set(t.vertices) == set(spec.part_vertices)
+             and (t.dx != (0.0, 0.0) or t.dy != (0.0, 0.0))]
+    n_fix = len(tolerance_corners([t for t in spec.tolerances if t.name not in grips]))
+    grip = (f"; every row, in the part's frame, by its Bernstein coefficients over the grip offset of {grips[0]} (a "
+            "change of frame, A -> T A T^T)") if grips else ""
     return {"tolerances": {
         "entries": _entries(spec),
         "corners": [{"index": k, "geometry": describe(spec, c), "offsets": {t.name: list(o) for t, o in
@@ -250,10 +285,10 @@ def report_keys(spec: Spec, covers: str | None = None) -> dict:
                     for k, c in enumerate(cs)],
         "union": union,
         "covers": covers or (
-            f"every geometry of the box: the Proposition 1 and 2 rows (affine in the offsets) at its {len(cs)} "
-            "corners, every other row (independent of them) once, on the union of the states over "
-            f"{union.get('geometries', '?')} geometries ({union.get('checked', 0)} interior ones checked); the "
-            "sampled check at every corner")}}
+            f"every geometry of the box: the Proposition 1 and 2 rows (affine in the offsets) at its {n_fix} "
+            f"corners{' of the fixture groups' if grips else ''}, every other row (independent of them) once, "
+            f"on the union of the states over {union.get('geometries', '?')} geometries "
+            f"({union.get('checked', 0)} interior ones checked){grip}; the sampled check at every corner")}}
 
 
 VERIFY_GRID_RANGES = 3

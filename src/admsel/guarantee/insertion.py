@@ -116,6 +116,12 @@ class Insertion(Guarantee):
                             "'mu' with --guarantee insertion (the margin objective is the frictionless instant case)")
         if spec.tolerances:  # the states are enumerated over the box by the certified set, whatever the spec lists
             require_covered(replace(spec, auto_states=True))
+            for i, t in enumerate(spec.tolerances):
+                if t.body == "part":
+                    raise SpecError(spec.file, "tolerances", f"tolerances[{i}] ({t.name}) offsets the part in the "
+                                    "gripper, which the insertion rows do not carry over yet (the instant guarantee "
+                                    "certifies it: docs/conditions.md section 8.1)", "fixture groups with --guarantee "
+                                    "insertion")
 
     def certified(self, spec: Spec) -> insertion.Certified:
         """The certified set (:func:`admsel.insertion.prepare`) with this Theta.
