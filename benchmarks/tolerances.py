@@ -1,13 +1,15 @@
 """Benchmark of a solve over a tolerance box against the nominal drawing's.
 
-    .venv/bin/python benchmarks/tolerances.py [SPEC] [--repeat N] [--no-jam]
+    .venv/bin/python benchmarks/tolerances.py [SPEC] [--repeat N] [--no-jam | --insertion]
 
 Solves SPEC (default problems/peg-tolerances.yaml, which has a `tolerances:` block) and the same
 spec without the block, each N times (default 3) in a fresh process, and prints the median wall
 time, the report's own timing (build, IPOPT, check), the rows and mu_M of each. The box's solve
 also enumerates the states at the nominal drawing, at every corner and at four interior
-geometries (the union, docs/conditions.md section 8): that is most of the difference. Asserts
-nothing; exit 1 if a run failed to write its report.
+geometries (the union, docs/conditions.md section 8): that is most of the difference. With
+``--insertion`` the whole-insertion guarantee (docs/insertion.md, "Over a tolerance box"), whose
+box solve also checks the landing at a 3-point grid of the box and samples every corner with its
+own states. Asserts nothing; exit 1 if a run failed to write its report.
 """
 
 from __future__ import annotations
@@ -40,9 +42,11 @@ def main() -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("spec", nargs="?", default=str(ROOT / "problems" / "peg-tolerances.yaml"))
     ap.add_argument("--repeat", type=int, default=3)
-    ap.add_argument("--no-jam", action="store_true")
+    how = ap.add_mutually_exclusive_group()
+    how.add_argument("--no-jam", action="store_true")
+    how.add_argument("--insertion", action="store_true", help="--guarantee insertion")
     args = ap.parse_args()
-    flags = ["--no-jam"] if args.no_jam else []
+    flags = ["--no-jam"] if args.no_jam else ["--guarantee", "insertion"] if args.insertion else []
     code = 0
     with tempfile.TemporaryDirectory() as tmp:
         doc = yaml.safe_load(Path(args.spec).read_text())
