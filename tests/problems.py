@@ -14,6 +14,9 @@ from admsel.spec import Spec, load_spec, parse_spec
 
 ROOT = Path(__file__).resolve().parents[1]
 PEG = ROOT / "problems" / "peg.yaml"
+# every shipped spec, by dimension: the planar commands run the first, admsel.spatial the second (docs/spatial.md)
+PLANAR_PROBLEMS = sorted(p for p in (ROOT / "problems").glob("*.yaml") if "\ndimension: 3\n" not in p.read_text())
+SPATIAL_PROBLEMS = sorted(p for p in (ROOT / "problems").glob("*.yaml") if "\ndimension: 3\n" in p.read_text())
 PAPER_A = np.array(admsel.PAPER_A)  # Section VI's A, from the package's one copy
 
 _SQUARE = {"P1": [1.0, -1.0], "P2": [1.0, 1.0], "P3": [-1.0, 1.0], "P4": [-1.0, -1.0]}

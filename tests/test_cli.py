@@ -8,9 +8,9 @@ import pytest
 
 from admsel import __version__
 from admsel.cli import main
-from problems import PEG, ROOT
+from problems import PEG, PLANAR_PROBLEMS, ROOT
 
-PROBLEMS = sorted((ROOT / "problems").glob("*.yaml"))
+PROBLEMS = PLANAR_PROBLEMS  # the spatial ones: tests/test_spatial.py
 
 
 def _run(*args, cwd=None):

@@ -11,9 +11,9 @@ import yaml
 from admsel.show import BOX_TOL, boundary_configurations, scene
 from admsel.enumerate import expand
 from admsel.spec import load_spec, parse_spec
-from problems import FAMILIES, PEG, ROOT, synthetic
+from problems import FAMILIES, PEG, PLANAR_PROBLEMS, ROOT, synthetic
 
-PROBLEMS = sorted((ROOT / "problems").glob("*.yaml"))
+PROBLEMS = PLANAR_PROBLEMS  # the spatial ones: tests/test_spatial.py
 TOUCH = 1e-9  # a drawn contact holds to this distance
 
 

@@ -24,9 +24,9 @@ from admsel.rows import z_of
 from admsel.spec import load_spec, parse_spec
 from admsel.units import (monomial_scales, normalized, normalized_blocks, scaled, scaled_coeffs, scaled_normalized,
                           unscaled)
-from problems import PEG, ROOT
+from problems import PEG, PLANAR_PROBLEMS, ROOT
 
-PROBLEMS = sorted((ROOT / "problems").glob("*.yaml"))
+PROBLEMS = PLANAR_PROBLEMS  # the spatial ones: tests/test_spatial.py
 C = 1000.0  # every length of the peg times this (millimetres for the paper's unit, say)
 
 

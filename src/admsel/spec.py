@@ -409,6 +409,14 @@ def parse_spec(doc: Any, file: str, sha256: str = "", overrides: dict[str, str] 
     yet: parsing never runs the enumerator; :func:`admsel.enumerate.expand` does, explicitly.
     """
     v = _V(file)
+    if isinstance(doc, dict) and "dimension" in doc:  # 3-D specs: admsel.spatial.spec (docs/spatial.md)
+        dim = doc["dimension"]
+        if dim == 3 and not isinstance(dim, bool):
+            v.fail("dimension", "is 3", "2 for this command; 3-D specs run with admsel simulate --engine mujoco "
+                   "and admsel export --mjcf (docs/spatial.md)")
+        if dim != 2 or isinstance(dim, bool):
+            v.fail("dimension", f"is {_kind(dim)}", "2 (planar) or 3 (spatial)")
+        doc = {k: x for k, x in doc.items() if k != "dimension"}
     if isinstance(doc, dict) and "generator" in doc:
         doc = _expand_generator(v, doc)
     top = v.mapping(doc, "", {"schema_version", "name", "part", "fixture", "v0", "theta_max_deg",
@@ -911,3 +919,9 @@ def _check_slide(v: _V, spec: Spec, st: StateSpec, c: ContactSpec, path: str) ->
     if abs(np.dot(np.array(c.slide), tan)) < 1e-9 * np.linalg.norm(c.slide):
         v.fail(f"{path}.slide", "is perpendicular to the contact's tangent",
                "a sliding direction with a component along the contact")
+
+
+Validator = _V
+"""The validation helpers bound to one file (what :mod:`admsel.spatial.spec` validates 3-D specs with)."""
+describe = _kind
+"""How an error message names a value as written (``a mapping``, ``the string 'x'``, ``empty``, ...)."""
