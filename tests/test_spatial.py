@@ -1,0 +1,240 @@
+"""3-D specs (dimension: 3), the lift of a planar law to 6x6 and the spatial RCC (issue 21)."""
+
+from __future__ import annotations
+
+import copy
+import math
+
+import numpy as np
+import pytest
+import yaml
+
+from admsel.cli import main
+from admsel.errors import SpecError
+from admsel.paper import PAPER_A
+from admsel.spatial.lift import lift_planar, rcc_spatial, section, skew
+from admsel.spatial.spec import load_spatial, parse_spatial, polyhedron, rotation, spec_dimension, start_poses
+from admsel.spec import load_spec, parse_spec
+from problems import PEG, ROOT, SPATIAL_PROBLEMS
+
+PEG3D = ROOT / "problems" / "peg3d.yaml"
+ROUND = ROOT / "problems" / "roundpeg3d.yaml"
+REL = 1e-12  # relative tolerance of exact arithmetic up to rounding
+
+
+def test_both_spatial_problems_are_shipped_and_load():
+    assert SPATIAL_PROBLEMS == [PEG3D, ROUND]
+    for path in SPATIAL_PROBLEMS:
+        s = load_spatial(path)
+        assert s.dimension == 3 and s.v0 == (0.0, 0.0, -1.0, 0.0, 0.0, 0.0)
+        assert s.fixture_top() == 1.5 and s.fixture_bottom() == -1.5 and s.cut_off == 0.3
+
+
+def test_the_extruded_peg_is_the_paper_peg_in_both_sections():
+    s = load_spatial(PEG3D)
+    assert len(s.part.faces) == 6 and s.part.volume == pytest.approx(12.0, rel=REL)
+    planar = load_spec(PEG)
+    wall = s.fixture["wall_px"].array()
+    # the +x wall's section at y = 0 has the planar peg's right wall, wall-top corner and chamfer top
+    xz = {(round(x, 9), round(z, 9)) for x, y, z in wall if abs(abs(y) - x) < 1e-12 and x < 1.3}
+    expected = {(round(x, 9), round(y, 9)) for x, y in (planar.fixture_vertices[k] for k in ("RB", "RC", "TR"))}
+    assert {(1.1, -1.5), (1.1, 1.323223305), (1.276776695, 1.5)} == xz and expected == xz
+    # the pieces tile the region around the hole: four walls of equal volume and the bottom plate
+    vols = [s.fixture[k].volume for k in ("wall_px", "wall_py", "wall_mx", "wall_my")]
+    assert max(vols) == pytest.approx(min(vols), rel=1e-12)
+    chamfer = 0.5 * (0.25 / math.sqrt(2)) ** 2  # the bevelled triangle's area
+    frame = (5.0**2 - 2.2**2) * 3.0 - chamfer * (4 * 2.2 + 4 * 0.25 / math.sqrt(2))  # mitred: each edge's prism
+    assert sum(vols) == pytest.approx(frame, rel=1e-3)
+
+
+def test_faces_are_counter_clockwise_seen_from_outside():
+    s = load_spatial(ROUND)
+    assert len(s.part.faces) == 18  # 16 flats, top, bottom
+    for poly in [s.part, *s.fixture.values()]:
+        p = poly.array()
+        for face, n, off in zip(poly.faces, poly.normals, poly.offsets):
+            q = p[list(face)]
+            area = sum(np.cross(q[i] - q[0], q[i + 1] - q[0]) for i in range(1, len(q) - 1))
+            assert area @ np.array(n) > 0
+            # the spec's vertices carry 10 significant digits: planes within 1e-8 of the piece's size (2.5)
+            np.testing.assert_allclose(q @ np.array(n), off, atol=1e-8)
+            assert np.all(p @ np.array(n) <= off + 1e-8)
+
+
+def test_a_point_inside_the_hull_is_refused():
+    cube = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], float)
+    with pytest.raises(ValueError, match="vertex 8 is not a corner"):
+        polyhedron(np.vstack([cube, [0.5, 0.5, 0.5]]))
+    with pytest.raises(ValueError, match="flat"):
+        polyhedron(cube[cube[:, 2] == 0].tolist() + [[0.5, 0.5, 0.0]])
+
+
+def test_starts_lie_in_the_initial_set_just_above_the_fixture():
+    s = load_spatial(PEG3D)
+    poses = start_poses(s, 50, seed=3)
+    np.testing.assert_array_equal(poses, start_poses(s, 50, seed=3))
+    ini = s.initial
+    for (lo, hi), col in ((ini.x, 0), (ini.y, 1)):
+        assert np.all((lo <= poses[:, col]) & (poses[:, col] <= hi))
+    for (lo, hi), col in ((ini.tilt_x_deg, 3), (ini.tilt_y_deg, 4), (ini.yaw_deg, 5)):
+        assert np.all((lo <= np.degrees(poses[:, col])) & (np.degrees(poses[:, col]) <= hi))
+    for p in poses:
+        low = (s.part.array() @ rotation(*p[3:]).T)[:, 2].min() + p[2]
+        assert low == pytest.approx(s.fixture_top() + ini.height, rel=REL)
+
+
+def test_rotation_is_rz_ry_rx():
+    r = rotation(0.1, 0.0, 0.0)
+    np.testing.assert_allclose(r @ [0, 1, 0], [0, math.cos(0.1), math.sin(0.1)], rtol=REL)
+    r = rotation(0.0, 0.2, 0.3)
+    np.testing.assert_allclose(r.T @ r, np.eye(3), atol=1e-15)
+    np.testing.assert_allclose(r @ [0, 0, 1], [math.cos(0.3) * math.sin(0.2), math.sin(0.3) * math.sin(0.2),
+                                               math.cos(0.2)], rtol=REL)
+
+
+def test_the_planar_loader_refuses_a_spatial_spec_in_one_line(tmp_path, monkeypatch, capsys):
+    with pytest.raises(SpecError) as err:
+        load_spec(PEG3D)
+    assert str(err.value) == (f"{PEG3D}: dimension: is 3 (expected 2 for this command; 3-D specs run with admsel "
+                              "simulate --engine mujoco and admsel export --mjcf (docs/spatial.md))")
+    monkeypatch.chdir(tmp_path)
+    for argv in (["solve", str(PEG3D)], ["verify", str(PEG3D), "--A", str(PEG3D), "--mu", "0.2"],
+                 ["bound", str(PEG3D)], ["enumerate", str(PEG3D)]):
+        assert main(argv) == 2, argv
+        err_text = capsys.readouterr().err
+        assert err_text.count("\n") == 1 and "dimension: is 3" in err_text and "Traceback" not in err_text
+    assert not (tmp_path / "results").exists()
+
+
+def test_a_planar_spec_may_say_dimension_2():
+    doc = yaml.safe_load(PEG.read_text())
+    plain = parse_spec(copy.deepcopy(doc), "peg")
+    doc["dimension"] = 2
+    assert parse_spec(doc, "peg") == plain and spec_dimension(doc) == 2
+    doc["dimension"] = 4
+    with pytest.raises(SpecError, match=r"^peg: dimension: is 4 \(expected 2 \(planar\) or 3 \(spatial\)\)$"):
+        parse_spec(doc, "peg")
+
+
+def _doc():
+    return yaml.safe_load(PEG3D.read_text())
+
+
+def _set(doc, path, value):
+    *head, last = path
+    node = doc
+    for k in head:
+        node = node[k]
+    if value is KeyError:
+        del node[last]
+    else:
+        node[last] = value
+    return doc
+
+
+BAD = [
+    (("dimension",), 2, "dimension: is 2 (expected 3 for a spatial spec)"),
+    (("v0",), [0, 0, -1], "v0: is a list (expected a list of 6 numbers)"),
+    (("v0",), [0.1, 0, -1, 0, 0, 0], "v0: is [0.1, 0.0, -1.0, 0.0, 0.0, 0.0] (expected [0, 0, vz, 0, 0, 0] with "
+     "vz < 0: 3-D specs insert along -z, the axis the misalignment's tilts and offsets are named about)"),
+    (("part", "vertices", "B1"), [1, -1], "part.vertices.B1: is a list (expected a list of 3 numbers)"),
+    (("part", "vertices", "B1"), [0.0, 0.0, 0.0], "part.vertices: vertex B1 is not a corner of the convex hull "
+     "(expected the corners of a convex polyhedron, each once)"),
+    (("part", "vertices", "B1"), [1.0, 1.0, -1.5], "part.vertices: repeats a vertex (B1 and B2) (expected distinct "
+     "vertices)"),
+    (("part", "feature_points", 0), "B9", "part.feature_points[0]: 'B9' is not a part vertex (expected one of B1, B2, B3, B4, T1, T2, T3, T4)"),
+    (("fixture", "pieces", "bottom"), [[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0]],
+     "fixture.pieces.bottom: is flat or degenerate (expected vertices that span a solid)"),
+    (("fixture", "pieces", "bottom"), "plate", "fixture.pieces.bottom: is the string 'plate' (expected a list of "
+     "[x, y, z] vertices of a convex piece)"),
+    (("misalignment", "tilt_x_deg"), 95, "misalignment.tilt_x_deg: is 95 (expected a number in (0, 90))"),
+    (("misalignment", "yaw_deg"), KeyError, "misalignment.yaw_deg: is missing (expected a value)"),
+    (("misalignment", "lateral_y"), -0.1, "misalignment.lateral_y: is -0.1 (expected a number in [0, 1e+09] "
+     "(the largest |error|))"),
+    (("initial", "x"), [-0.5, 0.5], "initial.x: [-0.5, 0.5] leaves the misalignment's [-0.276777, 0.276777] "
+     "(expected an interval within misalignment.lateral_x)"),
+    (("initial", "tilt_y_deg"), [2, 1], "initial.tilt_y_deg: [2.0, 1.0] is reversed (expected [lo, hi] with "
+     "lo <= hi)"),
+    (("cut_off",), 3.5, "cut_off: is 3.5 (expected a distance >= 0 short of seating, less than the hole's depth 3)"),
+    (("theta_max_deg",), 5, "theta_max_deg: unknown key (expected one of cut_off, description, dimension, fixture, "
+     "initial, length_scale, misalignment, name, part, schema_version, v0)"),
+]
+
+
+@pytest.mark.parametrize("path, value, message", BAD, ids=[".".join(map(str, b[0])) for b in BAD])
+def test_a_bad_spatial_spec_gives_one_line_naming_the_field(path, value, message):
+    with pytest.raises(SpecError) as err:
+        parse_spatial(_set(_doc(), path, value), "FILE")
+    assert str(err.value) == f"FILE: {message}"
+
+
+# --------------------------------------------------------------------------------------------
+# The lift and the RCC
+
+def _planar_spd(rng):
+    g = rng.standard_normal((3, 3))
+    a = g @ g.T + 0.2 * np.eye(3)
+    a[1, 1] += 3.0 * abs(a[0, 1]) + 3.0 * abs(a[1, 2])  # a strong axial compliance: the lift is SPD
+    return a
+
+
+def test_the_lift_of_the_paper_a_is_spd_and_recovers_it_in_both_sections():
+    a = np.array(PAPER_A)
+    a6 = lift_planar(a)
+    assert np.allclose(a6, a6.T, rtol=0, atol=0) and np.linalg.eigvalsh(a6).min() > 0
+    for plane in ("xz", "yz"):
+        e = section(plane)
+        np.testing.assert_array_equal(e.T @ a6 @ e, a)  # exactly: each entry is copied, signs squared
+    assert a6[5, 5] == a[2, 2] and lift_planar(a, yaw=0.7)[5, 5] == 0.7
+
+
+def test_a_wrench_in_a_section_plane_moves_the_part_in_it_as_the_planar_law():
+    rng = np.random.default_rng(7)
+    for _ in range(20):
+        a = _planar_spd(rng)
+        a6 = lift_planar(a)
+        assert np.linalg.eigvalsh(a6).min() > 0
+        for plane in ("xz", "yz"):
+            e = section(plane)
+            w = rng.standard_normal(3)
+            np.testing.assert_allclose(e.T @ a6 @ (e @ w), a @ w, rtol=1e-12)
+
+
+def test_the_section_maps_follow_the_right_hand_rule():
+    """A planar ccw rotation of the x-z drawing (x toward the insertion axis' up, y) is about -y."""
+    e = section("xz")
+    omega = e @ np.array([0.0, 0.0, 1.0])
+    np.testing.assert_array_equal(omega, [0, 0, 0, 0, -1, 0])
+    # x turned toward z by a rotation about -y: (1, 0, 0) x-velocity of a point at z... check with cross products
+    w = omega[3:]
+    assert np.cross(w, [1.0, 0.0, 0.0]) @ [0, 0, 1] > 0  # a point on +x moves up (+z): ccw in the (x, z) drawing
+    w = section("yz")[3:, 2]
+    assert np.cross(w, [0.0, 1.0, 0.0]) @ [0, 0, 1] > 0  # a point on +y moves up in the (y, z) drawing
+
+
+def test_a_lift_that_is_not_positive_definite_is_refused():
+    a = np.array([[1.0, 0.9, 0.0], [0.9, 1.0, 0.0], [0.0, 0.0, 1.0]])  # SPD, but 1 < 2 * 0.81
+    assert np.linalg.eigvalsh(a).min() > 0
+    with pytest.raises(ValueError, match="not positive definite"):
+        lift_planar(a)
+    with pytest.raises(ValueError, match="symmetric positive definite"):
+        lift_planar(-np.eye(3))
+
+
+def test_the_rcc_is_spd_and_diagonal_about_its_centre():
+    c = np.array([0.0, 0.0, -2.0])
+    a6 = rcc_spatial(1.0, 0.1, 0.5, 0.3, c[2])
+    assert np.linalg.eigvalsh(a6).min() > 0
+    # a force at the centre translates the part without turning it
+    f = np.array([0.3, -0.2, 0.1])
+    twist = a6 @ np.r_[f, np.cross(c, f)]
+    np.testing.assert_allclose(twist, np.r_[[0.3, -0.2, 0.05], [0, 0, 0]], atol=1e-15)
+    # a moment turns it about the centre: the centre does not move
+    m = np.array([0.1, 0.2, 0.3])
+    twist = a6 @ np.r_[[0, 0, 0], m]
+    w = twist[3:]
+    np.testing.assert_allclose(w, [0.01, 0.02, 0.09], rtol=1e-12)
+    np.testing.assert_allclose(twist[:3] + np.cross(w, c), 0.0, atol=1e-15)  # the centre's velocity
+    np.testing.assert_array_equal(skew([1, 2, 3]) @ [4, 5, 6], np.cross([1, 2, 3], [4, 5, 6]))
+    with pytest.raises(ValueError):
+        rcc_spatial(1.0, 0.0, 1.0, 1.0, 0.0)
