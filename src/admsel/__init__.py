@@ -50,6 +50,9 @@ from admsel.guarantee import Guarantee, Insertion, Instant, Printed, from_flags
 from admsel.initial import InitialSet
 from admsel.mujoco_engine import MujocoSettings
 from admsel.paper import PAPER_A, PAPER_MU, PAPER_ROWS
+from admsel.spatial.api import SpatialSimulation, dimension_of, mjcf_spatial_text, simulate_spatial, spatial_matrix
+from admsel.spatial.lift import lift_planar, rcc_spatial
+from admsel.spatial.spec import load_spatial
 
 __all__ = ["Bound", "ComplianceCenter", "ConditionError", "Front", "Guarantee", "InitialSet", "Insertion", "Instant",
            "MissingExtra", "MujocoSettings", "PAPER_A", "PAPER_MU", "PAPER_ROWS", "Printed", "Problem", "Report",
@@ -57,4 +60,7 @@ __all__ = ["Bound", "ComplianceCenter", "ConditionError", "Front", "Guarantee", 
            "check_extra", "check_output_path", "compliance_center", "condition_number", "example_names",
            "example_text", "from_document", "from_flags", "load", "peg_in_hole",
            "rcc",
-           "read_report", "summaries", "verify", "write_json", "write_text"]
+           "read_report",
+           # spatial (issue 21, first step: docs/spatial.md)
+           "SpatialSimulation", "dimension_of", "lift_planar", "load_spatial", "mjcf_spatial_text", "rcc_spatial",
+           "simulate_spatial", "spatial_matrix", "summaries", "verify", "write_json", "write_text"]

@@ -282,13 +282,15 @@ def build_parser() -> argparse.ArgumentParser:
     x.add_argument("spec", help="problem spec (YAML)")
     x.add_argument("--mjcf", required=True, metavar="FILE", help="the MJCF file to write")
     x.add_argument("--A", dest="a_file", required=True, metavar="FILE|REPORT",
-                   help="admittance: a solve report or a JSON/YAML 3x3 list or mapping with 'A' (required)")
+                   help="admittance: a solve report or a JSON/YAML 3x3 list or mapping with 'A' (required; a 3-D "
+                   "spec: a 6x6 one, or a planar 3x3 one lifted)")
     x.add_argument("--mu", type=float, default=None, metavar="MU",
                    help="friction coefficient (default: the report's mu_M; required when --A is not a solve report)")
     x.add_argument("--start", default="worst", metavar="worst|centre|corner:K|X,Y,THETA_DEG",
                    help="where the part starts (the keyframe 'start'): worst (default), the corner of the initial set "
                    "(the report's, else the spec's) farthest from mated; centre, its centre; corner:K, corner K = 0..3 "
-                   "(theta lo/lo/hi/hi, lateral lo/hi/lo/hi); or a pose X,Y,THETA_DEG of the body origin")
+                   "(theta lo/lo/hi/hi, lateral lo/hi/lo/hi); or a pose X,Y,THETA_DEG of the body origin (a 3-D spec: worst or "
+                   "centre of its initial set)")
     x.add_argument("--quiet", action="store_true", help="print nothing but errors")
 
     e = sub.add_parser("enumerate", help="list every reachable contact state and its box (YAML spec out)",
@@ -307,7 +309,8 @@ def build_parser() -> argparse.ArgumentParser:
                        "failure modes.")
     m.add_argument("spec", help="problem spec (YAML)")
     m.add_argument("--A", dest="a_file", required=True, metavar="FILE|REPORT",
-                   help="admittance: a solve report, or JSON/YAML 3x3 list or mapping with 'A'")
+                   help="admittance: a solve report, or JSON/YAML 3x3 list or mapping with 'A' (a 3-D spec: a 6x6 "
+                   "one, or a planar 3x3 one lifted to both section planes; docs/spatial.md)")
     m.add_argument("--mu", type=float, required=True, metavar="MU", help="friction coefficient at every contact")
     m.add_argument("--mu-spread", action="store_true",
                    help="unequal frictions: every fixture edge and corner gets its own coefficient in each trial, "
@@ -627,6 +630,8 @@ def _enumerate(args) -> int:
 
 def _simulate(args) -> int:
     _mu(args.mu)
+    if admsel.dimension_of(args.spec) == 3:
+        return _simulate_spatial(args)
     p = admsel.load(args.spec)
     out = _writable(args, Path(args.output) if args.output else Path("results") / f"{p.name}.simulate.json",
                     ("--plot", args.plot), ("--trajectories", args.trajectories), ("--animate", args.animate))
@@ -650,6 +655,26 @@ def _simulate(args) -> int:
     return EXIT_OK if sim.success_rate == 1.0 else EXIT_NOT_OPTIMAL
 
 
+def _simulate_spatial(args) -> int:
+    """``admsel simulate`` of a 3-D spec: MuJoCo only, the planar engine's extras refused by name."""
+    if args.engine != "mujoco":
+        raise admsel.UsageError(f"--engine {args.engine}: {args.spec} is a 3-D spec (dimension: 3), which only "
+                                "--engine mujoco simulates (docs/spatial.md)")
+    for flag, given in (("--mu-spread", args.mu_spread), ("--jam-policy", args.jam_policy != "any"),
+                        ("--tolerances", args.tolerances), ("--plot", args.plot), ("--trajectories", args.trajectories),
+                        ("--animate", args.animate)):
+        if given:
+            raise admsel.UsageError(f"{flag}: not for a 3-D spec yet ({args.spec}: dimension: 3; docs/spatial.md)")
+    _need("mujoco", "--engine mujoco")
+    s = admsel.load_spatial(args.spec)
+    out = _writable(args, Path(args.output) if args.output else Path("results") / f"{s.name}.simulate.json")
+    sim = admsel.simulate_spatial(args.spec, args.a_file, args.mu, args.trials, args.seed,
+                                  trials_detail=args.trials_detail)
+    sim.write(out)
+    _say(args, sim.summary(str(out)))
+    return EXIT_OK if sim.success_rate == 1.0 else EXIT_NOT_OPTIMAL
+
+
 def _report_mu(path: str) -> float | None:
     """The ``mu_M`` of a solve report (None for a file that is not one).
 
@@ -670,6 +695,17 @@ def _export(args) -> int:
     if mu is None:
         raise admsel.UsageError(f"--mu is needed: {args.a_file} is not a solve report with a mu_M")
     _mu(mu)
+    if admsel.dimension_of(args.spec) == 3:
+        _need("mujoco", "export --mjcf")
+        admsel.check_output_path(args.mjcf, "--mjcf")
+        text = admsel.mjcf_spatial_text(args.spec, args.a_file, mu, start=args.start)
+        note = (f"admsel export {args.spec} (3-D): the scene of admsel simulate with the MuJoCo engine "
+                f"(docs/spatial.md), A from {args.a_file}, at mu = {mu:g}. After every mj_step move each part body "
+                "to its new pose and set its qpos to 0 (the control loop); start from the keyframe 'start' "
+                f"(start {args.start}).")
+        admsel.write_text(args.mjcf, "<!-- " + note.replace("--", "- -") + " -->\n" + text)
+        _say(args, f"admsel export  {args.spec} (3-D)  mu = {mu:g}  MJCF: {args.mjcf}")
+        return EXIT_OK
     p = admsel.load(args.spec)
     admsel.check_output_path(args.mjcf, "--mjcf")
     note = (f"admsel export {p.name}: the scene of admsel simulate with the MuJoCo engine (docs/device.md). "

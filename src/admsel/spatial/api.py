@@ -1,0 +1,242 @@
+"""The public face of the spatial work: what ``admsel simulate`` and ``admsel export`` run for a 3-D spec.
+
+A 3-D spec (``dimension: 3``) is read by :func:`load_spatial`; an admittance is a 6x6 SPD matrix or a
+planar one lifted (:func:`spatial_matrix`: a 3x3 A file or a planar solve report, lifted by
+:func:`admsel.spatial.lift.lift_planar`); :func:`simulate_spatial` runs MuJoCo insertions from the
+spec's initial set and returns the simulate report (``dimension: 3``); :func:`mjcf_spatial_text` is
+the scene of ``admsel export --mjcf``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from admsel.api import Report, TRIALS_DETAIL, check_extra
+from admsel.errors import SpecError, UsageError
+from admsel.files import header
+from admsel.mujoco_engine import MujocoSettings
+from admsel.spatial.lift import lift_planar
+from admsel.spatial.mujoco3d import mjcf_spatial, simulate_spatial as run_spatial
+from admsel.spatial.spec import SpatialSpec, load_spatial, rotation, spec_dimension, start_poses
+from admsel.spec import load_document
+from admsel.verify import check_matrix
+from admsel.version import versions
+
+SIMULATE_SCHEMA = "admsel.simulate/1"
+
+
+def dimension_of(path: str | Path) -> int:
+    """The ``dimension:`` a spec file declares (2 where it declares none).
+
+    Args:
+        path (str | Path): the spec file.
+
+    Returns:
+        2, 3, or what else it declares (-1 for a value that is not an integer): the parser that
+        reads it names the error.
+
+    Raises:
+        SpecError: the file cannot be read or is not YAML.
+    """
+    return spec_dimension(load_document(path)[0])
+
+
+def spatial_matrix(source: str | Path | np.ndarray | list, what: str = "A") -> tuple[np.ndarray, dict]:
+    """A 6x6 admittance, and where it came from.
+
+    Args:
+        source (str | Path | np.ndarray | list): a 6x6 or 3x3 matrix, or the path of a JSON or YAML
+            file holding one (a list of rows, or a mapping with ``A``: a solve report is one). A 3x3
+            (planar) A is lifted: the same law in both section planes, the yaw compliance its
+            rotational one (:func:`admsel.spatial.lift.lift_planar`).
+        what (str): what error messages call an in-memory matrix.
+
+    Returns:
+        ``(A6, source)``: ``source`` is the report's ``A_source`` (``file``, ``shape`` given,
+        ``lifted``; for a lift the planar ``A`` and the ``yaw`` compliance).
+
+    Raises:
+        SpecError: a file that cannot be read, or a matrix that is not a finite symmetric positive
+            definite 3x3 or 6x6 (or whose lift is not positive definite).
+    """
+    name = str(source) if isinstance(source, (str, Path)) else what
+    if isinstance(source, (str, Path)):
+        if str(source).endswith(".json"):
+            try:
+                doc = json.loads(Path(source).read_text(encoding="utf-8"))
+            except (OSError, ValueError) as err:
+                raise SpecError(name, "", f"cannot be read as JSON ({type(err).__name__})") from None
+        else:
+            doc = load_document(source)[0]
+        if isinstance(doc, dict):
+            if "A" not in doc:
+                raise SpecError(name, "A", "is missing", "a 6x6 or a 3x3 (planar, lifted) matrix")
+            doc = doc["A"]
+    else:
+        doc = source
+    shape = np.shape(doc) if isinstance(doc, (list, np.ndarray)) else ()
+    if shape == (3, 3):
+        a3 = check_matrix(doc, name)
+        try:
+            a6 = lift_planar(a3)
+        except ValueError as err:
+            raise SpecError(name, "A", str(err), "a planar A whose lift is positive definite") from None
+        return a6, {"file": name if isinstance(source, (str, Path)) else None, "shape": [3, 3], "lifted": True,
+                    "A_planar": a3.tolist(), "yaw": float(a3[2, 2])}
+    if shape != (6, 6):
+        raise SpecError(name, "A", f"has shape {shape}", "a finite 6x6 matrix, or a 3x3 planar one (lifted)")
+    try:
+        a = np.array(doc, dtype=float)
+    except (TypeError, ValueError):
+        raise SpecError(name, "A", "is not numeric", "a 6x6 matrix of numbers") from None
+    if not np.all(np.isfinite(a)) or any(isinstance(x, bool) for row in doc for x in row):
+        raise SpecError(name, "A", "is not finite numbers", "a finite 6x6 matrix of numbers")
+    if not np.allclose(a, a.T, atol=1e-9 * max(1.0, np.abs(a).max())):
+        raise SpecError(name, "A", "is not symmetric", "a symmetric matrix")
+    a = 0.5 * (a + a.T)
+    if np.linalg.eigvalsh(a).min() <= 0:
+        raise SpecError(name, "A", "is not positive definite", "a positive definite matrix")
+    return a, {"file": name if isinstance(source, (str, Path)) else None, "shape": [6, 6], "lifted": False}
+
+
+def initial_dict(spec: SpatialSpec) -> dict:
+    """The report's ``initial_set`` of a 3-D spec (angles in degrees).
+
+    Args:
+        spec (SpatialSpec): the problem.
+
+    Returns:
+        The ranges and the height.
+    """
+    ini = spec.initial
+    return {"tilt_x_deg": list(ini.tilt_x_deg), "tilt_y_deg": list(ini.tilt_y_deg), "yaw_deg": list(ini.yaw_deg),
+            "x": list(ini.x), "y": list(ini.y), "height": ini.height}
+
+
+def spatial_summary(rep: dict, out_path: str) -> str:
+    """The terminal summary of a 3-D simulate report.
+
+    Args:
+        rep (dict): the report.
+        out_path (str): the path it was written to (printed last; empty: no path line).
+
+    Returns:
+        The text.
+    """
+    fails = ", ".join(f"{k} {v}" for k, v in rep["failures"].items()) or "none"
+    ini = rep["initial_set"]
+    src = rep["A_source"]
+    how = "a planar A lifted to 6x6 (both section planes)" if src["lifted"] else "a 6x6 A"
+    lr = rep["law_residual"]
+    lines = [f"admsel simulate  {rep['name']} (3-D)  mu = {rep['mu']:g}  {rep['trials']} trials (seed {rep['seed']})",
+             f"A          {how}",
+             f"initial    tilt x [{ini['tilt_x_deg'][0]:.4g}, {ini['tilt_x_deg'][1]:.4g}], y "
+             f"[{ini['tilt_y_deg'][0]:.4g}, {ini['tilt_y_deg'][1]:.4g}], yaw [{ini['yaw_deg'][0]:.4g}, "
+             f"{ini['yaw_deg'][1]:.4g}] deg; x [{ini['x'][0]:.4g}, {ini['x'][1]:.4g}], y [{ini['y'][0]:.4g}, "
+             f"{ini['y'][1]:.4g}]; {ini['height']:.4g} above the fixture",
+             f"success    {rep['success_rate']:.3f}; failures: {fails}",
+             f"law        |v - v0 - c A' w| / |v0| in contact: median {lr['p50']:.3g}, p90 {lr['p90']:.3g} "
+             f"({lr['samples']} samples; max tilt {rep['max_tilt_deg']:.1f} deg)"]
+    if out_path:
+        lines.append(f"report     {out_path}")
+    return "\n".join(lines)
+
+
+class SpatialSimulation(Report):
+    """A 3-D simulate report (``dimension: 3``): ``success_rate``, ``failures``, ``worst``...
+
+    Args:
+        data (dict): the report (schema ``admsel.simulate/1``).
+    """
+
+    _summary = staticmethod(spatial_summary)
+
+    @property
+    def success_rate(self) -> float:
+        """The fraction of trials seated to the cut-off."""
+        return float(self._data["success_rate"])
+
+
+def simulate_spatial(spec: str | Path, A, mu: float, trials: int = 100, seed: int = 0, *,  # noqa: N803
+                     settings: MujocoSettings | None = None, record: int = 3,
+                     trials_detail: bool = False) -> SpatialSimulation:
+    """MuJoCo insertions of a 3-D spec from its initial set (seeded starts), under a 6x6 (or lifted planar) A.
+
+    Args:
+        spec (str | Path): the 3-D spec file.
+        A (str | Path | np.ndarray | list): the admittance (:func:`spatial_matrix`).
+        mu (float): the friction coefficient at every contact (elliptic cone), >= 0.
+        trials (int): number of insertions, >= 1.
+        seed (int): the seed of the starts (:func:`admsel.spatial.spec.start_poses`).
+        settings (MujocoSettings | None): the scene's and the loop's settings (default: the planar engine's).
+        record (int): trajectories kept in the report with ``trials_detail``.
+        trials_detail (bool): keep the per-trial keys (``outcomes``, ``trajectories``, the worst trial's trajectory).
+
+    Returns:
+        The report, with its header (schema, name, spec file and hash, ``A``, ``A_source``).
+
+    Raises:
+        SpecError: a bad spec or A.
+        UsageError: bad arguments.
+        MissingExtra: MuJoCo is not installed.
+    """
+    s = load_spatial(spec)
+    a, source = spatial_matrix(A)
+    if isinstance(mu, bool) or not isinstance(mu, (int, float)) or not math.isfinite(mu) or mu < 0:
+        raise UsageError(f"mu {mu!r}: expected a finite number >= 0")
+    if isinstance(trials, bool) or not isinstance(trials, int) or not 1 <= trials <= 1_000_000:
+        raise UsageError(f"trials {trials!r}: expected an integer in [1, 1000000]")
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise UsageError(f"seed {seed!r}: expected an integer >= 0")
+    check_extra("mujoco")
+    data = run_spatial(s, a, float(mu), start_poses(s, trials, seed), settings or MujocoSettings(), record=record)
+    full = {**header(SIMULATE_SCHEMA, s), "A": a.tolist(), "A_source": source, "versions": versions(),
+            "seed": seed, "initial_set": initial_dict(s), "cut_off": s.cut_off, **data,
+            "trials_detail": bool(trials_detail)}
+    if not trials_detail:
+        full = {k: v for k, v in full.items() if k not in TRIALS_DETAIL}
+        full["worst"] = {k: v for k, v in full["worst"].items() if k != "trajectory"}
+    return SpatialSimulation(full)
+
+
+def mjcf_spatial_text(spec: str | Path, A, mu: float, start: str = "worst") -> str:  # noqa: N803
+    """The MJCF scene of a 3-D spec, one part at a start of its initial set (``admsel export --mjcf``).
+
+    Args:
+        spec (str | Path): the 3-D spec file.
+        A (str | Path | np.ndarray | list): the admittance (:func:`spatial_matrix`).
+        mu (float): the friction coefficient, >= 0.
+        start (str): ``worst`` (the corner of the initial set whose feature points lie farthest from
+            their mated locations) or ``centre``.
+
+    Returns:
+        The MJCF text, with the keyframe ``start``.
+
+    Raises:
+        SpecError: a bad spec or A.
+        UsageError: another ``start``, or a bad ``mu``.
+    """
+    s = load_spatial(spec)
+    a, _ = spatial_matrix(A)
+    if isinstance(mu, bool) or not isinstance(mu, (int, float)) or not math.isfinite(mu) or mu < 0:
+        raise UsageError(f"mu {mu!r}: expected a finite number >= 0")
+    ini = s.initial
+    ranges = [np.radians(ini.tilt_x_deg), np.radians(ini.tilt_y_deg), np.radians(ini.yaw_deg), ini.x, ini.y]
+    if start == "centre":
+        choice = [0.5 * (lo + hi) for lo, hi in ranges]
+    elif start == "worst":
+        feats = s.features()
+        corners = np.array(np.meshgrid(*ranges, indexing="ij")).reshape(5, -1).T
+        err = [np.max(np.linalg.norm(feats @ rotation(*c[:3]).T + [c[3], c[4], 0.0] - feats, axis=1))
+               for c in corners]
+        choice = list(corners[int(np.argmax(err))])
+    else:
+        raise UsageError(f"start {start!r}: expected worst or centre for a 3-D spec")
+    tx, ty, yaw, x, y = (float(v) for v in choice)
+    low = float((s.part.array() @ rotation(tx, ty, yaw).T)[:, 2].min())
+    pose = np.array([x, y, s.fixture_top() + ini.height - low, tx, ty, yaw])
+    return mjcf_spatial(s, a, float(mu), MujocoSettings(), 1, start=pose)
