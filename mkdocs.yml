@@ -25,6 +25,7 @@ nav:
       - From a matrix to a device: device.md
   - Reproducing the paper: reproduction.md
   - Results: results.md
+  - Spatial insertion: spatial.md
   - Performance: performance.md
   - Limitations: limitations.md
 

@@ -229,6 +229,11 @@ def problems() -> str:
     return _printed(_script("problems_table").main)
 
 
+def spatial() -> str:
+    """docs/spatial.md's MuJoCo table, from the committed cells in results/spatial/ (nothing is run)."""
+    return _script("spatial_table").table()
+
+
 def cli_reference() -> str:
     """Every subcommand's ``--help`` (tools/mkdocs_hooks.py builds it), under the Python version that formatted it."""
     spec = importlib.util.spec_from_file_location("mkdocs_hooks", ROOT / "tools" / "mkdocs_hooks.py")
@@ -246,7 +251,7 @@ TABLES = {"headline": headline, "problems": problems, "printed-census": printed_
           "simulate-insertion": _section("simulate_table", "simulate_table", "insertion"),
           "engines-compare": _section("engines_table", "engines_table", "compare"),
           "engines-sensitivity": _section("engines_table", "engines_table", "sensitivity"),
-          "cli-reference": cli_reference}
+          "spatial": spatial, "cli-reference": cli_reference}
 
 
 def render(text: str, cache: dict[str, str]) -> str:

@@ -38,25 +38,46 @@ def admittances() -> dict[str, tuple[str, np.ndarray]]:
                         admsel.rcc_spatial(lat, rot, axial, rot, -1.5))}
 
 
-def main(trials: int) -> None:
+def cells(trials: int | None = None):
+    """Every cell's report, by admittance: ``{key: (what, [report per mu])}``.
+
+    With ``trials``, a cell whose report is missing or has another number of trials is run (and
+    written); without, the committed reports are read as they are (docs_tables: nothing is run).
+    """
     OUT.mkdir(parents=True, exist_ok=True)
-    rows = []
+    out = {}
     for key, (what, a) in admittances().items():
-        cells = []
+        reps = []
         for mu in MUS:
-            out = OUT / f"{key}-mu{mu:g}.json"
-            rep = json.loads(out.read_text()) if out.exists() else None
-            if rep is None or rep["trials"] != trials:
+            path = OUT / f"{key}-mu{mu:g}.json"
+            rep = json.loads(path.read_text()) if path.exists() else None
+            if trials is not None and (rep is None or rep["trials"] != trials):
                 rep = admsel.simulate_spatial(SPEC, a.tolist(), mu, trials, seed=0).to_dict()
-                rep.pop("versions")
-                admsel.write_json(out, rep)
-            fails = ", ".join(f"{k} {v}" for k, v in rep["failures"].items()) or "none"
-            cells.append(f"{rep['success_rate']:.3f} ({fails})")
-        rows.append(f"| {what} | " + " | ".join(cells) + " |")
-    print(f"| A ({trials} starts, seed 0) | " + " | ".join(f"mu = {mu:g}" for mu in MUS) + " |")
-    print("| --- | " + " | ".join("---" for _ in MUS) + " |")
-    print("\n".join(rows))
+                rep.pop("versions")  # machine-dependent; the committed cell is the numbers
+                admsel.write_json(path, rep)
+            reps.append(rep)
+        out[key] = (what, reps)
+    return out
+
+
+def table(trials: int | None = None) -> str:
+    """The Markdown table of the cells (:func:`cells`); a cell not yet run reads ``not run``."""
+    rows = []
+    counts = set()
+    for what, reps in cells(trials).values():
+        row = []
+        for rep in reps:
+            if rep is None:
+                row.append("not run")
+                continue
+            counts.add(rep["trials"])
+            fails = ", ".join(f"{k} {v}" for k, v in sorted(rep["failures"].items())) or "none"
+            row.append(f"{rep['success_rate']:.3f} ({fails})")
+        rows.append(f"| {what} | " + " | ".join(row) + " |")
+    n = " / ".join(str(c) for c in sorted(counts)) or "no"
+    head = f"| A ({n} starts per cell, seed 0) | " + " | ".join(f"success at mu = {mu:g}" for mu in MUS) + " |"
+    return "\n".join([head, "| --- | " + " | ".join("---" for _ in MUS) + " |", *rows]) + "\n"
 
 
 if __name__ == "__main__":
-    main(int(sys.argv[1]) if len(sys.argv) > 1 else 1000)
+    print(table(int(sys.argv[1]) if len(sys.argv) > 1 else 1000), end="")

@@ -238,3 +238,84 @@ def test_the_rcc_is_spd_and_diagonal_about_its_centre():
     np.testing.assert_array_equal(skew([1, 2, 3]) @ [4, 5, 6], np.cross([1, 2, 3], [4, 5, 6]))
     with pytest.raises(ValueError):
         rcc_spatial(1.0, 0.0, 1.0, 1.0, 0.0)
+
+
+# --------------------------------------------------------------------------------------------
+# MuJoCo (the mujoco extra is part of the test extra)
+
+def test_the_scene_realises_the_damper_b_times_v0_minus_v():
+    """At zero joint position the actuators' generalized force is ``B (v0 - v)``, B = (c A')^-1 (rel 1e-9)."""
+    import mujoco
+
+    from admsel.mujoco_engine import MujocoSettings
+    from admsel.spatial.mujoco3d import effective_a6, mjcf_spatial
+
+    s = load_spatial(PEG3D)
+    a6 = lift_planar(np.array(PAPER_A))
+    st = MujocoSettings()
+    m = mujoco.MjModel.from_xml_string(mjcf_spatial(s, a6, 0.3, st, n_parts=2))
+    d = mujoco.MjData(m)
+    rng = np.random.default_rng(1)
+    v = rng.standard_normal(12)
+    d.qvel[:] = v
+    d.ctrl[:] = np.tile(np.linalg.eigh(a6 / np.trace(a6))[1].T @ np.array(s.v0), 2)
+    mujoco.mj_forward(m, d)
+    b = np.linalg.inv(effective_a6(a6, st))
+    for i in range(2):
+        np.testing.assert_allclose(d.qfrc_actuator[6 * i:6 * i + 6], b @ (np.array(s.v0) - v[6 * i:6 * i + 6]),
+                                   rtol=1e-9, atol=1e-9 * np.abs(b).max())
+    an = a6 / np.trace(a6)  # no eigenvalue below min_eig: A' is A / trace(A), up to rounding
+    np.testing.assert_allclose(effective_a6(a6, st), an, rtol=1e-9, atol=1e-12 * np.abs(an).max())
+
+
+def test_simulate_and_export_a_3d_spec_through_the_cli(tmp_path, capsys):
+    import mujoco
+
+    out = tmp_path / "sim.json"
+    code = main(["simulate", str(PEG3D), "--A", str(ROOT / "results" / "peg-insertion.json"), "--mu", "0.2",
+                 "--engine", "mujoco", "--trials", "2", "-o", str(out)])
+    rep = yaml.safe_load(out.read_text())
+    assert code == 0 and rep["success_rate"] == 1.0 and rep["dimension"] == 3 and rep["trials"] == 2
+    assert rep["A_source"]["lifted"] and np.shape(rep["A"]) == (6, 6) and "outcomes" not in rep
+    assert rep["law_residual"]["p50"] < 0.05  # the law is realised within 5% of |v0| in contact
+    assert "(3-D)" in capsys.readouterr().out
+    xml = tmp_path / "scene.xml"
+    assert main(["export", str(PEG3D), "--A", str(ROOT / "results" / "peg-insertion.json"), "--mjcf", str(xml)]) == 0
+    m = mujoco.MjModel.from_xml_string(xml.read_text())
+    assert (m.nq, m.nu, m.nkey) == (6, 6, 1)
+
+
+@pytest.mark.parametrize("flags, message", [
+    ([], "--engine quasi-static: "),
+    (["--engine", "mujoco", "--mu-spread"], "--mu-spread: not for a 3-D spec yet"),
+    (["--engine", "mujoco", "--tolerances"], "--tolerances: not for a 3-D spec yet"),
+])
+def test_what_a_3d_simulate_cannot_do_is_refused_in_one_line(flags, message, tmp_path, capsys):
+    out = tmp_path / "sim.json"
+    a = tmp_path / "a.json"
+    a.write_text("[[1, 0, 0], [0, 1, 0], [0, 0, 1]]")
+    assert main(["simulate", str(ROUND), "--A", str(a), "--mu", "0.2", *flags, "-o", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and message in err and not out.exists()
+
+
+def test_a_6x6_a_file_is_taken_as_it_is_and_a_bad_one_refused(tmp_path):
+    from admsel.spatial.api import spatial_matrix
+
+    a6 = rcc_spatial(1.0, 0.1, 0.5, 0.3, -2.0)
+    f = tmp_path / "a.yaml"
+    f.write_text(yaml.safe_dump({"A": a6.tolist()}))
+    got, src = spatial_matrix(f)
+    np.testing.assert_array_equal(got, a6)
+    assert src == {"file": str(f), "shape": [6, 6], "lifted": False}
+    bad = a6.copy()
+    bad[0, 1] += 1.0
+    f.write_text(yaml.safe_dump({"A": bad.tolist()}))
+    with pytest.raises(SpecError, match=r"A: is not symmetric"):
+        spatial_matrix(f)
+    f.write_text(yaml.safe_dump({"A": (-a6).tolist()}))
+    with pytest.raises(SpecError, match=r"A: is not positive definite"):
+        spatial_matrix(f)
+    f.write_text(yaml.safe_dump({"A": [[1.0, 0.9, 0.0], [0.9, 1.0, 0.0], [0.0, 0.0, 1.0]]}))
+    with pytest.raises(SpecError, match=r"A: the lift is not positive definite"):
+        spatial_matrix(f)
