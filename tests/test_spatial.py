@@ -99,7 +99,8 @@ def test_the_planar_loader_refuses_a_spatial_spec_in_one_line(tmp_path, monkeypa
                               "simulate --engine mujoco and admsel export --mjcf (docs/spatial.md))")
     monkeypatch.chdir(tmp_path)
     for argv in (["solve", str(PEG3D)], ["verify", str(PEG3D), "--A", str(PEG3D), "--mu", "0.2"],
-                 ["bound", str(PEG3D)], ["enumerate", str(PEG3D)]):
+                 ["bound", str(PEG3D)], ["enumerate", str(PEG3D)], ["sweep", str(ROUND)], ["show", str(ROUND)],
+                 ["front", str(ROUND), "--max-condition", "10:100:2"]):
         assert main(argv) == 2, argv
         err_text = capsys.readouterr().err
         assert err_text.count("\n") == 1 and "dimension: is 3" in err_text and "Traceback" not in err_text
@@ -266,6 +267,12 @@ def test_the_scene_realises_the_damper_b_times_v0_minus_v():
                                    rtol=1e-9, atol=1e-9 * np.abs(b).max())
     an = a6 / np.trace(a6)  # no eigenvalue below min_eig: A' is A / trace(A), up to rounding
     np.testing.assert_allclose(effective_a6(a6, st), an, rtol=1e-9, atol=1e-12 * np.abs(an).max())
+
+
+def test_examples_copies_a_3d_spec_and_names_its_next_command(tmp_path, capsys):
+    assert main(["examples", "roundpeg3d", "-o", str(tmp_path)]) == 0
+    assert "--engine mujoco" in capsys.readouterr().out
+    assert load_spatial(tmp_path / "roundpeg3d.yaml").name == "roundpeg3d"
 
 
 def test_simulate_and_export_a_3d_spec_through_the_cli(tmp_path, capsys):

@@ -733,7 +733,9 @@ def _examples(args) -> int:
     if out.exists():
         raise admsel.UsageError(f"{out} exists: not overwritten (remove it, or give -o DIR)")
     admsel.write_text(out, text)
-    _say(args, f"admsel examples  {args.name} -> {out}  (next: admsel solve {out})")
+    nxt = (f"admsel simulate {out} --A A.json --mu MU --engine mujoco" if admsel.dimension_of(out) == 3
+           else f"admsel solve {out}")
+    _say(args, f"admsel examples  {args.name} -> {out}  (next: {nxt})")
     return EXIT_OK
 
 
