@@ -143,7 +143,8 @@ BAD = [
      "(expected the corners of a convex polyhedron, each once)"),
     (("part", "vertices", "B1"), [1.0, 1.0, -1.5], "part.vertices: repeats a vertex (B1 and B2) (expected distinct "
      "vertices)"),
-    (("part", "feature_points", 0), "B9", "part.feature_points[0]: 'B9' is not a part vertex (expected one of B1, B2, B3, B4, T1, T2, T3, T4)"),
+    (("part", "feature_points", 0), "B9", "part.feature_points[0]: 'B9' is not a part vertex (expected one of "
+     "B1, B2, B3, B4, T1, T2, T3, T4)"),
     (("fixture", "pieces", "bottom"), [[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0]],
      "fixture.pieces.bottom: is flat or degenerate (expected vertices that span a solid)"),
     (("fixture", "pieces", "bottom"), "plate", "fixture.pieces.bottom: is the string 'plate' (expected a list of "
@@ -326,3 +327,105 @@ def test_a_6x6_a_file_is_taken_as_it_is_and_a_bad_one_refused(tmp_path):
     f.write_text(yaml.safe_dump({"A": [[1.0, 0.9, 0.0], [0.9, 1.0, 0.0], [0.0, 0.0, 1.0]]}))
     with pytest.raises(SpecError, match=r"A: the lift is not positive definite"):
         spatial_matrix(f)
+
+
+# --------------------------------------------------------------------------------------------
+# The 3-D quasi-static model of one and two point contacts
+
+def _planar_wrench(r, d):
+    return np.array([d[0], d[1], r[0] * d[1] - r[1] * d[0]])
+
+
+PLANAR_NAMES = {"free": "free/free", "slide+": "slide/slide", "slide-": "slide/slide", "stick": "stick/stick"}
+OUT_OF_PLANE = np.zeros((6, 3))
+OUT_OF_PLANE[[1, 3, 5], [0, 1, 2]] = 1.0  # vy, wx, wz: what the x-z section does not see
+
+
+@pytest.mark.parametrize("r, n, mu", [
+    ((1.0, -1.5), (-1.0, 1.0), 0.0),   # the bottom-right vertex on the right chamfer, frictionless
+    ((1.0, -1.5), (-1.0, 1.0), 0.3),
+    ((1.0, -1.5), (-1.0, 1.0), 1.5),   # sticks
+    ((-1.0, -1.5), (1.0, 1.0), 0.5),   # the bottom-left vertex on the left chamfer
+    ((1.0, -1.2), (-1.0, 0.0), 0.4),   # on the right wall: v0 along the wall
+    ((-1.0, 1.0), (0.3, -1.0), 0.2),   # an upper vertex pressed from below: the contact opens
+])
+def test_the_3d_model_gives_the_planar_motions_on_the_extruded_peg(r, n, mu):
+    """At zero out-of-plane misalignment a planar vertex-edge contact of the extruded peg is a line contact: two
+    point contacts at the edge's ends (y = -1 and 1). With an A that keeps the x-z section's wrenches in it (the
+    planar A there, anything SPD out of it), every planar mode (admsel.exact) is a 3-D mode with the same motion,
+    and every 3-D mode that stays in the section is a planar one (rel 1e-9)."""
+    from admsel.exact import one_point_modes
+    from admsel.spatial.quasistatic import two_contact_modes
+
+    e = section("xz")
+    for a in (np.array(PAPER_A), _planar_spd(np.random.default_rng(11))):
+        a6 = e @ a @ e.T + OUT_OF_PLANE @ np.diag([20.0, 0.5, 0.7]) @ OUT_OF_PLANE.T
+        rr, nn = np.array(r), np.array(n) / np.linalg.norm(n)
+        tt = np.array([nn[1], -nn[0]])
+        v0 = np.array([0.0, -1.0, 0.0])
+        planar = [(PLANAR_NAMES[nm], v) for nm, ok, v in one_point_modes(a, v0, _planar_wrench(rr, nn),
+                                                                          _planar_wrench(rr, tt), np.array(mu)) if ok]
+        ps = [np.array([rr[0], y, rr[1]]) for y in (-1.0, 1.0)]
+        ns = [np.array([nn[0], 0.0, nn[1]])] * 2
+        spatial = two_contact_modes(a6, e @ v0, ps, ns, mu)
+        in_plane = [(m.name, e.T @ m.twist) for m in spatial if np.linalg.norm(OUT_OF_PLANE.T @ m.twist) <= 1e-12]
+        assert planar
+        for name, v in planar:
+            assert any(nm == name and np.allclose(w, v, rtol=1e-9, atol=1e-12) for nm, w in in_plane), (name, v)
+        for name, w in in_plane:
+            assert any(nm == name and np.allclose(w, v, rtol=1e-9, atol=1e-12) for nm, v in planar), (name, w)
+
+
+def test_a_sliding_contact_obeys_coulomb_and_maximum_dissipation():
+    """Brute force: of every friction force in the cone's disk (2000 samples), the model's dissipates the most."""
+    from admsel.spatial.quasistatic import jacobian, one_contact_modes
+
+    rng = np.random.default_rng(5)
+    checked = 0
+    for _ in range(6):
+        g = rng.standard_normal((6, 6))
+        a = g @ g.T + 0.3 * np.eye(6)
+        n = rng.standard_normal(3)
+        n[2] = abs(n[2]) + 0.5
+        n /= np.linalg.norm(n)
+        p = rng.uniform(-1.5, 1.5, 3)
+        v0 = np.array([0.0, 0.0, -1.0, 0.0, 0.0, 0.0])
+        mu = float(rng.uniform(0.1, 0.8))
+        for m in one_contact_modes(a, v0, p, n, mu):
+            u = jacobian(p) @ m.twist
+            f = m.forces[0]
+            fn = f @ n
+            np.testing.assert_allclose(m.twist, v0 + a @ jacobian(p).T @ f, rtol=1e-12, atol=1e-12)
+            if m.name == "slide":
+                checked += 1
+                ut, ft = u - (u @ n) * n, f - fn * n
+                assert abs(u @ n) <= 1e-9 * np.linalg.norm(u) and fn > 0
+                assert np.linalg.norm(ft) == pytest.approx(mu * fn, rel=1e-9)
+                e1 = np.cross(n, [1.0, 0.0, 0.0])
+                e1 /= np.linalg.norm(e1)
+                e2 = np.cross(n, e1)
+                ang = rng.uniform(0, 2 * np.pi, 2000)
+                rad = mu * fn * np.sqrt(rng.uniform(0, 1, 2000))
+                disk = rad[:, None] * (np.cos(ang)[:, None] * e1 + np.sin(ang)[:, None] * e2)
+                assert np.all(disk @ ut >= ft @ ut - 1e-12)
+            elif m.name == "stick":
+                np.testing.assert_allclose(u, 0.0, atol=1e-12)
+                assert np.linalg.norm(f - fn * n) <= mu * fn
+            else:
+                assert m.name == "free" and n @ u >= 0
+    assert checked >= 3
+
+
+def test_two_contacts_sticking_pivot_about_the_line_through_them():
+    from admsel.spatial.quasistatic import jacobian, two_contact_modes
+
+    a6 = lift_planar(np.array(PAPER_A))
+    ps = [np.array([1.0, -1.0, -1.5]), np.array([1.0, 1.0, -1.5])]
+    ns = [np.array([-1.0, 0.0, 1.0]) / math.sqrt(2)] * 2
+    modes = {m.name: m for m in two_contact_modes(a6, np.array([0, 0, -1.0, 0, 0, 0]), ps, ns, 2.0)}
+    assert "stick/stick" in modes
+    m = modes["stick/stick"]
+    for p in ps:
+        np.testing.assert_allclose(jacobian(p) @ m.twist, 0.0, atol=1e-12)
+    w = m.twist[3:]
+    assert np.linalg.norm(np.cross(w, ps[1] - ps[0])) <= 1e-12 * max(np.linalg.norm(w), 1.0)  # about that line

@@ -289,8 +289,8 @@ def build_parser() -> argparse.ArgumentParser:
     x.add_argument("--start", default="worst", metavar="worst|centre|corner:K|X,Y,THETA_DEG",
                    help="where the part starts (the keyframe 'start'): worst (default), the corner of the initial set "
                    "(the report's, else the spec's) farthest from mated; centre, its centre; corner:K, corner K = 0..3 "
-                   "(theta lo/lo/hi/hi, lateral lo/hi/lo/hi); or a pose X,Y,THETA_DEG of the body origin (a 3-D spec: worst or "
-                   "centre of its initial set)")
+                   "(theta lo/lo/hi/hi, lateral lo/hi/lo/hi); or a pose X,Y,THETA_DEG of the body origin (a 3-D spec: "
+                   "worst or centre of its initial set)")
     x.add_argument("--quiet", action="store_true", help="print nothing but errors")
 
     e = sub.add_parser("enumerate", help="list every reachable contact state and its box (YAML spec out)",
