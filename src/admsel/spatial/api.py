@@ -163,7 +163,7 @@ class SpatialSimulation(Report):
 
 def simulate_spatial(spec: str | Path, A, mu: float, trials: int = 100, seed: int = 0, *,  # noqa: N803
                      settings: MujocoSettings | None = None, record: int = 3,
-                     trials_detail: bool = False) -> SpatialSimulation:
+                     trials_detail: bool = False, poses: np.ndarray | None = None) -> SpatialSimulation:
     """MuJoCo insertions of a 3-D spec from its initial set (seeded starts), under a 6x6 (or lifted planar) A.
 
     Args:
@@ -175,6 +175,8 @@ def simulate_spatial(spec: str | Path, A, mu: float, trials: int = 100, seed: in
         settings (MujocoSettings | None): the scene's and the loop's settings (default: the planar engine's).
         record (int): trajectories kept in the report with ``trials_detail``.
         trials_detail (bool): keep the per-trial keys (``outcomes``, ``trajectories``, the worst trial's trajectory).
+        poses (np.ndarray | None): explicit starts, rows ``(x, y, z, tilt_x, tilt_y, yaw)`` (radians; a
+            report's ``worst.start``), instead of ``trials`` drawn ones.
 
     Returns:
         The report, with its header (schema, name, spec file and hash, ``A``, ``A_source``).
@@ -192,8 +194,14 @@ def simulate_spatial(spec: str | Path, A, mu: float, trials: int = 100, seed: in
         raise UsageError(f"trials {trials!r}: expected an integer in [1, 1000000]")
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise UsageError(f"seed {seed!r}: expected an integer >= 0")
+    if poses is not None:
+        poses = np.asarray(poses, float)
+        if poses.ndim != 2 or poses.shape[1] != 6 or not np.all(np.isfinite(poses)):
+            raise UsageError(f"poses: shape {poses.shape}: expected finite (trials, 6) rows of x, y, z, tilt_x, "
+                             "tilt_y, yaw")
     check_extra("mujoco")
-    data = run_spatial(s, a, float(mu), start_poses(s, trials, seed), settings or MujocoSettings(), record=record)
+    starts = start_poses(s, trials, seed) if poses is None else poses
+    data = run_spatial(s, a, float(mu), starts, settings or MujocoSettings(), record=record)
     full = {**header(SIMULATE_SCHEMA, s), "A": a.tolist(), "A_source": source, "versions": versions(),
             "seed": seed, "initial_set": initial_dict(s), "cut_off": s.cut_off, **data,
             "trials_detail": bool(trials_detail)}
