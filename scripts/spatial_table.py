@@ -63,19 +63,16 @@ def cells(trials: int | None = None):
 def table(trials: int | None = None) -> str:
     """The Markdown table of the cells (:func:`cells`); a cell not yet run reads ``not run``."""
     rows = []
-    counts = set()
     for what, reps in cells(trials).values():
         row = []
         for rep in reps:
             if rep is None:
                 row.append("not run")
                 continue
-            counts.add(rep["trials"])
             fails = ", ".join(f"{k} {v}" for k, v in sorted(rep["failures"].items())) or "none"
-            row.append(f"{rep['success_rate']:.3f} ({fails})")
+            row.append(f"{rep['success_rate']:.3f} of {rep['trials']} ({fails})")
         rows.append(f"| {what} | " + " | ".join(row) + " |")
-    n = " / ".join(str(c) for c in sorted(counts)) or "no"
-    head = f"| A ({n} starts per cell, seed 0) | " + " | ".join(f"success at mu = {mu:g}" for mu in MUS) + " |"
+    head = "| A (seeded starts, seed 0) | " + " | ".join(f"success at mu = {mu:g}" for mu in MUS) + " |"
     return "\n".join([head, "| --- | " + " | ".join("---" for _ in MUS) + " |", *rows]) + "\n"
 
 
