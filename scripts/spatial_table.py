@@ -54,6 +54,7 @@ def cells(trials: int | None = None):
             if trials is not None and (rep is None or rep["trials"] != trials):
                 rep = admsel.simulate_spatial(SPEC, a.tolist(), mu, trials, seed=0).to_dict()
                 rep.pop("versions")  # machine-dependent; the committed cell is the numbers
+                rep["spec_file"] = str(SPEC.relative_to(ROOT))  # as the other committed reports name it
                 admsel.write_json(path, rep)
             reps.append(rep)
         out[key] = (what, reps)
