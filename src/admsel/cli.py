@@ -324,7 +324,8 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("--tolerances", nargs="?", const="uniform", choices=("uniform", "corners"), default=None,
                    help="draw every trial's geometry from the spec's tolerances: box as well as its start: uniform "
                    "(the default of the flag; the same starts as without it) or corners (the trials cycle over the "
-                   "box's corners); the initial set stays the nominal drawing's")
+                   "box's corners); one initial set for every geometry: the report's, else the box's (the landing "
+                   "covered at the nominal drawing and at every corner)")
     m.add_argument("--trials", type=_positive, default=100, metavar="N", help="number of trials (default 100)")
     m.add_argument("--seed", type=_seed, default=0, metavar="S", help="seed of the initial poses (default 0)")
     m.add_argument("-o", "--output", metavar="PATH", help="report path (default results/<name>.simulate.json)")

@@ -319,7 +319,7 @@ def simulate_summary(rep: dict, out_path: str) -> str:
     if tol:
         how = ("uniformly from the tolerance box" if tol["drawn"] == "uniform" else "over the tolerance box's corners")
         lines.insert(2, f"geometry   each trial's own, drawn {how} ({', '.join(e['name'] for e in tol['entries'])}; "
-                        f"seed {tol['seed']}); the initial set the nominal drawing's")
+                        f"seed {tol['seed']}); one initial set for every geometry")
     if rep.get("engine") == "mujoco":
         lr = rep["law_residual"]
         lines.append(f"law        |v - v0 - c A' w| / |v0| in contact: median {lr['p50']:.3g}, p90 {lr['p90']:.3g} "
