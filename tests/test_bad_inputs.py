@@ -456,7 +456,9 @@ def _interrupted(pr: subprocess.Popen) -> str:
 
 @pytest.mark.slow
 def test_ctrl_c_during_ipopt(work):
-    pr = _start(["solve", PEG, "--starts", "2", "--ipopt-option", "print_level=5", "-o", "r.json"], work)
+    # 8 starts: IPOPT's own output reaches the pipe in blocks, so on a loaded machine the first "iter" may be read
+    # late; the interrupt must still land inside the multistart
+    pr = _start(["solve", PEG, "--starts", "8", "--ipopt-option", "print_level=5", "-o", "r.json"], work)
     _wait_for(pr, "iter")
     _interrupted(pr)
     assert not (work / "r.json").exists() and not (work / "results").exists()
@@ -464,12 +466,14 @@ def test_ctrl_c_during_ipopt(work):
 
 @pytest.mark.slow
 def test_ctrl_c_during_one_worker_sweep(work):
-    pr = _start(COMMANDS["sweep"] + ["--chain-length", "1", "-o", "sw.json"], work)
-    _wait_for(pr, "[1/2]")
+    # five points: on a loaded machine the line "[1/5]" may be read late, and the interrupt must land inside the sweep
+    pr = _start(["sweep", PEG, "--theta-max", "3:5:5", "--workers", "1", "--starts", "1", "--chain-length", "1",
+                 "-o", "sw.json"], work)
+    _wait_for(pr, "[1/5]")
     _interrupted(pr)
     assert not (work / "sw.json").exists() and not (work / "sw.csv").exists()
     journal = (work / "sw.json.journal.jsonl").read_text().splitlines()
-    assert len(journal) == 1  # the finished point, for the next run
+    assert 1 <= len(journal) < 5  # the finished points, for the next run; not the interrupted one
 
 
 @pytest.mark.slow

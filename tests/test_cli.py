@@ -23,8 +23,8 @@ def _run(*args, cwd=None):
 @pytest.mark.parametrize("spec", PROBLEMS, ids=lambda p: p.name)
 def test_every_problem_solves(spec, tmp_path):
     out = tmp_path / "r.json"
-    boxed = "tolerances" in yaml.safe_load(spec.read_text())  # a box: one start, the check at every corner coarser
-    res = _run("solve", spec, "-o", out, *(("--starts", "1", "--exact-grid", "17,17,5") if boxed else ("--starts", "3")))
+    boxed = "tolerances" in yaml.safe_load(spec.read_text())  # a box: one start (the check runs at every corner)
+    res = _run("solve", spec, "-o", out, "--starts", "1" if boxed else "3")
     if spec.name == "vslot-key.yaml":
         # an insertion problem (tests/test_vslot.py): the instant conditions are infeasible from 8 starts (and
         # with 4 x 4 sub-boxes): even at mu_M = 0 its prop2 and prop3 rows miss by the margin, while `admsel

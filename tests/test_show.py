@@ -61,7 +61,9 @@ def test_every_problem_is_drawn_touching_and_unclipped(path, tmp_path):
     spec = expand(load_spec(path))
     sc = scene(spec)
     assert len(sc.rows) == len(spec.states)
-    _check_touching(spec, sc)
+    # over a tolerance box a state's box reaches as far along an edge as the edge is long at some corner
+    # (docs/conditions.md, section 8): drawn at the nominal drawing, it touches the edge's line
+    _check_touching(spec, sc, segment=not spec.tolerances)
     png = tmp_path / "p.png"
     limits = render_scene(sc, png)
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 50_000

@@ -273,6 +273,29 @@ def _part_polygon(spec: Spec) -> np.ndarray:
     return part[::-1] if spec.orientation() < 0 else part
 
 
+def mjcf_head(name: str, mu: float, settings) -> list[str]:
+    """The MJCF lines of a scene up to its ``<asset>`` tag: the options and the contact defaults (friction ``mu``).
+
+    Args:
+        name (str): the spec's name (the model's ``admsel-NAME``).
+        mu (float): the friction coefficient of every contact.
+        settings (MujocoSettings): the timestep, cone, impratio, solref, solimp and margin.
+
+    Returns:
+        The lines, the ``<asset>`` tag last.
+    """
+    fr = f"{mu:.12g} 0.005 0.0001"
+    return [f"<mujoco model=\"admsel-{name}\">",
+            f"  <option timestep=\"{settings.timestep:.12g}\" gravity=\"0 0 0\" integrator=\"implicitfast\" "
+            f"cone=\"{settings.cone}\" impratio=\"{settings.impratio:.12g}\"/>",
+            "  <default>",
+            f"    <geom solref=\"{settings.solref[0]:.12g} {settings.solref[1]:.12g}\" "
+            f"solimp=\"{' '.join(f'{x:.12g}' for x in settings.solimp)}\" margin=\"{settings.margin:.12g}\" "
+            f"friction=\"{fr}\" condim=\"3\"/>",
+            "  </default>",
+            "  <asset>"]
+
+
 def mjcf(spec: Spec, a: np.ndarray, mu: float, settings: MujocoSettings = MujocoSettings(), n_parts: int = 1,
          start: np.ndarray | None = None, geometries: list[Spec] | None = None) -> str:
     """The MJCF scene: the fixture pieces and ``n_parts`` copies of the part on joints along B's eigen-twists.
@@ -292,17 +315,7 @@ def mjcf(spec: Spec, a: np.ndarray, mu: float, settings: MujocoSettings = Mujoco
     part = _part_polygon(spec)
     st = dataclasses_replace(settings, v0=tuple(spec.v0))
     e, d, _ = joint_twists(a, st)
-    fr = f"{mu:.12g} 0.005 0.0001"
-    lines = ["<mujoco model=\"admsel-" + spec.name + "\">",
-             f"  <option timestep=\"{settings.timestep:.12g}\" gravity=\"0 0 0\" integrator=\"implicitfast\" "
-             f"cone=\"{settings.cone}\" impratio=\"{settings.impratio:.12g}\"/>",
-             "  <default>",
-             f"    <geom solref=\"{settings.solref[0]:.12g} {settings.solref[1]:.12g}\" "
-             f"solimp=\"{' '.join(f'{x:.12g}' for x in settings.solimp)}\" margin=\"{settings.margin:.12g}\" "
-             f"friction=\"{fr}\" condim=\"3\"/>",
-             "  </default>",
-             "  <asset>",
-             f"    <mesh name=\"part\" vertex=\"{_prism(part, half)}\"/>"]
+    lines = mjcf_head(spec.name, mu, settings) + [f"    <mesh name=\"part\" vertex=\"{_prism(part, half)}\"/>"]
     if geometries is None:
         pieces = fixture_pieces(spec)
         lines += [f"    <mesh name=\"fixture{k}\" vertex=\"{_prism(p, half)}\"/>" for k, p in enumerate(pieces)]

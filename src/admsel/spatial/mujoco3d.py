@@ -31,7 +31,7 @@ import math
 
 import numpy as np
 
-from admsel.mujoco_engine import AVG, MujocoSettings, mujoco_module
+from admsel.mujoco_engine import AVG, MujocoSettings, mjcf_head, mujoco_module
 from admsel.spatial.spec import SpatialSpec, rotation
 
 OUTCOMES = ("success", "no_progress", "tilted", "timeout")
@@ -108,17 +108,7 @@ def mjcf_spatial(spec: SpatialSpec, a: np.ndarray, mu: float, settings: MujocoSe
     """
     b, u = damper6(a, settings)
     bmat = u @ np.diag(b) @ u.T
-    fr = f"{mu:.12g} 0.005 0.0001"
-    lines = [f"<mujoco model=\"admsel-{spec.name}\">",
-             f"  <option timestep=\"{settings.timestep:.12g}\" gravity=\"0 0 0\" integrator=\"implicitfast\" "
-             f"cone=\"{settings.cone}\" impratio=\"{settings.impratio:.12g}\"/>",
-             "  <default>",
-             f"    <geom solref=\"{settings.solref[0]:.12g} {settings.solref[1]:.12g}\" "
-             f"solimp=\"{' '.join(f'{x:.12g}' for x in settings.solimp)}\" margin=\"{settings.margin:.12g}\" "
-             f"friction=\"{fr}\" condim=\"3\"/>",
-             "  </default>",
-             "  <asset>",
-             f"    <mesh name=\"part\" vertex=\"{_verts(spec.part.array())}\"/>"]
+    lines = mjcf_head(spec.name, mu, settings) + [f"    <mesh name=\"part\" vertex=\"{_verts(spec.part.array())}\"/>"]
     names = list(spec.fixture)
     lines += [f"    <mesh name=\"fixture_{n}\" vertex=\"{_verts(spec.fixture[n].array())}\"/>" for n in names]
     lines += ["  </asset>", "  <worldbody>"]
