@@ -219,24 +219,21 @@ def test_the_initial_set_lands_on_a_state_at_interior_geometries(cert):
                                 corners=corner_boxes(g)) == []
 
 
-@pytest.fixture(scope="module")
-def solved_insertion():
-    return admsel.load(SPEC).solve(1, guarantee="insertion", exact_grid={"n_theta": 17, "n_delta": 17, "n_mu": 5})
-
-
 @pytest.mark.slow
-def test_the_insertion_certificate_holds_inside_the_box(solved_insertion):
-    """The insertion optimum over the box passes the rigid insertion check at interior geometries, each with its own
-    states and the certified tube (sampled), and its report names the box."""
-    r = solved_insertion
-    assert r.status == "optimal" and r["tolerances"]["covers"].startswith("every geometry of the box")
-    assert r["exact_check"]["passed"] and any("(g3)" in st["state"] for st in r["exact_check"]["states"])
+def test_the_insertion_certificate_holds_inside_the_box():
+    """The committed insertion optimum over the box (`make results`: results/peg-tolerances-insertion.json, written
+    by this code) passes the rigid insertion check at interior geometries, each with its own states and the
+    certified tube (sampled), and its report names the box and its check covers every corner."""
+    r = json.loads((ROOT / "results" / "peg-tolerances-insertion.json").read_text())
+    assert r["status"] == "optimal" and r["tolerances"]["covers"].startswith("every geometry of the box")
+    assert r["exact_check"]["passed"] and {f"(g{k})" for k in range(4)} <= {st["state"][-4:] for st in
+                                                                            r["exact_check"]["states"]}
     a = np.array(r["A_normalized"])
     knots = tuple((k["depth"], k["theta_deg"]) for k in r["certified_set"]["tube"]["knots"])
     g = admsel.Insertion(r["insertion"]["tilt_max_deg"], "tube", knots)
     box = load_spec(SPEC)
     for offsets in tolerances.interior(box, 2, seed=17):
-        v = g.verify(geometry_spec(box, offsets), a, r.mu_M, model=None, grid=(17, 17, 5), largest_mu=False)
+        v = g.verify(geometry_spec(box, offsets), a, r["mu_M"], model=None, grid=(17, 17, 5), largest_mu=False)
         assert v["passed"] and v["samples"] > 10000, tolerances.describe(box, offsets)
 
 
