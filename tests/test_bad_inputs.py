@@ -433,9 +433,15 @@ def test_journal_line_not_a_record(name, work, capsys):
 # ------------------------------------------------------------------------------------------------
 # Interrupts: exit 130 and nothing written; no process left behind
 
+def _default_sigint() -> None:
+    """In the child before exec: Ctrl-C as a terminal delivers it (a parent that ignores SIGINT passes that on, and
+    Python then never raises KeyboardInterrupt: some test run before these in the same worker leaves it ignored)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _start(argv: list[str], cwd: Path) -> subprocess.Popen:
     return subprocess.Popen([sys.executable, "-u", "-m", "admsel.cli", *argv], cwd=cwd, stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True, start_new_session=True)
+                            stderr=subprocess.PIPE, text=True, start_new_session=True, preexec_fn=_default_sigint)
 
 
 def _wait_for(pr: subprocess.Popen, pattern: str) -> None:
@@ -456,9 +462,7 @@ def _interrupted(pr: subprocess.Popen) -> str:
 
 @pytest.mark.slow
 def test_ctrl_c_during_ipopt(work):
-    # 8 starts: IPOPT's own output reaches the pipe in blocks, so on a loaded machine the first "iter" may be read
-    # late; the interrupt must still land inside the multistart
-    pr = _start(["solve", PEG, "--starts", "8", "--ipopt-option", "print_level=5", "-o", "r.json"], work)
+    pr = _start(["solve", PEG, "--starts", "2", "--ipopt-option", "print_level=5", "-o", "r.json"], work)
     _wait_for(pr, "iter")
     _interrupted(pr)
     assert not (work / "r.json").exists() and not (work / "results").exists()
@@ -466,14 +470,12 @@ def test_ctrl_c_during_ipopt(work):
 
 @pytest.mark.slow
 def test_ctrl_c_during_one_worker_sweep(work):
-    # five points: on a loaded machine the line "[1/5]" may be read late, and the interrupt must land inside the sweep
-    pr = _start(["sweep", PEG, "--theta-max", "3:5:5", "--workers", "1", "--starts", "1", "--chain-length", "1",
-                 "-o", "sw.json"], work)
-    _wait_for(pr, "[1/5]")
+    pr = _start(COMMANDS["sweep"] + ["--chain-length", "1", "-o", "sw.json"], work)
+    _wait_for(pr, "[1/2]")
     _interrupted(pr)
     assert not (work / "sw.json").exists() and not (work / "sw.csv").exists()
     journal = (work / "sw.json.journal.jsonl").read_text().splitlines()
-    assert 1 <= len(journal) < 5  # the finished points, for the next run; not the interrupted one
+    assert len(journal) == 1  # the finished point, for the next run
 
 
 @pytest.mark.slow

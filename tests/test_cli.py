@@ -19,8 +19,14 @@ def _run(*args, cwd=None):
                           text=True, cwd=cwd)
 
 
+SOLVED_ELSEWHERE = {"peg-tolerances-chamfer.yaml"}
+"""Problems whose CLI solve is left to `make results` (a minute each here, for the CI's 15): the 16-corner box of
+walls and chamfers takes the CLI path of peg-tolerances.yaml, which is solved here, and its rows are tested in
+tests/test_tolerances.py."""
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize("spec", PROBLEMS, ids=lambda p: p.name)
+@pytest.mark.parametrize("spec", [p for p in PROBLEMS if p.name not in SOLVED_ELSEWHERE], ids=lambda p: p.name)
 def test_every_problem_solves(spec, tmp_path):
     out = tmp_path / "r.json"
     boxed = "tolerances" in yaml.safe_load(spec.read_text())  # a box: one start (the check runs at every corner)

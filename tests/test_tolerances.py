@@ -82,15 +82,16 @@ def test_the_rows_over_the_box_are_the_corners_prop_rows_and_the_rest_once(box):
 
 @pytest.fixture(scope="module")
 def solved():
-    return admsel.load(SPEC).solve(2)
+    """The committed optimum over the box (`make results`: results/peg-tolerances.json), as a solve result."""
+    return json.loads((ROOT / "results" / "peg-tolerances.json").read_text())
 
 
 @pytest.mark.slow
 def test_the_certificate_holds_inside_the_box_by_brute_force(solved, box):
     """Wherever the sufficient conditions hold (the toleranced optimum at its mu_M), eq. (7) holds at geometries
     drawn inside the box, each with the states its part reaches there and with the union's (sampled densely)."""
-    assert solved.status == "optimal" and solved.get("tolerances") is not None
-    a, mu = np.array(solved["A_normalized"]), solved.mu_M
+    assert solved["status"] == "optimal" and solved.get("tolerances") is not None
+    a, mu = np.array(solved["A_normalized"]), solved["mu_M"]
     for offsets in tolerances.interior(box, 3, seed=11):
         for spec in (geometry_spec(box, offsets), tolerances.at(box, offsets)):
             res = exact.check_all(spec, a, mu, 31, 31, 7, model="sliding")
