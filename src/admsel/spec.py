@@ -680,7 +680,7 @@ def _edge_offset(v: _V, e: dict, p: str, name: str, fverts: dict, fedges: dict, 
     return Tolerance(name, "fixture", (a, b), edge=edge, offset=(lo, hi), directions=tuple(dirs))
 
 
-def _tolerances(v: _V, x: Any, pverts: dict, fverts: dict, fedges: dict, v0=(0.0, -1.0, 0.0)) -> tuple[Tolerance, ...]:
+def _tolerances(v: _V, x: Any, pverts: dict, fverts: dict, fedges: dict, v0) -> tuple[Tolerance, ...]:
     """The ``tolerances:`` block: entries validated, then the part and fixture checked at every corner of the box."""
     if not isinstance(x, list) or not x:
         v.fail("tolerances", "is an empty list" if x == [] else f"is {_kind(x)}",
@@ -755,7 +755,9 @@ def tolerance_corners(entries) -> list[tuple[tuple[float, float], ...]]:
 
 
 def moved_vertices(pverts: dict, fverts: dict, entries, offsets) -> tuple[dict, dict]:
-    """The part's and the fixture's vertices with every entry's displacement at its offsets (:meth:`Tolerance.displacement`).
+    """The part's and the fixture's vertices with every entry's displacement at its offsets.
+
+    Each vertex moves by the sum of :meth:`Tolerance.displacement` over the entries that hold it.
 
     A group of *every* part vertex (a grip offset, :mod:`admsel.grip`) translates the fixture by the same offset
     too: the frames are then the gripper's, at the pose where the part is mated in the (unmoved) fixture, so the

@@ -19,7 +19,6 @@ from admsel.rows import largest_mu_where
 from admsel.solve import Solution
 from admsel.spec import FUNNELS, Spec
 from admsel.tolerances import report_keys as tolerance_keys
-from admsel.tolerances import require_covered
 
 COVERS = ("every geometry of the box: the states are the union over the box's corners (and the nominal drawing), "
           "every row is independent of the offsets at a fixed configuration, and what moves with them (the origin "
@@ -114,14 +113,8 @@ class Insertion(Guarantee):
         if spec.options.objective != "mu":
             raise SpecError(spec.file, "options.objective", f"is {spec.options.objective!r}",
                             "'mu' with --guarantee insertion (the margin objective is the frictionless instant case)")
-        if spec.tolerances:  # the states are enumerated over the box by the certified set, whatever the spec lists
-            require_covered(replace(spec, auto_states=True))
-            for i, t in enumerate(spec.tolerances):
-                if t.body == "part":
-                    raise SpecError(spec.file, "tolerances", f"tolerances[{i}] ({t.name}) offsets the part in the "
-                                    "gripper, which the insertion rows do not carry over yet (the instant guarantee "
-                                    "certifies it: docs/conditions.md section 8.1)", "fixture groups with --guarantee "
-                                    "insertion")
+        if spec.tolerances:  # before any work (certified_spec refuses it too, for a direct caller)
+            insertion.require_box_covered(spec)
 
     def certified(self, spec: Spec) -> insertion.Certified:
         """The certified set (:func:`admsel.insertion.prepare`) with this Theta.

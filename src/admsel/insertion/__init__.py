@@ -45,7 +45,7 @@ from __future__ import annotations
 
 from admsel.insertion.certified import (DEFAULT_TILT_MARGIN_DEG, DEFAULT_TUBE, DEFAULT_TUBE_MARGIN_DEG, Certified,
                                         Measure, box_heights, box_landing_problems, certified_set_dict,
-                                        certified_spec, corner_sets, funnel_spec,
+                                        certified_spec, corner_sets, funnel_spec, require_box_covered,
                                         initial_set, measure_for, prepare, report_initial_set, state_tilt_bound,
                                         tilt_max, tube_for)
 from admsel.insertion.tube import (Tube, box_height_bounds, box_penetrated, box_two_point_cut, classify_boxes,
@@ -58,7 +58,8 @@ from admsel.insertion.rows import (BACKWARD, FORWARD, NoJamPiece, insertion_rows
 __all__ = [
     # the certified set (admsel.insertion.certified)
     "DEFAULT_TILT_MARGIN_DEG", "DEFAULT_TUBE", "DEFAULT_TUBE_MARGIN_DEG", "Certified", "Measure", "box_heights",
-    "box_landing_problems", "certified_set_dict", "certified_spec", "corner_sets", "funnel_spec", "initial_set", "measure_for", "prepare",
+    "box_landing_problems", "certified_set_dict", "certified_spec", "corner_sets", "funnel_spec", "initial_set",
+    "measure_for", "prepare", "require_box_covered",
     "report_initial_set", "state_tilt_bound", "tilt_max", "tube_for",
     # the tilt tube (admsel.insertion.tube)
     "Tube", "box_height_bounds", "box_penetrated", "box_two_point_cut", "classify_boxes", "crossing_bands",

@@ -37,6 +37,23 @@ _H_PAD = 1e-4  # safety on sampled heights (times length_scale; makes k smaller,
 # The certified set and the measure
 
 
+def require_box_covered(spec: Spec) -> None:
+    """Refuse a tolerance box the insertion certificate does not cover: outside the instant one's, or a grip group.
+
+    The states are enumerated over the box by :func:`certified_spec` whatever the spec lists, so
+    hand-written states do not matter here.
+
+    Raises:
+        SpecError: on ``tolerances``, naming the entry and why.
+    """
+    require_covered(dataclasses.replace(spec, auto_states=True))
+    for i, t in enumerate(spec.tolerances):
+        if t.body == "part":
+            raise SpecError(spec.file, "tolerances", f"tolerances[{i}] ({t.name}) offsets the part in the gripper, "
+                            "which the insertion rows do not carry over yet (the instant guarantee certifies it: "
+                            "docs/conditions.md section 8.1)", "fixture groups with --guarantee insertion")
+
+
 def certified_spec(spec: Spec, tilt_max_deg: float) -> Spec:
     """The spec with its states enumerated up to ``|theta| <= tilt_max_deg`` (the certified set's states).
 
@@ -55,7 +72,7 @@ def certified_spec(spec: Spec, tilt_max_deg: float) -> Spec:
                         "lateral and cut_off, which --guarantee insertion needs to enumerate the states "
                         "up to the certified tilt")
     if spec.tolerances:
-        require_covered(dataclasses.replace(spec, auto_states=True))  # the states are enumerated here anyway
+        require_box_covered(spec)
         entries, info = union_entries(spec, tilt_max_deg)
         out = with_states(spec, entries, "contact_states (insertion, over the tolerance box)", tilt_max_deg,
                           edge_lengths(spec))

@@ -174,7 +174,10 @@ def penetrated(spec: Spec, con: Contact, tb: tuple[float, float], db: tuple[floa
 
 
 def penetrating_vertices(spec: Spec, con: Contact, tb: tuple[float, float], db: tuple[float, float]) -> set[str]:
-    """The fixture vertices certified strictly inside the part at every pose of a one-point sub-box (:func:`penetrated`)."""
+    """The fixture vertices certified strictly inside the part at every pose of a one-point sub-box.
+
+    The test of :func:`penetrated`, vertex by vertex.
+    """
     poly = _part_polygon(spec)
     if poly is None:
         return set()
