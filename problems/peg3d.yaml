@@ -35,13 +35,16 @@ fixture:
 v0: [0.0, 0.0, -1.0, 0.0, 0.0, 0.0]   # insertion along -z (body frame)
 
 # The largest misalignment of each coordinate: the planar peg's theta_max = 5 deg about both tilt axes, and
-# the lateral offset to the chamfer's outer edge (0.1 clearance + 0.1767767), as its enumeration.lateral.
+# a lateral offset that keeps every bottom corner inside the chamfer's outer edge (1.2767767) at every
+# orientation of the box: tilted and turned, a corner reaches 1.1653 from the axis, so 0.2767767 - 0.1653
+# = 0.1115 (the planar enumeration.lateral, 0.2767767, is the same bound at zero tilt). Further out the
+# part's bottom edge can rest on the rim with a vertical normal, which no admittance steers in.
 misalignment:
   tilt_x_deg: 5.0
   tilt_y_deg: 5.0
   yaw_deg: 2.0
-  lateral_x: 0.2767767
-  lateral_y: 0.2767767
+  lateral_x: 0.11
+  lateral_y: 0.11
 
 # Where insertions start: every bottom corner lands on a chamfer (the planar default: |offset| <= 0.125 at
 # |tilt| <= 5 deg; here both offsets and tilts at once, so a little less of each), 0.02 above the top.

@@ -96,10 +96,10 @@ def test_the_planar_loader_refuses_a_spatial_spec_in_one_line(tmp_path, monkeypa
     with pytest.raises(SpecError) as err:
         load_spec(PEG3D)
     assert str(err.value) == (f"{PEG3D}: dimension: is 3 (expected 2 for this command; 3-D specs run with admsel "
-                              "simulate --engine mujoco and admsel export --mjcf (docs/spatial.md))")
+                              "solve, admsel verify, admsel simulate --engine mujoco and admsel export --mjcf "
+                              "(docs/spatial.md))")
     monkeypatch.chdir(tmp_path)
-    for argv in (["solve", str(PEG3D)], ["verify", str(PEG3D), "--A", str(PEG3D), "--mu", "0.2"],
-                 ["bound", str(PEG3D)], ["enumerate", str(PEG3D)], ["sweep", str(ROUND)], ["show", str(ROUND)],
+    for argv in (["bound", str(PEG3D)], ["enumerate", str(PEG3D)], ["sweep", str(ROUND)], ["show", str(ROUND)],
                  ["front", str(ROUND), "--max-condition", "10:100:2"]):
         assert main(argv) == 2, argv
         err_text = capsys.readouterr().err
@@ -153,7 +153,7 @@ BAD = [
     (("misalignment", "yaw_deg"), KeyError, "misalignment.yaw_deg: is missing (expected a value)"),
     (("misalignment", "lateral_y"), -0.1, "misalignment.lateral_y: is -0.1 (expected a number in [0, 1e+09] "
      "(the largest |error|))"),
-    (("initial", "x"), [-0.5, 0.5], "initial.x: [-0.5, 0.5] leaves the misalignment's [-0.276777, 0.276777] "
+    (("initial", "x"), [-0.5, 0.5], "initial.x: [-0.5, 0.5] leaves the misalignment's [-0.11, 0.11] "
      "(expected an interval within misalignment.lateral_x)"),
     (("initial", "tilt_y_deg"), [2, 1], "initial.tilt_y_deg: [2.0, 1.0] is reversed (expected [lo, hi] with "
      "lo <= hi)"),

@@ -50,7 +50,8 @@ from admsel.guarantee import Guarantee, Insertion, Instant, Printed, from_flags
 from admsel.initial import InitialSet
 from admsel.mujoco_engine import MujocoSettings
 from admsel.paper import PAPER_A, PAPER_MU, PAPER_ROWS
-from admsel.spatial.api import SpatialSimulation, dimension_of, mjcf_spatial_text, simulate_spatial, spatial_matrix
+from admsel.spatial.api import (SpatialSimulation, SpatialSolve, dimension_of, mjcf_spatial_text, simulate_spatial,
+                                solve_spatial, spatial_matrix, verify_spatial)
 from admsel.spatial.lift import lift_planar, rcc_spatial
 from admsel.spatial.spec import load_spatial
 
@@ -62,5 +63,6 @@ __all__ = ["Bound", "ComplianceCenter", "ConditionError", "Front", "Guarantee", 
            "rcc",
            "read_report",
            # spatial (issue 21, first step: docs/spatial.md)
-           "SpatialSimulation", "dimension_of", "lift_planar", "load_spatial", "mjcf_spatial_text", "rcc_spatial",
-           "simulate_spatial", "spatial_matrix", "summaries", "verify", "write_json", "write_text"]
+           "SpatialSimulation", "SpatialSolve", "dimension_of", "lift_planar", "load_spatial", "mjcf_spatial_text",
+           "rcc_spatial", "simulate_spatial", "solve_spatial", "spatial_matrix", "verify_spatial",
+           "summaries", "verify", "write_json", "write_text"]

@@ -18,6 +18,7 @@ import numpy as np
 import admsel
 
 EXIT_OK, EXIT_NOT_OPTIMAL, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
+SPATIAL_STARTS = 2  # default starts of a 3-D solve (each a scenario program of thousands of rows)
 
 EXIT_CODES: tuple[tuple[type[BaseException], int], ...] = (
     (admsel.SpecError, EXIT_BAD_INPUT),
@@ -61,9 +62,10 @@ def _seed(text: str) -> int:
     return n
 
 
-def _add_starts(p: argparse.ArgumentParser, default: int, what: str = "starts") -> None:
-    p.add_argument("--starts", type=_positive, default=default, metavar="N",
-                   help=f"{what}: the deterministic one plus N-1 seeded random ones (default {default})")
+def _add_starts(p: argparse.ArgumentParser, default: int, what: str = "starts", spatial: int | None = None) -> None:
+    also = "" if spatial is None else f"; {spatial} for a 3-D spec"
+    p.add_argument("--starts", type=_positive, default=None if spatial else default, metavar="N",
+                   help=f"{what}: the deterministic one plus N-1 seeded random ones (default {default}{also})")
     p.add_argument("--seed", type=_seed, default=0, metavar="S", help="seed of the random starts (default 0)")
 
 
@@ -129,7 +131,7 @@ def build_parser() -> argparse.ArgumentParser:
                        "starts, re-check the best point with numpy and by sampling eq. (7), and "
                        "write results/<name>.json.")
     s.add_argument("spec", help="problem spec (YAML), e.g. problems/peg.yaml")
-    _add_starts(s, 8)
+    _add_starts(s, 8, spatial=SPATIAL_STARTS)
     s.add_argument("--ipopt-option", type=_kv, action="append", default=[], metavar="KEY=VALUE",
                    help="IPOPT option, repeatable (e.g. max_iter=100)")
     s.add_argument("--solver", choices=("ipopt", "sqp"), default="ipopt",
@@ -154,6 +156,9 @@ def build_parser() -> argparse.ArgumentParser:
                    "insertion.funnel, tube")
     _add_limits(s)
     _add_conditions(s)
+    s.add_argument("--lift", metavar="FILE", default=None,
+                   help="3-D spec: also lift this planar design (a 3x3 A file or a planar solve report) to 6x6, "
+                   "start from it, and say in the report whether it passes the re-check at the 3-D optimum's mu_M")
     _add_output(s, "results/<name>.json, <name>-nojam.json, <name>-insertion.json or <name>-printed.json by guarantee")
 
     v = sub.add_parser("verify", help="check an admittance against the exact conditions on a dense grid",
@@ -446,6 +451,11 @@ def report_suffix(g) -> str:
 
 
 def _solve(args) -> int:
+    if admsel.dimension_of(args.spec) == 3:
+        return _solve_spatial(args)
+    if args.lift:
+        raise admsel.UsageError(f"--lift: for a 3-D spec only ({args.spec} is planar)")
+    args.starts = 8 if args.starts is None else args.starts
     g = admsel.from_flags(args.guarantee, no_jam=args.no_jam, no_jam_grid=args.no_jam_grid, tilt_max=args.tilt_max,
                           conditions=args.conditions, f2p=args.printed_f2p, rule29=args.printed_29,
                           repair=args.printed_repair, solver=args.solver, funnel=args.funnel)
@@ -462,7 +472,54 @@ def _solve(args) -> int:
     return EXIT_OK if r.status == "optimal" else EXIT_NOT_OPTIMAL
 
 
+def _spatial_refuse(args, flags) -> None:
+    """Refuse, by name, a flag a 3-D spec does not take yet."""
+    for flag, given in flags:
+        if given:
+            raise admsel.UsageError(f"{flag}: not for a 3-D spec yet (dimension: 3; docs/spatial.md)")
+
+
+def _solve_spatial(args) -> int:
+    """``admsel solve`` of a 3-D spec: the scenario program, re-checked by sampling (docs/spatial.md)."""
+    _spatial_refuse(args, (("--guarantee insertion", args.guarantee != "instant"), ("--no-jam", args.no_jam),
+                           ("--set", args.set_), ("--solver sqp", args.solver != "ipopt"),
+                           ("--conditions printed", args.conditions != "sound"), ("--max-force", args.max_force),
+                           ("--ipopt-option", args.ipopt_option), ("--tilt-max", args.tilt_max is not None),
+                           ("--funnel", args.funnel)))
+    s = admsel.load_spatial(args.spec)
+    out = _writable(args, Path(args.output) if args.output else Path("results") / f"{s.name}.json")
+    cond = _limit(args.max_condition, "--max-condition")
+    if cond == "none" or cond is None:
+        cond = 1000.0
+    log = None if args.quiet else (lambda line: print(line, file=sys.stderr, flush=True))
+    r = admsel.solve_spatial(args.spec, SPATIAL_STARTS if args.starts is None else args.starts, args.seed,
+                             lift=args.lift, max_condition=float(cond), log=log)
+    r.write(out)
+    _say(args, r.summary(str(out)))
+    return EXIT_OK if r.status == "optimal" else EXIT_NOT_OPTIMAL
+
+
+def _verify_spatial(args) -> int:
+    """``admsel verify`` of a 3-D report or spec: the sampled 3-D check on fresh walks."""
+    _spatial_refuse(args, (("--guarantee", args.guarantee), ("--funnel", args.funnel), ("--spec", args.spec),
+                           ("--largest-mu", args.largest_mu), ("--tilt-max", args.tilt_max is not None),
+                           ("--grid", args.grid != "41,41,11")))
+    stem = Path(args.target).stem if args.target.endswith(".json") else admsel.load_spatial(args.target).name
+    out = _writable(args, Path(args.output) if args.output else Path("results") / f"{stem}.verify.json")
+    v = admsel.verify_spatial(args.target, A=args.a_file, mu=_mu(args.mu), model=args.model or "sliding")
+    v.write(out)
+    chk = v["exact_check"]
+    _say(args, f"admsel verify  {v['name']} (3-D, {chk['model']}: sampled, not a certificate)  mu = {v['mu']:g}\n"
+               f"samples    {chk['samples']} at {chk['configurations']} configurations ({chk['walks']} walks, seed "
+               f"{chk['seed']}; {chk['unjudged']} at three contacts or more, not judged)\n"
+               f"result     {'passed' if v['passed'] else 'FAILED'}: {chk['violations']} violating "
+               f"({chk['guarantee']} model)\nreport     {out}")
+    return EXIT_OK if v["passed"] else EXIT_NOT_OPTIMAL
+
+
 def _verify(args) -> int:
+    if _is_spatial_target(args.target):
+        return _verify_spatial(args)
     grid = parse_grid(args.grid)
     if args.funnel and args.guarantee == "instant":
         raise admsel.UsageError("--funnel applies to --guarantee insertion only")
@@ -627,6 +684,20 @@ def _enumerate(args) -> int:
     en.write(out)
     _say(args, admsel.summaries.enumerate_summary(en, str(out)))
     return EXIT_OK if en.outside == 0 and not en.to_edit else EXIT_NOT_OPTIMAL
+
+
+def _is_spatial_target(path: str) -> bool:
+    """True for a 3-D spec or a report of one (``dimension: 3``)."""
+    if path.endswith(".json"):
+        try:
+            doc = json.loads(Path(path).read_text())
+        except (OSError, ValueError):
+            return False
+        return isinstance(doc, dict) and doc.get("dimension") == 3
+    try:
+        return admsel.dimension_of(path) == 3
+    except admsel.SpecError:
+        return False
 
 
 def _simulate(args) -> int:

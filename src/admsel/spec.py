@@ -442,8 +442,8 @@ def parse_spec(doc: Any, file: str, sha256: str = "", overrides: dict[str, str] 
     if isinstance(doc, dict) and "dimension" in doc:  # 3-D specs: admsel.spatial.spec (docs/spatial.md)
         dim = doc["dimension"]
         if dim == 3 and not isinstance(dim, bool):
-            v.fail("dimension", "is 3", "2 for this command; 3-D specs run with admsel simulate --engine mujoco "
-                   "and admsel export --mjcf (docs/spatial.md)")
+            v.fail("dimension", "is 3", "2 for this command; 3-D specs run with admsel solve, admsel verify, "
+                   "admsel simulate --engine mujoco and admsel export --mjcf (docs/spatial.md)")
         if dim != 2 or isinstance(dim, bool):
             v.fail("dimension", f"is {_kind(dim)}", "2 (planar) or 3 (spatial)")
         doc = {k: x for k, x in doc.items() if k != "dimension"}

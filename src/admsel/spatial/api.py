@@ -19,7 +19,7 @@ from admsel.api import Report, TRIALS_DETAIL, check_extra
 from admsel.errors import SpecError, UsageError
 from admsel.files import header
 from admsel.mujoco_engine import MujocoSettings
-from admsel.spatial.lift import lift_planar
+from admsel.spatial.lift import lift_planar, rcc_spatial
 from admsel.spatial.mujoco3d import mjcf_spatial, simulate_spatial as run_spatial
 from admsel.spatial.spec import SpatialSpec, load_spatial, rotation, spec_dimension, start_poses
 from admsel.spec import load_document
@@ -248,3 +248,162 @@ def mjcf_spatial_text(spec: str | Path, A, mu: float, start: str = "worst") -> s
     low = float((s.part.array() @ rotation(tx, ty, yaw).T)[:, 2].min())
     pose = np.array([x, y, s.fixture_top() + ini.height - low, tx, ty, yaw])
     return mjcf_spatial(s, a, float(mu), MujocoSettings(), 1, start=pose)
+
+
+SOLVE_SCHEMA = "admsel.solve/1"
+VERIFY_SCHEMA = "admsel.verify/1"
+
+
+def spatial_starts(spec: SpatialSpec, n: int, seed: int, lift: np.ndarray | None = None) -> list[np.ndarray]:
+    """The starts of a 3-D solve: the deterministic one, then ``n - 1`` seeded random SPD matrices.
+
+    The deterministic start is ``lift`` if given, else a remote-centre compliance about the part's
+    lowest point on the axis (unit lateral and axial compliance, rotational and yaw ``1 / L^2``).
+
+    Args:
+        spec (SpatialSpec): the problem.
+        n (int): how many, >= 1.
+        seed (int): the random starts' seed.
+        lift (np.ndarray | None): a 6x6 start (a lifted planar design).
+
+    Returns:
+        ``n`` 6x6 SPD matrices (spec units).
+    """
+    ell = spec.length_scale
+    first = lift if lift is not None else rcc_spatial(1.0, 1.0 / ell**2, 1.0, 1.0 / ell**2,
+                                                      float(spec.part.array()[:, 2].min()))
+    rng = np.random.default_rng(seed)
+    dm = np.diag([1.0, 1.0, 1.0, 1.0 / ell, 1.0 / ell, 1.0 / ell])
+    out = [first]
+    for _ in range(n - 1):
+        g = rng.standard_normal((6, 6))
+        out.append(dm @ (g @ g.T + 0.5 * np.eye(6)) @ dm)
+    return out
+
+
+def solve_summary(rep: dict, out_path: str) -> str:
+    """The terminal summary of a 3-D solve report.
+
+    Args:
+        rep (dict): the report.
+        out_path (str): the path it was written to (empty: no path line).
+
+    Returns:
+        The text.
+    """
+    chk, des = rep["exact_check"], rep["design"]
+    lines = [f"admsel solve  {rep['name']} (3-D, sampled: not a certificate)  status {rep['status']}",
+             f"mu_M       {rep['mu_M']:.6f}  (scenario program: {des['rows']} rows at {des['configurations']} "
+             f"configurations, {des['rounds']} round(s))",
+             f"re-check   {chk['samples']} samples at {chk['configurations']} configurations (independent walks), "
+             f"{chk['violations']} violating ({chk['guarantee']} model, {chk['model']})",
+             f"centre     compliance centre {', '.join(f'{c:.4g}' for c in rep['compliance_center'])}"]
+    if rep.get("lift"):
+        lf = rep["lift"]
+        lines.append(f"lift       {lf['source']}: {lf['violations']} violating of {lf['samples']} at mu_M; "
+                     f"winner: {rep['winner']}")
+    if out_path:
+        lines.append(f"report     {out_path}")
+    return "\n".join(lines)
+
+
+class SpatialSolve(Report):
+    """A 3-D solve report (``dimension: 3``): ``status``, ``mu_M``, a 6x6 ``A``, ``exact_check`` (sampled).
+
+    Args:
+        data (dict): the report (schema ``admsel.solve/1``).
+    """
+
+    _summary = staticmethod(solve_summary)
+
+    @property
+    def status(self) -> str:
+        """``optimal`` only if the independent sampled re-check passed."""
+        return str(self._data["status"])
+
+
+def solve_spatial(spec: str | Path, starts: int = 2, seed: int = 0, *, lift=None, max_condition: float = 1000.0,
+                  design_walks: int = 60, check_walks: int = 200, n_mu: int = 5, log=None) -> SpatialSolve:
+    """``admsel solve SPEC3D``: a 6x6 admittance maximising mu_M by a scenario program, re-checked by sampling.
+
+    (:mod:`admsel.spatial.design`.) With ``lift`` (a planar A or report), its 6x6 lift is the first
+    start and is checked on the same re-check sample at the optimum's mu_M; the report's ``winner``
+    is ``3-D`` (the lift fails there), ``both`` (the lift passes there too) or ``neither``.
+
+    Args:
+        spec (str | Path): the 3-D spec file.
+        starts (int): starts, >= 1.
+        seed (int): the design sample's and the random starts' seed (the re-check's is ``seed + 1``).
+        lift (str | Path | np.ndarray | list | None): a planar design to lift (:func:`spatial_matrix`).
+        max_condition (float): the condition limit on the scaled A, > 1.
+        design_walks (int): walks of the design sample.
+        check_walks (int): walks of the re-check.
+        n_mu (int): friction samples of the re-check.
+        log: a callable taking a progress line, or None.
+
+    Returns:
+        The report.
+
+    Raises:
+        SpecError: a bad spec or lift.
+        UsageError: bad arguments.
+    """
+    from admsel.spatial.check import check_spatial
+    from admsel.spatial.design import solve_spatial as run
+
+    s = load_spatial(spec)
+    for name, val, lo in (("starts", starts, 1), ("seed", seed, 0), ("design_walks", design_walks, 1),
+                          ("check_walks", check_walks, 1), ("n_mu", n_mu, 2)):
+        if isinstance(val, bool) or not isinstance(val, int) or val < lo:
+            raise UsageError(f"{name} {val!r}: expected an integer >= {lo}")
+    if isinstance(max_condition, bool) or not isinstance(max_condition, (int, float)) or not max_condition > 1:
+        raise UsageError(f"max_condition {max_condition!r}: expected a number > 1")
+    a_lift, src = spatial_matrix(lift) if lift is not None else (None, None)
+    data = run(s, spatial_starts(s, starts, seed, a_lift), design_walks, check_walks, n_mu, seed,
+               float(max_condition), log=log)
+    rep = {**header(SOLVE_SCHEMA, s), "dimension": 3, "versions": versions(), **data, "starts": starts,
+           "seed": seed, "lift": None, "winner": "3-D"}
+    if a_lift is not None and data["mu_M"] is not None:
+        chk = check_spatial(s, a_lift, data["mu_M"], walks=check_walks, n_mu=n_mu, seed=seed + 1)
+        rep["lift"] = {"source": src.get("file") or "matrix", "A": a_lift.tolist(), "mu": data["mu_M"],
+                       "samples": chk["samples"], "violations": chk["violations"], "worst": chk["worst"]}
+        rep["winner"] = ("both" if not chk["violations"] else
+                         "3-D" if data["status"] == "optimal" else "neither")
+    return SpatialSolve(rep)
+
+
+def verify_spatial(target: str | Path, A=None, mu: float | None = None, walks: int = 400, n_mu: int = 5,  # noqa: N803
+                   seed: int = 2, model: str = "sliding") -> Report:
+    """``admsel verify`` of 3-D: the sampled 3-D check on fresh walks, of a 3-D solve report or a spec with A and mu.
+
+    Args:
+        target (str | Path): a 3-D solve report (its spec file, A and mu_M) or a 3-D spec.
+        A (str | Path | np.ndarray | list | None): the admittance (:func:`spatial_matrix`; default the report's).
+        mu (float | None): the friction bound (default: the report's mu_M).
+        walks (int): walks (:func:`admsel.spatial.check.configurations`).
+        n_mu (int): friction samples.
+        seed (int): the walks' seed (default 2: neither the design's, 0, nor the re-check's, 1).
+        model (str): ``sliding`` or ``rigid``.
+
+    Returns:
+        The verify report (``exact_check.model: "sampled-3d"``, ``passed``).
+
+    Raises:
+        SpecError: the report or its spec is bad.
+        UsageError: a spec without ``A`` and ``mu``.
+    """
+    from admsel.spatial.check import check_spatial
+
+    target = str(target)
+    if target.endswith(".json"):
+        rep = json.loads(Path(target).read_text())
+        s = load_spatial(rep["spec_file"])
+        a, _ = spatial_matrix(target if A is None else A)
+        m = float(rep["mu_M"] if mu is None else mu)
+    else:
+        if A is None or mu is None:
+            raise UsageError(f"{target} is a spec: --A and --mu are needed to verify against it")
+        s, (a, _), m = load_spatial(target), spatial_matrix(A), float(mu)
+    chk = check_spatial(s, a, m, walks=walks, n_mu=n_mu, seed=seed, model=model)
+    return Report({**header(VERIFY_SCHEMA, s), "dimension": 3, "target": target, "mu": m, "A": a.tolist(),
+                   "passed": chk["passed"], "exact_check": chk, "versions": versions()})
