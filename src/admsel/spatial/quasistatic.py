@@ -76,25 +76,27 @@ def _in_cone(f: np.ndarray, n: np.ndarray, mu: float) -> bool:
 
 
 def _roots(h, lo: float = 0.0, hi: float = 2 * np.pi, n: int = ANGLES) -> list[float]:
-    """The roots of a scalar function of an angle: sign changes of a scan, refined by bisection."""
+    """The roots of a scalar function of an angle: sign changes of a scan, refined by bisection.
+
+    ``h`` is vectorised: it maps an array of angles to an array of values (nan where undefined).
+    Every bracket is bisected at once (60 halvings).
+    """
     xs = np.linspace(lo, hi, n + 1)
-    ys = np.array([h(x) for x in xs])
-    out = []
-    for i in range(n):
-        a, b, ya, yb = xs[i], xs[i + 1], ys[i], ys[i + 1]
-        if not (np.isfinite(ya) and np.isfinite(yb)) or ya * yb > 0 or (ya == 0 and i > 0):
-            continue
-        for _ in range(60):
-            m = 0.5 * (a + b)
-            ym = h(m)
-            if not np.isfinite(ym):
-                break
-            if ya * ym <= 0:
-                b, yb = m, ym
-            else:
-                a, ya = m, ym
-        out.append(0.5 * (a + b))
-    return out
+    ys = np.asarray(h(xs), float)
+    ya, yb = ys[:-1], ys[1:]
+    first = np.arange(n) == 0
+    keep = np.isfinite(ya) & np.isfinite(yb) & (ya * yb <= 0) & ~((ya == 0) & ~first)
+    a, b, fa = xs[:-1][keep], xs[1:][keep], ya[keep]
+    alive = np.ones(len(a), bool)
+    for _ in range(60):
+        m = 0.5 * (a + b)
+        fm = np.asarray(h(m), float)
+        alive &= np.isfinite(fm)
+        left = fa * fm <= 0
+        b = np.where(alive & left, m, b)
+        a = np.where(alive & ~left, m, a)
+        fa = np.where(alive & ~left, fm, fa)
+    return [float(x) for x in 0.5 * (a + b)]
 
 
 def one_contact_modes(a: np.ndarray, v0: np.ndarray, p: np.ndarray, n: np.ndarray, mu: float) -> list[Mode]:
@@ -120,19 +122,22 @@ def one_contact_modes(a: np.ndarray, v0: np.ndarray, p: np.ndarray, n: np.ndarra
     e1, e2 = _basis(n)
 
     def slide(alpha):
-        d = np.cos(alpha) * e1 + np.sin(alpha) * e2
+        """Vectorised over the angles: direction, force and contact-point velocity (rows)."""
+        al = np.asarray(alpha, float)[..., None]
+        d = np.cos(al) * e1 + np.sin(al) * e2
         w = n - mu * d
-        den = n @ g @ w
-        phi = -(n @ u0) / den if abs(den) > 1e-14 else np.nan
-        return d, phi * w, u0 + phi * (g @ w)
+        den = w @ (g @ n)  # n . G w (G symmetric)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            phi = np.where(np.abs(den) > 1e-14, -(n @ u0) / den, np.nan)[..., None]
+        return d, phi * w, u0 + phi * (w @ g)
 
     def h(alpha):
         d, _, u = slide(alpha)
-        return float(np.cross(u, d) @ n) if np.all(np.isfinite(u)) else np.nan
+        return np.cross(u, d) @ n
 
     if mu > 0:
         for alpha in _roots(h):
-            d, f, u = slide(alpha)
+            d, f, u = (x[0] for x in slide([alpha]))
             if f @ n > TOL and u @ d > TOL * max(1.0, np.linalg.norm(u0)):
                 out.append(Mode("slide", v0 + a @ j.T @ f, (f,)))
     else:  # frictionless: the force is along n, and any tangential velocity is consistent
@@ -220,12 +225,26 @@ def _stick_slide(a, v0, js, ns, mu, sticking: int) -> list[Mode]:
         t = v0 + a @ cols @ x
         return d, x[:3], x[3] * w, t
 
+    rows_v = np.vstack([js[s], ns[q] @ js[q]])  # (4, 6)
+    base = rows_v @ a @ js[s].T  # (4, 3): the sticking force's columns
+    rhs = -(rows_v @ v0)
+
     def h(alpha):
-        r = solve(alpha)
-        if r is None:
-            return np.nan
-        d, _, _, t = r
-        return float(np.cross(js[q] @ t, d) @ ns[q])
+        """Vectorised: the sliding contact's velocity misaligned with the direction, per angle."""
+        al = np.asarray(alpha, float)[..., None]
+        d = np.cos(al) * e1 + np.sin(al) * e2
+        w = ns[q] - mu * d
+        last = (rows_v @ a @ js[q].T @ w.T).T  # (k, 4)
+        m = np.concatenate([np.broadcast_to(base, (len(al), 4, 3)), last[:, :, None]], axis=2)
+        det = np.linalg.det(m)
+        ok = np.abs(det) >= 1e-14
+        x = np.zeros((len(al), 4))
+        if ok.any():
+            x[ok] = np.linalg.solve(m[ok], np.broadcast_to(rhs, (int(ok.sum()), 4))[..., None])[..., 0]
+        cols_w = js[q].T @ w.T  # (6, k)
+        t = v0 + (a @ js[s].T @ x[:, :3].T).T + (a @ (cols_w * x[:, 3])).T
+        out = np.cross(t @ js[q].T, d) @ ns[q]
+        return np.where(ok, out, np.nan)
 
     out = []
     for alpha in _roots(h) if mu > 0 else []:
