@@ -13,6 +13,7 @@ from admsel.sweep import _journal_point, _tolerance_csv, tolerance_document
 from problems import PEG, ROOT
 
 TOL = ROOT / "problems" / "peg-tolerances.yaml"
+GRIP = ROOT / "problems" / "peg-grip.yaml"
 FAST = ["--starts", "1", "--exact-grid", "11,11,3", "--workers", "1", "--quiet"]
 GRID = {"n_theta": 11, "n_delta": 11, "n_mu": 3}
 
@@ -38,8 +39,8 @@ def test_tolerance_document_scales_the_one_entry():
     (TOL, ["--tolerance", "right_wall", "--scale", "0:1:2", "--delta-max", "0:0.1:2"], "not --theta-max"),
     (TOL, ["--tolerance", "right_wall", "--scale", "0:1:2", "--guarantee", "insertion", "--initial-tilt", "2:3:2"],
      "not --theta-max"),
-    (TOL, ["--tolerance", "right_wall", "--scale", "0:1:2", "--guarantee", "insertion"],
-     "a tolerance sweep solves the instant guarantee, not the"),  # the insertion solve certifies a box, its sweep not
+    (GRIP, ["--tolerance", "grip", "--scale", "0:1:2", "--guarantee", "insertion"],
+     "offsets the part in the gripper"),  # the insertion sweep refuses what its solve refuses, before any work
     (TOL, ["--tolerance", "right_wall", "--scale", "0:1:2", "--conditions", "printed"], "not with --conditions printed"),
     (TOL, ["--tolerance", "right_wall"], "expected --scale"),
     (TOL, ["--scale", "0:1:2"], "apply to --tolerance"),
@@ -90,6 +91,49 @@ def test_a_point_refused_at_its_scale_is_recorded_and_its_successor_starts_cold(
     assert pt["error"] == str(err) and _journal_point(pt, None, 4, "tolerance_scale")
     text = sweep_summary(_report([pt]), "")
     assert "refused    s.yaml: tolerances: at the scale 2" in text
+
+
+def test_an_insertion_tolerance_sweep_chains_whole_insertion_solves(tmp_path, monkeypatch):
+    """``--tolerance NAME --guarantee insertion``: each point a whole insertion solve of the scaled box (the solve
+    itself, ``_whole_point``, stubbed: its certificate is the insertion solve's, tested with it), warm-started along
+    the chain, its Theta recorded; a point the guarantee refuses when it builds is recorded refused, the sweep goes
+    on."""
+    import admsel.sweep as sw
+    from admsel.errors import SpecError
+    from admsel.spec import parse_spec
+
+    seen = []
+
+    def whole(task):
+        seen.append(task)
+        if task["scale"] == 2.0:
+            raise SpecError("s.yaml", "initial", "lands outside every state", "a smaller initial set")
+        mu = 0.8 - 0.1 * task["scale"]
+        rep = {"insertion": {"tilt_max_deg": 3.5}}
+        keys = {k: v for k, v in _point(mu_M=mu).items() if k != "index"}  # the keys _whole_point returns
+        return rep, {**keys, "warm_start": task["warm"] is not None}, [0.1, mu]
+
+    monkeypatch.setattr(sw, "_whole_point", whole)
+    monkeypatch.setattr(sw, "point_spec", lambda task: parse_spec(copy.deepcopy(task["doc"]), task["file"],
+                                                                  task["sha"]))  # the states are the solve's
+    out = tmp_path / "i.json"
+    rep = admsel.load(TOL).sweep(tolerance="right_wall", scale=[0.0, 1.0, 2.0], guarantee="insertion", output=out)
+    assert (rep["axis"], rep["guarantee"], rep["model"], rep["funnel"]) == ("tolerance_scale", "insertion", "rigid",
+                                                                             "tube")
+    assert [t["doc"]["tolerances"][0]["dx"] for t in seen] == [[0.0, 0.0], [-0.02, 0.02], [-0.04, 0.04]]
+    assert all(isinstance(t["guarantee"], admsel.Insertion) and t["device"] == admsel.load(TOL).spec.device
+               for t in seen)
+    assert seen[0]["warm"] is None and seen[1]["warm"] == [0.1, 0.8]  # along the chain
+    p0, p1, p2 = rep["points"]
+    assert (p0["mu_M"], p0["tilt_max_deg"], p1["warm_start"]) == (0.8, 3.5, True)
+    assert p2["status"] == "refused" and p2["error"].startswith("s.yaml: initial: at the scale 2 of the tolerance box "
+                                                                "right_wall: lands outside")
+    assert all(_journal_point(p, None, 3, "tolerance_scale") for p in rep["points"])
+    rec = json.loads(out.with_name(out.name + ".journal.jsonl").read_text().splitlines()[0])
+    assert rec["key"]["guarantee"] == "insertion" and "no_jam" not in rec["key"]
+    text = sweep_summary(rep, "")
+    assert "sweep of the insertion guarantee over the scale of the tolerance box right_wall" in text
+    assert out.with_suffix(".csv").read_text().splitlines()[0].startswith("scale,status,mu_M")
 
 
 def _report(points):

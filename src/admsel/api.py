@@ -1016,8 +1016,9 @@ class Problem:
         With ``guarantee="insertion"`` (:class:`Insertion`) the axis is the largest initial tilt
         (``initial_tilt``) instead, each point a whole insertion solve with this problem's device
         limits (:meth:`with_device`; the condition limit 1000 by default). With ``tolerance`` the
-        axis is the scale of that entry's tolerance box (``scale``), each point a whole solve of the
-        instant guarantee (:class:`Instant`, ``no_jam`` too) with this problem's device limits.
+        axis is the scale of that entry's tolerance box (``scale``), each point a whole solve over the
+        scaled box of the instant guarantee (:class:`Instant`, ``no_jam`` too) or of the insertion
+        guarantee (:class:`Insertion`), with this problem's device limits.
 
         Args:
             theta_max (Sequence[float] | None): the theta_M values in degrees (default: the spec's).
@@ -1034,7 +1035,7 @@ class Problem:
             progress (Callable[[dict, int, int], None] | None): called with ``(point, n_done, n_all)``
                 after each point.
             guarantee: :class:`Instant`, :class:`Printed` (the paper's rows at every point) or
-                :class:`Insertion` (over ``initial_tilt``).
+                :class:`Insertion` (over ``initial_tilt``, or over ``scale`` with ``tolerance``).
             initial_tilt (Sequence[float] | None): the largest initial tilts in degrees (the initial
                 set's ``theta_deg`` is ``[-t, t]`` at each point), for the insertion guarantee (default:
                 the spec's own).
@@ -1066,12 +1067,13 @@ class Problem:
                              "--theta-max or --delta-max")
         if not insert and initial_tilt is not None:
             raise UsageError("--initial-tilt sweeps the insertion guarantee: add --guarantee insertion")
-        if insert and initial_tilt is None:
-            raise UsageError("expected --initial-tilt START:STOP:N with --guarantee insertion")
+        if insert and tolerance is None and initial_tilt is None:
+            raise UsageError("expected --initial-tilt START:STOP:N (or --tolerance NAME --scale START:STOP:N) with "
+                             "--guarantee insertion")
         if tolerance is None and not insert and theta_max is None and delta_max is None:
             raise UsageError("expected --theta-max START:STOP:N, --delta-max START:STOP:N or both")
-        if insert and any(isinstance(t, bool) or not isinstance(t, numbers.Real) or not 0 < t < 90
-                          for t in initial_tilt):
+        if insert and initial_tilt is not None and any(
+                isinstance(t, bool) or not isinstance(t, numbers.Real) or not 0 < t < 90 for t in initial_tilt):
             raise UsageError(f"--initial-tilt {list(initial_tilt)}: expected degrees in (0, 90)")
         if delta_max is not None and min(delta_max) < 0:
             raise UsageError(f"--delta-max {list(delta_max)}: expected values >= 0")
@@ -1121,8 +1123,9 @@ class Problem:
             raise UsageError("sweep needs the problem's document (use admsel.load or admsel.from_document)")
         tolerance_names(self.document, tolerance)
         g.validate(self.spec, Settings())  # a guarantee that refuses a tolerance box says so, as its solve does
-        if not isinstance(g, Instant):
-            raise UsageError(f"--tolerance: a tolerance sweep solves the instant guarantee, not the {g.label()}")
+        if not isinstance(g, (Instant, Insertion)):
+            raise UsageError(f"--tolerance: a tolerance sweep solves the instant or the insertion guarantee, not the "
+                             f"{g.label()}")
 
 
 def _summary_only(report: dict) -> dict:

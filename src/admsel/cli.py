@@ -215,8 +215,8 @@ def build_parser() -> argparse.ArgumentParser:
                    "(default: the spec's)")
     w.add_argument("--guarantee", choices=("instant", "insertion"), default="instant",
                    help="instant (default): the max-mu_M problem over theta_M / delta_M; insertion: the "
-                   "whole-insertion "
-                   "guarantee over the largest initial tilt (--initial-tilt), each point a whole solve")
+                   "whole-insertion guarantee over the largest initial tilt (--initial-tilt) or the scale of a "
+                   "tolerance box (--tolerance), each point a whole solve")
     w.add_argument("--initial-tilt", metavar="START:STOP:N",
                    help="--guarantee insertion: the largest initial tilts in degrees (the initial set's theta_deg is "
                    "[-t, t] at each point; Theta follows unless --tilt-max or insertion.tilt_max_deg fixes it)")
@@ -226,7 +226,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="--guarantee insertion: tube or measure, as for solve")
     w.add_argument("--tolerance", metavar="NAME",
                    help="sweep the scale of the spec's tolerances: entry NAME (all: every entry), each point a whole "
-                   "solve of the instant guarantee over the scaled box (with --scale)")
+                   "solve over the scaled box (with --scale) of the instant guarantee, or of the insertion guarantee "
+                   "with --guarantee insertion")
     w.add_argument("--scale", metavar="START:STOP:N",
                    help="--tolerance: the factors its dx and dy are scaled by (0: the nominal drawing for that "
                    "entry, 1: the spec's box, 2: twice it)")

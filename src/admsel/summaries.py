@@ -501,9 +501,10 @@ def sweep_summary(rep: dict, out_path: str) -> str:
     head = f"sweep      {len(rep['points'])} points" + (
         f" -> {out_path} and {Path(out_path).with_suffix('.csv')}" if out_path else "")
     if rep.get("axis") == "tolerance_scale":
-        model = "no-jam, rigid model" if rep.get("no_jam") else "sliding model"
-        lines = [f"admsel {__version__}  {rep['name']}  sweep of the instant guarantee ({model}) over the scale of "
-                 f"the tolerance box {rep['tolerance']}", f"{'scale':>6} {_CHAIN_HEAD}  box"]
+        model = ("insertion guarantee" if rep.get("guarantee") == "insertion" else "instant guarantee (no-jam, "
+                 "rigid model)" if rep.get("no_jam") else "instant guarantee (sliding model)")
+        lines = [f"admsel {__version__}  {rep['name']}  sweep of the {model} over the scale of the tolerance box "
+                 f"{rep['tolerance']}", f"{'scale':>6} {_CHAIN_HEAD}  box"]
         lines += [f"{pt['scale']:>6.3g} {_chain_cells(pt)}  {_box_words(pt['box'])}" for pt in rep["points"]]
         lines += [f"refused    {pt['error']}" for pt in rep["points"] if pt.get("error")]
         return "\n".join(lines + [head])

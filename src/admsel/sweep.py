@@ -41,9 +41,10 @@ its predecessor's solution as :mod:`admsel.front` does, journaled and resumable 
 A tolerance box (``--tolerance NAME --scale START:STOP:N``) is swept the same way: each point's
 document is the spec's with the entry's ``dx``/``dy`` scaled by the point's factor
 (:func:`tolerance_document`: 0 the nominal drawing for that entry, 1 the spec's box), each point a
-whole solve of the instant guarantee over that box (``no_jam`` too; the states are the union over
-the box, so their number, and the rows', changes from point to point), with the problem's device
-limits, warm-started along the chain (:func:`solve_tolerance_point`).
+whole solve over that box of the instant guarantee (``no_jam`` too) or of the insertion guarantee
+(its certified set, tube and rows over the box, docs/insertion.md "Over a tolerance box"; the
+states are the union over the box, so their number, and the rows', changes from point to point),
+with the problem's device limits, warm-started along the chain (:func:`solve_tolerance_point`).
 """
 
 from __future__ import annotations
@@ -425,21 +426,44 @@ REFUSED = {"status": "refused", "mu_M": None, "A_normalized": None, "condition_n
 """The keys of a tolerance sweep's point whose spec is refused at its scale (nothing is solved)."""
 
 
+def refused_at(err: SpecError, scale: float, tolerance: str) -> SpecError:
+    """A spec's refusal at one scale of a tolerance sweep, the scale and the entry named in its one line.
+
+    Args:
+        err (SpecError): the refusal of the point's spec (or of its guarantee's build).
+        scale (float): the point's factor.
+        tolerance (str): the scaled entry's name, or ``all``.
+
+    Returns:
+        The same error, its ``what`` prefixed ``at the scale S of the tolerance box NAME:``.
+    """
+    return SpecError(err.file, err.path, f"at the scale {scale:g} of the tolerance box {tolerance}: {err.what}",
+                     err.expected)
+
+
 def solve_tolerance_point(task: dict) -> dict:
-    """One point of a tolerance sweep: a whole solve of the instant guarantee over the scaled box.
+    """One point of a tolerance sweep: a whole solve of the instant or insertion guarantee over the scaled box.
 
     As :func:`solve_insertion_point` (the device limits, the warm start from the predecessor's
     ``x``, the multistart where it fails); the point is its ``scale`` and its ``box``
-    (:func:`tolerance_box`). A point whose spec is refused at that scale (``task["refused"]``, a
-    :class:`admsel.errors.SpecError`: the box breaks the part or the fixture, lets the part land
-    where the enumerator refuses, or its corners do not span the states of its interior) is
-    ``status: "refused"`` with the one-line ``error`` and nothing solved; its successor starts cold.
-    Returns ``{"point": ..., "x": ...}`` as :func:`solve_point`.
+    (:func:`tolerance_box`), with the insertion guarantee its ``tilt_max_deg`` (Theta) too. A point
+    whose spec is refused at that scale (``task["refused"]``, a :class:`admsel.errors.SpecError`: the
+    box breaks the part or the fixture, lets the part land where the enumerator refuses, or its corners
+    do not span the states of its interior), or whose guarantee refuses it when it builds its rows (the
+    insertion's certified set: its enumeration up to Theta, the landing of its initial set at every
+    geometry of the box), is ``status: "refused"`` with the one-line ``error`` and nothing solved; its
+    successor starts cold. Returns ``{"point": ..., "x": ...}`` as :func:`solve_point`.
     """
     place = {"index": task["index"], "scale": task["scale"], "box": task["box"]}
     if task.get("refused") is not None:
         return {"point": {**place, **REFUSED, "error": str(task["refused"])}, "x": None}
-    _, keys, x = _whole_point(task)
+    try:
+        rep, keys, x = _whole_point(task)
+    except SpecError as err:  # refused by the guarantee at this scale (the spec itself was accepted)
+        return {"point": {**place, **REFUSED, "error": str(refused_at(err, task["scale"], task["tolerance"]))},
+                "x": None}
+    if isinstance(task["guarantee"], Insertion):
+        place["tilt_max_deg"] = rep["insertion"]["tilt_max_deg"] if "insertion" in rep else None
     return {"point": {**place, **keys}, "x": x}
 
 
@@ -635,15 +659,15 @@ def run_sweep(base: dict, file: str, sha: str, thetas: list[float] | None, out: 
     (:class:`admsel.spec.Device`) of the problem at every point (the axes checked by
     :meth:`admsel.Problem.sweep`). ``tolerance`` (an entry of the spec's ``tolerances``, or ``all``)
     with ``scales``: the entry's box scaled by each factor (:func:`tolerance_document`), each point a
-    whole solve of the instant guarantee (``no_jam`` too) with the ``device`` limits, warm-started
-    along the chain (:func:`solve_tolerance_point`).
+    whole solve of the instant guarantee (``no_jam`` too) or of :class:`admsel.guarantee.Insertion`
+    over that box with the ``device`` limits, warm-started along the chain (:func:`solve_tolerance_point`).
     """
     g = guarantee or Instant()
-    insert = isinstance(g, Insertion)
     tol = tolerance is not None
-    if tol and not (isinstance(g, Instant) and scales):
-        raise UsageError("a tolerance sweep solves the instant guarantee (sound conditions, no-jam or not) at the "
-                         "scales given")
+    insert = isinstance(g, Insertion) and not tol  # the initial-tilt axis
+    if tol and not (isinstance(g, (Instant, Insertion)) and scales):
+        raise UsageError("a tolerance sweep solves the instant guarantee (sound conditions, no-jam or not) or the "
+                         "insertion guarantee at the scales given")
     if not tol and (not isinstance(g, (Instant, Printed, Insertion)) or (isinstance(g, Instant) and g.no_jam)):
         raise UsageError("a sweep solves the instant guarantee (sound or printed conditions, without no-jam) or the "
                          "insertion guarantee")
@@ -682,15 +706,14 @@ def run_sweep(base: dict, file: str, sha: str, thetas: list[float] | None, out: 
                 "overrides": overrides}
         if insert or tol:
             task["device"] = device if device is not None else Device()
-            task.update({"tilt": th} if insert else {"scale": th})
+            task.update({"tilt": th} if insert else {"scale": th, "tolerance": tolerance})
         try:
             spec = point_spec(task)  # every point's spec is valid before anything runs
         except SpecError as err:
             if not tol:
                 raise
             # a box too large for the spec (its geometry, its states): the point says so; the others run
-            spec, task["refused"] = None, SpecError(err.file, err.path, f"at the scale {th:g} of the tolerance box "
-                                                    f"{tolerance}: {err.what}", err.expected)
+            spec, task["refused"] = None, refused_at(err, th, tolerance)
         if tol:
             task["box"] = tolerance_box(doc, names)
         first = first or spec
@@ -708,7 +731,12 @@ def run_sweep(base: dict, file: str, sha: str, thetas: list[float] | None, out: 
         key.update({"guarantee": "insertion", "tilt_max": g.tilt_max, "funnel": g.funnel,
                     "tube": None if g.tube is None else [list(k) for k in g.tube],
                     "device": dataclasses.asdict(task["device"]) if tasks else None})
-    if tol:
+    if tol and isinstance(g, Insertion):
+        key.update({"axis": axis, "tolerance": tolerance, "entries": names, "guarantee": "insertion",
+                    "tilt_max": g.tilt_max, "funnel": g.funnel,
+                    "tube": None if g.tube is None else [list(k) for k in g.tube],
+                    "device": dataclasses.asdict(task["device"]) if tasks else None})
+    elif tol:  # (the instant guarantee's key as it was, so its journals resume)
         key.update({"axis": axis, "tolerance": tolerance, "entries": names, "no_jam": g.no_jam,
                     "no_jam_grid": g.no_jam_grid if g.no_jam else None,
                     "device": dataclasses.asdict(task["device"]) if tasks else None})
@@ -766,7 +794,10 @@ def run_sweep(base: dict, file: str, sha: str, thetas: list[float] | None, out: 
     if insert:
         result.update({"guarantee": "insertion", "model": "rigid", "funnel": g.funnel or first.insertion.funnel,
                        "device": key["device"]})
-    if tol:
+    if tol and isinstance(g, Insertion):
+        result.update({"guarantee": "insertion", "model": "rigid", "funnel": g.funnel or first.insertion.funnel,
+                       "tolerance": tolerance, "tolerance_entries": names, "device": key["device"]})
+    elif tol:
         result.update({"guarantee": "instant", "model": g.model, "no_jam": g.no_jam, "tolerance": tolerance,
                        "tolerance_entries": names, "device": key["device"]})
     if printed:
