@@ -19,10 +19,11 @@ def _run(*args, cwd=None):
                           text=True, cwd=cwd)
 
 
-SOLVED_ELSEWHERE = {"peg-tolerances-chamfer.yaml"}
-"""Problems whose CLI solve is left to `make results` (a minute each here, for the CI's 15): the 16-corner box of
-walls and chamfers takes the CLI path of peg-tolerances.yaml, which is solved here, and its rows are tested in
-tests/test_tolerances.py."""
+SOLVED_ELSEWHERE = {"peg-tolerances-chamfer.yaml", "peg-tolerances-all.yaml"}
+"""Problems whose CLI solve is left to `make results` or docs/results.md (a minute or more each here, for the CI's
+15): the 16-corner box of walls and chamfers, and the 32-corner one of walls, chamfers and grip, take the CLI path of
+peg-tolerances.yaml and peg-grip.yaml, which are solved here, and their rows are tested in tests/test_tolerances.py and
+tests/test_grip.py."""
 
 
 @pytest.mark.slow

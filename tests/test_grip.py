@@ -216,3 +216,22 @@ def test_a_grip_box_under_a_force_limit_is_refused():
     with pytest.raises(admsel.SpecError, match=r"tolerances\[2\] \(grip\) offsets the part in the gripper under a "
                                                r"force limit \(device.max_force, --max-force\)"):
         p.solve(1)
+
+
+def test_walls_chamfers_and_grip_in_one_box_are_covered_and_move_together():
+    """problems/peg-tolerances-all.yaml: the edge offsets of the chamfers and the grip mix (covered, 32 corners),
+    and at every corner the geometry is the fixture corner's (grip 0) translated by the grip offset, part and
+    fixture alike (the grip a change of frame at every fixture corner, docs/conditions.md section 8.1)."""
+    spec = admsel.load(ROOT / "problems" / "peg-tolerances-all.yaml").spec
+    assert tolerances.certificate_scope(spec) == [] and grip.grip_entries(spec) == [4]
+    corners = tolerances.corners(spec)
+    assert len(corners) == 32
+    for c in corners:
+        g, f = tolerances.at(spec, c), tolerances.at(spec, c[:4] + ((0.0, 0.0),))
+        o = c[4]
+        for name, got in (*g.part_vertices.items(), *g.fixture_vertices.items()):
+            ref = f.part_vertices.get(name, f.fixture_vertices.get(name))
+            assert got == pytest.approx((ref[0] + o[0], ref[1] + o[1]), abs=1e-12), (c, name)
+    left = tolerances.at(spec, ((0.0, 0.0), (0.0, 0.0), (0.025, 0.0), (0.0, 0.0), (0.0, 0.01)))
+    d = np.subtract(left.fixture_vertices["LC"], left.fixture_vertices["TL"])
+    assert np.hypot(*d) == pytest.approx(0.25 - 2 * 0.025, rel=1e-9)  # a shorter chamfer, grip or not

@@ -14,6 +14,10 @@ from admsel.spec import load_spec, parse_spec
 from problems import FAMILIES, PEG, PLANAR_PROBLEMS, ROOT, synthetic
 
 PROBLEMS = PLANAR_PROBLEMS  # the spatial ones: tests/test_spatial.py
+DRAWN_ELSEWHERE = {"peg-tolerances-all.yaml"}
+"""Problems whose states are drawn through others' (for the CI's 15 minutes: the union over 33 geometries takes a
+minute): the walls and chamfers of peg-tolerances-chamfer.yaml, the grip (a change of frame, the same states) of
+peg-grip.yaml."""
 TOUCH = 1e-9  # a drawn contact holds to this distance
 
 
@@ -54,7 +58,7 @@ def _check_touching(spec, sc, segment: bool = True):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("path", PROBLEMS, ids=lambda p: p.name)
+@pytest.mark.parametrize("path", [p for p in PROBLEMS if p.name not in DRAWN_ELSEWHERE], ids=lambda p: p.name)
 def test_every_problem_is_drawn_touching_and_unclipped(path, tmp_path):
     from admsel.plot import render_scene
 
