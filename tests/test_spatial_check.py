@@ -4,7 +4,8 @@ Brute force where there is one: the translation to the next contact against a bi
 separating-axis penetration; the closed-form worst friction of a one-contact row against a dense
 sample of the cone; the two-contact rows' bordered determinant against a direct solve; and the
 one-contact rows, where they hold, against every exact mode of the contact (the sufficient
-condition implies the exact one). Floats are compared with a relative tolerance REL.
+condition implies the exact one); the no-stick row against the exact solver's sticking mode.
+Floats are compared with a relative tolerance REL.
 """
 
 from __future__ import annotations
@@ -13,7 +14,6 @@ import json
 import math
 from pathlib import Path
 
-import casadi as ca
 import numpy as np
 import pytest
 
@@ -223,8 +223,26 @@ def test_the_committed_3d_optimum_passes_a_fresh_sample():
     assert rep["status"] == "optimal" and rep["exact_check"]["passed"]
     v = verify_spatial(REPORT, walks=15, n_mu=3, seed=9)
     assert v["passed"], v["exact_check"]["worst"]
-    # and it fails a little above its mu_M somewhere? not asserted: the sample is small
 
 
-def test_ca_is_the_only_solver_interface():
-    assert isinstance(D.one_contact_rows(2), ca.Function)
+def test_the_no_stick_row_holds_exactly_where_the_contact_cannot_stick(spec, confs):
+    """Row ``< 0`` iff the exact one-contact solver finds no sticking mode (its force outside the cone)."""
+    fun = D.no_stick_row()
+    nf = len(spec.feature_points)
+    seen = {True: 0, False: 0}
+    for a6, mu in ((lift_planar(PAPER_A), 0.3), (rcc_spatial(1.0, 1.0, 1.0, 1.0, -1.5), 0.5),
+                   (np.diag([1.0, 1.0, 0.05, 0.2, 0.2, 1.0]), 0.8), (lift_planar(PAPER_A), 1.5)):
+        x = _x_of(a6)
+        x[-1] = mu
+        a = D.x_to_a(x, 1.0 / 999)
+        p1, _ = D.design_data(spec, confs, a, mu)
+        for col in range(p1.shape[1]):
+            p = p1[:, col]
+            n, v0, q = p[:3], p[3 + 6 * nf:9 + 6 * nf], p[9 + 6 * nf:]
+            row = float(fun(x, 1.0 / 999, np.concatenate([n, jacobian(q) @ v0, q])))
+            if abs(row) < 1e-6 * np.abs(a).max() ** 3:  # on the cone's edge: either answer is right
+                continue
+            sticks = any(mo.name == "stick" for mo in one_contact_modes(a, v0, q, n, mu))
+            assert sticks == (row > 0), (row, mu)
+            seen[sticks] += 1
+    assert seen[True] >= 5 and seen[False] >= 5, seen

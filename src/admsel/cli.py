@@ -507,7 +507,7 @@ def _verify_spatial(args) -> int:
                            ("--grid", args.grid != "41,41,11")))
     stem = Path(args.target).stem if args.target.endswith(".json") else admsel.load_spatial(args.target).name
     out = _writable(args, Path(args.output) if args.output else Path("results") / f"{stem}.verify.json")
-    v = admsel.verify_spatial(args.target, A=args.a_file, mu=_mu(args.mu), model=args.model or "sliding")
+    v = admsel.verify_spatial(args.target, A=args.a_file, mu=_mu(args.mu), model=args.model)
     v.write(out)
     chk = v["exact_check"]
     _say(args, f"admsel verify  {v['name']} (3-D, {chk['model']}: sampled, not a certificate)  mu = {v['mu']:g}\n"

@@ -292,6 +292,10 @@ def solve_summary(rep: dict, out_path: str) -> str:
         The text.
     """
     chk, des = rep["exact_check"], rep["design"]
+    if chk is None:
+        return "\n".join([f"admsel solve  {rep['name']} (3-D)  status {rep['status']}: no start's scenario program "
+                          f"ended optimal ({des['configurations']} configurations)"] +
+                         ([f"report     {out_path}"] if out_path else []))
     lines = [f"admsel solve  {rep['name']} (3-D, sampled: not a certificate)  status {rep['status']}",
              f"mu_M       {rep['mu_M']:.6f}  (scenario program: {des['rows']} rows at {des['configurations']} "
              f"configurations, {des['rounds']} round(s))",
@@ -323,7 +327,8 @@ class SpatialSolve(Report):
 
 
 def solve_spatial(spec: str | Path, starts: int = 2, seed: int = 0, *, lift=None, max_condition: float = 1000.0,
-                  design_walks: int = 60, check_walks: int = 200, n_mu: int = 5, log=None) -> SpatialSolve:
+                  model: str = "rigid", design_walks: int = 60, check_walks: int = 200,
+                  n_mu: int = 5, log=None) -> SpatialSolve:
     """``admsel solve SPEC3D``: a 6x6 admittance maximising mu_M by a scenario program, re-checked by sampling.
 
     (:mod:`admsel.spatial.design`.) With ``lift`` (a planar A or report), its 6x6 lift is the first
@@ -336,6 +341,8 @@ def solve_spatial(spec: str | Path, starts: int = 2, seed: int = 0, *, lift=None
         seed (int): the design sample's and the random starts' seed (the re-check's is ``seed + 1``).
         lift (str | Path | np.ndarray | list | None): a planar design to lift (:func:`spatial_matrix`).
         max_condition (float): the condition limit on the scaled A, > 1.
+        model (str): ``rigid`` (the default: a sticking contact fails, as the planar ``--no-jam``) or
+            ``sliding`` (the paper's model: sticks are not judged).
         design_walks (int): walks of the design sample.
         check_walks (int): walks of the re-check.
         n_mu (int): friction samples of the re-check.
@@ -358,13 +365,15 @@ def solve_spatial(spec: str | Path, starts: int = 2, seed: int = 0, *, lift=None
             raise UsageError(f"{name} {val!r}: expected an integer >= {lo}")
     if isinstance(max_condition, bool) or not isinstance(max_condition, (int, float)) or not max_condition > 1:
         raise UsageError(f"max_condition {max_condition!r}: expected a number > 1")
+    if model not in ("rigid", "sliding"):
+        raise UsageError(f"model {model!r}: expected rigid or sliding")
     a_lift, src = spatial_matrix(lift) if lift is not None else (None, None)
     data = run(s, spatial_starts(s, starts, seed, a_lift), design_walks, check_walks, n_mu, seed,
-               float(max_condition), log=log)
+               float(max_condition), model=model, log=log)
     rep = {**header(SOLVE_SCHEMA, s), "dimension": 3, "versions": versions(), **data, "starts": starts,
            "seed": seed, "lift": None, "winner": "3-D"}
     if a_lift is not None and data["mu_M"] is not None:
-        chk = check_spatial(s, a_lift, data["mu_M"], walks=check_walks, n_mu=n_mu, seed=seed + 1)
+        chk = check_spatial(s, a_lift, data["mu_M"], walks=check_walks, n_mu=n_mu, seed=seed + 1, model=model)
         rep["lift"] = {"source": src.get("file") or "matrix", "A": a_lift.tolist(), "mu": data["mu_M"],
                        "samples": chk["samples"], "violations": chk["violations"], "worst": chk["worst"]}
         rep["winner"] = ("both" if not chk["violations"] else
@@ -373,7 +382,7 @@ def solve_spatial(spec: str | Path, starts: int = 2, seed: int = 0, *, lift=None
 
 
 def verify_spatial(target: str | Path, A=None, mu: float | None = None, walks: int = 400, n_mu: int = 5,  # noqa: N803
-                   seed: int = 2, model: str = "sliding") -> Report:
+                   seed: int = 2, model: str | None = None) -> Report:
     """``admsel verify`` of 3-D: the sampled 3-D check on fresh walks, of a 3-D solve report or a spec with A and mu.
 
     Args:
@@ -383,7 +392,8 @@ def verify_spatial(target: str | Path, A=None, mu: float | None = None, walks: i
         walks (int): walks (:func:`admsel.spatial.check.configurations`).
         n_mu (int): friction samples.
         seed (int): the walks' seed (default 2: neither the design's, 0, nor the re-check's, 1).
-        model (str): ``sliding`` or ``rigid``.
+        model (str | None): ``sliding`` or ``rigid``; default the report's (its ``design.model``, what
+            its solve designed for; ``sliding`` for a report that has none), ``rigid`` for a spec.
 
     Returns:
         The verify report (``exact_check.model: "sampled-3d"``, ``passed``).
@@ -400,10 +410,12 @@ def verify_spatial(target: str | Path, A=None, mu: float | None = None, walks: i
         s = load_spatial(rep["spec_file"])
         a, _ = spatial_matrix(target if A is None else A)
         m = float(rep["mu_M"] if mu is None else mu)
+        model = model or (rep.get("design") or {}).get("model", "sliding")
     else:
         if A is None or mu is None:
             raise UsageError(f"{target} is a spec: --A and --mu are needed to verify against it")
         s, (a, _), m = load_spatial(target), spatial_matrix(A), float(mu)
+        model = model or "rigid"
     chk = check_spatial(s, a, m, walks=walks, n_mu=n_mu, seed=seed, model=model)
     return Report({**header(VERIFY_SCHEMA, s), "dimension": 3, "target": target, "mu": m, "A": a.tolist(),
                    "passed": chk["passed"], "exact_check": chk, "versions": versions()})

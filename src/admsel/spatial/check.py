@@ -131,6 +131,46 @@ def margin(d: np.ndarray, dist: np.ndarray, t: np.ndarray, speed: float) -> floa
     return float(np.max(d @ t / (dist * speed)))
 
 
+def judge(a: np.ndarray, v0: np.ndarray, c: Configuration, mu: float, features: np.ndarray,
+          model: str = "sliding") -> dict | None:
+    """Every consistent mode of one configuration at one friction, judged (module docstring).
+
+    Args:
+        a (np.ndarray): the 6x6 SPD admittance.
+        v0 (np.ndarray): the nominal twist.
+        c (Configuration): the configuration.
+        mu (float): the friction coefficient.
+        features (np.ndarray): the feature points (body frame).
+        model (str): ``sliding`` or ``rigid``.
+
+    Returns:
+        None for three contacts or more (unjudged); else ``{"judged", "separates", "failures": [(mode,
+        margin)], "worst": (margin, mode) or None}`` (a stick under the rigid model fails with margin inf).
+    """
+    modes = modes_at(a, v0, c, float(mu))
+    if modes is None:
+        return None
+    d, dist = line_vectors(features, c.rotation(), np.array(c.position))
+    speed = float(np.linalg.norm(v0[:3]))
+    out = {"judged": 0, "separates": 0, "failures": [], "worst": None}
+    for mo in modes:
+        parts = mo.name.split("/")
+        if len(parts) > 1 and "free" in parts:
+            out["separates"] += 1
+            continue
+        if "stick" in parts:
+            if model == "rigid":
+                out["failures"].append((mo.name, np.inf))
+            continue
+        out["judged"] += 1
+        mg = margin(d, dist, mo.twist, speed)
+        if not mg < 0:
+            out["failures"].append((mo.name, mg))
+        if out["worst"] is None or mg > out["worst"][0]:
+            out["worst"] = (mg, mo.name)
+    return out
+
+
 def check_spatial(spec: SpatialSpec, a: np.ndarray, mu_max: float, walks: int = 200, n_mu: int = 5, seed: int = 0,
                   model: str = "sliding") -> dict:
     """The sampled 3-D check of ``A`` up to ``mu_max`` (module docstring): per contact state, what was found.
@@ -151,7 +191,6 @@ def check_spatial(spec: SpatialSpec, a: np.ndarray, mu_max: float, walks: int = 
     if model not in MODELS:
         raise ValueError(f"model {model!r} (expected one of {MODELS})")
     a, v0 = np.asarray(a, float), np.array(spec.v0, float)
-    speed = float(np.linalg.norm(v0[:3]))
     confs = configurations(spec, walks, seed)
     mus = np.linspace(0.0, mu_max, n_mu)
     feats = spec.features()
@@ -162,37 +201,24 @@ def check_spatial(spec: SpatialSpec, a: np.ndarray, mu_max: float, walks: int = 
     for c in confs:
         s = states[c.state]
         s["configurations"] += 1
-        d, dist = line_vectors(feats, c.rotation(), np.array(c.position))
         for mu in mus:
-            modes = modes_at(a, v0, c, float(mu))
-            if modes is None:
+            j = judge(a, v0, c, float(mu), feats, model)
+            if j is None:
                 s["unjudged"] += 1
                 continue
             s["samples"] += 1
-            judged, bad = 0, []
-            for mo in modes:
-                parts = mo.name.split("/")
-                if len(parts) > 1 and "free" in parts:
-                    s["separates"] += 1
-                    continue
-                if "stick" in parts:
-                    if model == "rigid":
-                        bad.append((mo.name, np.inf))
-                    continue
-                judged += 1
-                mg = margin(d, dist, mo.twist, speed)
-                if not mg < 0:
-                    bad.append((mo.name, mg))
-                if mg > s["worst_margin"]:
-                    s["worst_margin"] = mg
-                if mg > worst["margin"]:
-                    worst = {"margin": mg, "state": c.state, "mode": mo.name, "mu": float(mu),
-                             "angles_deg": [float(np.degrees(x)) for x in c.angles], "position": list(c.position)}
-            if not judged:
+            s["separates"] += j["separates"]
+            if not j["judged"]:
                 s["no_sliding_solution"] += 1
-            if bad:
+            if j["worst"] is not None:
+                mg, name = j["worst"]
+                s["worst_margin"] = max(s["worst_margin"], mg)
+                if mg > worst["margin"]:
+                    worst = {"margin": mg, "state": c.state, "mode": name, "mu": float(mu),
+                             "angles_deg": [float(np.degrees(x)) for x in c.angles], "position": list(c.position)}
+            if j["failures"]:
                 s["violations"] += 1
-                for name, _ in bad:
+                for name, _ in j["failures"]:
                     s["failures"][name] = s["failures"].get(name, 0) + 1
     out_states = {k: {**v, "worst_margin": (None if v["worst_margin"] == -np.inf else v["worst_margin"])}
                   for k, v in sorted(states.items())}

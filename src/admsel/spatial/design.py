@@ -16,7 +16,10 @@ paper's sufficient conditions at a design sample of contact configurations
 * **two contacts**: for the friction directions ``s_k`` on a K-gon of each cone, the motion with both
   contacts sliding: ``det M > 0`` (eq. (8)) and the bordered determinant of every feature point
   ``< 0`` (Cramer's rule: ``d . t det M``), for the direction pairs whose normal forces are positive at
-  the current A (the others are not sliding modes) (:func:`two_contact_rows`).
+  the current A (the others are not sliding modes) (:func:`two_contact_rows`);
+* **no sticking** (``model="rigid"``, the default): every pushed single contact's sticking force
+  lies outside its cone, so it slides (:func:`no_stick_row`); a stick of one contact is the rigid
+  model's failure the sliding rows cannot see. Two contacts sticking are left to the re-check.
 
 The design is a claim, re-checked (:func:`solve_spatial`): the exact modes on an independent denser
 sample (:func:`admsel.spatial.check.check_spatial`). Where the re-check finds violating
@@ -33,7 +36,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from admsel.spatial.check import body_contacts, check_spatial, configurations, line_vectors
+from admsel.spatial.check import body_contacts, check_spatial, configurations, judge, line_vectors
 from admsel.spatial.contact import Configuration
 from admsel.spatial.quasistatic import jacobian
 from admsel.spatial.spec import SpatialSpec
@@ -173,6 +176,32 @@ def one_contact_rows(nf: int) -> ca.Function:
     return ca.Function("one", [x, kappa, p], [ca.vertcat(*rows)])
 
 
+def no_stick_row() -> ca.Function:
+    """The row (``<= 0``) that keeps one pushed contact from sticking: its sticking force lies outside the cone.
+
+    ``(x, kappa, p) -> 1 row``, ``p`` as :func:`one_contact_rows`. Sticking (``J t = 0``) needs the force
+    ``f = -G^-1 J v0``; it is not consistent where ``mu (n . f) < |P f|`` (outside the cone, or pulling).
+    The row is ``mu (n . f) - |P f| + margin |f|`` with ``f = -adj(G) J v0`` (``det G`` times the
+    sticking force: the row is homogeneous in ``f`` and ``det G > 0``, so no division): for one contact,
+    the rigid model's one failure beside error growth (a single contact slides or sticks, never both:
+    G is positive definite).
+
+    Returns:
+        The CasADi function (mapped over configurations by :func:`design`).
+    """
+    x, kappa = ca.SX.sym("x", N_L + 1), ca.SX.sym("kappa")
+    lm = lower(x[:N_L])
+    a = lm @ lm.T + kappa * ca.SX.eye(6)
+    p = ca.SX.sym("p", 9)  # (n, J v0, q)
+    n, jv0, q = p[0:3], p[3:6], p[6:9]
+    j = ca.horzcat(ca.SX.eye(3), -ca.skew(q))
+    g = j @ a @ j.T
+    adj = ca.vertcat(ca.cross(g[:, 1], g[:, 2]).T, ca.cross(g[:, 2], g[:, 0]).T, ca.cross(g[:, 0], g[:, 1]).T)
+    f = -adj @ jv0  # det(G) times the sticking force: the row's sign does not see det(G) > 0
+    pm = ca.SX.eye(3) - n @ n.T
+    return ca.Function("no_stick", [x, kappa, p], [x[N_L] * ca.dot(n, f) - _snorm(pm @ f) + MARGIN * _snorm(f)])
+
+
 def two_contact_rows(nf: int) -> ca.Function:
     """The rows (each ``<= 0``) of two contacts sliding with given friction directions: eq. (8) and error reduction.
 
@@ -251,7 +280,8 @@ def design_data(spec: SpatialSpec, confs: list[Configuration], a_now: np.ndarray
             np.array(two).T if two else np.zeros((24 + 6 * nf, 0)))
 
 
-def design(spec: SpatialSpec, confs: list[Configuration], x0: np.ndarray, kappa: float) -> tuple[np.ndarray, str, int]:
+def design(spec: SpatialSpec, confs: list[Configuration], x0: np.ndarray, kappa: float,
+           rigid: bool = False) -> tuple[np.ndarray, str, int]:
     """One scenario program: maximise mu subject to the design rows of ``confs``, from ``x0``.
 
     Args:
@@ -259,6 +289,7 @@ def design(spec: SpatialSpec, confs: list[Configuration], x0: np.ndarray, kappa:
         confs (list[Configuration]): the design sample.
         x0 (np.ndarray): the start ``(L, mu)``.
         kappa (float): the eigenvalue floor.
+        rigid (bool): also keep every pushed single contact from sticking (:func:`no_stick_row`).
 
     Returns:
         ``(x, IPOPT's return status, number of rows)``.
@@ -270,6 +301,10 @@ def design(spec: SpatialSpec, confs: list[Configuration], x0: np.ndarray, kappa:
     for fun, p in ((one_contact_rows(nf), p1), (two_contact_rows(nf), p2)):
         if p.shape[1]:
             parts.append(ca.vec(fun.map(p.shape[1])(x, kappa, ca.DM(p))))
+    if rigid and p1.shape[1]:
+        n, v0, q = p1[:3], p1[3 + 6 * nf:9 + 6 * nf], p1[9 + 6 * nf:]
+        jv0 = np.array([jacobian(q[:, k]) @ v0[:, k] for k in range(p1.shape[1])]).T
+        parts.append(ca.vec(no_stick_row().map(p1.shape[1])(x, kappa, ca.DM(np.vstack([n, jv0, q])))))
     g = ca.vertcat(*parts)
     n_rows = g.shape[0] - 1
     solver = ca.nlpsol("admsel3d", "ipopt", {"x": x, "f": -x[N_L], "g": g},
@@ -305,7 +340,7 @@ def compliance_centre(a: np.ndarray) -> np.ndarray:
 
 
 def solve_spatial(spec: SpatialSpec, starts: list[np.ndarray], design_walks: int = 60, check_walks: int = 200,
-                  n_mu: int = 5, seed: int = 0, max_condition: float = 1000.0, model: str = "sliding",
+                  n_mu: int = 5, seed: int = 0, max_condition: float = 1000.0, model: str = "rigid",
                   log=None) -> dict:
     """The 3-D solve: the scenario program from each start, the best re-checked (module docstring).
 
@@ -317,7 +352,8 @@ def solve_spatial(spec: SpatialSpec, starts: list[np.ndarray], design_walks: int
         n_mu (int): friction samples of the re-check.
         seed (int): the design sample's seed.
         max_condition (float): the condition limit C on A_s.
-        model (str): the re-check's model (``sliding``, the paper's; ``rigid`` also fails a stick).
+        model (str): ``rigid`` (the default: a stick fails; the design also keeps every pushed single
+            contact from sticking) or ``sliding`` (the paper's: sticks are not judged).
         log: a callable taking a line of progress, or None.
 
     Returns:
@@ -327,23 +363,37 @@ def solve_spatial(spec: SpatialSpec, starts: list[np.ndarray], design_walks: int
     say = log or (lambda s: None)
     kappa = 1.0 / (max_condition - 1.0)
     dm = scale_matrix(spec.length_scale)
+    rigid = model == "rigid"
+
+    def program(cs, x_start):
+        return design(spec, cs, x_start, kappa, rigid)
+
+    def to_spec_units(x):
+        a = np.linalg.inv(dm) @ x_to_a(x, kappa) @ np.linalg.inv(dm) * spec.length_scale**2
+        return 0.5 * (a + a.T)
+
     t0 = time.perf_counter()
     confs = configurations(spec, design_walks, seed)
     best = None
     for k, a0 in enumerate(starts):
         a_s = dm @ a0 @ dm / spec.length_scale**2
-        x, status, n_rows = design(spec, confs, a_to_x(a_s, 0.0, kappa), kappa)
+        x, status, n_rows = program(confs, a_to_x(a_s, 0.0, kappa))
         say(f"start {k + 1}/{len(starts)}: {status}, mu_M = {x[N_L]:.6f} ({n_rows} rows)")
         if status in ("Solve_Succeeded", "Solved_To_Acceptable_Level") and (best is None or x[N_L] > best[0][N_L]):
             best = (x, status, n_rows)
     t_design = time.perf_counter() - t0
     if best is None:
-        return {"status": "infeasible", "mu_M": None, "A": None, "timing": {"design_s": t_design}}
+        return {"status": "infeasible", "mu_M": None, "A": None, "A_scaled": None, "compliance_center": None,
+                "design": {"configurations": len(confs), "rows": None, "rounds": 0, "model": model,
+                           "k_gon": K_GON, "max_condition": max_condition,
+                           "ipopt_status": None, "walks": design_walks, "seed": seed},
+                "exact_check": None, "timing": {"design_s": t_design, "check_s": 0.0}}
     x, status, n_rows = best
-    rounds, check = 0, None
-    t_check = 0.0
+    rounds, check, t_check = 0, None, 0.0
+    check_confs = configurations(spec, check_walks, seed + 1)
+    feats, v0 = spec.features(), np.array(spec.v0, float)
     for rounds in range(1, ROUNDS + 1):
-        a = np.linalg.inv(dm) @ x_to_a(x, kappa) @ np.linalg.inv(dm) * spec.length_scale**2
+        a = to_spec_units(x)
         t1 = time.perf_counter()
         check = check_spatial(spec, a, float(x[N_L]), walks=check_walks, n_mu=n_mu, seed=seed + 1, model=model)
         t_check += time.perf_counter() - t1
@@ -351,31 +401,21 @@ def solve_spatial(spec: SpatialSpec, starts: list[np.ndarray], design_walks: int
             f"{check['violations']} violating")
         if check["passed"] or rounds == ROUNDS:
             break
-        bad = [c for c in configurations(spec, check_walks, seed + 1) if _violates(spec, a, float(x[N_L]), c, check)]
+        bad = [c for c in check_confs if any((j := judge(a, v0, c, m, feats, model)) is not None and j["failures"]
+                                             for m in check["mu_grid"])]
         confs = confs + bad
-        x, status, n_rows = design(spec, confs, x, kappa)
-    a = np.linalg.inv(dm) @ x_to_a(x, kappa) @ np.linalg.inv(dm) * spec.length_scale**2
-    a = 0.5 * (a + a.T)
+        t1 = time.perf_counter()
+        x_new, status_new, n_new = program(confs, x)
+        t_design += time.perf_counter() - t1
+        if status_new not in ("Solve_Succeeded", "Solved_To_Acceptable_Level"):
+            say(f"round {rounds}: the program with {len(bad)} more configurations ended {status_new}")
+            break
+        x, status, n_rows = x_new, status_new, n_new
+    a = to_spec_units(x)
     return {"status": "optimal" if check["passed"] else "recheck_failed", "mu_M": float(x[N_L]),
             "A": a.tolist(), "A_scaled": x_to_a(x, kappa).tolist(),
             "compliance_center": compliance_centre(a).tolist(),
-            "design": {"configurations": len(confs), "rows": n_rows, "rounds": rounds, "k_gon": K_GON,
-                       "max_condition": max_condition, "ipopt_status": status, "walks": design_walks, "seed": seed},
+            "design": {"configurations": len(confs), "rows": n_rows, "rounds": rounds, "model": model,
+                       "k_gon": K_GON, "max_condition": max_condition,
+                       "ipopt_status": status, "walks": design_walks, "seed": seed},
             "exact_check": check, "timing": {"design_s": t_design, "check_s": t_check}}
-
-
-def _violates(spec: SpatialSpec, a: np.ndarray, mu: float, c: Configuration, check: dict) -> bool:
-    """True if the configuration fails the re-check at some friction of its grid (the cutting plane's pick)."""
-    from admsel.spatial.check import margin, modes_at
-
-    v0 = np.array(spec.v0, float)
-    d, dist = line_vectors(spec.features(), c.rotation(), np.array(c.position))
-    for m in check["mu_grid"]:
-        modes = modes_at(a, v0, c, float(m))
-        for mo in modes or []:
-            parts = mo.name.split("/")
-            if (len(parts) > 1 and "free" in parts) or "stick" in parts:
-                continue
-            if not margin(d, dist, mo.twist, float(np.linalg.norm(v0[:3]))) < 0:
-                return True
-    return False
