@@ -6,9 +6,9 @@ Each cell is ``admsel simulate problems/peg3d.yaml --A ... --mu MU --engine mujo
 (seed 0: every cell the same starts), written to ``results/spatial/<A>-mu<MU>.json``; a cell whose
 report exists with the same number of trials is not run again. Prints the Markdown table.
 
-The admittances: the paper's A (Section VI) lifted to 6x6, the planar whole-insertion optimum
-(``results/peg-insertion.json``) lifted, and a remote-centre compliance with that optimum's
-compliances (its device reading: lateral, axial, rotational; yaw = rotational) about a centre at the
+The admittances: the 3-D solve's optimum (``results/peg3d.json``), the paper's A (Section VI) lifted
+to 6x6, the planar whole-insertion optimum (``results/peg-insertion.json``) lifted, and a
+remote-centre compliance with that optimum's compliances (its device reading: lateral, axial, rotational; yaw = rotational) about a centre at the
 peg's tip (z = -1.5, the classical RCC's place) rather than the optimum's 13.7 below it.
 """
 
@@ -32,7 +32,9 @@ def admittances() -> dict[str, tuple[str, np.ndarray]]:
     """Name -> (what it is, the 6x6 A)."""
     rep = json.loads((ROOT / "results" / "peg-insertion.json").read_text())
     lat, axial, rot = rep["compliance_center"]["compliances"]
-    return {"paper-lifted": ("the paper's A, lifted", admsel.lift_planar(np.array(admsel.PAPER_A))),
+    opt3d = json.loads((ROOT / "results" / "peg3d.json").read_text())
+    return {"peg3d-optimum": (f"results/peg3d.json's A (the 3-D solve, mu_M {opt3d['mu_M']:.4f})", np.array(opt3d["A"])),
+            "paper-lifted": ("the paper's A, lifted", admsel.lift_planar(np.array(admsel.PAPER_A))),
             "insertion-lifted": ("results/peg-insertion.json's A, lifted", admsel.lift_planar(np.array(rep["A"]))),
             "rcc-tip": (f"RCC at the tip (lateral {lat:.4g}, axial {axial:.4g}, rotational = yaw {rot:.4g})",
                         admsel.rcc_spatial(lat, rot, axial, rot, -1.5))}

@@ -246,3 +246,59 @@ def test_the_no_stick_row_holds_exactly_where_the_contact_cannot_stick(spec, con
             assert sticks == (row > 0), (row, mu)
             seen[sticks] += 1
     assert seen[True] >= 5 and seen[False] >= 5, seen
+
+
+def test_the_back_off_finds_the_largest_friction_the_check_passes():
+    """A check that passes below 0.3137 (and a noisy one that fails everywhere): the bisection's answer."""
+    lines = []
+    mu, rep = D.back_off(lambda m: {"passed": m <= 0.3137, "violations": int(m > 0.3137)}, 0.5, lines.append)
+    assert 0.3137 - 0.5 / 2**D.BACKOFF_STEPS <= mu <= 0.3137 and rep["passed"] and len(lines) == D.BACKOFF_STEPS
+    assert D.back_off(lambda m: {"passed": False, "violations": 1}, 0.5, lines.append) == (0.5, None)
+
+
+def test_verify_of_a_3d_spec_through_the_cli_takes_walks_and_seed(tmp_path, capsys):
+    from admsel.cli import main
+
+    out = tmp_path / "v.json"
+    a = lift_planar(PAPER_A)
+    af = tmp_path / "a.json"
+    af.write_text(json.dumps(a.tolist()))
+    code = main(["verify", str(PEG3D), "--A", str(af), "--mu", "0.2", "--walks", "3", "--seed", "5", "-o", str(out)])
+    rep = json.loads(out.read_text())
+    assert code == (0 if rep["passed"] else 1)
+    assert (rep["exact_check"]["walks"], rep["exact_check"]["seed"], rep["exact_check"]["guarantee"]) == (3, 5, "rigid")
+    assert "sampled, not a certificate" in capsys.readouterr().out
+    planar = tmp_path / "p.json"
+    assert main(["verify", str(ROOT / "results" / "peg.json"), "--walks", "3", "-o", str(planar)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--walks: for a 3-D target only" in err and not planar.exists()
+
+
+def test_a_stick_certificate_is_never_found_where_two_contacts_can_both_stick(spec, confs):
+    """Farkas: a certificate (margin > 0) implies the exact two-contact solver finds no stick/stick mode.
+
+    And where the certificate has a margin, the design's rows (:func:`no_stick_pair_rows`) hold at it.
+    """
+    from admsel.spatial.quasistatic import two_contact_modes
+
+    pp = D.pair_data(spec, [c for c in confs if len(c.contacts) == 2])
+    v0 = np.array(spec.v0, float) / np.linalg.norm(spec.v0)
+    rows = D.no_stick_pair_rows()
+    seen = {"certified": 0, "sticks": 0}
+    for a6 in (lift_planar(PAPER_A), rcc_spatial(1.0, 1.0, 1.0, 1.0, -1.5), np.diag([1.0, 1.0, 0.05, 0.2, 0.2, 1.0])):
+        x = _x_of(a6)
+        a = D.x_to_a(x, 1.0 / 999)
+        for mu in (0.3, 0.8, 1.5):
+            x[-1] = mu
+            for k in range(pp.shape[1]):
+                p = pp[:, k]
+                z, t = D.stick_certificate(a, p, mu)
+                if t > D.MARGIN:  # the design's rows hold at the certificate
+                    assert np.array(rows(x, 1.0 / 999, z, p)).max() <= 1e-12, (mu, k, t)
+                modes = two_contact_modes(a, v0, (p[3:6], p[9:12]), (p[0:3], p[6:9]), mu)
+                sticks = any(m.name == "stick/stick" for m in modes)
+                assert not (t > 0 and sticks), (mu, k, t)
+                assert np.linalg.norm(z) <= 1 + 1e-12
+                seen["certified"] += t > 0
+                seen["sticks"] += sticks
+    assert seen["certified"] >= 20 and seen["sticks"] >= 10, seen

@@ -183,6 +183,10 @@ def build_parser() -> argparse.ArgumentParser:
                    "guarantee, instant for a spec")
     v.add_argument("--tilt-max", type=float, default=None, metavar="DEG",
                    help="insertion: Theta of the certified set (default: the report's, else the spec's)")
+    v.add_argument("--walks", type=_positive, default=None, metavar="N",
+                   help="3-D: walks of the sampled check (default 400)")
+    v.add_argument("--seed", type=_seed, default=None, metavar="S",
+                   help="3-D: seed of the walks (default 2: neither the solve's design, 0, nor its re-check, 1)")
     v.add_argument("--funnel", choices=("tube", "measure"), default=None,
                    help="insertion: what bounds the tilt, tube or measure (implies --guarantee insertion; default: "
                    "the report's funnel and tube knots, else the spec's insertion.funnel)")
@@ -507,7 +511,8 @@ def _verify_spatial(args) -> int:
                            ("--grid", args.grid != "41,41,11")))
     stem = Path(args.target).stem if args.target.endswith(".json") else admsel.load_spatial(args.target).name
     out = _writable(args, Path(args.output) if args.output else Path("results") / f"{stem}.verify.json")
-    v = admsel.verify_spatial(args.target, A=args.a_file, mu=_mu(args.mu), model=args.model)
+    v = admsel.verify_spatial(args.target, A=args.a_file, mu=_mu(args.mu), model=args.model,
+                              walks=400 if args.walks is None else args.walks, seed=2 if args.seed is None else args.seed)
     v.write(out)
     chk = v["exact_check"]
     _say(args, f"admsel verify  {v['name']} (3-D, {chk['model']}: sampled, not a certificate)  mu = {v['mu']:g}\n"
@@ -521,6 +526,9 @@ def _verify_spatial(args) -> int:
 def _verify(args) -> int:
     if _is_spatial_target(args.target):
         return _verify_spatial(args)
+    for flag, given in (("--walks", args.walks), ("--seed", args.seed)):
+        if given is not None:
+            raise admsel.UsageError(f"{flag}: for a 3-D target only (a planar check is a grid: --grid)")
     grid = parse_grid(args.grid)
     if args.funnel and args.guarantee == "instant":
         raise admsel.UsageError("--funnel applies to --guarantee insertion only")

@@ -298,14 +298,17 @@ def solve_summary(rep: dict, out_path: str) -> str:
                          ([f"report     {out_path}"] if out_path else []))
     lines = [f"admsel solve  {rep['name']} (3-D, sampled: not a certificate)  status {rep['status']}",
              f"mu_M       {rep['mu_M']:.6f}  (scenario program: {des['rows']} rows at {des['configurations']} "
-             f"configurations, {des['rounds']} round(s))",
+             f"configurations, {des['rounds']} round(s)"
+             + (f"; its {des['mu_program']:.6f} backed off to what the re-check passes)" if des.get("backed_off")
+                else ")"),
              f"re-check   {chk['samples']} samples at {chk['configurations']} configurations (independent walks), "
              f"{chk['violations']} violating ({chk['guarantee']} model, {chk['model']})",
              f"centre     compliance centre {', '.join(f'{c:.4g}' for c in rep['compliance_center'])}"]
     if rep.get("lift"):
         lf = rep["lift"]
-        lines.append(f"lift       {lf['source']}: {lf['violations']} violating of {lf['samples']} at mu_M; "
-                     f"winner: {rep['winner']}")
+        fails = ", ".join(f"{k} {n}" for k, n in lf.get("failures", {}).items())
+        lines.append(f"lift       {lf['source']}: {lf['violations']} violating of {lf['samples']} at mu_M"
+                     + (f" ({fails})" if fails else "") + f"; winner: {rep['winner']}")
     if out_path:
         lines.append(f"report     {out_path}")
     return "\n".join(lines)
@@ -327,7 +330,7 @@ class SpatialSolve(Report):
 
 
 def solve_spatial(spec: str | Path, starts: int = 2, seed: int = 0, *, lift=None, max_condition: float = 1000.0,
-                  model: str = "rigid", design_walks: int = 60, check_walks: int = 200,
+                  model: str = "rigid", design_walks: int = 60, check_walks: int = 400,
                   n_mu: int = 5, log=None) -> SpatialSolve:
     """``admsel solve SPEC3D``: a 6x6 admittance maximising mu_M by a scenario program, re-checked by sampling.
 
@@ -375,7 +378,9 @@ def solve_spatial(spec: str | Path, starts: int = 2, seed: int = 0, *, lift=None
     if a_lift is not None and data["mu_M"] is not None:
         chk = check_spatial(s, a_lift, data["mu_M"], walks=check_walks, n_mu=n_mu, seed=seed + 1, model=model)
         rep["lift"] = {"source": src.get("file") or "matrix", "A": a_lift.tolist(), "mu": data["mu_M"],
-                       "samples": chk["samples"], "violations": chk["violations"], "worst": chk["worst"]}
+                       "samples": chk["samples"], "violations": chk["violations"], "worst": chk["worst"],
+                       "failures": {f"{state} {mode}": n for state, st in sorted(chk["states"].items())
+                                    for mode, n in sorted(st["failures"].items())}}
         rep["winner"] = ("both" if not chk["violations"] else
                          "3-D" if data["status"] == "optimal" else "neither")
     return SpatialSolve(rep)

@@ -19,12 +19,17 @@ paper's sufficient conditions at a design sample of contact configurations
   the current A (the others are not sliding modes) (:func:`two_contact_rows`);
 * **no sticking** (``model="rigid"``, the default): every pushed single contact's sticking force
   lies outside its cone, so it slides (:func:`no_stick_row`); a stick of one contact is the rigid
-  model's failure the sliding rows cannot see. Two contacts sticking are left to the re-check.
+  model's failure the sliding rows cannot see; and no two contacts (one of them pushed) both stick:
+  a Farkas certificate that they cannot, six more variables of the program per configuration
+  (:func:`no_stick_pair_rows`).
 
 The design is a claim, re-checked (:func:`solve_spatial`): the exact modes on an independent denser
 sample (:func:`admsel.spatial.check.check_spatial`). Where the re-check finds violating
 configurations they join the design sample and the program is solved again (a cutting-plane loop,
-at most :data:`ROUNDS` rounds); the status is ``optimal`` only if the last re-check passes.
+at most :data:`ROUNDS` rounds). If the last round's re-check still fails, the A is kept and mu_M lowered
+to the largest friction bound the re-check passes (:func:`back_off`; ``design.mu_program`` is the
+program's, ``design.backed_off`` says so). The status is ``optimal`` only if the re-check passes at
+the reported mu_M.
 Configurations of three contacts are not in the design (the mode solver takes two).
 """
 
@@ -46,7 +51,9 @@ L_INDEX = [(i, j) for i in range(6) for j in range(i + 1)]
 EPS = 1e-6  # the norms' smoothing
 MARGIN = 1e-4  # every row <= -MARGIN (rows are O(1): unit normals, unit line vectors, trace-1 A_s)
 K_GON = 6  # friction directions per cone, two-contact rows
+BACKOFF_STEPS = 6  # bisection steps of the back-off: mu_M within mu_program / 64 of the largest passing
 ROUNDS = 4
+FEASIBLE = 1e-9  # a stopped program's point meets its rows to this (far inside MARGIN): :func:`usable`
 IPOPT = {"print_level": 0, "max_iter": 3000, "tol": 1e-9, "acceptable_tol": 1e-7, "sb": "yes"}
 
 
@@ -202,6 +209,109 @@ def no_stick_row() -> ca.Function:
     return ca.Function("no_stick", [x, kappa, p], [x[N_L] * ca.dot(n, f) - _snorm(pm @ f) + MARGIN * _snorm(f)])
 
 
+def no_stick_pair_rows() -> ca.Function:
+    """The rows (each ``<= 0``) that keep two contacts from both sticking: a Farkas certificate ``z``.
+
+    ``(x, kappa, z, p) -> 6 rows``, ``z`` six free variables of the program per configuration,
+    ``p = (n1, q1, n2, q2, J v0)`` (``J = [J_1; J_2]``, 6x6). Both stick iff some forces
+    ``f = (f_1, f_2)``, each in its cone ``K_k = {|P_k f| <= mu n_k . f}``, solve ``J (v0 + A J^T f) = 0``
+    (the twist is then the pivot about the line through the points, or zero), i.e. ``G f = -J v0`` with
+    ``G = J A J^T``. If ``y = G z`` has each part in the dual cone ``K_k* = {mu |P_k y_k| <= n_k . y_k}``
+    and ``z . J v0 > 0``, no such f exists: ``-z . J v0 = z . G f = y . f >= 0`` for every f in the cones
+    (G is symmetric). The rows, polynomial (a smoothed norm would be stiff where the best ``y_k`` lies
+    on the normal, which is where a certificate wants it): ``margin - n_k . y_k`` and
+    ``mu^2 |P_k y_k|^2 - (n_k . y_k)^2 + margin^2`` (k = 1, 2), ``margin - z . J v0`` and
+    ``|z|^2 - 1`` (the certificate's scale). A certificate of margin t >= margin meets them all.
+
+    Returns:
+        The CasADi function (mapped over two-contact configurations by :func:`design`).
+    """
+    x, kappa, z = ca.SX.sym("x", N_L + 1), ca.SX.sym("kappa"), ca.SX.sym("z", 6)
+    lm = lower(x[:N_L])
+    a = lm @ lm.T + kappa * ca.SX.eye(6)
+    p = ca.SX.sym("p", 18)
+    ns, qs, jv0 = [p[0:3], p[6:9]], [p[3:6], p[9:12]], p[12:18]
+    j = ca.vertcat(*[ca.horzcat(ca.SX.eye(3), -ca.skew(q)) for q in qs])
+    y = j @ (a @ (j.T @ z))
+    rows = []
+    for k in range(2):
+        yk = y[3 * k:3 * k + 3]
+        yn = ca.dot(ns[k], yk)
+        rows += [MARGIN - yn, x[N_L] ** 2 * ca.sumsqr(yk - yn * ns[k]) - yn**2 + MARGIN**2]
+    rows += [MARGIN - ca.dot(z, jv0), ca.sumsqr(z) - 1.0]
+    return ca.Function("no_stick_pair", [x, kappa, z, p], [ca.vertcat(*rows)])
+
+
+_CERT: list = []  # the certificate program, built once (:func:`stick_certificate`)
+
+
+def stick_certificate(a: np.ndarray, p: np.ndarray, mu: float) -> tuple[np.ndarray, float]:
+    """The best Farkas certificate that two contacts cannot both stick, at a fixed A (:func:`no_stick_pair_rows`).
+
+    Maximises ``t`` over ``|z| <= 1`` subject to ``mu |P_k y_k| - n_k . y_k + t <= 0`` (``y = G z``)
+    and ``t <= z . J v0``: ``t > 0`` proves that no forces in the two cones stick both contacts
+    (the design's start for z, and the tests' witness).
+
+    Args:
+        a (np.ndarray): the 6x6 SPD admittance (scaled, as the rows take it).
+        p (np.ndarray): a column of :func:`pair_data`.
+        mu (float): the friction coefficient.
+
+    Returns:
+        ``(z, t)``: the certificate (``|z| <= 1``) and its margin, recomputed in numpy with exact norms
+        (``t <= 0``: none found).
+    """
+    if not _CERT:
+        z, t, par = ca.SX.sym("z", 6), ca.SX.sym("t"), ca.SX.sym("par", 36 + 18 + 1)
+        g_m, q, m = ca.reshape(par[:36], 6, 6), par[36:54], par[54]
+        y = g_m @ z
+        rows = []
+        for k in range(2):
+            n = q[6 * k:6 * k + 3]
+            yk = y[3 * k:3 * k + 3]
+            yn = ca.dot(n, yk)
+            rows += [t - yn, m**2 * ca.sumsqr(yk - yn * n) - (yn - t) ** 2]  # mu |P y| <= n . y - t, squared
+        rows += [t - ca.dot(z, q[12:18]), ca.sumsqr(z) - 1.0]
+        _CERT.append(ca.nlpsol("stick_certificate", "ipopt", {"x": ca.vertcat(z, t), "f": -t, "p": par,
+                                                              "g": ca.vertcat(*rows)},
+                               {"ipopt": {"print_level": 0, "sb": "yes", "max_iter": 300}, "print_time": False,
+                                "error_on_fail": False}))
+    j = np.vstack([jacobian(p[3:6]), jacobian(p[9:12])])
+    g, jv0 = j @ a @ j.T, p[12:18]
+    res = _CERT[0](x0=np.r_[jv0 / max(np.linalg.norm(jv0), 1e-12), 0.0], ubg=0.0,
+                   p=np.r_[g.ravel(order="F"), p, mu])
+    z = np.array(res["x"]).ravel()[:6]
+    z = z / max(1.0, float(np.linalg.norm(z)))  # the solver's answer is a claim: its margin, in numpy
+    y = g @ z
+    slack = [p[6 * k:6 * k + 3] @ y[3 * k:3 * k + 3]
+             - mu * np.linalg.norm(y[3 * k:3 * k + 3] - (p[6 * k:6 * k + 3] @ y[3 * k:3 * k + 3]) * p[6 * k:6 * k + 3])
+             for k in range(2)]
+    return z, float(min(*slack, z @ jv0))
+
+
+def pair_data(spec: SpatialSpec, confs: list[Configuration]) -> np.ndarray:
+    """The columns of :func:`no_stick_pair_rows`: every two-contact configuration with a pushed contact.
+
+    Args:
+        spec (SpatialSpec): the problem.
+        confs (list[Configuration]): the design sample.
+
+    Returns:
+        ``18 x k``: ``(n1, q1, n2, q2, J v0)`` per configuration (scaled units, v0 unit).
+    """
+    v0 = np.array(spec.v0, float)
+    v0 = v0 / np.linalg.norm(v0)
+    cols = []
+    for c in confs:
+        s = scaled(spec, c)
+        if len(s.points) != 2:
+            continue
+        jv0 = np.concatenate([jacobian(q) @ v0 for q in s.points])
+        if min(n @ jv0[3 * k:3 * k + 3] for k, n in enumerate(s.normals)) < -1e-12:
+            cols.append(np.r_[s.normals[0], s.points[0], s.normals[1], s.points[1], jv0])
+    return np.array(cols).T if cols else np.zeros((18, 0))
+
+
 def two_contact_rows(nf: int) -> ca.Function:
     """The rows (each ``<= 0``) of two contacts sliding with given friction directions: eq. (8) and error reduction.
 
@@ -289,14 +399,18 @@ def design(spec: SpatialSpec, confs: list[Configuration], x0: np.ndarray, kappa:
         confs (list[Configuration]): the design sample.
         x0 (np.ndarray): the start ``(L, mu)``.
         kappa (float): the eigenvalue floor.
-        rigid (bool): also keep every pushed single contact from sticking (:func:`no_stick_row`).
+        rigid (bool): also keep every pushed single contact from sticking (:func:`no_stick_row`) and every
+            two-contact configuration with a pushed contact from both sticking (:func:`no_stick_pair_rows`).
 
     Returns:
-        ``(x, IPOPT's return status, number of rows)``.
+        ``(x, status, number of rows)``: IPOPT's return status, with ``", feasible"`` appended where it
+        stopped short of converging at a point that meets every row (:func:`usable`).
     """
     nf = len(spec.feature_points)
     p1, p2 = design_data(spec, confs, x_to_a(x0, kappa), float(x0[N_L]))
+    pp = pair_data(spec, confs) if rigid else np.zeros((18, 0))
     x = ca.MX.sym("x", N_L + 1)
+    z = ca.MX.sym("z", 6, pp.shape[1])  # the two-contact no-stick certificates
     parts = [ca.sumsqr(x[:N_L]) - 1.0]
     for fun, p in ((one_contact_rows(nf), p1), (two_contact_rows(nf), p2)):
         if p.shape[1]:
@@ -305,13 +419,37 @@ def design(spec: SpatialSpec, confs: list[Configuration], x0: np.ndarray, kappa:
         n, v0, q = p1[:3], p1[3 + 6 * nf:9 + 6 * nf], p1[9 + 6 * nf:]
         jv0 = np.array([jacobian(q[:, k]) @ v0[:, k] for k in range(p1.shape[1])]).T
         parts.append(ca.vec(no_stick_row().map(p1.shape[1])(x, kappa, ca.DM(np.vstack([n, jv0, q])))))
+    if pp.shape[1]:
+        parts.append(ca.vec(no_stick_pair_rows().map(pp.shape[1])(x, kappa, z, ca.DM(pp))))
     g = ca.vertcat(*parts)
     n_rows = g.shape[0] - 1
-    solver = ca.nlpsol("admsel3d", "ipopt", {"x": x, "f": -x[N_L], "g": g},
+    xz = ca.vertcat(x, ca.vec(z))
+    solver = ca.nlpsol("admsel3d", "ipopt", {"x": xz, "f": -x[N_L], "g": g},
                        {"ipopt": IPOPT, "print_time": False, "error_on_fail": False, "expand": True})
-    res = solver(x0=x0, lbx=[-np.inf] * N_L + [0.0], ubx=[np.inf] * (N_L + 1), lbg=[0.0] + [-np.inf] * n_rows,
-                 ubg=[0.0] * (n_rows + 1))
-    return np.array(res["x"]).ravel(), solver.stats()["return_status"], n_rows
+    a_start = x_to_a(x0, kappa)
+    z0 = np.array([stick_certificate(a_start, pp[:, k], float(x0[N_L]))[0] for k in range(pp.shape[1])]).ravel()
+    nz = z0.size
+    res = solver(x0=np.r_[x0, z0], lbx=[-np.inf] * N_L + [0.0] + [-np.inf] * nz, ubx=[np.inf] * (N_L + 1 + nz),
+                 lbg=[0.0] + [-np.inf] * n_rows, ubg=[0.0] * (n_rows + 1))
+    status = solver.stats()["return_status"]
+    g_end = np.array(res["g"]).ravel()
+    if not usable(status) and np.isfinite(g_end).all() and abs(g_end[0]) <= FEASIBLE and g_end[1:].max() <= FEASIBLE:
+        status += ", feasible"  # IPOPT stopped (its restoration lost, say) at a point that meets every row
+    return np.array(res["x"]).ravel()[:N_L + 1], status, n_rows
+
+
+def usable(status: str) -> bool:
+    """Whether a design program's point may go on to the re-check: IPOPT converged, or stopped feasible.
+
+    The program's point is only a candidate either way: the re-check on an independent sample decides.
+
+    Args:
+        status (str): the status :func:`design` returns.
+
+    Returns:
+        True for ``Solve_Succeeded``, ``Solved_To_Acceptable_Level`` and any status ending ``", feasible"``.
+    """
+    return status in ("Solve_Succeeded", "Solved_To_Acceptable_Level") or status.endswith(", feasible")
 
 
 def compliance_centre(a: np.ndarray) -> np.ndarray:
@@ -339,7 +477,7 @@ def compliance_centre(a: np.ndarray) -> np.ndarray:
     return np.linalg.lstsq(jac, -b, rcond=None)[0]
 
 
-def solve_spatial(spec: SpatialSpec, starts: list[np.ndarray], design_walks: int = 60, check_walks: int = 200,
+def solve_spatial(spec: SpatialSpec, starts: list[np.ndarray], design_walks: int = 60, check_walks: int = 400,
                   n_mu: int = 5, seed: int = 0, max_condition: float = 1000.0, model: str = "rigid",
                   log=None) -> dict:
     """The 3-D solve: the scenario program from each start, the best re-checked (module docstring).
@@ -379,7 +517,7 @@ def solve_spatial(spec: SpatialSpec, starts: list[np.ndarray], design_walks: int
         a_s = dm @ a0 @ dm / spec.length_scale**2
         x, status, n_rows = program(confs, a_to_x(a_s, 0.0, kappa))
         say(f"start {k + 1}/{len(starts)}: {status}, mu_M = {x[N_L]:.6f} ({n_rows} rows)")
-        if status in ("Solve_Succeeded", "Solved_To_Acceptable_Level") and (best is None or x[N_L] > best[0][N_L]):
+        if usable(status) and (best is None or x[N_L] > best[0][N_L]):
             best = (x, status, n_rows)
     t_design = time.perf_counter() - t0
     if best is None:
@@ -407,15 +545,51 @@ def solve_spatial(spec: SpatialSpec, starts: list[np.ndarray], design_walks: int
         t1 = time.perf_counter()
         x_new, status_new, n_new = program(confs, x)
         t_design += time.perf_counter() - t1
-        if status_new not in ("Solve_Succeeded", "Solved_To_Acceptable_Level"):
+        if not usable(status_new):
             say(f"round {rounds}: the program with {len(bad)} more configurations ended {status_new}")
             break
         x, status, n_rows = x_new, status_new, n_new
     a = to_spec_units(x)
-    return {"status": "optimal" if check["passed"] else "recheck_failed", "mu_M": float(x[N_L]),
+    mu_program, mu_m = float(x[N_L]), float(x[N_L])
+    if not check["passed"]:  # the program's mu_M is not supported: the largest the re-check passes, this A fixed
+        t1 = time.perf_counter()
+        mu_m, backed = back_off(lambda m: check_spatial(spec, a, m, walks=check_walks, n_mu=n_mu, seed=seed + 1,
+                                                        model=model), mu_program, say)
+        t_check += time.perf_counter() - t1
+        check = backed or check
+    return {"status": "optimal" if check["passed"] else "recheck_failed", "mu_M": mu_m,
             "A": a.tolist(), "A_scaled": x_to_a(x, kappa).tolist(),
             "compliance_center": compliance_centre(a).tolist(),
             "design": {"configurations": len(confs), "rows": n_rows, "rounds": rounds, "model": model,
-                       "k_gon": K_GON, "max_condition": max_condition,
+                       "k_gon": K_GON, "max_condition": max_condition, "mu_program": mu_program,
+                       "backed_off": mu_m < mu_program,
                        "ipopt_status": status, "walks": design_walks, "seed": seed},
             "exact_check": check, "timing": {"design_s": t_design, "check_s": t_check}}
+
+
+def back_off(check, mu_high: float, say, steps: int = BACKOFF_STEPS) -> tuple[float, dict | None]:
+    """The largest friction bound the re-check passes below the program's, by bisection (the A fixed).
+
+    Where the cutting-plane rounds end with the re-check still failing, the A is kept and its mu_M
+    lowered to what the independent sample supports: the largest ``mu`` of a bisection on
+    ``[0, mu_high]`` (``steps`` halvings) at which ``check(mu)`` passes (every friction of its grid).
+
+    Args:
+        check: ``mu -> check report`` (:func:`admsel.spatial.check.check_spatial` at this A).
+        mu_high (float): the program's mu_M, which failed.
+        say: a callable taking a line of progress.
+        steps (int): bisection steps (the answer is within ``mu_high / 2**steps`` below the largest).
+
+    Returns:
+        ``(mu_M, its passing check)``, or ``(mu_high, None)`` if no tried mu passed.
+    """
+    lo, hi, best = 0.0, mu_high, None
+    for _ in range(steps):
+        mid = 0.5 * (lo + hi)
+        rep = check(mid)
+        say(f"back-off: mu = {mid:.6f}, {rep['violations']} violating")
+        if rep["passed"]:
+            lo, best = mid, rep
+        else:
+            hi = mid
+    return (lo, best) if best is not None else (mu_high, None)
