@@ -4,7 +4,7 @@
 
 Each cell is ``admsel simulate problems/peg3d.yaml --A ... --mu MU --engine mujoco --trials TRIALS``
 (seed 0: every cell the same starts), written to ``results/spatial/<A>-mu<MU>.json``; a cell whose
-report exists with the same number of trials is not run again. Prints the Markdown table.
+report exists with the same number of trials and the same A is not run again. Prints the Markdown table.
 
 The admittances: the 3-D solve's optimum (``results/peg3d.json``), the paper's A (Section VI) lifted
 to 6x6, the planar whole-insertion optimum (``results/peg-insertion.json``) lifted, and a
@@ -40,6 +40,12 @@ def admittances() -> dict[str, tuple[str, np.ndarray]]:
                         admsel.rcc_spatial(lat, rot, axial, rot, -1.5))}
 
 
+def same_a(cell_a, a: np.ndarray) -> bool:
+    """Whether a cell's A is this A (to 1e-12 of its largest entry: the same JSON, read back)."""
+    cell_a = np.asarray(cell_a, float)
+    return cell_a.shape == a.shape and bool(np.abs(cell_a - a).max() <= 1e-12 * np.abs(a).max())
+
+
 def cells(trials: int | None = None):
     """Every cell's report, by admittance: ``{key: (what, [report per mu])}``.
 
@@ -53,6 +59,8 @@ def cells(trials: int | None = None):
         for mu in MUS:
             path = OUT / f"{key}-mu{mu:g}.json"
             rep = json.loads(path.read_text()) if path.exists() else None
+            if rep is not None and not same_a(rep["A"], a):
+                rep = None  # a cell of another A (results/peg3d.json solved again, say): stale, run again
             if trials is not None and (rep is None or rep["trials"] != trials):
                 rep = admsel.simulate_spatial(SPEC, a.tolist(), mu, trials, seed=0).to_dict()
                 rep.pop("versions")  # machine-dependent; the committed cell is the numbers

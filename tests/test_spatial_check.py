@@ -195,7 +195,7 @@ def test_the_check_finds_an_admittance_that_steers_the_part_away(spec):
     a[1, 2] = a[2, 1] = 0.19
     a[2, 2] = 0.4
     rep = K.check_spatial(spec, a, 0.3, walks=10, n_mu=2)
-    assert not rep["passed"] and rep["violations"] > 0 and rep["worst"]["margin"] > 0
+    assert not rep["passed"] and rep["violations"] > 0 and rep["worst"]["margin"] > 0 and rep["worst"]["violating"]
     assert rep["model"] == "sampled-3d"
 
 
@@ -302,3 +302,12 @@ def test_a_stick_certificate_is_never_found_where_two_contacts_can_both_stick(sp
                 seen["certified"] += t > 0
                 seen["sticks"] += sticks
     assert seen["certified"] >= 20 and seen["sticks"] >= 10, seen
+
+
+def test_a_failed_rigid_check_names_a_stick_as_its_worst_sample(spec):
+    """The lifted planar insertion optimum sticks on two chamfers at mu 0.5: the worst is that stick, not a margin."""
+    a = lift_planar(np.array(json.loads((ROOT / "results" / "peg-insertion.json").read_text())["A"]))
+    rep = K.check_spatial(spec, a, 0.5, walks=20, n_mu=3, seed=1, model="rigid")
+    w = rep["worst"]
+    assert rep["violations"] > 0 and w["violating"] and w["margin"] is None and "stick" in w["mode"], w
+    assert K.check_spatial(spec, a, 0.5, walks=20, n_mu=3, seed=1, model="sliding")["worst"]["violating"] is False

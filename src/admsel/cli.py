@@ -519,8 +519,19 @@ def _verify_spatial(args) -> int:
                f"samples    {chk['samples']} at {chk['configurations']} configurations ({chk['walks']} walks, seed "
                f"{chk['seed']}; {chk['unjudged']} at three contacts or more, not judged)\n"
                f"result     {'passed' if v['passed'] else 'FAILED'}: {chk['violations']} violating "
-               f"({chk['guarantee']} model)\nreport     {out}")
+               f"({chk['guarantee']} model)\n{_spatial_worst(chk)}report     {out}")
     return EXIT_OK if v["passed"] else EXIT_NOT_OPTIMAL
+
+
+def _spatial_worst(chk: dict) -> str:
+    """The summary line of a failed 3-D check's worst sample (a stick before any margin), or nothing."""
+    w = chk["worst"]
+    if not (w and w.get("violating")):
+        return ""
+    how = "sticks" if w["margin"] is None else f"margin {w['margin']:+.3g}"
+    ang, pos = w["angles_deg"], w["position"]
+    return (f"worst      {w['state']} {w['mode']} ({how}) at mu {w['mu']:.4g}: tilt ({ang[0]:.3g}, {ang[1]:.3g}) deg, "
+            f"yaw {ang[2]:.3g} deg, at ({pos[0]:.4g}, {pos[1]:.4g}, {pos[2]:.4g})\n")
 
 
 def _verify(args) -> int:

@@ -330,7 +330,7 @@ class SpatialSolve(Report):
 
 
 def solve_spatial(spec: str | Path, starts: int = 2, seed: int = 0, *, lift=None, max_condition: float = 1000.0,
-                  model: str = "rigid", design_walks: int = 60, check_walks: int = 400,
+                  model: str = "rigid", design_walks: int = 150, check_walks: int = 400,
                   n_mu: int = 5, log=None) -> SpatialSolve:
     """``admsel solve SPEC3D``: a 6x6 admittance maximising mu_M by a scenario program, re-checked by sampling.
 

@@ -197,7 +197,7 @@ def check_spatial(spec: SpatialSpec, a: np.ndarray, mu_max: float, walks: int = 
     states: dict[str, dict] = defaultdict(lambda: {"configurations": 0, "samples": 0, "violations": 0,
                                                    "worst_margin": -np.inf, "failures": {}, "separates": 0,
                                                    "no_sliding_solution": 0, "unjudged": 0})
-    worst = {"margin": -np.inf}
+    worst, rank = None, (False, -np.inf)  # a violating sample outranks every passing one; a stick, every margin
     for c in confs:
         s = states[c.state]
         s["configurations"] += 1
@@ -211,11 +211,13 @@ def check_spatial(spec: SpatialSpec, a: np.ndarray, mu_max: float, walks: int = 
             if not j["judged"]:
                 s["no_sliding_solution"] += 1
             if j["worst"] is not None:
-                mg, name = j["worst"]
-                s["worst_margin"] = max(s["worst_margin"], mg)
-                if mg > worst["margin"]:
-                    worst = {"margin": mg, "state": c.state, "mode": name, "mu": float(mu),
-                             "angles_deg": [float(np.degrees(x)) for x in c.angles], "position": list(c.position)}
+                s["worst_margin"] = max(s["worst_margin"], j["worst"][0])
+            for mg, name in [j["worst"]] * (j["worst"] is not None) + [(m, n) for n, m in j["failures"]]:
+                if (r := (not mg < 0, mg)) > rank:
+                    rank = r
+                    worst = {"margin": None if mg == np.inf else mg, "violating": r[0], "state": c.state,
+                             "mode": name, "mu": float(mu), "angles_deg": [float(np.degrees(x)) for x in c.angles],
+                             "position": list(c.position)}
             if j["failures"]:
                 s["violations"] += 1
                 for name, _ in j["failures"]:
@@ -227,4 +229,4 @@ def check_spatial(spec: SpatialSpec, a: np.ndarray, mu_max: float, walks: int = 
             "mu_grid": [float(x) for x in mus], "configurations": len(confs),
             "samples": sum(v["samples"] for v in out_states.values()), "violations": violations,
             "unjudged": sum(v["unjudged"] for v in out_states.values()), "states": out_states,
-            "worst": worst if worst["margin"] != -np.inf else None}
+            "worst": worst}

@@ -477,7 +477,7 @@ def compliance_centre(a: np.ndarray) -> np.ndarray:
     return np.linalg.lstsq(jac, -b, rcond=None)[0]
 
 
-def solve_spatial(spec: SpatialSpec, starts: list[np.ndarray], design_walks: int = 60, check_walks: int = 400,
+def solve_spatial(spec: SpatialSpec, starts: list[np.ndarray], design_walks: int = 150, check_walks: int = 400,
                   n_mu: int = 5, seed: int = 0, max_condition: float = 1000.0, model: str = "rigid",
                   log=None) -> dict:
     """The 3-D solve: the scenario program from each start, the best re-checked (module docstring).
