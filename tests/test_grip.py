@@ -13,10 +13,11 @@ import pytest
 import yaml
 
 import admsel
-from admsel import exact, grip, mechanics, tolerances
+from admsel import exact, grip, insertion, mechanics, tolerances
 from admsel.conditions import build_rows, solved_rows
 from admsel.enumerate import expand
 from admsel.geometry import error_line_vectors, wrenches
+from admsel.guarantee.insertion import with_default_condition
 from admsel.pipeline import geometry_spec
 from admsel.rows import z_of
 from problems import ROOT
@@ -235,3 +236,46 @@ def test_walls_chamfers_and_grip_in_one_box_are_covered_and_move_together():
     left = tolerances.at(spec, ((0.0, 0.0), (0.0, 0.0), (0.025, 0.0), (0.0, 0.0), (0.0, 0.01)))
     d = np.subtract(left.fixture_vertices["LC"], left.fixture_vertices["TL"])
     assert np.hypot(*d) == pytest.approx(0.25 - 2 * 0.025, rel=1e-9)  # a shorter chamfer, grip or not
+
+
+def test_the_gripper_cone_at_any_offset_is_spanned_by_its_corners_generators(grip_only):
+    """The no-jam pieces over a grip box (:func:`admsel.grip.grip_generators`): the gripper's generator ``T(o)^T g``
+    at an offset inside the box is the bilinear blend (weights >= 0) of the generators at the box's four corners,
+    so a Farkas certificate against the corners' excludes a jam at every offset."""
+    rng = np.random.default_rng(5)
+    gens = rng.normal(size=(4, 3, 2))
+    corners = grip.grip_corners(grip_only)
+    assert corners == [(-0.01, -0.01), (-0.01, 0.01), (0.01, -0.01), (0.01, 0.01)]
+    stacked = grip.grip_generators(grip_only, gens).reshape(len(corners), 4, 3, 2)
+    for c, o in enumerate(corners):
+        t = grip.twist_map(o)
+        for n in range(4):
+            for k in range(2):
+                np.testing.assert_allclose(stacked[c, n, :, k], t.T @ gens[n, :, k], rtol=1e-12, atol=1e-15)
+    for _ in range(20):
+        u, v = rng.random(2)
+        o = (-0.01 + 0.02 * u, -0.01 + 0.02 * v)
+        w = np.array([(1 - u) * (1 - v), (1 - u) * v, u * (1 - v), u * v])
+        t = grip.twist_map(o)
+        for n in range(4):
+            for k in range(2):
+                np.testing.assert_allclose(w @ stacked[:, n, :, k], t.T @ gens[n, :, k], rtol=1e-10, atol=1e-14)
+
+
+@pytest.mark.slow
+def test_the_grip_insertion_certificate_holds_at_offsets_inside_the_box():
+    """``--guarantee insertion`` over the walls + grip box: optimal, its sampled check run at both grip corners, and
+    its A in the part's frame at grip offsets drawn inside the box (``T(o) A T(o)^T``) passes the exact insertion
+    check (every contact mode, rigid) of the certified set at every corner of the walls' box."""
+    solved = admsel.load(SPEC).solve(1, guarantee="insertion")
+    assert solved.status == "optimal" and "grip offset as a change of frame" in solved["tolerances"]["covers"]
+    states = [s["state"] for s in solved["exact_check"]["states"]]
+    assert any("grip +0,-0.01" in s for s in states) and any("grip +0,+0.01" in s for s in states)
+    a, mu = np.array(solved["A_normalized"]), solved.mu_M
+    cert = insertion.prepare(with_default_condition(grip.frame_spec(admsel.load(SPEC).spec)))
+    rng = np.random.default_rng(3)
+    for dy in rng.uniform(-0.01, 0.01, 3):
+        t = grip.twist_map((0.0, dy))
+        for sp in insertion.corner_sets(cert):
+            got = insertion.check_insertion(sp, cert.funnel, t @ a @ t.T, mu, 21, 21, 5)
+            assert all(r.violations == 0 for r in got), (dy, [r.state for r in got if r.violations])

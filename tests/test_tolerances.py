@@ -149,14 +149,13 @@ def test_hand_written_states_are_refused_with_a_box():
         admsel.from_document(doc, "<hand>").solve(1)
 
 
-def test_a_box_is_refused_by_the_printed_guarantee_and_a_grip_by_the_insertion():
+def test_a_box_is_refused_by_the_printed_guarantee_and_a_part_shape_by_the_insertion():
     p = admsel.load(SPEC)
     with pytest.raises(admsel.UsageError, match="not with --conditions printed"):
         p.solve(1, guarantee=admsel.Printed())
-    grip = admsel.from_document(_with([{"name": "grip", "vertices": ["B1", "B2", "B3", "B4"], "dy": [-0.01, 0.01]}]),
-                                "<grip>")
-    with pytest.raises(admsel.SpecError, match="offsets the part in the gripper, which the insertion rows"):
-        grip.solve(1, guarantee="insertion")
+    shape = admsel.from_document(_with([{"name": "tip", "vertices": ["B1", "B4"], "dy": [-0.01, 0.01]}]), "<tip>")
+    with pytest.raises(admsel.SpecError, match=r"tolerances\[0\] \(tip\) moves some part vertices but not all"):
+        shape.solve(1, guarantee="insertion")
 
 
 # --------------------------------------------------------------------------------------------

@@ -39,7 +39,7 @@ import numpy as np
 from admsel import bernstein as bz
 from admsel.errors import ConditionError
 from admsel.geometry import Contact, error_line_vectors, wrenches
-from admsel.grip import grip_blocks, grip_entries
+from admsel.grip import frame_spec, grip_blocks, grip_entries
 from admsel.rows import (SL_A, SL_AA, SL_MU2AA, SL_MUA, SL_MUAA, K, GeometricCheck, RowBlock, block, census, flatten,
                          lin, mesh, monomials, quad, rows_numpy, sym_vec)
 from admsel.spec import Spec, StateSpec
@@ -453,9 +453,7 @@ def tolerance_rows(spec: Spec) -> tuple[list[RowBlock], list[RowBlock], list[Geo
     grips = grip_entries(spec)
     if grips:  # the rows in the part's frame (the grip at 0), then over the grip box (admsel.grip)
         g = grips[0]  # a part vertex is in one entry: at most one grip group
-        frame = dataclasses.replace(spec, tolerances=tuple(dataclasses.replace(t, dx=(0.0, 0.0), dy=(0.0, 0.0))
-                                                           if i == g else t for i, t in enumerate(spec.tolerances)))
-        all_b, solved_b, checks = tolerance_rows(frame)
+        all_b, solved_b, checks = tolerance_rows(frame_spec(spec))
         d = monomial_scales(spec.length_scale)
         return grip_blocks(spec, all_b, g, d), grip_blocks(spec, solved_b, g, d), checks
     base = at(spec, nominal(spec))

@@ -22,6 +22,7 @@ from admsel.guarantee import Built, Guarantee, Settings
 from admsel.solve import Solution
 from admsel.report import EXACT_GRID, SCHEMA, UNSOLVED, device_keys, mu_max_warning, optimum_keys, solver_keys
 from admsel.spec import Spec
+from admsel.grip import frame_spec, grip_entries, grip_offset, twist_map
 from admsel.tolerances import at, describe, verify_geometries
 from admsel.units import normalized_blocks, scaled
 from admsel.version import versions
@@ -190,9 +191,10 @@ def run_verify(spec: Spec, a: np.ndarray, mu: float, guarantee: Guarantee, *, mo
     out = {**header(VERIFY_SCHEMA, spec), "mu_M": mu, "A": np.asarray(a).tolist(),
            "grid": {"n_theta": grid[0], "n_delta": grid[1], "n_mu": grid[2]}}
     a = unit_scale(a)
-    if spec.tolerances:
-        out.update(verify_over_box(spec, lambda sp: guarantee.verify(sp, a, mu, model=model, grid=grid,
-                                                                     largest_mu=largest_mu)))
+    if spec.tolerances:  # the insertion's certified set is the part's: a grip offset is verified in its frame
+        out.update(verify_over_box(spec, lambda sp, t: guarantee.verify(sp, t @ a @ t.T, mu, model=model, grid=grid,
+                                                                        largest_mu=largest_mu),
+                                   part_frame=guarantee.name == "insertion"))
     else:
         out.update(guarantee.verify(spec, a, mu, model=model, grid=grid, largest_mu=largest_mu))
     out["versions"] = versions()
@@ -210,17 +212,25 @@ def geometry_spec(spec: Spec, offsets) -> Spec:
     return expand(dataclasses.replace(sp, states=(), box_union=None)) if spec.auto_states else sp
 
 
-def verify_over_box(spec: Spec, verify_one) -> dict:
+def verify_over_box(spec: Spec, verify_one, part_frame: bool = False) -> dict:
     """A verify of every geometry of a tolerance box (:func:`admsel.tolerances.verify_geometries`), joined.
 
-    ``verify_one(spec_at_geometry)`` is a guarantee's verify; the result has its keys with
+    ``verify_one(spec_at_geometry, t)`` is a guarantee's verify of ``t A t^T``; ``t`` is the identity
+    unless ``part_frame``, where a grip offset ``o`` is verified as the insertion guarantee certifies it: the
+    geometry in the part's frame (the grip at its nominal place, :func:`admsel.grip.frame_spec`) and
+    ``t = T(o)`` (:func:`admsel.grip.twist_map`). The result has its keys with
     ``samples`` summed, ``passed`` for all, the states of every geometry (named ``state (g<k>)``),
     ``largest_mu`` the smallest per model, and ``geometries`` (each one's ``passed``, ``violations``
     and worst margin: of eq. (7), or for the insertion the worst rate of its funnel) with
     ``worst_geometry``, the one with the most violations, then the worst margin.
     """
     geos = verify_geometries(spec)
-    outs = [verify_one(geometry_spec(spec, g)) for g in geos]
+    if part_frame and grip_entries(spec):
+        frame, g_i = frame_spec(spec), grip_entries(spec)[0]
+        outs = [verify_one(geometry_spec(frame, tuple((0.0, 0.0) if i == g_i else o for i, o in enumerate(g))),
+                           twist_map(grip_offset(spec, g))) for g in geos]
+    else:
+        outs = [verify_one(geometry_spec(spec, g), np.eye(3)) for g in geos]
     joined = dict(outs[0])
     joined["samples"] = int(sum(o["samples"] for o in outs))
     joined["passed"] = all(o["passed"] for o in outs)

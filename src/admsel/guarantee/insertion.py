@@ -11,6 +11,7 @@ import numpy as np
 from admsel import insertion
 from admsel.errors import SpecError, UsageError
 from admsel.force_rows import with_force_limit
+from admsel.grip import frame_spec, grip_blocks, grip_corners, grip_entries, grip_generators, twist_map
 from admsel.guarantee.base import Built, Check, Guarantee, Settings, exact_check_keys, geo_warnings
 from admsel.nlp import build_nlp
 from admsel.paper import is_paper_example, paper_comparison
@@ -19,6 +20,7 @@ from admsel.rows import largest_mu_where
 from admsel.solve import Solution
 from admsel.spec import FUNNELS, Spec
 from admsel.tolerances import report_keys as tolerance_keys
+from admsel.units import monomial_scales
 
 COVERS = ("every geometry of the box: the states are the union over the box's corners (and the nominal drawing), "
           "every row is independent of the offsets at a fixed configuration, and what moves with them (the origin "
@@ -26,6 +28,12 @@ COVERS = ("every geometry of the box: the states are the union over the box's co
           "lateral range) is bounded by its extremes over the corners, where an affine function of the offsets "
           "takes them (docs/insertion.md, \"Over a tolerance box\"); the landing checked at a 3-point grid of the box; "
           "the sampled check at every corner, each with its own states")
+
+GRIP_COVERS = ("; a grip offset as a change of frame (admsel.grip): the certified set (states, initial set, measure "
+               "or tube) is the part's, at the grip's nominal place, every row in that frame is replaced by its "
+               "Bernstein coefficients over the grip box (A -> T A T^T), and the no-jam cones take the gripper's "
+               "generators at the grip box's corners (affine in the offset); the sampled check at each grip corner "
+               "in the part's frame")
 
 
 DEFAULT_MAX_CONDITION = 1000.0
@@ -149,14 +157,20 @@ class Insertion(Guarantee):
             SpecError: as for :meth:`certified`.
             ConditionError: a state whose conditions can never hold.
         """
-        cert = self.certified(with_default_condition(spec))
+        cert = self.certified(with_default_condition(frame_spec(spec)))
         blocks, checks, pieces = insertion.insertion_rows(cert.spec, cert.funnel)
+        grips = grip_entries(spec)
+        if grips:  # the rows of the part's frame over the grip box, the cones as the gripper's (admsel.grip)
+            blocks = grip_blocks(spec, blocks, grips[0], monomial_scales(spec.length_scale))
+            pieces = [replace(p, gens=grip_generators(spec, p.gens)) for p in pieces]
         blocks, cones = with_force_limit(cert.spec, blocks)
         warnings, geo_bad = geo_warnings(
             checks, lambda g: f"state '{g.state}': {INSERTION_CHECKS.get(g.feature, g.feature)} (largest Bernstein "
             f"coefficient {g.max_value:.3g}): no admittance can be certified with this Theta")
         nlp = build_nlp(cert.spec, blocks, [(p.label, p.gens) for p in pieces], cones)
-        return Built(cert.spec, blocks, checks, nlp, warnings, geo_bad, {"cert": cert, "n_pieces": len(pieces)})
+        return Built(cert.spec, blocks, checks, nlp, warnings, geo_bad,
+                     {"cert": cert, "n_pieces": len(pieces), "grip_corners": grip_corners(spec),
+                      "tolerances": spec.tolerances})
 
     def report_keys(self, spec: Spec, built: Built) -> dict:
         """``objective``, ``no_jam``, ``insertion``, the certified set's keys and ``paper``.
@@ -174,7 +188,8 @@ class Insertion(Guarantee):
                               "descent": spec.insertion.descent, "nojam_pieces": spec.insertion.nojam_pieces,
                               "funnel": "tube" if cert.tube is not None else "measure"},
                 **cert.as_dict(), "paper": {**paper_comparison(built.blocks), "example": is_paper_example(spec)},
-                **tolerance_keys(cert.spec, COVERS)}
+                **tolerance_keys(replace(cert.spec, tolerances=built.extra["tolerances"]),
+                                 COVERS + (GRIP_COVERS if grip_entries(spec) else ""))}
 
     def check(self, built: Built, a: np.ndarray, mu: float, grid: dict, status: str) -> Check:
         """The exact insertion check over the certified set (:func:`admsel.insertion.check_insertion`).
@@ -187,16 +202,22 @@ class Insertion(Guarantee):
             status: the solve's status so far.
 
         Over a tolerance box, at every corner of it, each with its own states cut to the common
-        funnel (:func:`admsel.insertion.corner_sets`), the states named ``state (g<k>)``.
+        funnel (:func:`admsel.insertion.corner_sets`), the states named ``state (g<k>)``; with a grip
+        box, at every corner of that too, in the part's frame with ``T(o) A T(o)^T`` (``state (g<k>,
+        grip dx,dy)``).
 
         Returns:
             The check (``exact_check``); status ``error`` if it failed.
         """
         cert = built.extra["cert"]
         ex = []
-        for k, sp in enumerate(insertion.corner_sets(cert)):  # over a tolerance box: at every corner, its own states
-            got = insertion.check_insertion(sp, cert.funnel, a, mu, **grid)
-            ex += [replace(e, state=f"{e.state} (g{k})") for e in got] if built.spec.tolerances else got
+        grips = built.extra["grip_corners"]
+        for j, o in enumerate(grips):  # a grip box: the part's frame at each of its corners, A -> T A T^T
+            t = twist_map(o)
+            for k, sp in enumerate(insertion.corner_sets(cert)):  # a tolerance box: every corner, its own states
+                got = insertion.check_insertion(sp, cert.funnel, t @ a @ t.T, mu, **grid)
+                tag = f"g{k}" + (f", grip {o[0]:+.6g},{o[1]:+.6g}" if len(grips) > 1 else "")
+                ex += [replace(e, state=f"{e.state} ({tag})") for e in got] if built.spec.tolerances else got
         passed = all(e.violations == 0 for e in ex)
         keys = {"exact_check": exact_check_keys("rigid", grid, ex, guarantee="insertion")}
         return Check(passed, keys, status if passed else "error")

@@ -38,20 +38,17 @@ _H_PAD = 1e-4  # safety on sampled heights (times length_scale; makes k smaller,
 
 
 def require_box_covered(spec: Spec) -> None:
-    """Refuse a tolerance box the insertion certificate does not cover: outside the instant one's, or a grip group.
+    """Refuse a tolerance box the insertion certificate does not cover: outside the instant one's.
 
     The states are enumerated over the box by :func:`certified_spec` whatever the spec lists, so
-    hand-written states do not matter here.
+    hand-written states do not matter here. A grip group is covered as in the instant guarantee, by
+    the change of frame (:mod:`admsel.grip`; :class:`admsel.guarantee.insertion.Insertion` builds the
+    certified set in the part's frame).
 
     Raises:
         SpecError: on ``tolerances``, naming the entry and why.
     """
     require_covered(dataclasses.replace(spec, auto_states=True))
-    for i, t in enumerate(spec.tolerances):
-        if t.body == "part":
-            raise SpecError(spec.file, "tolerances", f"tolerances[{i}] ({t.name}) offsets the part in the gripper, "
-                            "which the insertion rows do not carry over yet (the instant guarantee certifies it: "
-                            "docs/conditions.md section 8.1)", "fixture groups with --guarantee insertion")
 
 
 def certified_spec(spec: Spec, tilt_max_deg: float) -> Spec:
