@@ -252,6 +252,11 @@ def test_the_gripper_cone_at_any_offset_is_spanned_by_its_corners_generators(gri
         for n in range(4):
             for k in range(2):
                 np.testing.assert_allclose(stacked[c, n, :, k], t.T @ gens[n, :, k], rtol=1e-12, atol=1e-15)
+    subs = grip.grip_sub_boxes(grip_only)
+    assert len(subs) == grip.NOJAM_SPLITS**2 and all(len(s) == 4 for s in subs)
+    lo = sorted({s[0] for s in subs})  # the sub-boxes tile the box: their low corners on a regular grid
+    assert lo == [(x, y) for x in np.linspace(-0.01, 0.01, grip.NOJAM_SPLITS + 1)[:-1]
+                  for y in np.linspace(-0.01, 0.01, grip.NOJAM_SPLITS + 1)[:-1]]
     for _ in range(20):
         u, v = rng.random(2)
         o = (-0.01 + 0.02 * u, -0.01 + 0.02 * v)

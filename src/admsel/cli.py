@@ -512,7 +512,8 @@ def _verify_spatial(args) -> int:
     stem = Path(args.target).stem if args.target.endswith(".json") else admsel.load_spatial(args.target).name
     out = _writable(args, Path(args.output) if args.output else Path("results") / f"{stem}.verify.json")
     v = admsel.verify_spatial(args.target, A=args.a_file, mu=_mu(args.mu), model=args.model,
-                              walks=400 if args.walks is None else args.walks, seed=2 if args.seed is None else args.seed)
+                              walks=400 if args.walks is None else args.walks,
+                              seed=2 if args.seed is None else args.seed)
     v.write(out)
     chk = v["exact_check"]
     _say(args, f"admsel verify  {v['name']} (3-D, {chk['model']}: sampled, not a certificate)  mu = {v['mu']:g}\n"

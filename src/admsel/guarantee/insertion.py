@@ -11,7 +11,7 @@ import numpy as np
 from admsel import insertion
 from admsel.errors import SpecError, UsageError
 from admsel.force_rows import with_force_limit
-from admsel.grip import frame_spec, grip_blocks, grip_corners, grip_entries, grip_generators, twist_map
+from admsel.grip import frame_spec, grip_blocks, grip_corners, grip_entries, grip_generators, grip_sub_boxes, twist_map
 from admsel.guarantee.base import Built, Check, Guarantee, Settings, exact_check_keys, geo_warnings
 from admsel.nlp import build_nlp
 from admsel.paper import is_paper_example, paper_comparison
@@ -32,8 +32,8 @@ COVERS = ("every geometry of the box: the states are the union over the box's co
 GRIP_COVERS = ("; a grip offset as a change of frame (admsel.grip): the certified set (states, initial set, measure "
                "or tube) is the part's, at the grip's nominal place, every row in that frame is replaced by its "
                "Bernstein coefficients over the grip box (A -> T A T^T), and the no-jam cones take the gripper's "
-               "generators at the grip box's corners (affine in the offset); the sampled check at each grip corner "
-               "in the part's frame")
+               "generators at the corners of each sub-box of the grip box (affine in the offset: a certificate per "
+               "sub-box); the sampled check at each grip corner in the part's frame")
 
 
 DEFAULT_MAX_CONDITION = 1000.0
@@ -162,7 +162,8 @@ class Insertion(Guarantee):
         grips = grip_entries(spec)
         if grips:  # the rows of the part's frame over the grip box, the cones as the gripper's (admsel.grip)
             blocks = grip_blocks(spec, blocks, grips[0], monomial_scales(spec.length_scale))
-            pieces = [replace(p, gens=grip_generators(spec, p.gens)) for p in pieces]
+            pieces = [replace(p, label=f"{p.label}|grip{j}", gens=grip_generators(spec, p.gens, box))
+                      for p in pieces for j, box in enumerate(grip_sub_boxes(spec))]
         blocks, cones = with_force_limit(cert.spec, blocks)
         warnings, geo_bad = geo_warnings(
             checks, lambda g: f"state '{g.state}': {INSERTION_CHECKS.get(g.feature, g.feature)} (largest Bernstein "

@@ -349,7 +349,7 @@ def solve_spatial(spec: str | Path, starts: int = 2, seed: int = 0, *, lift=None
         design_walks (int): walks of the design sample.
         check_walks (int): walks of the re-check.
         n_mu (int): friction samples of the re-check.
-        log: a callable taking a progress line, or None.
+        log (Callable[[str], None] | None): a callable taking a progress line, or None.
 
     Returns:
         The report.

@@ -492,7 +492,7 @@ def solve_spatial(spec: SpatialSpec, starts: list[np.ndarray], design_walks: int
         max_condition (float): the condition limit C on A_s.
         model (str): ``rigid`` (the default: a stick fails; the design also keeps every pushed single
             contact from sticking) or ``sliding`` (the paper's: sticks are not judged).
-        log: a callable taking a line of progress, or None.
+        log (Callable[[str], None] | None): a callable taking a line of progress, or None.
 
     Returns:
         The solve's report fields: ``status``, ``mu_M``, ``A`` (spec units, 6x6), ``A_scaled``,
@@ -575,9 +575,10 @@ def back_off(check, mu_high: float, say, steps: int = BACKOFF_STEPS) -> tuple[fl
     ``[0, mu_high]`` (``steps`` halvings) at which ``check(mu)`` passes (every friction of its grid).
 
     Args:
-        check: ``mu -> check report`` (:func:`admsel.spatial.check.check_spatial` at this A).
+        check (Callable[[float], dict]): ``mu -> check report`` (:func:`admsel.spatial.check.check_spatial`
+            at this A).
         mu_high (float): the program's mu_M, which failed.
-        say: a callable taking a line of progress.
+        say (Callable[[str], None]): a callable taking a line of progress.
         steps (int): bisection steps (the answer is within ``mu_high / 2**steps`` below the largest).
 
     Returns:
