@@ -1,6 +1,6 @@
 """Benchmark of the 3-D solve's parts: the contact search, the scenario program, the sampled re-check.
 
-    .venv/bin/python benchmarks/spatial.py [SPEC] [--walks 20,60] [--check-walks 100] [--repeat N]
+    .venv/bin/python benchmarks/spatial.py [SPEC] [--walks 20,60,150] [--check-walks 100] [--repeat N]
 
 For SPEC (default problems/peg3d.yaml), from the lifted planar whole-insertion optimum
 (results/peg-insertion.json, the first start of ``admsel solve SPEC --lift``), each N times (default
@@ -43,7 +43,7 @@ def timed(fn, repeat: int):
 def main() -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("spec", nargs="?", default=str(ROOT / "problems" / "peg3d.yaml"))
-    ap.add_argument("--walks", default="20,60", help="design sample sizes (walks), comma-separated")
+    ap.add_argument("--walks", default="20,60,150", help="design sample sizes (walks), comma-separated")
     ap.add_argument("--check-walks", type=int, default=100)
     ap.add_argument("--repeat", type=int, default=3)
     args = ap.parse_args()
