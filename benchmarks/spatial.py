@@ -23,9 +23,8 @@ from pathlib import Path
 import numpy as np
 
 import admsel
+from admsel.spatial import check as K
 from admsel.spatial import design as D
-from admsel.spatial.check import check_spatial, configurations
-from admsel.spatial.spec import load_spatial
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -47,7 +46,7 @@ def main() -> int:
     ap.add_argument("--check-walks", type=int, default=100)
     ap.add_argument("--repeat", type=int, default=3)
     args = ap.parse_args()
-    spec = load_spatial(args.spec)
+    spec = admsel.load_spatial(args.spec)
     lift, _ = admsel.spatial_matrix(ROOT / "results" / "peg-insertion.json")
     kappa = 1.0 / (1000.0 - 1.0)
     dm = D.scale_matrix(spec.length_scale)
@@ -55,13 +54,13 @@ def main() -> int:
     print(f"{'design walks':>12} {'confs':>6} {'search':>8} {'model':>8} {'rows':>6} {'program':>8} {'mu_M':>9} "
           f"{'re-check':>9} {'samples':>8} {'per sample':>10} {'passed':>6}")
     for walks in (int(w) for w in args.walks.split(",")):
-        t_search, confs = timed(lambda: configurations(spec, walks, 0), args.repeat)
+        t_search, confs = timed(lambda: K.configurations(spec, walks, 0), args.repeat)
         for model in ("sliding", "rigid"):
             t_prog, (x, status, rows) = timed(lambda: D.design(spec, confs, x0, kappa, model == "rigid"),
                                               args.repeat)
             a = np.linalg.inv(dm) @ D.x_to_a(x, kappa) @ np.linalg.inv(dm) * spec.length_scale**2
             a = 0.5 * (a + a.T)
-            t_check, chk = timed(lambda: check_spatial(spec, a, float(x[D.N_L]), walks=args.check_walks, seed=1,
+            t_check, chk = timed(lambda: K.check_spatial(spec, a, float(x[D.N_L]), walks=args.check_walks, seed=1,
                                                        model=model), args.repeat)
             print(f"{walks:>12} {len(confs):>6} {t_search:>7.2f}s {model:>8} {rows:>6} {t_prog:>7.2f}s "
                   f"{x[D.N_L]:>9.6f} {t_check:>8.2f}s {chk['samples']:>8} {1e3 * t_check / chk['samples']:>8.2f}ms "

@@ -66,8 +66,9 @@ def test_literal_printed_pipeline_is_infeasible_and_says_why(tmp_path):
 def repaired(tmp_path_factory):
     out = tmp_path_factory.mktemp("printed") / "sub.json"
     r = _cli("solve", PEG, "--conditions", "printed", "--printed-repair", "sub-boxes", "-o", out, "--quiet")
-    assert r.returncode == 0, r.stderr
-    return out, json.loads(out.read_text())
+    rep = json.loads(out.read_text())
+    assert r.returncode == (0 if rep["status"] == "optimal" else 1), r.stderr
+    return out, rep
 
 
 @pytest.mark.slow
@@ -76,7 +77,12 @@ def test_repaired_printed_optimum_is_pinned_and_checked(repaired):
     other starts settle at 0.516, 0.610), A with a rigid y axis; eq. (7) holds under both models."""
     _, rep = repaired
     ref = json.loads((RESULTS / "peg-printed-sub.json").read_text())
-    assert rep["status"] == ref["status"] == "optimal"
+    assert ref["status"] == "optimal"
+    # IPOPT's own flag at this optimum (an eigenvalue at its bound, condition 4.5e5) depends on the CPU: on some
+    # it stops at its acceptable tolerance (status inaccurate, exit 1) at the same point; the answer may not
+    best = max(rep["starts"], key=lambda s: s["mu_M"] or -1.0)
+    assert rep["status"] == "optimal" or (rep["status"] == best["status"] == "inaccurate" and best["verified"]
+                                          and best["ipopt_status"] == "Solved_To_Acceptable_Level"), best
     assert rep["mu_M"] == pytest.approx(0.878035, abs=2e-6) == ref["mu_M"]
     for r1, r2 in zip(rep["A_normalized"], ref["A_normalized"]):
         assert r1 == pytest.approx(r2, abs=1e-5)

@@ -15,7 +15,7 @@ from problems import REL, ROOT, assert_reports_close
 
 # benchmarks may time single stages through these documented building blocks (docs: Python API)
 BUILDING_BLOCKS = {"admsel.conditions", "admsel.nlp", "admsel.solve", "admsel.insertion", "admsel.printed",
-                   "admsel.rows", "admsel.guarantee", "admsel.pipeline"}
+                   "admsel.rows", "admsel.guarantee", "admsel.pipeline", "admsel.spatial"}
 
 
 def _imports(tree):

@@ -39,8 +39,8 @@ def test_tolerance_document_scales_the_one_entry():
     (TOL, ["--tolerance", "right_wall", "--scale", "0:1:2", "--delta-max", "0:0.1:2"], "not --theta-max"),
     (TOL, ["--tolerance", "right_wall", "--scale", "0:1:2", "--guarantee", "insertion", "--initial-tilt", "2:3:2"],
      "not --theta-max"),
-    (GRIP, ["--tolerance", "grip", "--scale", "0:1:2", "--guarantee", "insertion"],
-     "offsets the part in the gripper"),  # the insertion sweep refuses what its solve refuses, before any work
+    (GRIP, ["--tolerance", "grip", "--scale", "0:1:2", "--guarantee", "insertion", "--max-force", "50"],
+     "offsets the part in the gripper under a force limit"),  # the sweep refuses what its solve refuses, first
     (TOL, ["--tolerance", "right_wall", "--scale", "0:1:2", "--conditions", "printed"], "not with --conditions printed"),
     (TOL, ["--tolerance", "right_wall"], "expected --scale"),
     (TOL, ["--scale", "0:1:2"], "apply to --tolerance"),
