@@ -111,11 +111,7 @@ def grip_corners(spec: Spec) -> list[tuple[float, float]]:
     Returns:
         Up to four offsets, lo first.
     """
-    grips = grip_entries(spec)
-    if not grips:
-        return [(0.0, 0.0)]
-    t = spec.tolerances[grips[0]]
-    return [(float(x), float(y)) for x in sorted(set(t.dx)) for y in sorted(set(t.dy))]
+    return grip_sub_boxes(spec, 1)[0]
 
 
 def grip_sub_boxes(spec: Spec, splits: int = NOJAM_SPLITS) -> list[list[tuple[float, float]]]:

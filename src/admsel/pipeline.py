@@ -18,11 +18,11 @@ import numpy as np
 from admsel.device import condition_number, force_scale, limit_warnings, rigid_axes
 from admsel.enumerate import expand
 from admsel.files import header
+from admsel.grip import frame_spec, grip_entries, grip_offset, twist_map
 from admsel.guarantee import Built, Guarantee, Settings
 from admsel.solve import Solution
 from admsel.report import EXACT_GRID, SCHEMA, UNSOLVED, device_keys, mu_max_warning, optimum_keys, solver_keys
 from admsel.spec import Spec
-from admsel.grip import frame_spec, grip_entries, grip_offset, twist_map
 from admsel.tolerances import at, describe, verify_geometries
 from admsel.units import normalized_blocks, scaled
 from admsel.version import versions
@@ -227,8 +227,13 @@ def verify_over_box(spec: Spec, verify_one, part_frame: bool = False) -> dict:
     geos = verify_geometries(spec)
     if part_frame and grip_entries(spec):
         frame, g_i = frame_spec(spec), grip_entries(spec)[0]
-        outs = [verify_one(geometry_spec(frame, tuple((0.0, 0.0) if i == g_i else o for i, o in enumerate(g))),
-                           twist_map(grip_offset(spec, g))) for g in geos]
+        specs: dict = {}  # geometries that differ only in the grip share the part's frame (one enumeration)
+        outs = []
+        for g in geos:
+            fixture = tuple((0.0, 0.0) if i == g_i else o for i, o in enumerate(g))
+            if fixture not in specs:
+                specs[fixture] = geometry_spec(frame, fixture)
+            outs.append(verify_one(specs[fixture], twist_map(grip_offset(spec, g))))
     else:
         outs = [verify_one(geometry_spec(spec, g), np.eye(3)) for g in geos]
     joined = dict(outs[0])
